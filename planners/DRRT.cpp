@@ -28,8 +28,6 @@ constexpr unsigned int MAX_ROOT_ATTEMPTS = 100;
 constexpr std::size_t CONNECT_NEIGHBORS = 8;
 // Uniform samples tried per iteration for one below a finite bound, when there is no informed sampler.
 constexpr unsigned int REJECTION_ATTEMPTS = 100;
-// Above this fraction of removed nodes, the nearest-neighbour structure is rebuilt instead of pruned.
-constexpr double REBUILD_FRACTION = 0.25;
 
 /** Frees a state allocated for the duration of a scope. */
 class ScopedState
@@ -124,7 +122,10 @@ void DRRT::setup()
     sc.configurePlannerRange(maxDistance_);
     if (!nn_)
     {
-        nn_.reset(ompl::tools::SelfConfig::getDefaultNearestNeighbors<Motion *>(this));
+        // Deleted nodes are handed over to the structure, which frees them once it no longer refers to them.
+        nn_ = std::make_shared<DeferredRemovalNearestNeighbors<Motion *>>(
+            [this] { return ompl::tools::SelfConfig::getDefaultNearestNeighbors<Motion *>(this); },
+            [](Motion *const &motion) { delete motion; });
         for (const auto &motion : motions_)
             nn_->add(motion.get());
     }
@@ -295,7 +296,6 @@ std::size_t DRRT::removeSubtrees(const std::vector<Motion *> &subtreeRoots)
     if (removed.empty())
         return 0;
 
-    const bool rebuild = static_cast<double>(removed.size()) > REBUILD_FRACTION * static_cast<double>(motions_.size());
     for (Motion *motion : removed)
     {
         if (motion->parent == nullptr)
@@ -309,8 +309,7 @@ std::size_t DRRT::removeSubtrees(const std::vector<Motion *> &subtreeRoots)
             solveLeaf_ = nullptr;
         if (motion == lastLeaf_)
             lastLeaf_ = nullptr;
-        if (!rebuild)
-            nn_->remove(motion);
+        nn_->remove(motion);
     }
     for (Motion *motion : removed)
     {
@@ -321,23 +320,12 @@ std::size_t DRRT::removeSubtrees(const std::vector<Motion *> &subtreeRoots)
             std::swap(motions_[index], motions_.back());
             motions_[index]->index = index;
         }
+        motions_.back().release();  // nn_ frees it
         motions_.pop_back();
     }
-    if (rebuild)
-        rebuildNearestNeighbors();
     callRemoved_ += removed.size();
     treeSize_ = motions_.size();
     return removed.size();
-}
-
-void DRRT::rebuildNearestNeighbors()
-{
-    nn_->clear();
-    std::vector<Motion *> all;
-    all.reserve(motions_.size());
-    for (const auto &motion : motions_)
-        all.push_back(motion.get());
-    nn_->add(all);
 }
 
 bool DRRT::checkEdge(Motion *motion) const

@@ -38,8 +38,6 @@ constexpr unsigned int MAX_ROOT_ATTEMPTS = 100;
 constexpr unsigned int REJECTION_ATTEMPTS = 100;
 // Attempts of the direct informed sampler per sample.
 constexpr unsigned int INFORMED_ATTEMPTS = 100;
-// Above this fraction of deleted nodes, the nearest-neighbour structure is rebuilt instead of pruned.
-constexpr double REBUILD_FRACTION = 0.25;
 // The reference's local ball: 1.1 times half the distance between the ends of the blocked stretch.
 constexpr double LOCAL_BALL_FACTOR = 1.1;
 // Edges of the range's length, up to rounding (steps are interpolated to exactly the range), count as within it.
@@ -185,7 +183,10 @@ void DRRTstar::setup()
     sc.configurePlannerRange(maxDistance_);
     if (!nn_)
     {
-        nn_.reset(ompl::tools::SelfConfig::getDefaultNearestNeighbors<Motion *>(this));
+        // Deleted nodes are handed over to the structure, which frees them once it no longer refers to them.
+        nn_ = std::make_shared<DeferredRemovalNearestNeighbors<Motion *>>(
+            [this] { return ompl::tools::SelfConfig::getDefaultNearestNeighbors<Motion *>(this); },
+            [](Motion *const &motion) { delete motion; });
         for (const auto &motion : motions_)
             nn_->add(motion.get());
     }
@@ -385,7 +386,6 @@ std::size_t DRRTstar::removeMotions(const std::vector<Motion *> &doomed)
     const std::uint64_t stamp = ++stamp_;
     for (Motion *motion : doomed)
         motion->visited = stamp;
-    const bool rebuild = static_cast<double>(doomed.size()) > REBUILD_FRACTION * static_cast<double>(motions_.size());
     for (Motion *motion : doomed)
     {
         // The children that stay become detached roots, to be reconnected.
@@ -409,8 +409,7 @@ std::size_t DRRTstar::removeMotions(const std::vector<Motion *> &doomed)
         if (motion == lastTarget_)
             lastTarget_ = nullptr;
         std::replace(startNodes_.begin(), startNodes_.end(), motion, static_cast<Motion *>(nullptr));
-        if (!rebuild)
-            nn_->remove(motion);
+        nn_->remove(motion);
     }
     const auto gone = [stamp](const Motion *motion) { return motion->visited == stamp; };
     pendingReconnect_.erase(std::remove_if(pendingReconnect_.begin(), pendingReconnect_.end(), gone),
@@ -425,23 +424,12 @@ std::size_t DRRTstar::removeMotions(const std::vector<Motion *> &doomed)
             std::swap(motions_[index], motions_.back());
             motions_[index]->index = index;
         }
+        motions_.back().release();  // nn_ frees it
         motions_.pop_back();
     }
-    if (rebuild)
-        rebuildNearestNeighbors();
     callRemoved_ += doomed.size();
     treeSize_ = motions_.size();
     return doomed.size();
-}
-
-void DRRTstar::rebuildNearestNeighbors()
-{
-    nn_->clear();
-    std::vector<Motion *> all;
-    all.reserve(motions_.size());
-    for (const auto &motion : motions_)
-        all.push_back(motion.get());
-    nn_->add(all);
 }
 
 bool DRRTstar::ensureRoots(const ob::PlannerTerminationCondition &ptc)

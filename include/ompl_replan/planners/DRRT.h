@@ -3,6 +3,7 @@
 #ifndef OMPL_REPLAN_PLANNERS_DRRT_
 #define OMPL_REPLAN_PLANNERS_DRRT_
 
+#include "ompl_replan/planners/DeferredRemovalNearestNeighbors.h"
 #include "ompl_replan/planners/Replanner.h"
 
 #include <ompl/base/StateSampler.h>
@@ -286,17 +287,14 @@ protected:
     /** \brief Frees the stored start states. */
     void freeStarts();
 
-    /** \brief Rebuilds the nearest-neighbour structure from motions_. */
-    void rebuildNearestNeighbors();
-
     /** \brief The nodes; owns them. */
     std::vector<std::unique_ptr<Motion>> motions_;
 
     /** \brief Nodes without a parent (goal states). Non-owning. */
     std::vector<Motion *> roots_;
 
-    /** \brief Nearest-neighbour structure over motions_. */
-    std::shared_ptr<ompl::NearestNeighbors<Motion *>> nn_;
+    /** \brief Nearest-neighbour structure over motions_. Owns the deleted nodes until it releases them. */
+    std::shared_ptr<DeferredRemovalNearestNeighbors<Motion *>> nn_;
 
     /** \brief Uniform sampler of the space. */
     ompl::base::StateSamplerPtr sampler_;

@@ -3,6 +3,7 @@
 #ifndef OMPL_REPLAN_PLANNERS_DRRTSTAR_
 #define OMPL_REPLAN_PLANNERS_DRRTSTAR_
 
+#include "ompl_replan/planners/DeferredRemovalNearestNeighbors.h"
 #include "ompl_replan/planners/Replanner.h"
 
 #include <ompl/base/OptimizationObjective.h>
@@ -389,9 +390,6 @@ protected:
     /** \brief Deletes \e doomed (the children of deleted nodes become detached roots); returns how many went. */
     std::size_t removeMotions(const std::vector<Motion *> &doomed);
 
-    /** \brief Rebuilds the nearest-neighbour structure from motions_. */
-    void rebuildNearestNeighbors();
-
     /** \brief Hangs the detached \e orphan (and its subtree) under the cheapest attached neighbour it reaches
         with a valid edge, trying at most \e attempts of them; false when none. */
     bool tryAttach(Motion *orphan, unsigned int attempts, const ompl::base::PlannerTerminationCondition &ptc);
@@ -474,8 +472,8 @@ protected:
     /** \brief Detached roots to reconnect at the next safe point. Non-owning. */
     std::vector<Motion *> pendingReconnect_;
 
-    /** \brief Nearest-neighbour structure over motions_. */
-    std::shared_ptr<ompl::NearestNeighbors<Motion *>> nn_;
+    /** \brief Nearest-neighbour structure over motions_. Owns the deleted nodes until it releases them. */
+    std::shared_ptr<DeferredRemovalNearestNeighbors<Motion *>> nn_;
 
     /** \brief Uniform sampler of the space. */
     ompl::base::StateSamplerPtr sampler_;

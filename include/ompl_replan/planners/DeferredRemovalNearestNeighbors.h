@@ -1,0 +1,250 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+#include <ompl/datastructures/NearestNeighbors.h>
+#include <ompl/util/Exception.h>
+
+#include <algorithm>
+#include <functional>
+#include <memory>
+#include <unordered_set>
+#include <utility>
+#include <vector>
+
+namespace ompl_replan::planners
+{
+/**
+ * \brief A nearest-neighbour structure for trees that lose nodes while a planner's time runs: removal costs O(1) and
+ * never rebuilds anything at once.
+ *
+ * OMPL's GNAT rebuilds itself whenever a pivot is removed, and every 500 removals; a rebuild of 28000 states takes
+ * about 15 ms and cannot be interrupted, and a DRRT* tree that lost 1300 such nodes spent hundreds of milliseconds
+ * past its budget in them. Here a removed element is only marked (queries skip it). Once the marked elements are a
+ * quarter of the structure, a new structure is filled with the live elements a few at a time, \c step insertions
+ * within each later add(), and replaces the old one when it is complete: removing a whole subtree stays O(1) per node.
+ *
+ * A removed element stays in use by the structure (its distance can still be computed) until it is handed to the
+ * release function, which is where its owner frees it; clear() and the destructor release every removed element.
+ * remove() must be given an element that is in the structure and not removed yet.
+ */
+template <typename T>
+class DeferredRemovalNearestNeighbors : public ompl::NearestNeighbors<T>
+{
+public:
+    using DistanceFunction = typename ompl::NearestNeighbors<T>::DistanceFunction;
+    /** Makes an empty structure (the one that holds the elements; GNAT for metric spaces, as in OMPL). */
+    using Allocator = std::function<ompl::NearestNeighbors<T> *()>;
+    /** Called once for every removed element that no structure refers to any more. */
+    using Release = std::function<void(const T &)>;
+
+    DeferredRemovalNearestNeighbors(Allocator allocate, Release release, std::size_t step = DEFAULT_STEP)
+      : allocate_(std::move(allocate)), release_(std::move(release)), step_(std::max<std::size_t>(step, 1)),
+        active_(allocate_())
+    {
+    }
+
+    ~DeferredRemovalNearestNeighbors() override
+    {
+        releaseRemoved();
+    }
+
+    DeferredRemovalNearestNeighbors(const DeferredRemovalNearestNeighbors &) = delete;
+    DeferredRemovalNearestNeighbors &operator=(const DeferredRemovalNearestNeighbors &) = delete;
+
+    void setDistanceFunction(const DistanceFunction &distFun) override
+    {
+        ompl::NearestNeighbors<T>::setDistanceFunction(distFun);
+        active_->setDistanceFunction(distFun);
+        if (next_)
+            next_->setDistanceFunction(distFun);
+    }
+
+    bool reportsSortedResults() const override
+    {
+        return active_->reportsSortedResults();
+    }
+
+    void clear() override
+    {
+        active_->clear();
+        next_.reset();
+        pending_.clear();
+        pendingNext_ = 0;
+        releaseRemoved();
+        live_ = 0;
+    }
+
+    void add(const T &data) override
+    {
+        active_->add(data);
+        if (next_)
+            next_->add(data);
+        ++live_;
+        advance();
+    }
+
+    void add(const std::vector<T> &data) override
+    {
+        active_->add(data);
+        if (next_)
+            next_->add(data);
+        live_ += data.size();
+        advance();
+    }
+
+    bool remove(const T &data) override
+    {
+        if (!removed_.insert(data).second)
+            return false;
+        --live_;
+        if (!next_ && removed_.size() >= MIN_REBUILD &&
+            static_cast<double>(removed_.size()) >= REBUILD_FRACTION * static_cast<double>(active_->size()))
+            startRebuild();
+        return true;
+    }
+
+    T nearest(const T &data) const override
+    {
+        if (live_ == 0)
+            throw ompl::Exception("No elements found in nearest neighbors data structure");
+        T found = active_->nearest(data);
+        if (!isRemoved(found))
+            return found;
+        std::vector<T> one;
+        nearestK(data, 1, one);
+        return one.front();
+    }
+
+    void nearestK(const T &data, std::size_t k, std::vector<T> &nbh) const override
+    {
+        // Asks for more neighbours until k of them are live (or there are no more).
+        std::size_t request = k;
+        while (true)
+        {
+            active_->nearestK(data, request, nbh);
+            const std::size_t found = nbh.size();
+            dropRemoved(nbh);
+            if (nbh.size() >= k || found < request)
+                break;
+            request = std::max(request * 2, request + (found - nbh.size()));
+        }
+        if (nbh.size() > k)
+            nbh.resize(k);
+    }
+
+    void nearestR(const T &data, double radius, std::vector<T> &nbh) const override
+    {
+        active_->nearestR(data, radius, nbh);
+        dropRemoved(nbh);
+    }
+
+    std::size_t size() const override
+    {
+        return live_;
+    }
+
+    void list(std::vector<T> &data) const override
+    {
+        active_->list(data);
+        dropRemoved(data);
+    }
+
+    /** Elements removed but still held (and not yet released). */
+    std::size_t removedCount() const
+    {
+        return removed_.size() + carried_.size();
+    }
+
+    /** Whether a rebuild is in progress. */
+    bool rebuilding() const
+    {
+        return next_ != nullptr;
+    }
+
+private:
+    static constexpr std::size_t DEFAULT_STEP = 16;
+    static constexpr std::size_t MIN_REBUILD = 64;
+    static constexpr double REBUILD_FRACTION = 0.25;
+
+    bool isRemoved(const T &data) const
+    {
+        return (!removed_.empty() && removed_.count(data) != 0) || (!carried_.empty() && carried_.count(data) != 0);
+    }
+
+    void dropRemoved(std::vector<T> &data) const
+    {
+        if (removed_.empty() && carried_.empty())
+            return;
+        data.erase(std::remove_if(data.begin(), data.end(), [this](const T &d) { return isRemoved(d); }), data.end());
+    }
+
+    void startRebuild()
+    {
+        next_.reset(allocate_());
+        if (this->distFun_)
+            next_->setDistanceFunction(this->distFun_);
+        active_->list(pending_);
+        pendingNext_ = 0;
+        // What is removed now is not copied: it goes when the new structure replaces the old one.
+        carried_.swap(removed_);
+        removed_.clear();
+    }
+
+    void advance()
+    {
+        if (!next_)
+            return;
+        for (std::size_t done = 0; done < step_ && pendingNext_ < pending_.size(); ++pendingNext_)
+        {
+            const T &data = pending_[pendingNext_];
+            if (carried_.count(data) != 0)
+                continue;
+            auto dead = removed_.find(data);
+            if (dead != removed_.end())
+            {
+                // Removed during the rebuild before it was copied: it goes with the old structure.
+                carried_.insert(data);
+                removed_.erase(dead);
+                continue;
+            }
+            next_->add(data);
+            ++done;
+        }
+        if (pendingNext_ < pending_.size())
+            return;
+        active_ = std::move(next_);
+        pending_.clear();
+        pending_.shrink_to_fit();
+        pendingNext_ = 0;
+        for (const T &data : carried_)
+            release_(data);
+        carried_.clear();
+    }
+
+    void releaseRemoved()
+    {
+        for (const T &data : removed_)
+            release_(data);
+        for (const T &data : carried_)
+            release_(data);
+        removed_.clear();
+        carried_.clear();
+    }
+
+    Allocator allocate_;
+    Release release_;
+    std::size_t step_;
+    /** The structure queries use: every live element, and the removed ones not released yet. */
+    std::unique_ptr<ompl::NearestNeighbors<T>> active_;
+    /** The structure being filled, while a rebuild runs: every element added since it began, and part of pending_. */
+    std::unique_ptr<ompl::NearestNeighbors<T>> next_;
+    /** The elements of active_ when the rebuild began, copied into next_ from pendingNext_ on. */
+    std::vector<T> pending_;
+    std::size_t pendingNext_{0};
+    /** Removed elements that next_ (or active_, when no rebuild runs) may hold. */
+    std::unordered_set<T> removed_;
+    /** Removed elements that only active_ holds: released when next_ replaces it. */
+    std::unordered_set<T> carried_;
+    std::size_t live_{0};
+};
+}  // namespace ompl_replan::planners

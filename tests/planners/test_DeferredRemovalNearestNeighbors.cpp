@@ -1,0 +1,190 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// DeferredRemovalNearestNeighbors against a brute-force oracle: the same live elements and neighbours whatever the
+// removals and rebuilds in between, every removed element released exactly once, and only when no structure holds
+// it any more.
+#include "ompl_replan/planners/DeferredRemovalNearestNeighbors.h"
+
+#include <gtest/gtest.h>
+#include <ompl/datastructures/NearestNeighborsGNATNoThreadSafety.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <memory>
+#include <set>
+#include <vector>
+
+namespace
+{
+using ompl_replan::planners::DeferredRemovalNearestNeighbors;
+
+struct Point
+{
+    std::array<double, 3> x{};
+    bool released{false};  // the structure let go of it
+    bool removed{false};
+};
+
+double distance(const Point *a, const Point *b)
+{
+    double sum = 0.0;
+    for (std::size_t i = 0; i < 3; ++i)
+        sum += (a->x[i] - b->x[i]) * (a->x[i] - b->x[i]);
+    return std::sqrt(sum);
+}
+
+class DeferredRemovalTest : public ::testing::Test
+{
+protected:
+    DeferredRemovalTest()
+      : nn_([] { return new ompl::NearestNeighborsGNATNoThreadSafety<Point *>(); },
+            [this](Point *const &p)
+            {
+                // Released once, only after it was removed, and never queried again (checked by distance()).
+                ASSERT_TRUE(p->removed);
+                ASSERT_FALSE(p->released);
+                p->released = true;
+                ++releases_;
+            })
+    {
+        nn_.setDistanceFunction(
+            [](Point *const &a, Point *const &b)
+            {
+                EXPECT_FALSE(a->released || b->released) << "a released element was used";
+                return distance(a, b);
+            });
+    }
+
+    Point *make()
+    {
+        points_.push_back(std::make_unique<Point>());
+        for (double &c : points_.back()->x)
+            c = rng_.uniform01();
+        return points_.back().get();
+    }
+
+    void add(Point *p)
+    {
+        nn_.add(p);
+        live_.insert(p);
+    }
+
+    void remove(Point *p)
+    {
+        p->removed = true;
+        EXPECT_TRUE(nn_.remove(p));
+        live_.erase(p);
+    }
+
+    /** The k nearest live elements, by brute force. */
+    std::vector<Point *> bruteK(const Point *q, std::size_t k) const
+    {
+        std::vector<Point *> all(live_.begin(), live_.end());
+        std::sort(all.begin(), all.end(),
+                  [q](const Point *a, const Point *b) { return distance(q, a) < distance(q, b); });
+        all.resize(std::min(k, all.size()));
+        return all;
+    }
+
+    void expectSameAsBruteForce()
+    {
+        ASSERT_EQ(nn_.size(), live_.size());
+        std::vector<Point *> listed;
+        nn_.list(listed);
+        EXPECT_EQ(std::set<Point *>(listed.begin(), listed.end()), live_);
+        Point *q = make();
+        for (std::size_t k : {1u, 7u, 40u})
+        {
+            std::vector<Point *> found;
+            nn_.nearestK(q, k, found);
+            const auto expected = bruteK(q, k);
+            ASSERT_EQ(found.size(), expected.size()) << "k = " << k;
+            for (std::size_t i = 0; i < found.size(); ++i)
+                EXPECT_DOUBLE_EQ(distance(q, found[i]), distance(q, expected[i])) << "k = " << k << ", i = " << i;
+        }
+        if (!live_.empty())
+        {
+            EXPECT_DOUBLE_EQ(distance(q, nn_.nearest(q)), distance(q, bruteK(q, 1).front()));
+        }
+        std::vector<Point *> within;
+        nn_.nearestR(q, 0.3, within);
+        std::set<Point *> expectedWithin;
+        for (Point *p : live_)
+            if (distance(q, p) <= 0.3)
+                expectedWithin.insert(p);
+        EXPECT_EQ(std::set<Point *>(within.begin(), within.end()), expectedWithin);
+    }
+
+    ompl::RNG rng_{42};
+    std::vector<std::unique_ptr<Point>> points_;
+    std::set<Point *> live_;
+    std::size_t releases_{0};
+    DeferredRemovalNearestNeighbors<Point *> nn_;
+};
+
+TEST_F(DeferredRemovalTest, QueriesSkipRemovedElementsThroughRebuilds)
+{
+    std::vector<Point *> order;
+    bool sawRebuild = false;
+    for (int round = 0; round < 40; ++round)
+    {
+        for (int i = 0; i < 100; ++i)
+        {
+            Point *p = make();
+            add(p);
+            order.push_back(p);
+        }
+        // Remove a random subset, as a repaired tree loses a subtree.
+        std::size_t removed = 0;
+        for (Point *p : order)
+            if (!p->removed && rng_.uniform01() < 0.4 && removed++ < 80)
+                remove(p);
+        sawRebuild = sawRebuild || nn_.rebuilding();
+        expectSameAsBruteForce();
+        if (HasFatalFailure())
+            return;
+    }
+    EXPECT_TRUE(sawRebuild) << "the test never exercised a rebuild";
+    EXPECT_GT(releases_, 0u) << "no rebuild completed";
+    const auto removed = static_cast<std::size_t>(
+        std::count_if(points_.begin(), points_.end(), [](const auto &p) { return p->removed; }));
+    EXPECT_EQ(releases_ + nn_.removedCount(), removed);
+}
+
+TEST_F(DeferredRemovalTest, RemovalAloneNeverRebuilds)
+{
+    for (int i = 0; i < 2000; ++i)
+        add(make());
+    std::vector<Point *> all(live_.begin(), live_.end());
+    for (std::size_t i = 0; i < all.size(); i += 2)
+        remove(all[i]);
+    EXPECT_TRUE(nn_.rebuilding());  // started, but only add() advances it
+    EXPECT_EQ(releases_, 0u);
+    expectSameAsBruteForce();
+    for (int i = 0; i < 400; ++i)
+        add(make());  // 16 copies per add: the 1000 survivors are copied within 63 adds
+    EXPECT_FALSE(nn_.rebuilding());
+    EXPECT_EQ(releases_, 1000u);
+    expectSameAsBruteForce();
+}
+
+TEST_F(DeferredRemovalTest, RemovingTwiceIsRefusedAndClearReleasesEverything)
+{
+    std::vector<Point *> added;
+    for (int i = 0; i < 300; ++i)
+    {
+        added.push_back(make());
+        add(added.back());
+    }
+    remove(added[0]);
+    EXPECT_FALSE(nn_.remove(added[0]));
+    for (std::size_t i = 1; i < 150; ++i)
+        remove(added[i]);
+    nn_.clear();
+    EXPECT_EQ(releases_, 150u);
+    EXPECT_EQ(nn_.size(), 0u);
+    live_.clear();
+    expectSameAsBruteForce();
+}
+}  // namespace
