@@ -26,6 +26,7 @@ void EpisodeRecorder::onStart(const EpisodeContext &context)
     paths_.clear();
     events_.clear();
     spawns_.clear();
+    collisions_.clear();
 }
 
 void EpisodeRecorder::onWorldUpdate(double t)
@@ -69,6 +70,8 @@ void EpisodeRecorder::onSpawn(const SpawnEvent &spawn)
 void EpisodeRecorder::onFinish(const EpisodeMetrics &metrics)
 {
     metrics_ = metrics;
+    if (context_)
+        collisions_ = context_->monitor.getCollisionRecords();
     finished_ = true;
     context_ = nullptr;
 }
@@ -81,7 +84,8 @@ void EpisodeRecorder::write(std::ostream &out) const
     };
     out.precision(9);
     out << "# ompl_replan episode replay: q,t,q...; obstacle,t,scene,id,x,y,z,qw,qx,qy,qz; path,t,k,q...; "
-           "event,t,type,value; spawn,t,id,x,y,z; metrics,name,value\n";
+           "event,t,type,value; spawn,t,id,x,y,z; collision,t,obstacle,speed,stopped,link;link...; "
+           "metrics,name,value\n";
     for (const auto &f : frames_)
     {
         out << "q," << f.time;
@@ -108,6 +112,13 @@ void EpisodeRecorder::write(std::ostream &out) const
     for (const auto &s : spawns_)
         out << "spawn," << s.time << ',' << s.id << ',' << s.position.x() << ',' << s.position.y() << ','
             << s.position.z() << '\n';
+    for (const auto &c : collisions_)
+    {
+        out << "collision," << c.time << ',' << c.obstacle << ',' << c.speed << ',' << (c.stopped ? 1 : 0) << ',';
+        for (std::size_t k = 0; k < c.links.size(); ++k)
+            out << (k > 0 ? ";" : "") << c.links[k];
+        out << '\n';
+    }
     if (!finished_)
         return;
     const EpisodeMetrics &m = metrics_;

@@ -69,6 +69,11 @@ public:
     {
         return spawns_;
     }
+    /** The episode monitor's collision onsets, copied when the episode finishes. */
+    const std::vector<CollisionRecord> &getCollisions() const
+    {
+        return collisions_;
+    }
 
     void write(std::ostream &out) const;
     /** \brief Throws ompl_replan::Exception when the file cannot be written. */
@@ -83,6 +88,7 @@ private:
     std::vector<PathRecord> paths_;
     std::vector<manager::Event> events_;
     std::vector<SpawnEvent> spawns_;
+    std::vector<CollisionRecord> collisions_;
     EpisodeMetrics metrics_;
     bool finished_{false};
 };
