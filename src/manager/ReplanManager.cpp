@@ -921,7 +921,11 @@ std::optional<PendingReplan> ReplanManager::Impl::replanCompute(double time)
         return std::nullopt;  // at the goal already
     request.path = current;
     request.snapshotRevision = check->revision;
-    replannerChecker_->setSnapshot(planningSnapshot(check->snapshot, pending.replanConfiguration));
+    const collision::SceneSnapshotPtr planning = planningSnapshot(check->snapshot, pending.replanConfiguration);
+    replannerChecker_->setSnapshot(planning);
+    // With the goal in collision there is no path: the replanner is not called (OMPL's planners would spend the
+    // whole budget waiting for a valid goal sample, 10 ms per termination check).
+    const bool goalBlocked = !checkSpace_.checker->isValid(setup_.goal, *planning);
 
     emit({EventType::REPLAN_STARTED, time, planners::ReplanStatus::FAILED, 0.0, check->revision, check->pathVersion});
     const auto wallStart = Clock::now();
@@ -943,7 +947,10 @@ std::optional<PendingReplan> ReplanManager::Impl::replanCompute(double time)
     bool fault = false;
     try
     {
-        pending.result = replanner.replan(request, ptc);
+        if (!goalBlocked)
+            pending.result = replanner.replan(request, ptc);
+        else
+            pending.result.status = planners::ReplanStatus::FAILED;
     }
     catch (const std::exception &e)
     {

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Author: the ompl_replan developers
 // stop() and the destructor during a replan() that runs until its termination condition, and replanners that
-// throw or return paths the manager must reject.
+// throw or return paths the manager must reject; no replanning towards a goal in collision.
 #include "manager/ManagerTestUtils.h"
 
 #include <ompl_replan/robot/Geometry.h>
@@ -210,4 +210,39 @@ TEST(ManagerFaults, ThrowingReplannerInRealTimeKeepsRunning)
     EXPECT_EQ(mgr.getState(), ManagerState::GOAL_REACHED);
     EXPECT_GE(mgr.getStatistics().replannerFaults, 1u);
     EXPECT_EQ(mgr.getStatistics().replannerFaults, mgr.getStatistics().replanCalls);
+}
+
+TEST(ManagerFaults, NoReplanWhileTheGoalIsInCollision)
+{
+    // A ball sits on the goal from t = 0.5 to t = 2: no path can end there, so the replanner is not asked (OMPL's
+    // planners would wait out their budget for a valid goal sample); the robot keeps out of it, and goes on to the
+    // goal once it leaves.
+    World world;
+    auto replanner = std::make_shared<ScriptedReplanner>(world.space.si, Mode::STRAIGHT);
+    manager::ReplanManager mgr(world.setupWith(replanner));
+    Recorder recorder;
+    recorder.attach(mgr);
+    std::size_t callsWhenCovered = 0, callsWhenUncovered = 0;
+    collision::SceneSnapshotPtr ballSnapshot;
+    bool added = false, removed = false;
+    mgr.setWorldUpdate([&](double t) {
+        if (!added && t >= 0.5)
+        {
+            world.scene->addObstacle("ball", robot::Shape::sphere(0.2), at(world.goal[0], 2.0, 2.0));
+            ballSnapshot = world.scene->snapshot();
+            callsWhenCovered = replanner->calls;
+            added = true;
+        }
+        if (added && !removed && t >= 2.0)
+        {
+            callsWhenUncovered = replanner->calls;
+            world.scene->removeObstacle("ball");
+            removed = true;
+        }
+    });
+    EXPECT_EQ(mgr.run(), ManagerState::GOAL_REACHED);
+    ASSERT_TRUE(removed);
+    EXPECT_EQ(callsWhenUncovered, callsWhenCovered);
+    EXPECT_GE(recorder.count(EventType::REPLAN_STARTED), 5u);  // the manager kept trying meanwhile
+    EXPECT_TRUE(collidingTimes(world, recorder.samples, *ballSnapshot, 0.5, 2.0).empty());
 }

@@ -2,7 +2,7 @@
 // Author: the ompl_replan developers
 // Whole episodes on the simulated clock: FromScratch on a 3D point robot with obstacles spawned on its path reaches
 // the goal without collision, its metrics are sane, the observer hooks and the recorder see it all; no first path;
-// replanner parameters; the percentile helpers.
+// replanner parameters; the percentile helpers; the replay's collision onsets.
 #include <ompl_replan/Exception.h>
 #include <ompl_replan/planners/FromScratch.h>
 #include <ompl_replan/tools/EpisodeRecorder.h>
@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <limits>
 #include <sstream>
 
@@ -166,6 +167,36 @@ TEST(Episode, FromScratchAvoidsObstaclesSpawnedOnItsPath)
     EXPECT_NE(text.find("\nobstacle,"), std::string::npos);
     EXPECT_NE(text.find("\nspawn,"), std::string::npos);
     EXPECT_NE(text.find("\npath,"), std::string::npos);
+}
+
+TEST(Episode, TheReplayListsTheCollisionOnsets)
+{
+    // A sphere that rams the robot head-on along its path at 3 m/s: no braking avoids it.
+    EpisodeConfig config = pointRobotEpisode();
+    config.dynamicObstacles = {DynamicObstacleSpec::linear(robot::Shape::sphere(0.2), Eigen::Vector3d(3.9, 2.0, 2.0),
+                                                           Eigen::Vector3d(0.1, 2.0, 2.0), 3.0, 0.5, false, "ram")};
+    config.settings.timeLimit = 2.0;  // it has passed the robot by then
+    CountingObserver counter;
+    tools::EpisodeRecorder recorder(50.0);
+    const tools::EpisodeMetrics m = tools::runEpisode(config, {&counter, &recorder});
+    std::cerr << m.finalState << " " << m.executionTime << " " << m.replanCalls << std::endl;
+    ASSERT_GE(m.collisions + m.collisionsStopped, 1u);
+    const auto &records = recorder.getCollisions();
+    ASSERT_EQ(records.size(), m.collisions + m.collisionsStopped);
+    std::ostringstream out;
+    recorder.write(out);
+    for (const auto &r : records)
+    {
+        EXPECT_EQ(r.obstacle, "ram");
+        EXPECT_GT(r.time, 0.5);
+        EXPECT_LE(r.time, m.executionTime + 1e-9);
+        ASSERT_EQ(r.links.size(), 1u);
+        std::ostringstream line;
+        line.precision(9);
+        line << "\ncollision," << r.time << ",ram," << r.speed << ',' << (r.stopped ? 1 : 0) << ',' << r.links[0]
+             << '\n';
+        EXPECT_NE(out.str().find(line.str()), std::string::npos) << line.str();
+    }
 }
 
 TEST(Episode, SuccessRateOverSeedsWithAPerceptionDelay)

@@ -26,8 +26,9 @@ enum class BudgetMode
     /** Wall-clock seconds (replanBudget). In the simulated clock the virtual time advances by the call's
         measured wall time, so latencies stay honest. */
     MEASURED,
-    /** A number of state-validity checks (workBudget) made by the replanner; the call then counts as lasting
-        replanBudget of virtual time. With a fixed seed an episode is exactly reproducible. */
+    /** A number of evaluations of the termination condition (workBudget; the replanners evaluate it about once per
+        collision check); the call then counts as lasting replanBudget of virtual time. With a fixed seed an
+        episode is exactly reproducible. */
     WORK
 };
 
@@ -51,7 +52,8 @@ struct ManagerSettings
     double lookahead{-1.0};
     ClockMode clock{ClockMode::REAL_TIME};
     BudgetMode budget{BudgetMode::MEASURED};
-    /** State-validity checks allowed per replan() call with BudgetMode::WORK. */
+    /** Termination-condition evaluations allowed per replan() call with BudgetMode::WORK (ten times as many for
+        the first plan). */
     std::size_t workBudget{20000};
     /** The goal is reached when the commanded configuration is this close to it (Euclidean, joint space). */
     double goalTolerance{1e-3};
