@@ -7,6 +7,8 @@
 #include "ompl_replan/collision/DiscreteMotionValidator.h"
 #include "ompl_replan/robot/StateSpace.h"
 
+#include <algorithm>
+
 namespace ob = ompl::base;
 
 namespace ompl_replan::collision
@@ -18,8 +20,11 @@ CollisionSpaceInformation makeSpaceInformation(robot::RobotModelConstPtr model, 
         throw Exception("makeSpaceInformation: no robot model given");
     CollisionSpaceInformation result;
     result.si = std::make_shared<ob::SpaceInformation>(robot::makeStateSpace(*model));
-    if (options.resolution > 0.0)
-        result.si->setStateValidityCheckingResolution(options.resolution);
+    double resolution = options.resolution > 0.0 ? options.resolution : result.si->getStateValidityCheckingResolution();
+    const double extent = result.si->getMaximumExtent();
+    if (options.maxStep > 0.0 && extent > 0.0)
+        resolution = std::min(resolution, options.maxStep / extent);
+    result.si->setStateValidityCheckingResolution(resolution);
     result.checker =
         std::make_shared<FCLStateValidityChecker>(result.si, std::move(model), std::move(snapshot), options.checker);
     if (options.motionCheck == MotionCheck::CONTINUOUS)

@@ -425,7 +425,7 @@ void readManager(const Reader &r, const YAML::Node &node, Scenario &scenario)
             "work_budget", "time_limit", "goal_tolerance", "stop_margin", "planning_padding", "speed_scaling_rate",
             "speed_scaling_reserve",
             "blend_tolerance",
-            "initial_planning_time", "perception_delay", "resolution"},
+            "initial_planning_time", "perception_delay", "resolution", "max_step"},
            "manager");
     auto &s = scenario.settings;
     s.executionRate = r.number(node, "execution_rate", s.executionRate);
@@ -461,6 +461,7 @@ void readManager(const Reader &r, const YAML::Node &node, Scenario &scenario)
     scenario.initialPlanningTime = r.number(node, "initial_planning_time", scenario.initialPlanningTime);
     scenario.perceptionDelay = r.number(node, "perception_delay", scenario.perceptionDelay);
     scenario.spaceOptions.resolution = r.number(node, "resolution", scenario.spaceOptions.resolution);
+    scenario.spaceOptions.maxStep = r.number(node, "max_step", scenario.spaceOptions.maxStep);
     try
     {
         s.validate();

@@ -58,6 +58,7 @@ CollisionSpaceInformation thinWall(MotionCheck check, double resolution)
     SpaceInformationOptions options;
     options.motionCheck = check;
     options.resolution = resolution;
+    options.maxStep = 0.0;  // the resolution as given
     return makeSpaceInformation(robot, snapshot, options);
 }
 }  // namespace
@@ -139,6 +140,25 @@ TEST(MotionValidator, DiscreteUsesTheResolution)
     const double segment = 0.01 * std::sqrt(48.0);
     EXPECT_EQ(mv->segmentCount(a.data(), b.data()), static_cast<unsigned int>(std::ceil(2.0 / segment)));
     EXPECT_EQ(mv->segmentCount(a.data(), a.data()), 0u);
+}
+
+TEST(MotionValidator, TheStepIsAtMostMaxStep)
+{
+    // A UR5e-like arm: six joints of +-2 pi, so OMPL's 1 % of the extent would be a 0.31 rad step.
+    auto arm = robot::RobotModel::makePlanarArm(6, 0.2, 0.03, 2.0 * M_PI);
+    auto empty = SceneSnapshot::empty();
+    const auto step = [&](const SpaceInformationOptions &options)
+    {
+        auto cs = makeSpaceInformation(arm, empty, options);
+        return cs.si->getStateValidityCheckingResolution() * cs.si->getMaximumExtent();
+    };
+    SpaceInformationOptions options;
+    EXPECT_NEAR(step(options), 0.05, 1e-12);  // the default limit
+    options.maxStep = 0.0;
+    EXPECT_NEAR(step(options), 0.01 * std::sqrt(6.0) * 4.0 * M_PI, 1e-9);  // OMPL's default
+    options.maxStep = 0.2;
+    options.resolution = 0.001;
+    EXPECT_NEAR(step(options), 0.001 * std::sqrt(6.0) * 4.0 * M_PI, 1e-9);  // a finer resolution stays
 }
 
 TEST(MotionValidator, ContinuousCatchesThinWallThatCoarseDiscreteMisses)
@@ -229,6 +249,7 @@ TEST(MotionValidator, ContinuousSelfCollisionSweep)
     auto empty = SceneSnapshot::empty();
     SpaceInformationOptions coarseOptions, fineOptions, continuousOptions;
     coarseOptions.resolution = 0.5;
+    coarseOptions.maxStep = 0.0;
     fineOptions.resolution = 0.002;
     continuousOptions.motionCheck = MotionCheck::CONTINUOUS;
     auto coarse = makeSpaceInformation(arm, empty, coarseOptions);

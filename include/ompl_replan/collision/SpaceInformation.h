@@ -27,6 +27,11 @@ struct SpaceInformationOptions
     MotionCheck motionCheck{MotionCheck::DISCRETE};
     /** State validity checking resolution (fraction of the space's maximum extent); <= 0 keeps OMPL's 0.01. */
     double resolution{0.0};
+    /** Longest step between checked states, in the space's distance (radians for an arm): the resolution is lowered
+        to meet it; <= 0 for no such limit. The default is the reference implementation's checker resolution. OMPL's
+        1 % of the extent is 0.31 rad for a UR5e's +-2 pi joints, about 30 cm of tool travel, enough to step over a
+        small obstacle. */
+    double maxStep{0.05};
 };
 
 /** \brief What makeSpaceInformation() builds: the SpaceInformation (set up) and the two objects installed in it,
