@@ -19,12 +19,6 @@ namespace ompl_replan::planners
 {
 namespace
 {
-// Shortcutting runs in rounds of a few attempts, checking the termination condition between rounds, so that it
-// stops soon after the condition becomes true even when every attempt is an expensive motion check.
-constexpr unsigned int SIMPLIFY_ATTEMPTS_PER_ROUND = 8;
-// ... and stops by itself after this many rounds in a row without a change, or this many rounds in all.
-constexpr unsigned int SIMPLIFY_IDLE_ROUNDS = 4;
-constexpr unsigned int SIMPLIFY_MAX_ROUNDS = 64;
 // A free path this close (relatively) to the distance to the goal cannot be improved.
 constexpr double LOWER_BOUND_TOLERANCE = 1e-9;
 
@@ -158,11 +152,8 @@ ob::PlannerStatus FromScratch::solve(const ob::PlannerTerminationCondition &ptc)
     auto path = std::make_shared<og::PathGeometric>(*found);
     const ob::OptimizationObjectivePtr objective =
         pdef_->hasOptimizationObjective() ? pdef_->getOptimizationObjective() : nullptr;
-    simplifyPath(*path, ptc, objective);
-    const bool better = objective ? objective->isCostBetterThan(path->cost(objective), found->cost(objective))
-                                  : path->length() < found->length();
-    if (!better || !path->check())
-        return status;  // nothing gained, or a shortcut that a full re-check rejects (see replan())
+    if (!simplifyPath(*path, ptc, objective))
+        return status;  // nothing gained, or a shortcut that a full re-check rejects
 
     // Ranked next to the inner planner's solution: by cost when there is an objective, else by length. The
     // objective itself is left out of the PlannerSolution because OMPL then compares against the inner
@@ -232,11 +223,6 @@ ReplanResult FromScratch::replan(const ReplanRequest &request, const ob::Planner
     if (simplify_)
     {
         simplifyPath(*path, ptc, problem->hasOptimizationObjective() ? problem->getOptimizationObjective() : nullptr);
-        // Shortcuts hug obstacles, and a discrete motion check can pass a segment that clips a corner between two
-        // of its samples while another split of the same line does not: keep the simplified path only if it
-        // passes a full re-check, else the planner's own path.
-        if (!path->check())
-            path = std::make_shared<og::PathGeometric>(*found);
     }
 
     // The path must start exactly at the configuration: planners copy the start state, but make it exact
@@ -256,22 +242,6 @@ ReplanResult FromScratch::replan(const ReplanRequest &request, const ob::Planner
                inner_->getName().c_str());
     result.path = std::move(path);
     return withStatus(std::move(result), ReplanStatus::NEW_PATH);
-}
-
-void FromScratch::simplifyPath(og::PathGeometric &path, const ob::PlannerTerminationCondition &ptc,
-                               const ob::OptimizationObjectivePtr &objective) const
-{
-    og::PathSimplifier simplifier(si_, ob::GoalPtr(), objective);
-    unsigned int idle = 0;
-    for (unsigned int round = 0;
-         round < SIMPLIFY_MAX_ROUNDS && idle < SIMPLIFY_IDLE_ROUNDS && path.getStateCount() > 2 && !ptc; ++round)
-    {
-        bool changed = simplifier.reduceVertices(path, SIMPLIFY_ATTEMPTS_PER_ROUND, SIMPLIFY_ATTEMPTS_PER_ROUND);
-        if (!ptc)
-            changed =
-                simplifier.shortcutPath(path, SIMPLIFY_ATTEMPTS_PER_ROUND, SIMPLIFY_ATTEMPTS_PER_ROUND) || changed;
-        idle = changed ? 0 : idle + 1;
-    }
 }
 
 std::size_t FromScratch::innerGraphSize(std::size_t &iterations) const

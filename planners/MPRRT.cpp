@@ -33,12 +33,6 @@ namespace
 {
 // The number of parallel plannings in OpenMORE's benchmark configurations (MPRRT/n_threads_replan).
 constexpr unsigned int REFERENCE_THREADS = 5;
-// Shortcutting runs in rounds of a few attempts, checking the termination condition between rounds, so that it
-// stops soon after the condition becomes true even when every attempt is an expensive motion check ...
-constexpr unsigned int SIMPLIFY_ATTEMPTS_PER_ROUND = 8;
-// ... and stops by itself after this many rounds in a row without a change, or this many rounds in all.
-constexpr unsigned int SIMPLIFY_IDLE_ROUNDS = 4;
-constexpr unsigned int SIMPLIFY_MAX_ROUNDS = 64;
 // A path this close (relatively) to the distance to the goal cannot be improved.
 constexpr double LOWER_BOUND_TOLERANCE = 1e-9;
 
@@ -146,22 +140,6 @@ std::size_t graphSize(const ob::Planner &planner, const ob::SpaceInformationPtr 
     ob::PlannerData data(si);
     planner.getPlannerData(data);
     return data.numVertices();
-}
-
-/** Shortcuts \e path while \e ptc allows, checking \e ptc between short rounds of attempts. */
-void shortcut(const ob::SpaceInformationPtr &si, og::PathGeometric &path, const ob::PlannerTerminationCondition &ptc)
-{
-    og::PathSimplifier simplifier(si);
-    unsigned int idle = 0;
-    for (unsigned int round = 0;
-         round < SIMPLIFY_MAX_ROUNDS && idle < SIMPLIFY_IDLE_ROUNDS && path.getStateCount() > 2 && !ptc; ++round)
-    {
-        bool changed = simplifier.reduceVertices(path, SIMPLIFY_ATTEMPTS_PER_ROUND, SIMPLIFY_ATTEMPTS_PER_ROUND);
-        if (!ptc)
-            changed =
-                simplifier.shortcutPath(path, SIMPLIFY_ATTEMPTS_PER_ROUND, SIMPLIFY_ATTEMPTS_PER_ROUND) || changed;
-        idle = changed ? 0 : idle + 1;
-    }
 }
 
 /** Joins every joinable thread of a vector when it goes out of scope. */
@@ -336,7 +314,8 @@ struct MPRRT::Worker
         auto candidate = std::make_shared<og::PathGeometric>(*found);
         if (context.simplify && candidate->getStateCount() > 2)
         {
-            shortcut(context.si, *candidate, ptc);
+            og::PathSimplifier simplifier(context.si);
+            shortcutInRounds(simplifier, *candidate, ptc);
             // Shortcuts hug obstacles, and a discrete motion check can pass a segment that clips a corner between
             // two of its samples while another split of the same line does not: keep the shortcut path only if
             // it passes a full re-check, else the planner's own path.

@@ -4,6 +4,7 @@
 
 #include "ompl_replan/Exception.h"
 
+#include <ompl/base/OptimizationObjective.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/PathSimplifier.h>
 
@@ -13,8 +14,9 @@ namespace ompl_replan::planners
 {
 namespace
 {
-// Shortcutting runs in rounds of a few attempts, checking the termination condition between rounds; it stops
-// after this many rounds in a row without a change, or this many rounds in all.
+// Shortcutting runs in rounds of a few attempts, checking the termination condition between rounds, so that it
+// stops soon after the condition becomes true even when every attempt is an expensive motion check; it stops by
+// itself after this many rounds in a row without a change, or this many rounds in all.
 constexpr unsigned int SIMPLIFY_ATTEMPTS_PER_ROUND = 8;
 constexpr unsigned int SIMPLIFY_IDLE_ROUNDS = 4;
 constexpr unsigned int SIMPLIFY_MAX_ROUNDS = 64;
@@ -44,26 +46,38 @@ bool Replanner::pathValid(const ompl::geometric::PathGeometric &path,
     return true;
 }
 
-void Replanner::simplifyPath(ompl::geometric::PathGeometric &path,
-                             const ompl::base::PlannerTerminationCondition &ptc) const
+bool Replanner::simplifyPath(ompl::geometric::PathGeometric &path,
+                             const ompl::base::PlannerTerminationCondition &ptc,
+                             const ompl::base::OptimizationObjectivePtr &objective) const
 {
     if (path.getStateCount() < 3 || ptc)
-        return;
+        return false;
     ompl::geometric::PathGeometric shortcut(path);
-    ompl::geometric::PathSimplifier simplifier(si_);
+    ompl::geometric::PathSimplifier simplifier(si_, ompl::base::GoalPtr(), objective);
+    if (!shortcutInRounds(simplifier, shortcut, ptc))
+        return false;
+    const bool better = objective ? objective->isCostBetterThan(shortcut.cost(objective), path.cost(objective)) :
+                                    shortcut.length() < path.length();
+    if (!better || !pathValid(shortcut, ptc))
+        return false;
+    path = shortcut;
+    return true;
+}
+
+bool shortcutInRounds(ompl::geometric::PathSimplifier &simplifier, ompl::geometric::PathGeometric &path,
+                      const ompl::base::PlannerTerminationCondition &ptc)
+{
     unsigned int idle = 0;
     bool changedAny = false;
     for (unsigned int round = 0;
-         round < SIMPLIFY_MAX_ROUNDS && idle < SIMPLIFY_IDLE_ROUNDS && shortcut.getStateCount() > 2 && !ptc; ++round)
+         round < SIMPLIFY_MAX_ROUNDS && idle < SIMPLIFY_IDLE_ROUNDS && path.getStateCount() > 2 && !ptc; ++round)
     {
-        bool changed = simplifier.reduceVertices(shortcut, SIMPLIFY_ATTEMPTS_PER_ROUND, SIMPLIFY_ATTEMPTS_PER_ROUND);
+        bool changed = simplifier.reduceVertices(path, SIMPLIFY_ATTEMPTS_PER_ROUND, SIMPLIFY_ATTEMPTS_PER_ROUND);
         if (!ptc)
-            changed =
-                simplifier.shortcutPath(shortcut, SIMPLIFY_ATTEMPTS_PER_ROUND, SIMPLIFY_ATTEMPTS_PER_ROUND) || changed;
+            changed = simplifier.shortcutPath(path, SIMPLIFY_ATTEMPTS_PER_ROUND, SIMPLIFY_ATTEMPTS_PER_ROUND) || changed;
         idle = changed ? 0 : idle + 1;
         changedAny = changedAny || changed;
     }
-    if (changedAny && shortcut.length() < path.length() && pathValid(shortcut, ptc))
-        path = shortcut;
+    return changedAny;
 }
 }  // namespace ompl_replan::planners

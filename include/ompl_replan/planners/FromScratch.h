@@ -131,10 +131,6 @@ public:
     }
 
 protected:
-    /** \brief Shortcuts \e path while \e ptc allows, checking \e ptc between short rounds of attempts. */
-    void simplifyPath(ompl::geometric::PathGeometric &path, const ompl::base::PlannerTerminationCondition &ptc,
-                      const ompl::base::OptimizationObjectivePtr &objective) const;
-
     /** \brief Vertices in the inner planner's graph; \e iterations gets its "iterations INTEGER" property
         (0 when it does not report one). */
     std::size_t innerGraphSize(std::size_t &iterations) const;

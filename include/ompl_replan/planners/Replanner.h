@@ -11,6 +11,11 @@
 #include <memory>
 #include <vector>
 
+namespace ompl::geometric
+{
+class PathSimplifier;
+}
+
 namespace ompl_replan::planners
 {
 /** \brief When the manager calls replan(): only when the current path is obstructed, or every replanning
@@ -154,13 +159,22 @@ protected:
     /** \brief Whether every state and segment of \e path is valid (false when \e ptc cuts the check short). */
     bool pathValid(const ompl::geometric::PathGeometric &path, const ompl::base::PlannerTerminationCondition &ptc) const;
 
-    /** \brief Shortcuts \e path with ompl::geometric::PathSimplifier in short rounds while \e ptc allows, and keeps
-        the result only if it is shorter and passes pathValid() (shortcuts hug obstacles, and a discrete check can
-        pass one split of a segment and fail another); otherwise \e path is left as it was. */
-    void simplifyPath(ompl::geometric::PathGeometric &path, const ompl::base::PlannerTerminationCondition &ptc) const;
+    /** \brief Shortcuts \e path with ompl::geometric::PathSimplifier (shortcutInRounds(), with \e objective when
+        given) while \e ptc allows, and keeps the result only if it is better (cheaper under \e objective, else
+        shorter) and passes pathValid() (shortcuts hug obstacles, and a discrete check can pass one split of a
+        segment and fail another); otherwise \e path is left as it was. Returns whether \e path changed. */
+    bool simplifyPath(ompl::geometric::PathGeometric &path, const ompl::base::PlannerTerminationCondition &ptc,
+                      const ompl::base::OptimizationObjectivePtr &objective = nullptr) const;
 
     ReplanTrigger trigger_{ReplanTrigger::ON_OBSTRUCTION};
 };
+
+/** \brief The shortcutting rounds of Replanner::simplifyPath() without its checks, for code that runs outside a
+    replanner (each of MPRRT's threads has its own SpaceInformation): vertex reduction then shortcutting, a few
+    attempts at a time with \e ptc checked between them, until four rounds in a row change nothing (64 rounds at
+    most). Returns whether \e path changed; the caller re-checks it. */
+bool shortcutInRounds(ompl::geometric::PathSimplifier &simplifier, ompl::geometric::PathGeometric &path,
+                      const ompl::base::PlannerTerminationCondition &ptc);
 }  // namespace ompl_replan::planners
 
 #endif
