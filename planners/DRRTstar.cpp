@@ -746,22 +746,28 @@ void DRRTstar::invalidate(const ReplanRequest &request, const ob::PlannerTermina
 {
     if (motions_.empty())
         return;
-    const std::uint64_t stamp = ++stamp_;
-    std::vector<Motion *> candidates;  // nodes whose state and edge to their parent are to be checked
-    const auto consider = [&](Motion *motion)
-    {
-        if (motion->visited != stamp)
-        {
-            motion->visited = stamp;
-            candidates.push_back(motion);
-        }
-    };
     // Every tree edge is at most maxEdgeLength_ long, so an edge that passes within recheckRadius_ * range of a
     // point p has an endpoint within recheckRadius_ * range + L/2 of p; the query points lie every L/2 along the
     // obstructed edges, so every point of those edges is within L/4 of one of them.
     const double edge = std::max(maxEdgeLength_, maxDistance_);
     const double spacing = edge / 2.0;
-    const double radius = recheckRadius_ * maxDistance_ + edge / 2.0 + spacing / 2.0;
+    const double reach = recheckRadius_ * maxDistance_ + spacing / 2.0;
+    const double radius = reach + edge / 2.0;
+    // Each candidate edge (a node and its parent) gets a lower bound of its distance to the query points: a point
+    // of the edge a-b is at least (d(a, p) + d(b, p) - |ab|) / 2 from p. Edges whose bound exceeds the reach are
+    // left out, the others checked nearest first, so that an interrupted re-check has done the likeliest ones.
+    std::vector<double> bound(motions_.size(), INF);
+    std::vector<Motion *> candidates;
+    const auto consider = [&](Motion *motion, const ob::State *p, double toMotion)
+    {
+        double lower = toMotion;
+        if (motion->parent != nullptr)
+            lower = 0.5 * (toMotion + si_->distance(motion->parent->state, p) - motion->incCost);
+        double &best = bound[motion->index];
+        if (lower <= reach && best > reach)
+            candidates.push_back(motion);  // once
+        best = std::min(best, lower);
+    };
     Motion query(si_);
     std::vector<Motion *> near;
     const og::PathGeometric &path = *request.path;
@@ -778,19 +784,24 @@ void DRRTstar::invalidate(const ReplanRequest &request, const ob::PlannerTermina
             nn_->nearestR(&query, radius, near);
             for (Motion *motion : near)
             {
-                consider(motion);  // its edge to the parent
+                const double d = si_->distance(motion->state, query.state);
+                consider(motion, query.state, d);  // its edge to the parent
                 for (Motion *child : motion->children)
-                    consider(child);  // the edges to its children
+                    consider(child, query.state, si_->distance(child->state, query.state));  // those to its children
             }
         }
     }
+    std::stable_sort(candidates.begin(), candidates.end(),
+                     [&bound](const Motion *x, const Motion *y) { return bound[x->index] < bound[y->index]; });
 
     // Check; the invalid edges are cut after all checks, the invalid states deleted at the next safe point.
     std::vector<Motion *> cut;
+    std::size_t checked = 0;
     for (Motion *motion : candidates)
     {
         if (ptc)
             break;
+        ++checked;
         if (motion->checked == epoch_ || !stateValid(motion))
             continue;
         if (motion->parent == nullptr || si_->checkMotion(motion->state, motion->parent->state))
@@ -800,8 +811,8 @@ void DRRTstar::invalidate(const ReplanRequest &request, const ob::PlannerTermina
     }
     for (Motion *motion : cut)
         detach(motion);
-    OMPL_DEBUG("%s: %zu edges re-checked, %zu cut, %zu states invalid", getName().c_str(), candidates.size(),
-               cut.size(), pendingRemoval_.size());
+    OMPL_DEBUG("%s: %zu of %zu edges re-checked, %zu cut, %zu states invalid", getName().c_str(), checked,
+               candidates.size(), cut.size(), pendingRemoval_.size());
 }
 
 DRRTstar::BranchCheck DRRTstar::verifyBranch(Motion *leaf, const ob::PlannerTerminationCondition &ptc)

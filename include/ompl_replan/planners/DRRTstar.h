@@ -44,8 +44,11 @@ OMPL_CLASS_FORWARD(DRRTstar);
       within <tt>recheck_radius * range + L/2 + s/2</tt> of a point of an obstructed edge of the request, where L
       is the longest tree edge and the points are taken every s = L/2 along those edges, so every tree edge that
       passes within <tt>recheck_radius * range</tt> of the obstructed stretch is among them (in spaces whose
-      interpolation follows the metric). A node whose state is invalid is deleted; an invalid edge cuts its child
-      off: the child's subtree is \e detached (cost +infinity, marked orphan), not deleted;
+      interpolation follows the metric). Those whose lower bound of distance to the points, (d(a, p) + d(b, p) -
+      |ab|) / 2, shows they cannot are left out; the others are checked nearest first, so that a re-check cut
+      short by the termination condition has done the likeliest ones (step 5 covers the rest). A node whose state
+      is invalid is deleted; an invalid edge cuts its child off: the child's subtree is \e detached (cost
+      +infinity, marked orphan), not deleted;
    2. rewires locally around the blocked part (the orphans' reconnection of both papers): each detached subtree
       is searched breadth-first from its root within two ranges of it, and a node that reaches a valid attached
       neighbour is hung, with its subtree (whose costs are propagated), under the cheapest one. Every re-attached
