@@ -178,6 +178,17 @@ planners::ReplanRequest makeRequest(const PointScene &scene, std::shared_ptr<omp
 bool blockerAcross(const PointScene &scene, const ompl::geometric::PathGeometric &path,
                    const std::vector<std::vector<double>> &keepClear, double radius, Obstacle &blocker);
 
+/** \brief The path through \e points. */
+std::shared_ptr<ompl::geometric::PathGeometric> makePath(const PointScene &scene,
+                                                         const std::vector<std::vector<double>> &points);
+
+/** \brief A copy of the problem's solution path, or null. */
+std::shared_ptr<ompl::geometric::PathGeometric> solutionPath(const ompl::base::ProblemDefinitionPtr &pdef);
+
+/** \brief Every segment of \e path sampled every 1e-3, each sample checked exactly against the obstacles (no
+    margin). */
+::testing::AssertionResult fineResolutionFree(const PointScene &scene, const ompl::geometric::PathGeometric &path);
+
 /** \brief A termination condition true after \e evaluations evaluations (thread-safe counter), or after
     \e guardSeconds of wall time, a guard against hangs that the tests never rely on. */
 ompl::base::PlannerTerminationCondition workBudget(unsigned int evaluations, double guardSeconds = 30.0);

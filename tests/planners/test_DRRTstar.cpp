@@ -171,48 +171,6 @@ Problem makeProblem(unsigned int dim, ObstacleSet obstacles)
     return p;
 }
 
-std::shared_ptr<og::PathGeometric> makePath(const PointScene &scene, const std::vector<std::vector<double>> &points)
-{
-    auto path = std::make_shared<og::PathGeometric>(scene.getSpaceInformation());
-    for (const auto &p : points)
-    {
-        ob::State *s = scene.allocState(p);
-        path->append(s);
-        scene.getSpaceInformation()->freeState(s);
-    }
-    return path;
-}
-
-std::shared_ptr<og::PathGeometric> solutionPath(const ob::ProblemDefinitionPtr &pdef)
-{
-    auto path = std::dynamic_pointer_cast<og::PathGeometric>(pdef->getSolutionPath());
-    return path ? std::make_shared<og::PathGeometric>(*path) : nullptr;
-}
-
-/** Every segment sampled every 1e-3, each sample checked exactly against the obstacles (no margin). */
-::testing::AssertionResult fineResolutionFree(const PointScene &scene, const og::PathGeometric &path)
-{
-    const ob::SpaceInformationPtr &si = scene.getSpaceInformation();
-    ob::State *point = si->allocState();
-    for (std::size_t i = 0; i + 1 < path.getStateCount(); ++i)
-    {
-        const double d = si->distance(path.getState(i), path.getState(i + 1));
-        const auto steps = static_cast<unsigned int>(std::ceil(d / 1e-3));
-        for (unsigned int j = 0; j <= steps; ++j)
-        {
-            si->getStateSpace()->interpolate(path.getState(i), path.getState(i + 1),
-                                             steps == 0 ? 0.0 : static_cast<double>(j) / steps, point);
-            if (!scene.stateFree(point))
-            {
-                si->freeState(point);
-                return ::testing::AssertionFailure() << "segment " << i << " is in collision at step " << j;
-            }
-        }
-    }
-    si->freeState(point);
-    return ::testing::AssertionSuccess();
-}
-
 std::size_t detachedVertices(const PointScene &scene, const planners::Replanner &replanner)
 {
     ob::PlannerData data(scene.getSpaceInformation());

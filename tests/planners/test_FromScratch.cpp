@@ -87,24 +87,6 @@ INSTANTIATE_TYPED_TEST_SUITE_P(FromScratch, ReplannerConformance, FromScratchTyp
 
 namespace
 {
-std::shared_ptr<og::PathGeometric> makePath(const PointScene &scene, const std::vector<std::vector<double>> &points)
-{
-    auto path = std::make_shared<og::PathGeometric>(scene.getSpaceInformation());
-    for (const auto &p : points)
-    {
-        ob::State *s = scene.allocState(p);
-        path->append(s);
-        scene.getSpaceInformation()->freeState(s);
-    }
-    return path;
-}
-
-std::shared_ptr<og::PathGeometric> solutionPath(const ob::ProblemDefinitionPtr &pdef)
-{
-    auto path = std::dynamic_pointer_cast<og::PathGeometric>(pdef->getSolutionPath());
-    return path ? std::make_shared<og::PathGeometric>(*path) : nullptr;
-}
-
 /** Makes optimizing planners stop at their first solution. */
 void acceptAnyCost(const PointScene &scene, const ob::ProblemDefinitionPtr &pdef)
 {

@@ -76,24 +76,6 @@ namespace
 {
 constexpr double INF = std::numeric_limits<double>::infinity();
 
-std::shared_ptr<og::PathGeometric> makePath(const PointScene &scene, const std::vector<std::vector<double>> &points)
-{
-    auto path = std::make_shared<og::PathGeometric>(scene.getSpaceInformation());
-    for (const auto &p : points)
-    {
-        ob::State *s = scene.allocState(p);
-        path->append(s);
-        scene.getSpaceInformation()->freeState(s);
-    }
-    return path;
-}
-
-std::shared_ptr<og::PathGeometric> solutionPath(const ob::ProblemDefinitionPtr &pdef)
-{
-    auto path = std::dynamic_pointer_cast<og::PathGeometric>(pdef->getSolutionPath());
-    return path ? std::make_shared<og::PathGeometric>(*path) : nullptr;
-}
-
 /** Distance from \e point to the polyline \e path (exact, R^dim). */
 double distanceToPath(const PointScene &scene, const og::PathGeometric &path, const std::vector<double> &point)
 {

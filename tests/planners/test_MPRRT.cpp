@@ -106,24 +106,6 @@ INSTANTIATE_TYPED_TEST_SUITE_P(MPRRT_SUITE, ReplannerConformance, MPRRTTypes, Co
 
 namespace
 {
-std::shared_ptr<og::PathGeometric> makePath(const PointScene &scene, const std::vector<std::vector<double>> &points)
-{
-    auto path = std::make_shared<og::PathGeometric>(scene.getSpaceInformation());
-    for (const auto &p : points)
-    {
-        ob::State *s = scene.allocState(p);
-        path->append(s);
-        scene.getSpaceInformation()->freeState(s);
-    }
-    return path;
-}
-
-std::shared_ptr<og::PathGeometric> solutionPath(const ob::ProblemDefinitionPtr &pdef)
-{
-    auto path = std::dynamic_pointer_cast<og::PathGeometric>(pdef->getSolutionPath());
-    return path ? std::make_shared<og::PathGeometric>(*path) : nullptr;
-}
-
 /** A fine-resolution re-check, independent of the planner's checker: every segment sampled every tenth of the
     checker's resolution stays at least half the checker's margin away from every obstacle (the planner's
     discrete check at RESOLUTION with MARGIN guarantees MARGIN - RESOLUTION / 2 between its samples). */
