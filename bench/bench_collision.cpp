@@ -5,6 +5,7 @@
 // closed-form mesh-sphere test) and against naive pairwise FCL calls; Panda (collision meshes) with self-collision
 // against 1, 10 and 100 spheres. Plus clearance, motion checks and snapshot build times. See docs/benchmarks.md
 // ("Collision checking") for how to run it and the figures.
+#include "collision/CheckerCore.h"
 #include "ompl_replan/collision/ContinuousMotionValidator.h"
 #include "ompl_replan/collision/DiscreteMotionValidator.h"
 #include "ompl_replan/collision/SpaceInformation.h"
@@ -153,52 +154,9 @@ bool collide(const fcl::CollisionGeometryd *a, const Eigen::Isometry3d &ta, cons
 }
 
 // The closed-form mesh-sphere test the checker uses (FCL 0.7 fits an OBBRSS around the sphere and allocates on every
-// mesh-sphere call), written again here so that the fastest bare loop has it too.
+// mesh-sphere call), so that the fastest bare loop has it too.
 using Mesh = fcl::BVHModel<fcl::OBBRSSd>;
-
-Eigen::Vector3d closestPointOnTriangle(const Eigen::Vector3d &p, const Eigen::Vector3d &a, const Eigen::Vector3d &b,
-                                       const Eigen::Vector3d &c)
-{
-    const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
-    const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-    if (d1 <= 0.0 && d2 <= 0.0)
-        return a;
-    const Eigen::Vector3d bp = p - b;
-    const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-    if (d3 >= 0.0 && d4 <= d3)
-        return b;
-    const double vc = d1 * d4 - d3 * d2;
-    if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0)
-        return a + (d1 / (d1 - d3)) * ab;
-    const Eigen::Vector3d cp = p - c;
-    const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-    if (d6 >= 0.0 && d5 <= d6)
-        return c;
-    const double vb = d5 * d2 - d1 * d6;
-    if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0)
-        return a + (d2 / (d2 - d6)) * ac;
-    const double va = d3 * d6 - d5 * d4;
-    if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0)
-        return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
-    const double denominator = 1.0 / (va + vb + vc);
-    return a + ab * (vb * denominator) + ac * (vc * denominator);
-}
-
-bool sphereHitsMesh(const Mesh &mesh, int node, const Eigen::Vector3d &c, double r)
-{
-    const auto &bv = mesh.getBV(node);
-    const Eigen::Vector3d local = bv.bv.obb.axis.transpose() * (c - bv.bv.obb.To);
-    if ((local.cwiseAbs() - bv.bv.obb.extent).cwiseMax(0.0).squaredNorm() > r * r)
-        return false;
-    if (bv.isLeaf())
-    {
-        const fcl::Triangle &t = mesh.tri_indices[bv.primitiveId()];
-        const Eigen::Vector3d q =
-            closestPointOnTriangle(c, mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]);
-        return (q - c).squaredNorm() <= r * r;
-    }
-    return sphereHitsMesh(mesh, bv.leftChild(), c, r) || sphereHitsMesh(mesh, bv.rightChild(), c, r);
-}
+using ompl_replan::collision::detail::sphereHitsMesh;
 
 bool overlap(const Eigen::Vector3d &alo, const Eigen::Vector3d &ahi, const Eigen::Vector3d &blo,
              const Eigen::Vector3d &bhi)

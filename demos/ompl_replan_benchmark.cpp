@@ -42,7 +42,8 @@ the output folder (default results/<scenario>/, or DIR/<scenario>/ with --out DI
   results.csv      the same columns
   <scenario>.log   an OMPL benchmark log (ompl_benchmark_statistics <scenario>.log -d db.sqlite builds the database
                    that Planner Arena reads: one experiment per scenario, one planner per replanner)
-  replays/         with --record: one replay file per episode (robot, obstacles, paths over time)
+  replays/         with --record: one replay file per episode (robot, obstacles, paths, events and
+                   collision onsets over time)
 and prints a summary table. Each episode runs in its own process, seeded with the scenario's seed + episode, so a
 simulated-clock episode with a work-based budget gives the same result whatever --jobs and --shard are.
 

@@ -113,9 +113,9 @@ def table(path):
         return ""
     lines = [f"**{records[0]['scenario']}**", "",
              "| replanner | episodes | success | collisions | obstructed replan p50 | obstructed replan p95 "
-             "| all calls mean | obstruction to new path, max p50 | traversed / initial | execution p50 | "
-             "replanner share of wall time |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+             "| longest call | all calls mean | obstruction to new path, max p50 | traversed / initial | "
+             "execution p50 | replanner share of wall time |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for name, group in by_replanner(records).items():
         obstructed = [r for r in group if r["obstructed_replan_calls"] > 0]
         success = 100.0 * sum(r["success"] for r in group) / len(group)
@@ -123,6 +123,7 @@ def table(path):
             name, str(len(group)), f"{success:.0f} %", str(sum(r["collisions"] for r in group)),
             f"{1e3 * percentile([r['obstructed_replan_time_p50'] for r in obstructed], 0.5):.1f} ms",
             f"{1e3 * percentile([r['obstructed_replan_time_p95'] for r in obstructed], 0.95):.1f} ms",
+            f"{1e3 * max(finite(r['replan_time_max'] for r in group) or [float('nan')]):.1f} ms",
             f"{1e3 * percentile([r['replan_time_mean'] for r in group], 0.5):.1f} ms",
             f"{1e3 * percentile([r['obstruction_to_path_time_max'] for r in obstructed], 0.5):.0f} ms",
             f"{percentile([r['relative_length'] for r in group if r['success']], 0.5):.3f}",

@@ -102,35 +102,6 @@ bool capsulesOverlap(const Eigen::Isometry3d &a, double ra, double ha, const Eig
     return segmentDistanceSquared(ca - za, ca + za, cb - zb, cb + zb) <= reach * reach;
 }
 
-/** Closest point of triangle abc to p (Ericson, Real-Time Collision Detection, 5.1.5). */
-Eigen::Vector3d closestPointOnTriangle(const Eigen::Vector3d &p, const Eigen::Vector3d &a, const Eigen::Vector3d &b,
-                                       const Eigen::Vector3d &c)
-{
-    const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
-    const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-    if (d1 <= 0.0 && d2 <= 0.0)
-        return a;
-    const Eigen::Vector3d bp = p - b;
-    const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-    if (d3 >= 0.0 && d4 <= d3)
-        return b;
-    const double vc = d1 * d4 - d3 * d2;
-    if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0)
-        return a + (d1 / (d1 - d3)) * ab;
-    const Eigen::Vector3d cp = p - c;
-    const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-    if (d6 >= 0.0 && d5 <= d6)
-        return c;
-    const double vb = d5 * d2 - d1 * d6;
-    if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0)
-        return a + (d2 / (d2 - d6)) * ac;
-    const double va = d3 * d6 - d5 * d4;
-    if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0)
-        return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
-    const double denominator = 1.0 / (va + vb + vc);
-    return a + ab * (vb * denominator) + ac * (vc * denominator);
-}
-
 /** Distance from p to an OBB (0 inside). */
 double obbPointDistance(const fcl::OBBd &obb, const Eigen::Vector3d &p)
 {
@@ -163,22 +134,6 @@ double sphereMeshDistance(const Mesh &mesh, int node, const Eigen::Vector3d &c, 
     if (dFar < best && best > 0.0)
         best = sphereMeshDistance(mesh, far, c, r, best);
     return best;
-}
-
-/** Does the sphere touch a triangle of the mesh? (A sphere wholly inside a closed mesh does not, as in FCL.) */
-bool sphereHitsMesh(const Mesh &mesh, int node, const Eigen::Vector3d &c, double r)
-{
-    const fcl::BVNode<fcl::OBBRSSd> &bv = mesh.getBV(node);
-    if (obbPointDistance(bv.bv.obb, c) > r)
-        return false;
-    if (bv.isLeaf())
-    {
-        const fcl::Triangle &t = mesh.tri_indices[bv.primitiveId()];
-        const Eigen::Vector3d q =
-            closestPointOnTriangle(c, mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]);
-        return (q - c).squaredNorm() <= r * r;
-    }
-    return sphereHitsMesh(mesh, bv.leftChild(), c, r) || sphereHitsMesh(mesh, bv.rightChild(), c, r);
 }
 
 /** Largest |position| a joint can take (for the swept-distance bounds of prismatic joints). */
@@ -214,6 +169,49 @@ unsigned int defaultPoolSize()
     return std::max(8u, 2u * std::thread::hardware_concurrency());
 }
 }  // namespace
+
+Eigen::Vector3d closestPointOnTriangle(const Eigen::Vector3d &p, const Eigen::Vector3d &a, const Eigen::Vector3d &b,
+                                       const Eigen::Vector3d &c)
+{
+    const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
+    const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+    if (d1 <= 0.0 && d2 <= 0.0)
+        return a;
+    const Eigen::Vector3d bp = p - b;
+    const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+    if (d3 >= 0.0 && d4 <= d3)
+        return b;
+    const double vc = d1 * d4 - d3 * d2;
+    if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0)
+        return a + (d1 / (d1 - d3)) * ab;
+    const Eigen::Vector3d cp = p - c;
+    const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+    if (d6 >= 0.0 && d5 <= d6)
+        return c;
+    const double vb = d5 * d2 - d1 * d6;
+    if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0)
+        return a + (d2 / (d2 - d6)) * ac;
+    const double va = d3 * d6 - d5 * d4;
+    if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0)
+        return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
+    const double denominator = 1.0 / (va + vb + vc);
+    return a + ab * (vb * denominator) + ac * (vc * denominator);
+}
+
+bool sphereHitsMesh(const Mesh &mesh, int node, const Eigen::Vector3d &c, double r)
+{
+    const fcl::BVNode<fcl::OBBRSSd> &bv = mesh.getBV(node);
+    if (obbPointDistance(bv.bv.obb, c) > r)
+        return false;
+    if (bv.isLeaf())
+    {
+        const fcl::Triangle &t = mesh.tri_indices[bv.primitiveId()];
+        const Eigen::Vector3d q =
+            closestPointOnTriangle(c, mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]);
+        return (q - c).squaredNorm() <= r * r;
+    }
+    return sphereHitsMesh(mesh, bv.leftChild(), c, r) || sphereHitsMesh(mesh, bv.rightChild(), c, r);
+}
 
 CheckerCore::CheckerCore(robot::RobotModelConstPtr model, ob::StateSpacePtr space, const CheckerOptions &options)
   : model_(std::move(model)), space_(std::move(space)), options_(options)

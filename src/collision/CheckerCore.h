@@ -25,6 +25,15 @@
 
 namespace ompl_replan::collision::detail
 {
+/** Closest point of triangle abc to p (Ericson, Real-Time Collision Detection, 5.1.5). */
+Eigen::Vector3d closestPointOnTriangle(const Eigen::Vector3d &p, const Eigen::Vector3d &a, const Eigen::Vector3d &b,
+                                       const Eigen::Vector3d &c);
+
+/** Does the sphere (centre \e c in the mesh frame, radius \e r) touch a triangle of \e mesh below BVH node \e node?
+    (A sphere wholly inside a closed mesh does not, as in FCL.) Closed form: FCL 0.7 fits an OBBRSS around the sphere
+    and allocates on every mesh-sphere call. */
+bool sphereHitsMesh(const fcl::BVHModel<fcl::OBBRSSd> &mesh, int node, const Eigen::Vector3d &c, double r);
+
 /** Per-call scratch. One thread at a time (the busy flag), sized for the model once. */
 struct alignas(64) Context
 {
