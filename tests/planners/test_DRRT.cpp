@@ -2,6 +2,7 @@
 // Author: the ompl_replan developers
 // DRRT and Anytime DRRT: the conformance suite, plus tests of tree reuse, invalidation, path validity, anytime
 // improvement and other state spaces.
+#include "GoalRootedTreeChecks.h"
 #include "ReplannerConformance.h"
 
 #include "ompl_replan/planners/AnytimeDRRT.h"
@@ -554,84 +555,13 @@ TEST(DRRT, QueriesGoalsAndPlannerData)
     EXPECT_EQ(p.scene->values(data.getStartVertex(0).getState()), standardStart(2));
     EXPECT_EQ(data.properties["tree size INTEGER"], std::to_string(grown));
 
-    // A new start, same goal: the tree stays and grows on.
-    p.planner->clearQuery();
-    auto other = p.scene->makeProblem({0.1, 0.9}, standardGoal(2));
-    other->setGoal(p.pdef->getGoal());
-    p.planner->setProblemDefinition(other);
-    ASSERT_EQ(p.planner->solve(workBudget(5000)), ob::PlannerStatus::EXACT_SOLUTION);
-    EXPECT_GE(p.planner->treeSize(), grown + 1);
-    auto path = solutionPath(other);
-    ASSERT_TRUE(path);
-    EXPECT_EQ(p.scene->values(path->getState(0)), (std::vector<double>{0.1, 0.9}));
-    EXPECT_TRUE(p.scene->pathFree(*path));
-
-    // A new goal: a new tree.
-    auto moved = p.scene->makeProblem(standardStart(2), {0.9, 0.1});
-    p.planner->setProblemDefinition(moved);
-    ASSERT_EQ(p.planner->solve(workBudget(5000)), ob::PlannerStatus::EXACT_SOLUTION);
-    path = solutionPath(moved);
-    ASSERT_TRUE(path);
-    EXPECT_EQ(p.scene->values(path->getState(path->getStateCount() - 1)), (std::vector<double>{0.9, 0.1}));
-    ob::PlannerData data2(p.scene->getSpaceInformation());
-    p.planner->getPlannerData(data2);
-    ASSERT_EQ(data2.numGoalVertices(), 1u);
-    EXPECT_EQ(p.scene->values(data2.getGoalVertex(0).getState()), (std::vector<double>{0.9, 0.1}));
-
-    // clear() frees everything; solving again works.
-    p.planner->clear();
-    EXPECT_EQ(p.planner->treeSize(), 0u);
-    ob::PlannerData empty(p.scene->getSpaceInformation());
-    p.planner->getPlannerData(empty);
-    EXPECT_EQ(empty.numVertices(), 0u);
-    moved->clearSolutionPaths();
-    ASSERT_EQ(p.planner->solve(workBudget(5000)), ob::PlannerStatus::EXACT_SOLUTION);
-
-    // After a replan the start vertex is the replanning configuration.
-    path = solutionPath(moved);
-    const std::vector<double> configuration = pointAlong(*p.scene, *path, 0.1);
-    Obstacle blocker;
-    ASSERT_TRUE(blockerAcross(*p.scene, *path, {configuration}, 0.06, blocker));
-    p.scene->addObstacle(blocker);
-    const ReplanResult result =
-        p.planner->replan(makeRequest(*p.scene, cutPath(*p.scene, *path, 0.1)), workBudget(5000));
-    ASSERT_EQ(result.status, ReplanStatus::NEW_PATH);
-    ob::PlannerData data3(p.scene->getSpaceInformation());
-    p.planner->getPlannerData(data3);
-    bool found = false;
-    for (unsigned int i = 0; i < data3.numStartVertices(); ++i)
-        found = found || p.scene->values(data3.getStartVertex(i).getState()) == configuration;
-    EXPECT_TRUE(found);
-    EXPECT_EQ(data3.properties["replans INTEGER"], "1");
+    checkQueriesAndGoals(*p.scene, *p.planner, p.pdef, grown, 5000);
 }
 
 // A goal of several states roots the tree at each valid one; paths end at one of them.
 TEST(DRRT, SeveralGoalStates)
 {
-    PointScene scene(2, standardObstacles(2));
-    DRRT planner(scene.getSpaceInformation());
-    auto pdef = std::make_shared<ob::ProblemDefinition>(scene.getSpaceInformation());
-    ob::State *start = scene.allocState(standardStart(2));
-    pdef->addStartState(start);
-    scene.getSpaceInformation()->freeState(start);
-    auto goals = std::make_shared<ob::GoalStates>(scene.getSpaceInformation());
-    for (const std::vector<double> &g : {std::vector<double>{0.9, 0.2}, std::vector<double>{0.9, 0.8},
-                                         std::vector<double>{0.5, 0.5} /* inside the sphere: no root */})
-    {
-        ob::State *s = scene.allocState(g);
-        goals->addState(s);
-        scene.getSpaceInformation()->freeState(s);
-    }
-    pdef->setGoal(goals);
-    planner.setProblemDefinition(pdef);
-    ASSERT_EQ(planner.solve(workBudget(5000)), ob::PlannerStatus::EXACT_SOLUTION);
-    ob::PlannerData data(scene.getSpaceInformation());
-    planner.getPlannerData(data);
-    EXPECT_EQ(data.numGoalVertices(), 2u);
-    auto path = solutionPath(pdef);
-    ASSERT_TRUE(path);
-    EXPECT_TRUE(goals->isSatisfied(path->getState(path->getStateCount() - 1)));
-    EXPECT_TRUE(scene.pathFree(*path));
+    checkSeveralGoalStates<DRRT>(5000);
 }
 
 // Misuse and dead ends: malformed requests throw, a free request is kept, a start at the goal gives the
