@@ -947,10 +947,8 @@ std::optional<PendingReplan> ReplanManager::Impl::replanCompute(double time)
     bool fault = false;
     try
     {
-        if (!goalBlocked)
+        if (!goalBlocked)  // else the result stays FAILED, its default
             pending.result = replanner.replan(request, ptc);
-        else
-            pending.result.status = planners::ReplanStatus::FAILED;
     }
     catch (const std::exception &e)
     {

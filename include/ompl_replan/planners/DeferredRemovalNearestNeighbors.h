@@ -71,7 +71,6 @@ public:
         pending_.clear();
         pendingNext_ = 0;
         releaseRemoved();
-        live_ = 0;
     }
 
     void add(const T &data) override
@@ -79,7 +78,6 @@ public:
         active_->add(data);
         if (next_)
             next_->add(data);
-        ++live_;
         advance();
     }
 
@@ -88,7 +86,6 @@ public:
         active_->add(data);
         if (next_)
             next_->add(data);
-        live_ += data.size();
         advance();
     }
 
@@ -96,7 +93,6 @@ public:
     {
         if (!removed_.insert(data).second)
             return false;
-        --live_;
         if (!next_ && removed_.size() >= MIN_REBUILD &&
             static_cast<double>(removed_.size()) >= REBUILD_FRACTION * static_cast<double>(active_->size()))
             startRebuild();
@@ -105,7 +101,7 @@ public:
 
     T nearest(const T &data) const override
     {
-        if (live_ == 0)
+        if (size() == 0)
             throw ompl::Exception("No elements found in nearest neighbors data structure");
         T found = active_->nearest(data);
         if (!isRemoved(found))
@@ -140,7 +136,8 @@ public:
 
     std::size_t size() const override
     {
-        return live_;
+        // active_ holds every element ever added and not released, removed or not.
+        return active_->size() - removed_.size() - carried_.size();
     }
 
     void list(std::vector<T> &data) const override
@@ -245,6 +242,5 @@ private:
     std::unordered_set<T> removed_;
     /** Removed elements that only active_ holds: released when next_ replaces it. */
     std::unordered_set<T> carried_;
-    std::size_t live_{0};
 };
 }  // namespace ompl_replan::planners
