@@ -55,6 +55,25 @@ struct Plan
     trajectory::TrajectoryConstPtr trajectory;
     /** The path to the goal (for a brake, the path it brakes on, to resume on). */
     std::shared_ptr<const trajectory::Path> path;
+
+    /** What became of a published plan: the execution step switches to it or finds it too late, or the scene
+        check withdraws it (blocked on a newer snapshot than it was timed on). One compare-exchange decides, so a
+        plan is never both followed and withdrawn. */
+    enum class Claim
+    {
+        OPEN,
+        SWITCHED,
+        MISSED,
+        WITHDRAWN
+    };
+    mutable std::atomic<Claim> claim{Claim::OPEN};
+
+    /** Claims an open plan; false if it was claimed already (\e seen then says how). */
+    bool tryClaim(Claim to, Claim &seen) const
+    {
+        seen = Claim::OPEN;
+        return claim.compare_exchange_strong(seen, to);
+    }
 };
 using PlanPtr = std::shared_ptr<const Plan>;
 
@@ -232,7 +251,6 @@ public:
     PlanPtr pending_;  // std::atomic_load / std::atomic_store
     PlanPtr retired_;  // keeps the last replaced plan alive so the execution step never frees one
     std::mutex publishMutex_;  // serialises producers of plans (check and replan loops)
-    std::atomic<std::uint64_t> missedVersion_{0};
     CheckResultPtr check_;  // std::atomic_load / std::atomic_store
     mutable std::mutex stateMutex_;
     ExecutionState shared_;
@@ -591,30 +609,31 @@ void ReplanManager::Impl::executionStep(double time, double dt)
     const double scalingRate = change / dt;
     tau_ += scaling_ * dt;
 
-    if (pending && pending->version > execPlan_->version && pending->version > missedVersion_.load() &&
+    if (pending && pending->version > execPlan_->version && pending->claim.load() == Plan::Claim::OPEN &&
         tau_ >= pending->switchTime)
     {
+        Plan::Claim seen;
         if (pending->baseVersion == execPlan_->version && tau_ - pending->switchTime <= 2.0 * dt + 1e-12)
         {
-            const bool newPath = pending->pathVersion != execPlan_->pathVersion;
-            const bool wasBraking = execPlan_->kind == Plan::Kind::BRAKE;
-            execPlan_ = pending;  // the shared block still holds the old one: not freed here
-            std::atomic_store(&active_, execPlan_);
-            hint_ = {};
-            reportedStopped_ = false;
-            if (newPath)
-                emitFromExecution({EventType::PATH_SWITCHED, time, planners::ReplanStatus::NEW_PATH,
-                                   execPlan_->path->length(), 0, execPlan_->pathVersion});
-            if (wasBraking && execPlan_->kind != Plan::Kind::BRAKE)
-                emitFromExecution({EventType::RESUMED, time, planners::ReplanStatus::NEW_PATH, 0.0, 0,
-                                   execPlan_->pathVersion});
+            if (pending->tryClaim(Plan::Claim::SWITCHED, seen))  // else the scene check withdrew it just now
+            {
+                const bool newPath = pending->pathVersion != execPlan_->pathVersion;
+                const bool wasBraking = execPlan_->kind == Plan::Kind::BRAKE;
+                execPlan_ = pending;  // the shared block still holds the old one: not freed here
+                std::atomic_store(&active_, execPlan_);
+                hint_ = {};
+                reportedStopped_ = false;
+                if (newPath)
+                    emitFromExecution({EventType::PATH_SWITCHED, time, planners::ReplanStatus::NEW_PATH,
+                                       execPlan_->path->length(), 0, execPlan_->pathVersion});
+                if (wasBraking && execPlan_->kind != Plan::Kind::BRAKE)
+                    emitFromExecution({EventType::RESUMED, time, planners::ReplanStatus::NEW_PATH, 0.0, 0,
+                                       execPlan_->pathVersion});
+            }
         }
-        else
-        {
-            missedVersion_.store(pending->version);
+        else if (pending->tryClaim(Plan::Claim::MISSED, seen))
             emitFromExecution(
                 {EventType::SWITCH_MISSED, time, planners::ReplanStatus::FAILED, 0.0, 0, pending->pathVersion});
-        }
     }
 
     const auto &trajectory = *execPlan_->trajectory;
@@ -671,9 +690,37 @@ void ReplanManager::Impl::checkStep(double time)
 {
     if (state_.load() != ManagerState::RUNNING)
         return;
-    const PlanPtr plan = std::atomic_load(&active_);
-    const ExecutionState state = copyState();
+    PlanPtr plan = std::atomic_load(&active_);
     const auto snapshot = setup_.scene->snapshot();
+    // A plan published but not switched to yet was timed on an older snapshot: check it on this one and withdraw
+    // it if it is blocked now (a path the robot is about to take is as much its path as the one it follows). If
+    // the execution step took it meanwhile, it is the plan to check below.
+    if (const PlanPtr pending = std::atomic_load(&pending_);
+        pending && pending->kind != Plan::Kind::BRAKE && pending->baseVersion == plan->version &&
+        pending->version > plan->version && pending->claim.load() == Plan::Claim::OPEN &&
+        firstCollision(*pending->trajectory, 0.0, *snapshot) < INF)
+    {
+        Plan::Claim seen;
+        if (pending->tryClaim(Plan::Claim::WITHDRAWN, seen))
+        {
+            {
+                std::scoped_lock lock(publishMutex_);
+                if (std::atomic_load(&pending_) == pending)
+                {
+                    retired_ = pending;
+                    std::atomic_store(&pending_, PlanPtr());
+                }
+            }
+            OMPL_DEBUG("ReplanManager: withdrew plan %llu: it collides on snapshot %llu",
+                       static_cast<unsigned long long>(pending->version),
+                       static_cast<unsigned long long>(snapshot->getRevision()));
+            emit({EventType::SWITCH_MISSED, time, planners::ReplanStatus::FAILED, 0.0, snapshot->getRevision(),
+                  pending->pathVersion});
+        }
+        else if (seen == Plan::Claim::SWITCHED)
+            plan = pending;
+    }
+    const ExecutionState state = copyState();
     const trajectory::Path &path = *plan->path;
 
     auto result = std::make_shared<CheckResult>();
@@ -1045,9 +1092,10 @@ void ReplanManager::Impl::replanDeliver(PendingReplan &pending, double time)
     }
 
     // The scene may have changed while the replanner ran: the motion the robot will execute is checked on the
-    // newest snapshot the scene check has seen, not only on the one the request cited.
-    const CheckResultPtr latest = std::atomic_load(&check_);
-    const collision::SceneSnapshot &current = latest && latest->snapshot ? *latest->snapshot : snapshot;
+    // newest snapshot, not only on the one the request cited (and the scene check checks it again on newer ones
+    // until the switch).
+    const collision::SceneSnapshotPtr newest = setup_.scene->snapshot();
+    const collision::SceneSnapshot &current = *newest;
 
     // Join: from the robot's state a little ahead (where the switch will happen) along the checked path up to
     // the replanning configuration, then the new path; re-timed from that state.

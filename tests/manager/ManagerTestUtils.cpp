@@ -153,6 +153,19 @@ planners::ReplanResult ScriptedReplanner::replan(const planners::ReplanRequest &
             result.path = std::make_shared<og::PathGeometric>(si_, request.configuration(), g);
             result.status = planners::ReplanStatus::NEW_PATH;
             break;
+        case Mode::DETOUR:
+        {
+            detourCorner = robot::toEigen(space, request.configuration());
+            detourCorner[0] += 0.5;
+            detourCorner[1] += 0.6;
+            ob::State *corner = si_->allocState();
+            robot::fromEigen(space, detourCorner, corner);
+            result.path = std::make_shared<og::PathGeometric>(si_, request.configuration(), corner);
+            result.path->append(g);
+            si_->freeState(corner);
+            result.status = planners::ReplanStatus::NEW_PATH;
+            break;
+        }
     }
     ++returned;
     return result;

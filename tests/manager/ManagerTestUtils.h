@@ -89,7 +89,10 @@ public:
         /** Returns a path that starts 0.3 off the replanning configuration. */
         WRONG_START,
         /** Returns the straight segment from the replanning configuration to the goal, whatever is there. */
-        STRAIGHT
+        STRAIGHT,
+        /** Returns a path from the replanning configuration through detourCorner (0.5 ahead of it in x, 0.6 aside
+            in y) to the goal. */
+        DETOUR
     };
     ScriptedReplanner(const ompl::base::SpaceInformationPtr &si, Mode mode);
 
@@ -101,6 +104,8 @@ public:
     std::atomic<bool> inside{false};
     std::atomic<std::size_t> calls{0};
     std::atomic<std::size_t> returned{0};
+    /** The corner of the last DETOUR path (read it once replan() has returned). */
+    Eigen::VectorXd detourCorner;
 };
 
 /** FNV-1a over bytes. */

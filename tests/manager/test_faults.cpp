@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 #include <thread>
 
 using namespace ompl_replan;
@@ -245,4 +246,51 @@ TEST(ManagerFaults, NoReplanWhileTheGoalIsInCollision)
     EXPECT_EQ(callsWhenUncovered, callsWhenCovered);
     EXPECT_GE(recorder.count(EventType::REPLAN_STARTED), 5u);  // the manager kept trying meanwhile
     EXPECT_TRUE(collidingTimes(world, recorder.samples, *ballSnapshot, 0.5, 2.0).empty());
+}
+
+TEST(ManagerFaults, APlanBlockedBeforeItsSwitchIsWithdrawn)
+{
+    // A detour is published (to be spliced in 10 ms later); then a ball appears on the detour, off the straight
+    // path the robot follows. The scene check must check the plan the robot is about to take, withdraw it, and
+    // keep the robot on the free straight path; switching to it would drive the robot at the ball.
+    World world;
+    auto replanner = std::make_shared<ScriptedReplanner>(world.space.si, Mode::DETOUR);
+    replanner->setTrigger(planners::ReplanTrigger::CONTINUOUS);
+    auto setup = world.setupWith(replanner);
+    setup.settings.clock = manager::ClockMode::MANUAL;
+    manager::ReplanManager mgr(setup);
+    Recorder recorder;
+    recorder.attach(mgr);
+    mgr.start();
+    const double dt = 1.0 / setup.settings.executionRate;
+    const auto checkEvery = static_cast<std::size_t>(std::lround(setup.settings.executionRate / setup.settings.checkRate));
+    const std::size_t replanTick = 250;  // t = 0.5 s: the robot is at full speed
+    collision::SceneSnapshotPtr ballSnapshot;
+    for (std::size_t tick = 0; tick < 20000 && mgr.getState() == ManagerState::RUNNING; ++tick)
+    {
+        const double t = static_cast<double>(tick) * dt;
+        if (tick % checkEvery == 0)
+            mgr.checkStep(t);
+        if (tick == replanTick)
+        {
+            mgr.replanStep(t);
+            ASSERT_EQ(replanner->calls, 1u);
+            ASSERT_EQ(replanner->detourCorner.size(), 3);
+            const Eigen::VectorXd &c = replanner->detourCorner;
+            world.scene->addObstacle("ball", robot::Shape::sphere(0.2), at(c[0], c[1], c[2]));
+            ballSnapshot = world.scene->snapshot();
+            mgr.checkStep(t);  // the next check, before the switch
+        }
+        mgr.executionStep(t, dt);
+    }
+    mgr.stop();
+    EXPECT_EQ(mgr.getState(), ManagerState::GOAL_REACHED);
+    EXPECT_EQ(mgr.getStatistics().newPaths, 1u);
+    EXPECT_EQ(recorder.count(EventType::PATH_SWITCHED), 0u);
+    EXPECT_EQ(recorder.count(EventType::SWITCH_MISSED), 1u);
+    EXPECT_EQ(recorder.count(EventType::STOPPING), 0u);
+    ASSERT_TRUE(ballSnapshot);
+    EXPECT_TRUE(collidingTimes(world, recorder.samples, *ballSnapshot, 0.0, 1e9).empty());
+    for (const auto &s : recorder.samples)
+        ASSERT_NEAR(s.q[1], 2.0, 1e-9) << "the robot left the straight path at t = " << s.t;
 }

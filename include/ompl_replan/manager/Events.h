@@ -40,7 +40,9 @@ enum class EventType
     CYCLE_OVERRUN,
     /** A speed scaling outside [0, 1] or NaN was requested and clamped. */
     SPEED_SCALING_CLAMPED,
-    /** A new trajectory came too late to be spliced in continuously and was dropped (it is rebuilt). */
+    /** A new trajectory was dropped before it was followed: it came too late to be spliced in continuously, it
+        was built on a plan no longer active, or the scene check found it blocked on a newer snapshot before its
+        switch instant (it is rebuilt). */
     SWITCH_MISSED
 };
 
