@@ -21,6 +21,7 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <ctime>  // clock_gettime (POSIX)
 #include <limits>
 #include <mutex>
 #include <thread>
@@ -34,6 +35,14 @@ namespace
 {
 constexpr double INF = std::numeric_limits<double>::infinity();
 using Clock = std::chrono::steady_clock;
+
+/** CPU time of the calling thread (s). */
+double threadCpuTime()
+{
+    timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 /** A trajectory the execution step follows, from manager time-law instant switchTime on. Immutable. */
 struct Plan
@@ -976,6 +985,7 @@ std::optional<PendingReplan> ReplanManager::Impl::replanCompute(double time)
 
     emit({EventType::REPLAN_STARTED, time, planners::ReplanStatus::FAILED, 0.0, check->revision, check->pathVersion});
     const auto wallStart = Clock::now();
+    const double cpuStart = threadCpuTime();
     ob::PlannerTerminationCondition ptc = ob::plannerNonTerminatingCondition();
     if (settings_.budget == BudgetMode::WORK)
     {
@@ -1037,7 +1047,14 @@ std::optional<PendingReplan> ReplanManager::Impl::replanCompute(double time)
         emit({EventType::REPLANNER_FAULT, time, planners::ReplanStatus::FAILED, wall, check->revision,
               check->pathVersion});
     if (wall > 1.1 * settings_.effectiveReplanBudget() + 0.005)
+    {
+        // Whether the replanner kept working past its budget or its thread waited for a core meanwhile.
+        OMPL_WARN("ReplanManager: replan() of %s took %.1f ms (budget %.1f ms), %.1f ms of them on the CPU of the "
+                  "calling thread",
+                  replanner.getName().c_str(), 1e3 * wall, 1e3 * settings_.effectiveReplanBudget(),
+                  1e3 * (threadCpuTime() - cpuStart));
         emit({EventType::REPLAN_OVERRUN, time, pending.result.status, wall, check->revision, check->pathVersion});
+    }
     return pending;
 }
 
