@@ -105,6 +105,17 @@ def percentile(values, q):
     return values[low] + (values[high] - values[low]) * (position - low)
 
 
+def longest_call(group):
+    """The longest replan() call of the episodes, with the CPU time its thread had in it: a call much longer than
+    its CPU time waited for a core."""
+    calls = [r for r in group if finite([r["replan_time_max"]])]
+    if not calls:
+        return "nan"
+    longest = max(calls, key=lambda r: r["replan_time_max"])
+    cpu = longest.get("replan_time_max_cpu")
+    return f"{1e3 * longest['replan_time_max']:.1f} ms" + (f" ({1e3 * cpu:.1f})" if cpu is not None else "")
+
+
 def table(path):
     """A Markdown table: per replanner, over the episodes of one results file."""
     with open(path) as f:
@@ -113,7 +124,7 @@ def table(path):
         return ""
     lines = [f"**{records[0]['scenario']}**", "",
              "| replanner | episodes | success | collisions | obstructed replan p50 | obstructed replan p95 "
-             "| longest call | all calls mean | obstruction to new path, max p50 | traversed / initial | "
+             "| longest call (its CPU time) | all calls mean | obstruction to new path, max p50 | traversed / initial | "
              "execution p50 | replanner share of wall time |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for name, group in by_replanner(records).items():
@@ -123,7 +134,7 @@ def table(path):
             name, str(len(group)), f"{success:.0f} %", str(sum(r["collisions"] for r in group)),
             f"{1e3 * percentile([r['obstructed_replan_time_p50'] for r in obstructed], 0.5):.1f} ms",
             f"{1e3 * percentile([r['obstructed_replan_time_p95'] for r in obstructed], 0.95):.1f} ms",
-            f"{1e3 * max(finite(r['replan_time_max'] for r in group) or [float('nan')]):.1f} ms",
+            longest_call(group),
             f"{1e3 * percentile([r['replan_time_mean'] for r in group], 0.5):.1f} ms",
             f"{1e3 * percentile([r['obstruction_to_path_time_max'] for r in obstructed], 0.5):.0f} ms",
             f"{percentile([r['relative_length'] for r in group if r['success']], 0.5):.3f}",

@@ -1021,6 +1021,7 @@ std::optional<PendingReplan> ReplanManager::Impl::replanCompute(double time)
         runningPtc_ = nullptr;
     }
     const double wall = std::chrono::duration<double>(Clock::now() - wallStart).count();
+    const double cpu = threadCpuTime() - cpuStart;
     pending.duration =
         settings_.clock == ClockMode::SIMULATED && settings_.budget == BudgetMode::WORK ? settings_.effectiveReplanBudget()
                                                                                          : wall;
@@ -1033,6 +1034,7 @@ std::optional<PendingReplan> ReplanManager::Impl::replanCompute(double time)
         std::scoped_lock lock(statsMutex_);
         ++stats_.replanCalls;
         stats_.replanTimes.push_back(wall);
+        stats_.replanCpuTimes.push_back(cpu);
         if (pending.obstructed)
         {
             ++stats_.obstructedReplanCalls;
@@ -1051,8 +1053,7 @@ std::optional<PendingReplan> ReplanManager::Impl::replanCompute(double time)
         // Whether the replanner kept working past its budget or its thread waited for a core meanwhile.
         OMPL_WARN("ReplanManager: replan() of %s took %.1f ms (budget %.1f ms), %.1f ms of them on the CPU of the "
                   "calling thread",
-                  replanner.getName().c_str(), 1e3 * wall, 1e3 * settings_.effectiveReplanBudget(),
-                  1e3 * (threadCpuTime() - cpuStart));
+                  replanner.getName().c_str(), 1e3 * wall, 1e3 * settings_.effectiveReplanBudget(), 1e3 * cpu);
         emit({EventType::REPLAN_OVERRUN, time, pending.result.status, wall, check->revision, check->pathVersion});
     }
     return pending;

@@ -137,6 +137,7 @@ void EpisodeRecorder::write(std::ostream &out) const
     row("replan_calls", m.replanCalls);
     row("replan_time_mean", m.replanTimeMean);
     row("replan_time_max", m.replanTimeMax);
+    row("replan_time_max_cpu", m.replanTimeMaxCpu);
     row("minimum_clearance", m.minimumClearance);
     row("path_switches", m.pathSwitches);
     row("stops", m.stops);

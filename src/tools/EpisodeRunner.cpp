@@ -5,6 +5,7 @@
 #include "ompl_replan/Exception.h"
 #include "ompl_replan/planners/ReplannerRegistry.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace ompl_replan::tools
@@ -56,6 +57,11 @@ void fillMetrics(EpisodeMetrics &m, const manager::ManagerStatistics &stats)
     m.replanTimeP50 = replans.p50;
     m.replanTimeP95 = replans.p95;
     m.replanTimeMax = replans.max;
+    if (!stats.replanTimes.empty() && stats.replanCpuTimes.size() == stats.replanTimes.size())
+    {
+        const auto longest = std::max_element(stats.replanTimes.begin(), stats.replanTimes.end());
+        m.replanTimeMaxCpu = stats.replanCpuTimes[static_cast<std::size_t>(longest - stats.replanTimes.begin())];
+    }
     const SampleSummary obstructed = summarize(stats.obstructedReplanTimes);
     m.obstructedReplanCalls = stats.obstructedReplanCalls;
     m.obstructedReplanTimeP50 = obstructed.p50;

@@ -90,6 +90,9 @@ struct ManagerStatistics
     /** Duration of every replan() call (s), and of those made while the path was obstructed. */
     std::vector<double> replanTimes;
     std::vector<double> obstructedReplanTimes;
+    /** CPU time of the calling thread during each call (s), in the order of replanTimes: a call that lasted much
+        longer than its CPU time waited for a core (other workers of a multi-threaded replanner are not counted). */
+    std::vector<double> replanCpuTimes;
     std::size_t newPaths{0};
     std::size_t pathSwitches{0};
     std::size_t stops{0};
