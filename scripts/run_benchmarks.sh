@@ -21,6 +21,12 @@ episodes_for() {
     case $1 in point3d_simple | panda_spawn_on_path) echo 50 ;; *) echo 10 ;; esac
 }
 
+# MPRRT with OMPL's RRT (the reference's inner planner) rarely replans the 6- and 7-joint arms of these two scenes
+# within 90 ms; the same scheme over RRTConnect is run beside it there.
+mprrt_for() {
+    case $1 in ur5e_spawn_on_path | iiwa_spawn_on_path) echo MPRRT,MPRRT:inner_planner=RRTConnect ;; *) echo MPRRT ;; esac
+}
+
 scenarios=("$@")
 [ ${#scenarios[@]} -gt 0 ] || scenarios=(point3d_simple panda_spawn_on_path point3d_complex arm_spawn_on_path
     ur5e_spawn_on_path iiwa_spawn_on_path arm_person_walkthrough panda_cluttered_cell)
@@ -32,7 +38,7 @@ for s in "${scenarios[@]}"; do
     "$tool" "$root/scenarios/$s.yaml" --budget measured --episodes "$n" --jobs 2 --quiet \
         --replanners FromScratch,DRRT,AnytimeDRRT,DRRTstar,MARS --out "$dir/two_jobs" >/dev/null
     "$tool" "$root/scenarios/$s.yaml" --budget measured --episodes "$n" --jobs 1 --quiet \
-        --replanners MPRRT --out "$dir/one_job" >/dev/null
+        --replanners "$(mprrt_for "$s")" --out "$dir/one_job" >/dev/null
     "$tool" --merge "$dir/two_jobs" "$dir/one_job" --out "$dir"
     /usr/bin/python3 "$root/scripts/plot_results.py" "$dir/results.json" --out "$dir" --table | grep -v '\.png$' \
         >"$dir/tables.md"
