@@ -280,6 +280,19 @@ void SimulatedWorld::Impl::spawn(SpawnSchedule &schedule, double t)
         stopping = 0.5 * qd.norm() * (qd.cwiseAbs().array() / amax.array()).maxCoeff();
     }
     const double sMin = s0 + spec.stoppingDistanceFactor * stopping;
+    // The states the robot passes through while it brakes: the obstacle must touch none of them, however far along
+    // the path its centre is (an obstacle reaches back along the path by its size, and a path can bend back).
+    std::vector<Eigen::VectorXd> braking;
+    const double brakingEnd = std::min(sMin, path.length());
+    if (brakingEnd > s0)
+    {
+        constexpr double BRAKING_STEP = 0.01;  // joint-space units: 1 cm for a point robot, 0.01 rad for an arm
+        constexpr int MAX_BRAKING_STATES = 200;
+        const int steps = std::clamp(static_cast<int>(std::ceil((brakingEnd - s0) / BRAKING_STEP)), 1,
+                                     MAX_BRAKING_STATES);
+        for (int k = 1; k <= steps; ++k)
+            braking.push_back(path.pointAt(s0 + (brakingEnd - s0) * k / steps));
+    }
     const Eigen::Vector3d here = toolTip(q);
     const Eigen::Vector3d atGoal = toolTip(path.back());
     const std::vector<Eigen::VectorXd> keepFree{q, path.back()};
@@ -296,10 +309,12 @@ void SimulatedWorld::Impl::spawn(SpawnSchedule &schedule, double t)
             continue;
         if (moving && !spec.region.isEmpty() && !spec.region.contains(p))
             continue;
-        // Not within reach of any link now (the robot could not avoid it), not on the goal configuration.
+        // Not within reach of any link now or while the robot brakes (it could not avoid it), not on the goal
+        // configuration.
         const Eigen::Isometry3d pose = makePose(spec.orientation, p);
         if (touchesRobot(entry.perceivedShape, pose, keepFree) ||
-            clearance(entry.perceivedShape, pose, {q}) < minClearance)
+            clearance(entry.perceivedShape, pose, {q}) < minClearance ||
+            touchesRobot(entry.perceivedShape, pose, braking))
             continue;
         if (moving)
             entry.motion = std::make_unique<detail::WalkMotion>(

@@ -7,7 +7,9 @@
 
 #include <ompl/base/goals/GoalState.h>
 
+#include <chrono>
 #include <stdexcept>
+#include <thread>
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
@@ -134,6 +136,11 @@ planners::ReplanResult ScriptedReplanner::replan(const planners::ReplanRequest &
             while (!ptc)
                 ;
             inside = false;
+            result.status = planners::ReplanStatus::TIMEOUT;
+            break;
+        case Mode::SLEEP_UNTIL_PTC:
+            while (!ptc)
+                std::this_thread::sleep_for(std::chrono::milliseconds(1));
             result.status = planners::ReplanStatus::TIMEOUT;
             break;
         case Mode::THROW:

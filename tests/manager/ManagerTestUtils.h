@@ -84,6 +84,8 @@ public:
     {
         /** Loops until ptc is true, then returns TIMEOUT. */
         LOOP_UNTIL_PTC,
+        /** Sleeps in 1 ms steps until ptc is true, then returns TIMEOUT. */
+        SLEEP_UNTIL_PTC,
         /** Throws std::runtime_error. */
         THROW,
         /** Returns a path that starts 0.3 off the replanning configuration. */

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Author: the ompl_replan developers
-// stop() and the destructor during a replan() that runs until its termination condition, and replanners that
-// throw or return paths the manager must reject; no replanning towards a goal in collision.
+// stop() and the destructor during a replan() that runs until its termination condition, the CPU time of a call,
+// and replanners that throw or return paths the manager must reject; no replanning towards a goal in collision; no
+// switch to a plan blocked before its switch.
 #include "manager/ManagerTestUtils.h"
 
 #include <ompl_replan/robot/Geometry.h>
@@ -102,6 +103,29 @@ TEST(ManagerStop, DestructorStopsARunningSimulatedEpisode)
     const auto t0 = std::chrono::steady_clock::now();
     mgr.reset();
     EXPECT_LT(secondsSince(t0), 2.0);
+}
+
+TEST(ManagerStatistics, ReplanCpuTimeIsTheCallingThreads)
+{
+    // A replanner that sleeps through its 50 ms budgets: each call lasts the budget, on almost no CPU. The
+    // statistics keep both, call by call, so that a long call can be told from a thread that waited for a core.
+    World world;
+    auto replanner = std::make_shared<ScriptedReplanner>(world.space.si, Mode::SLEEP_UNTIL_PTC);
+    replanner->setTrigger(planners::ReplanTrigger::CONTINUOUS);
+    auto setup = world.setupWith(replanner);
+    setup.settings.budget = manager::BudgetMode::MEASURED;
+    setup.settings.replanBudget = 0.05;
+    manager::ReplanManager mgr(setup);
+    EXPECT_EQ(mgr.run(), ManagerState::GOAL_REACHED);
+    const auto stats = mgr.getStatistics();
+    ASSERT_GE(stats.replanTimes.size(), 5u);
+    ASSERT_EQ(stats.replanCpuTimes.size(), stats.replanTimes.size());
+    for (std::size_t i = 0; i < stats.replanTimes.size(); ++i)
+    {
+        EXPECT_GE(stats.replanTimes[i], 0.05) << "call " << i;
+        EXPECT_GE(stats.replanCpuTimes[i], 0.0) << "call " << i;
+        EXPECT_LT(stats.replanCpuTimes[i], 0.5 * stats.replanTimes[i]) << "call " << i;
+    }
 }
 
 // ---------------------------------------------------------------------------------------------------------------

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Author: the ompl_replan developers
 // The true and the perceived scene: the perceived pose at t is the true pose at t - delay, late obstacles appear
-// late; obstacles spawned on the robot's remaining path (point robot and planar arm).
+// late; obstacles spawned on the robot's remaining path (point robot and planar arm), clear of the stretch it brakes
+// through.
 #include <ompl_replan/Exception.h>
 #include <ompl_replan/trajectory/Path.h>
 #include <ompl_replan/tools/SimulatedWorld.h>
@@ -209,4 +210,34 @@ TEST(SpawnOnPath, SkippedAtTheGoalAndMovingWhenAsked)
     // The first one drifts in a straight line at 0.4 m/s (no direction change, no region).
     EXPECT_NEAR((*position(*world.getTrueScene(), "m_0") - p0).norm(), 0.4, 1e-9);
     EXPECT_FALSE(world.getTrueScene()->hasObstacle("m_1"));
+}
+
+TEST(SpawnOnPath, NothingTouchesTheStatesTheRobotBrakesThrough)
+{
+    // A U-shaped path whose way back runs 0.12 beside the way out. The only candidate drawn lies on the way back,
+    // far along the path, but it reaches the stretch the robot needs to brake (1 m at 1 m/s and 1 m/s^2, twice
+    // the stopping distance): it must not be placed. At rest there is no braking stretch, and it is placed.
+    auto robot = robot::RobotModel::makePointRobot(3, 0.05, {0.0}, {4.0}, 1.0, 1.0);
+    const std::vector<Eigen::VectorXd> path{Eigen::Vector3d(0.5, 2, 2), Eigen::Vector3d(2, 2, 2),
+                                            Eigen::Vector3d(2, 2.12, 2), Eigen::Vector3d(0.5, 2.12, 2)};
+    const trajectory::Path polyline(path);
+    auto spec = DynamicObstacleSpec::spawnOnPath(robot::Shape::sphere(0.1), {0.5});
+    spec.pathFractionMin = spec.pathFractionMax = (1.5 + 0.12 + 0.8) / polyline.length();  // (1.2, 2.12, 2)
+    for (const double speed : {1.0, 0.0})
+    {
+        SimulatedWorld world(robot, {}, {spec});
+        world.setRobotSource([&] { return path; }, [&] { return path.front(); });
+        world.setVelocitySource([speed] { return Eigen::Vector3d(speed, 0, 0); });
+        world.update(0.5);
+        if (speed > 0.0)
+        {
+            EXPECT_EQ(world.getNumSpawned(), 0u);
+            EXPECT_EQ(world.getNumSkippedSpawns(), 1u);
+        }
+        else
+        {
+            ASSERT_EQ(world.getNumSpawned(), 1u);
+            EXPECT_NEAR((world.getSpawns()[0].position - Eigen::Vector3d(1.2, 2.12, 2)).norm(), 0.0, 1e-9);
+        }
+    }
 }

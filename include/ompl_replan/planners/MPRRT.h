@@ -75,7 +75,9 @@ OMPL_CLASS_FORWARD(MPRRT);
      only share the cores.
    - \e inner_planner (string, default "RRT", as in the reference): the planner of every worker, by name
      (geometricPlannerNames()); it must allow several instances to run at once on one SpaceInformation, as
-     RRT and RRTConnect do. An unknown name throws ompl_replan::Exception listing the known ones.
+     RRT and RRTConnect do. An unknown name throws ompl_replan::Exception listing the known ones. For arms,
+     RRTConnect finds paths far more often within a short budget: on the UR5e scene of docs/benchmarks.md, with
+     90 ms per call, MPRRT reached the goal in 0 of 10 episodes over RRT and in 10 of 10 over RRTConnect.
    - \e range (double, default 0): forwarded to the inner planners' "range" when they have one; 0 leaves
      their own (self-configured) value.
    - \e simplify (bool, default true): shortcut every path found, in the worker that found it.

@@ -83,7 +83,8 @@ struct DynamicObstacleSpec
         robot at the goal either). Negative: the radius of the shape's bounding sphere. */
     double minClearance{-1.0};
     /** SPAWN_ON_PATH: the obstacle is placed further along the path (joint space) than this many times the robot's
-        stopping distance at its current velocity, so that it can still stop before it (>= 0; 0: no such limit). */
+        stopping distance at its current velocity, and touches none of the path's states up to there, so that the
+        robot can still stop before it (>= 0; 0: no such limit). */
     double stoppingDistanceFactor{2.0};
 
     /** LINEAR: the segment. */
