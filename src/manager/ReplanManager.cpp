@@ -797,12 +797,20 @@ void ReplanManager::Impl::checkStep(double time)
     if (result->blocked())
     {
         const double limit = result->blockedAbscissa - settings_.stopMargin;
-        // Would braking one check period from now still stop before the obstruction? If not, brake now.
-        const double latestTau = tauSwitch + state.scaling / settings_.checkRate;
-        const double stopIfLater = plan->trajectory->stoppingAbscissa(latestTau - plan->switchTime);
-        // A braking plan already decelerates as hard as the limits allow: braking again from it changes nothing.
-        if (plan->kind != Plan::Kind::BRAKE && stopIfLater >= limit &&
-            !(pendingFromActive && pending->kind == Plan::Kind::BRAKE))
+        // Would braking one check period from now still stop before the obstruction? If not, brake now. A braking
+        // plan already decelerates as hard as the limits allow: braking again from it changes nothing.
+        bool brakeNow = false;
+        if (plan->kind != Plan::Kind::BRAKE && !(pendingFromActive && pending->kind == Plan::Kind::BRAKE))
+        {
+            const double latestLocal = tauSwitch + state.scaling / settings_.checkRate - plan->switchTime;
+            brakeNow = plan->trajectory->stoppingAbscissa(latestLocal) >= limit;
+            // Abscissae alone can mislead: a transition onto a new path (from a robot moving elsewhere) runs off the
+            // path, where the abscissa it is given is only interpolated. So the states that braking later would
+            // command are checked too.
+            if (!brakeNow)
+                brakeNow = firstCollision(*plan->trajectory->stoppingTrajectory(latestLocal), 0.0, *snapshot) < INF;
+        }
+        if (brakeNow)
         {
             auto brake = std::make_shared<Plan>();
             brake->version = nextPlanVersion_++;
