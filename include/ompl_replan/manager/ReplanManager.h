@@ -91,7 +91,8 @@ struct ManagerStatistics
     std::vector<double> replanTimes;
     std::vector<double> obstructedReplanTimes;
     /** CPU time of the calling thread during each call (s), in the order of replanTimes: a call that lasted much
-        longer than its CPU time waited for a core (other workers of a multi-threaded replanner are not counted). */
+        longer than its CPU time waited for a core (other workers of a multi-threaded replanner are not counted; on a
+        virtual machine that reports no steal time, a vCPU the host takes away still counts as CPU time). */
     std::vector<double> replanCpuTimes;
     std::size_t newPaths{0};
     std::size_t pathSwitches{0};

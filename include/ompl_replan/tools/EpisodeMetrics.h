@@ -73,7 +73,8 @@ struct EpisodeMetrics
     double replanTimeP50{0.0};
     double replanTimeP95{0.0};
     double replanTimeMax{0.0};
-    /** CPU time of the calling thread in the longest call (much less than replanTimeMax: it waited for a core). */
+    /** CPU time of the calling thread in the longest call (much less than replanTimeMax: it waited for a core; on a
+        virtual machine that reports no steal time, a vCPU the host takes away still counts as CPU time). */
     double replanTimeMaxCpu{0.0};
     /** The calls made while the path was obstructed. */
     std::size_t obstructedReplanCalls{0};
