@@ -126,6 +126,8 @@ planners::ReplanResult ScriptedReplanner::replan(const planners::ReplanRequest &
                                                  const ob::PlannerTerminationCondition &ptc)
 {
     ++calls;
+    if (duringReplan)
+        duringReplan();
     planners::ReplanResult result;
     const auto &space = *si_->getStateSpace();
     const ob::State *g = pdef_->getGoal()->as<ob::GoalState>()->getState();
@@ -163,8 +165,8 @@ planners::ReplanResult ScriptedReplanner::replan(const planners::ReplanRequest &
         case Mode::DETOUR:
         {
             detourCorner = robot::toEigen(space, request.configuration());
-            detourCorner[0] += 0.5;
-            detourCorner[1] += 0.6;
+            detourCorner[0] += detourOffset[0];
+            detourCorner[1] += detourOffset[1];
             ob::State *corner = si_->allocState();
             robot::fromEigen(space, detourCorner, corner);
             result.path = std::make_shared<og::PathGeometric>(si_, request.configuration(), corner);

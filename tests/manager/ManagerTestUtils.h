@@ -15,6 +15,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -92,8 +93,8 @@ public:
         WRONG_START,
         /** Returns the straight segment from the replanning configuration to the goal, whatever is there. */
         STRAIGHT,
-        /** Returns a path from the replanning configuration through detourCorner (0.5 ahead of it in x, 0.6 aside
-            in y) to the goal. */
+        /** Returns a path from the replanning configuration through detourCorner (detourOffset from it) to the
+            goal. */
         DETOUR
     };
     ScriptedReplanner(const ompl::base::SpaceInformationPtr &si, Mode mode);
@@ -108,6 +109,10 @@ public:
     std::atomic<std::size_t> returned{0};
     /** The corner of the last DETOUR path (read it once replan() has returned). */
     Eigen::VectorXd detourCorner;
+    /** Called at the start of every replan() (with a manual clock: the robot moves on while it plans). */
+    std::function<void()> duringReplan;
+    /** Where the DETOUR corner is, from the replanning configuration (x, y, z). */
+    Eigen::Vector3d detourOffset{0.5, 0.6, 0.0};
 };
 
 /** FNV-1a over bytes. */

@@ -2,7 +2,7 @@
 // Author: the ompl_replan developers
 // stop() and the destructor during a replan() that runs until its termination condition, the CPU time of a call,
 // and replanners that throw or return paths the manager must reject; no replanning towards a goal in collision; no
-// switch to a plan blocked before its switch.
+// switch to a plan blocked before its switch; braking in time for an obstacle on a transition.
 #include "manager/ManagerTestUtils.h"
 
 #include <ompl_replan/robot/Geometry.h>
@@ -317,4 +317,82 @@ TEST(ManagerFaults, APlanBlockedBeforeItsSwitchIsWithdrawn)
     EXPECT_TRUE(collidingTimes(world, recorder.samples, *ballSnapshot, 0.0, 1e9).empty());
     for (const auto &s : recorder.samples)
         ASSERT_NEAR(s.q[1], 2.0, 1e-9) << "the robot left the straight path at t = " << s.t;
+}
+
+namespace
+{
+/** A manual-clock episode with a DETOUR replanner whose one call, at t = 0.6 s (full speed), lasts 0.3 s while the
+    robot moves on: the robot passes the replanning configuration, and the new trajectory begins with a transition
+    from its velocity along x onto the detour (corner 0.6 aside in y), off the polyline. \e update runs before each
+    scene check. */
+std::vector<Sample> runTransitionEpisode(World &world, const std::function<void(double)> &update)
+{
+    auto replanner = std::make_shared<ScriptedReplanner>(world.space.si, Mode::DETOUR);
+    replanner->setTrigger(planners::ReplanTrigger::CONTINUOUS);
+    replanner->detourOffset = Eigen::Vector3d(0.0, 0.6, 0.0);
+    auto setup = world.setupWith(replanner);
+    setup.settings.clock = manager::ClockMode::MANUAL;
+    manager::ReplanManager mgr(setup);
+    Recorder recorder;
+    recorder.attach(mgr);
+    mgr.start();
+    const double dt = 1.0 / setup.settings.executionRate;
+    const auto checkEvery =
+        static_cast<std::size_t>(std::lround(setup.settings.executionRate / setup.settings.checkRate));
+    std::size_t tick = 0;
+    const auto step = [&] {
+        const double t = static_cast<double>(tick) * dt;
+        if (tick % checkEvery == 0)
+        {
+            if (update)
+                update(t);
+            mgr.checkStep(t);
+        }
+        mgr.executionStep(t, dt);
+        ++tick;
+    };
+    replanner->duringReplan = [&] {
+        for (int k = 0; k < 150; ++k)  // 0.3 s
+            step();
+    };
+    while (tick < 15000 && mgr.getState() == ManagerState::RUNNING)
+    {
+        if (tick == 300 && replanner->calls == 0)
+            mgr.replanStep(static_cast<double>(tick) * dt);
+        else
+            step();
+    }
+    mgr.stop();
+    EXPECT_EQ(replanner->calls, 1u);
+    return recorder.samples;
+}
+}  // namespace
+
+TEST(ManagerFaults, BrakesInTimeForAnObstacleOnATransition)
+{
+    // A ball appears at t = 0.96 where the transition would take the robot at t = 1.4. Braking at once still
+    // avoids it; braking one check later does not. Judged on path abscissae alone (which a transition only
+    // interpolates), that later braking looked in time, and the robot hit the ball; the states braking later
+    // would command are checked too now.
+    World reference;
+    const std::vector<Sample> free = runTransitionEpisode(reference, {});
+    Eigen::VectorXd ball;
+    for (const Sample &s : free)
+        if (std::abs(s.t - 1.4) < 1e-6)
+            ball = s.q;
+    ASSERT_EQ(ball.size(), 3);
+    ASSERT_GT(std::abs(ball[1] - 2.0), 0.05) << "the robot should be off the line y = 2 by then";
+
+    World world;
+    collision::SceneSnapshotPtr ballSnapshot;
+    const std::vector<Sample> samples = runTransitionEpisode(world, [&](double t) {
+        if (!ballSnapshot && t >= 0.96 - 1e-9)
+        {
+            world.scene->addObstacle("ball", robot::Shape::sphere(0.1), at(ball[0], ball[1], ball[2]));
+            ballSnapshot = world.scene->snapshot();
+        }
+    });
+    ASSERT_TRUE(ballSnapshot);
+    const auto colliding = collidingTimes(world, samples, *ballSnapshot, 0.0, 1e9);
+    EXPECT_TRUE(colliding.empty()) << colliding.size() << " commands in collision, first at t = " << colliding[0];
 }
