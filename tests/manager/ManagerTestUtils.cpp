@@ -165,8 +165,7 @@ planners::ReplanResult ScriptedReplanner::replan(const planners::ReplanRequest &
         case Mode::DETOUR:
         {
             detourCorner = robot::toEigen(space, request.configuration());
-            detourCorner[0] += detourOffset[0];
-            detourCorner[1] += detourOffset[1];
+            detourCorner += detourOffset;
             ob::State *corner = si_->allocState();
             robot::fromEigen(space, detourCorner, corner);
             result.path = std::make_shared<og::PathGeometric>(si_, request.configuration(), corner);
