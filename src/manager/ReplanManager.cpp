@@ -64,6 +64,8 @@ struct Plan
     trajectory::TrajectoryConstPtr trajectory;
     /** The path to the goal (for a brake, the path it brakes on, to resume on). */
     std::shared_ptr<const trajectory::Path> path;
+    /** Revision of the snapshot the trajectory was checked on when it was built. */
+    std::uint64_t checkedRevision{0};
 
     /** What became of a published plan: the execution step switches to it or finds it too late, or the scene
         check withdraws it (blocked on a newer snapshot than it was timed on). One compare-exchange decides, so a
@@ -701,12 +703,13 @@ void ReplanManager::Impl::checkStep(double time)
         return;
     PlanPtr plan = std::atomic_load(&active_);
     const auto snapshot = setup_.scene->snapshot();
-    // A plan published but not switched to yet was timed on an older snapshot: check it on this one and withdraw
-    // it if it is blocked now (a path the robot is about to take is as much its path as the one it follows). If
+    // A plan published but not switched to yet may have been timed on an older snapshot: check it on this one and
+    // withdraw it if it is blocked now (a path the robot is about to take is as much its path as the one it follows). If
     // the execution step took it meanwhile, it is the plan to check below.
     if (const PlanPtr pending = std::atomic_load(&pending_);
         pending && pending->kind != Plan::Kind::BRAKE && pending->baseVersion == plan->version &&
         pending->version > plan->version && pending->claim.load() == Plan::Claim::OPEN &&
+        pending->checkedRevision != snapshot->getRevision() &&
         firstCollision(*pending->trajectory, 0.0, *snapshot) < INF)
     {
         Plan::Claim seen;
@@ -838,6 +841,7 @@ void ReplanManager::Impl::checkStep(double time)
         const trajectory::Path rest =
             path.startFrom(resumeFrom.position, path.projectFrom(resumeFrom.position, result->robot));
         resume->trajectory = retime(rest, resumeFrom, *snapshot);
+        resume->checkedRevision = snapshot->getRevision();
         resume->path = plan->path;
         if (resume->trajectory)
             publishPending(resume);
@@ -1162,6 +1166,7 @@ void ReplanManager::Impl::replanDeliver(PendingReplan &pending, double time)
     plan->kind = Plan::Kind::NEW_PATH;
     plan->switchTime = tauSwitch;
     plan->trajectory = retime(startingHere, from, current);
+    plan->checkedRevision = current.getRevision();
     if (!plan->trajectory)
     {
         OMPL_DEBUG("ReplanManager: switch missed: the new trajectory from speed %g collides (snapshot %llu)",
