@@ -272,6 +272,53 @@ TEST(ManagerFaults, NoReplanWhileTheGoalIsInCollision)
     EXPECT_TRUE(collidingTimes(world, recorder.samples, *ballSnapshot, 0.5, 2.0).empty());
 }
 
+namespace
+{
+/** Drives a MANUAL-clock manager on the schedule of the simulated clock: an execution step every tick, a scene
+    check every checkRate, with \e beforeCheck (if any) run just before each check. */
+class ManualSchedule
+{
+public:
+    ManualSchedule(manager::ReplanManager &mgr, std::function<void(double)> beforeCheck = {})
+      : mgr_(mgr),
+        beforeCheck_(std::move(beforeCheck)),
+        dt_(1.0 / mgr.getSettings().executionRate),
+        checkEvery_(static_cast<std::size_t>(std::lround(mgr.getSettings().executionRate / mgr.getSettings().checkRate)))
+    {
+    }
+    std::size_t tick() const
+    {
+        return tick_;
+    }
+    double time() const
+    {
+        return static_cast<double>(tick_) * dt_;
+    }
+    bool running() const
+    {
+        return mgr_.getState() == ManagerState::RUNNING;
+    }
+    void step()
+    {
+        if (tick_ % checkEvery_ == 0)
+        {
+            if (beforeCheck_)
+                beforeCheck_(time());
+            mgr_.checkStep(time());
+        }
+        mgr_.executionStep(time(), dt_);
+        ++tick_;
+    }
+
+private:
+    manager::ReplanManager &mgr_;
+    std::function<void(double)> beforeCheck_;
+    double dt_;
+    std::size_t checkEvery_;
+    std::size_t tick_{0};
+};
+}  // namespace
+
 TEST(ManagerFaults, APlanBlockedBeforeItsSwitchIsWithdrawn)
 {
     // A detour is published (to be spliced in 10 ms later); then a ball appears on the detour, off the straight
@@ -286,26 +333,20 @@ TEST(ManagerFaults, APlanBlockedBeforeItsSwitchIsWithdrawn)
     Recorder recorder;
     recorder.attach(mgr);
     mgr.start();
-    const double dt = 1.0 / setup.settings.executionRate;
-    const auto checkEvery = static_cast<std::size_t>(std::lround(setup.settings.executionRate / setup.settings.checkRate));
-    const std::size_t replanTick = 250;  // t = 0.5 s: the robot is at full speed
+    ManualSchedule schedule(mgr);
     collision::SceneSnapshotPtr ballSnapshot;
-    for (std::size_t tick = 0; tick < 20000 && mgr.getState() == ManagerState::RUNNING; ++tick)
+    while (schedule.tick() < 20000 && schedule.running())
     {
-        const double t = static_cast<double>(tick) * dt;
-        if (tick % checkEvery == 0)
-            mgr.checkStep(t);
-        if (tick == replanTick)
+        if (schedule.tick() == 250 && replanner->calls == 0)  // t = 0.5 s: the robot is at full speed
         {
-            mgr.replanStep(t);
+            mgr.replanStep(schedule.time());
             ASSERT_EQ(replanner->calls, 1u);
             ASSERT_EQ(replanner->detourCorner.size(), 3);
             const Eigen::VectorXd &c = replanner->detourCorner;
             world.scene->addObstacle("ball", robot::Shape::sphere(0.2), at(c[0], c[1], c[2]));
             ballSnapshot = world.scene->snapshot();
-            mgr.checkStep(t);  // the next check, before the switch
         }
-        mgr.executionStep(t, dt);
+        schedule.step();  // its check, due at this tick, comes before the switch
     }
     mgr.stop();
     EXPECT_EQ(mgr.getState(), ManagerState::GOAL_REACHED);
@@ -336,31 +377,17 @@ std::vector<Sample> runTransitionEpisode(World &world, const std::function<void(
     Recorder recorder;
     recorder.attach(mgr);
     mgr.start();
-    const double dt = 1.0 / setup.settings.executionRate;
-    const auto checkEvery =
-        static_cast<std::size_t>(std::lround(setup.settings.executionRate / setup.settings.checkRate));
-    std::size_t tick = 0;
-    const auto step = [&] {
-        const double t = static_cast<double>(tick) * dt;
-        if (tick % checkEvery == 0)
-        {
-            if (update)
-                update(t);
-            mgr.checkStep(t);
-        }
-        mgr.executionStep(t, dt);
-        ++tick;
-    };
+    ManualSchedule schedule(mgr, update);
     replanner->duringReplan = [&] {
         for (int k = 0; k < 150; ++k)  // 0.3 s
-            step();
+            schedule.step();
     };
-    while (tick < 15000 && mgr.getState() == ManagerState::RUNNING)
+    while (schedule.tick() < 15000 && schedule.running())
     {
-        if (tick == 300 && replanner->calls == 0)
-            mgr.replanStep(static_cast<double>(tick) * dt);
+        if (schedule.tick() == 300 && replanner->calls == 0)
+            mgr.replanStep(schedule.time());
         else
-            step();
+            schedule.step();
     }
     mgr.stop();
     EXPECT_EQ(replanner->calls, 1u);
