@@ -210,6 +210,10 @@ private:
     {
         return firstCollision(trajectory, 0.0, snapshot) == INF;
     }
+    /** The abscissa of the first point of \e path between abscissae \e from and \e to (checked like a motion)
+        that collides in \e snapshot; +inf when none does. */
+    double firstBlockedOnPath(const trajectory::Path &path, double from, double to,
+                              const collision::SceneSnapshot &snapshot) const;
     /** The time law on \e path from \e from; with corner blends when the blended motion is free in \e snapshot,
         else stopping at the corners (exactly on the checked polyline); null when neither is free. */
     trajectory::TrajectoryConstPtr retime(const trajectory::Path &path, const trajectory::JointState &from,
@@ -868,6 +872,24 @@ double ReplanManager::Impl::firstCollision(const trajectory::Trajectory &traject
     }
 }
 
+double ReplanManager::Impl::firstBlockedOnPath(const trajectory::Path &path, double from, double to,
+                                              const collision::SceneSnapshot &snapshot) const
+{
+    if (!checkSpace_.checker->isValid(path.pointAt(from), snapshot))
+        return from;
+    for (std::size_t k = path.segmentAt(from); k < path.segmentCount() && path.abscissa(k) < to; ++k)
+    {
+        const double a = std::max(from, path.abscissa(k));
+        const double b = std::min(to, path.abscissa(k + 1));
+        if (b <= a)
+            continue;
+        double lastValid = 1.0;
+        if (!checkSpace_.motionValidator->checkMotion(path.pointAt(a), path.pointAt(b), snapshot, &lastValid))
+            return a + lastValid * (b - a);
+    }
+    return INF;
+}
+
 collision::SceneSnapshotPtr ReplanManager::Impl::planningSnapshot(const collision::SceneSnapshotPtr &snapshot,
                                                                   const Eigen::VectorXd &q) const
 {
@@ -958,6 +980,12 @@ std::optional<PendingReplan> ReplanManager::Impl::replanCompute(double time)
     s = std::clamp(s, check->robot.abscissa, path.length());
     if (check->blocked())
         s = std::min(s, std::max(check->robot.abscissa, check->blockedAbscissa - settings_.stopMargin));
+    // The check follows the commanded states, which a transition onto a new path takes off the polyline (their
+    // abscissae only interpolated): the polyline up to s may be blocked where the trajectory is not, or before
+    // the abscissa the check found blocked. Replanning from a configuration in collision cannot succeed.
+    const double polylineBlocked = firstBlockedOnPath(path, check->robot.abscissa, s, *check->snapshot);
+    if (polylineBlocked < INF)
+        s = std::max(check->robot.abscissa, polylineBlocked - settings_.stopMargin);
     PendingReplan pending;
     pending.startTime = time;
     pending.obstructed = check->blocked();
@@ -965,6 +993,24 @@ std::optional<PendingReplan> ReplanManager::Impl::replanCompute(double time)
     pending.replanAbscissa = s;
     pending.replanConfiguration = path.pointAt(s);
     pending.check = check;
+    // The request's path: from the configuration, along the polyline from abscissa `along` (in its segment) on.
+    double along = s;
+    std::size_t segment = path.segmentAt(s);
+    // Blocked right at the robot's projection (the robot is off the polyline): replan from the state the robot's
+    // own trajectory will be in, and join the new path straight to it (no polyline waypoints in between).
+    bool offPath = false;
+    if (polylineBlocked <= s)
+    {
+        const Eigen::VectorXd ahead = plan->trajectory->stateAt(tauAhead - plan->switchTime).position;
+        if (!checkSpace_.checker->isValid(ahead, *check->snapshot))
+            return std::nullopt;  // nowhere free to replan from; the scene check brakes if it must
+        offPath = true;
+        pending.replanConfiguration = ahead;
+        pending.replanAbscissa = -INF;
+        const trajectory::Projection projection = path.project(ahead);
+        along = projection.abscissa;
+        segment = projection.segment;
+    }
 
     const auto &si = replanner.getSpaceInformation();
     auto request = planners::ReplanRequest();
@@ -976,14 +1022,28 @@ std::optional<PendingReplan> ReplanManager::Impl::replanCompute(double time)
         si->freeState(st);
     };
     append(pending.replanConfiguration);
-    const std::size_t segment = path.segmentAt(s);
     for (std::size_t k = segment; k < path.segmentCount(); ++k)
     {
-        if (path.abscissa(k + 1) - s <= trajectory::Path::DUPLICATE_TOLERANCE)
+        if (offPath && k == segment)
+        {
+            // The edge onto the polyline is no segment the check saw: check it here.
+            const double length = (path.waypoint(k + 1) - pending.replanConfiguration).norm();
+            if (length <= trajectory::Path::DUPLICATE_TOLERANCE)
+                continue;
+            append(path.waypoint(k + 1));
+            request.edgeCosts.push_back(
+                checkSpace_.motionValidator->checkMotion(pending.replanConfiguration, path.waypoint(k + 1),
+                                                         *check->snapshot)
+                    ? length
+                    : INF);
+            continue;
+        }
+        if (path.abscissa(k + 1) - along <= trajectory::Path::DUPLICATE_TOLERANCE)
             continue;
         append(path.waypoint(k + 1));
-        const bool blocked = check->edgeCosts[k] == INF;
-        request.edgeCosts.push_back(blocked ? INF : path.abscissa(k + 1) - std::max(s, path.abscissa(k)));
+        const bool blocked = check->edgeCosts[k] == INF ||
+                             (path.abscissa(k) <= polylineBlocked && polylineBlocked <= path.abscissa(k + 1));
+        request.edgeCosts.push_back(blocked ? INF : path.abscissa(k + 1) - std::max(along, path.abscissa(k)));
     }
     if (current->getStateCount() < 2)
         return std::nullopt;  // at the goal already

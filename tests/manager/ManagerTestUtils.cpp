@@ -125,11 +125,12 @@ ob::PlannerStatus ScriptedReplanner::solve(const ob::PlannerTerminationCondition
 planners::ReplanResult ScriptedReplanner::replan(const planners::ReplanRequest &request,
                                                  const ob::PlannerTerminationCondition &ptc)
 {
+    const auto &space = *si_->getStateSpace();
+    configurations.push_back(robot::toEigen(space, request.configuration()));
     ++calls;
     if (duringReplan)
         duringReplan();
     planners::ReplanResult result;
-    const auto &space = *si_->getStateSpace();
     const ob::State *g = pdef_->getGoal()->as<ob::GoalState>()->getState();
     switch (mode)
     {

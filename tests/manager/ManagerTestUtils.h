@@ -107,6 +107,8 @@ public:
     std::atomic<bool> inside{false};
     std::atomic<std::size_t> calls{0};
     std::atomic<std::size_t> returned{0};
+    /** The replanning configuration of every call, in order (read them once replan() has returned). */
+    std::vector<Eigen::VectorXd> configurations;
     /** The corner of the last DETOUR path (read it once replan() has returned). */
     Eigen::VectorXd detourCorner;
     /** Called at the start of every replan() (with a manual clock: the robot moves on while it plans). */

@@ -6,6 +6,7 @@
 #include "manager/ManagerTestUtils.h"
 
 #include <ompl_replan/robot/Geometry.h>
+#include <ompl_replan/trajectory/Path.h>
 
 #include <gtest/gtest.h>
 
@@ -365,8 +366,13 @@ namespace
 /** A manual-clock episode with a DETOUR replanner whose one call, at t = 0.6 s (full speed), lasts 0.3 s while the
     robot moves on: the robot passes the replanning configuration, and the new trajectory begins with a transition
     from its velocity along x onto the detour (corner 0.6 aside in y), off the polyline. \e update runs before each
-    scene check. */
-std::vector<Sample> runTransitionEpisode(World &world, const std::function<void(double)> &update)
+    scene check. With \e secondReplanTick, a second replan starts at that tick; its path is dropped (it starts off
+    the replanning configuration), so the robot stays on the detour. The replanning configurations go to
+    \e configurations, the path the robot follows at the second replan to \e pathThen. */
+std::vector<Sample> runTransitionEpisode(World &world, const std::function<void(double)> &update,
+                                         std::size_t secondReplanTick = 0,
+                                         std::vector<Eigen::VectorXd> *configurations = nullptr,
+                                         std::vector<Eigen::VectorXd> *pathThen = nullptr)
 {
     auto replanner = std::make_shared<ScriptedReplanner>(world.space.si, Mode::DETOUR);
     replanner->setTrigger(planners::ReplanTrigger::CONTINUOUS);
@@ -379,18 +385,29 @@ std::vector<Sample> runTransitionEpisode(World &world, const std::function<void(
     mgr.start();
     ManualSchedule schedule(mgr, update);
     replanner->duringReplan = [&] {
-        for (int k = 0; k < 150; ++k)  // 0.3 s
-            schedule.step();
+        if (replanner->calls == 1)
+            for (int k = 0; k < 150; ++k)  // 0.3 s
+                schedule.step();
+        else
+            replanner->mode = Mode::WRONG_START;
     };
     while (schedule.tick() < 15000 && schedule.running())
     {
         if (schedule.tick() == 300 && replanner->calls == 0)
             mgr.replanStep(schedule.time());
+        else if (secondReplanTick > 0 && schedule.tick() == secondReplanTick && replanner->calls == 1)
+        {
+            if (pathThen)
+                *pathThen = mgr.getCurrentPath();
+            mgr.replanStep(schedule.time());
+        }
         else
             schedule.step();
     }
     mgr.stop();
-    EXPECT_EQ(replanner->calls, 1u);
+    EXPECT_EQ(replanner->calls, secondReplanTick > 0 ? 2u : 1u);
+    if (configurations)
+        *configurations = replanner->configurations;
     return recorder.samples;
 }
 }  // namespace
@@ -422,4 +439,90 @@ TEST(ManagerFaults, BrakesInTimeForAnObstacleOnATransition)
     ASSERT_TRUE(ballSnapshot);
     const auto colliding = collidingTimes(world, samples, *ballSnapshot, 0.0, 1e9);
     EXPECT_TRUE(colliding.empty()) << colliding.size() << " commands in collision, first at t = " << colliding[0];
+}
+
+namespace
+{
+/** Half the room a ball centred at \e centre has before it touches the robot at any of \e samples up to time
+    \e until. */
+double roomAround(const Eigen::VectorXd &centre, const std::vector<Sample> &samples, double until = INFINITY)
+{
+    double closest = INFINITY;
+    for (const Sample &s : samples)
+        if (s.t <= until)
+            closest = std::min(closest, (s.q - centre).norm());
+    return 0.5 * (closest - RADIUS);
+}
+
+/** Runs the transition episode with a second replan at \e tick and a ball of \e radius at \e centre from 30 ms
+    before it; expects a free replanning configuration and no collision. */
+void expectFreeReplanningConfiguration(const Eigen::VectorXd &centre, double radius, std::size_t tick)
+{
+    World world;
+    collision::SceneSnapshotPtr ballSnapshot;
+    std::vector<Eigen::VectorXd> configurations;
+    const std::vector<Sample> samples = runTransitionEpisode(
+        world,
+        [&](double t) {
+            if (!ballSnapshot && t >= static_cast<double>(tick) / 500.0 - 0.03)
+            {
+                world.scene->addObstacle("ball", robot::Shape::sphere(radius), at(centre[0], centre[1], centre[2]));
+                ballSnapshot = world.scene->snapshot();
+            }
+        },
+        tick, &configurations);
+    ASSERT_TRUE(ballSnapshot);
+    ASSERT_EQ(configurations.size(), 2u);
+    EXPECT_TRUE(collidingTimes(world, {Sample{0.0, configurations[1], {}, {}}}, *ballSnapshot, -1.0, 1.0).empty())
+        << "replanned from " << configurations[1].transpose() << ", inside the ball at " << centre.transpose();
+    EXPECT_TRUE(collidingTimes(world, samples, *ballSnapshot, 0.0, 1e9).empty());
+}
+}  // namespace
+
+TEST(ManagerFaults, ReplansFromAFreeConfigurationWhenThePolylineIsBlockedBesideATransition)
+{
+    // During a transition onto a new path the robot is off that path's polyline. A ball on the polyline where the
+    // robot would replan from, clear of the robot's own motion: the check finds nothing in the way, and the
+    // replanning configuration, taken on the polyline, used to be inside the ball (every replanner then fails at
+    // once, call after call). It must be a free configuration: here one further back on the polyline.
+    constexpr std::size_t SECOND_REPLAN_TICK = 550;  // t = 1.1 s, during the transition
+    World reference;
+    std::vector<Eigen::VectorXd> configurations;
+    const std::vector<Sample> free = runTransitionEpisode(reference, {}, SECOND_REPLAN_TICK, &configurations);
+    ASSERT_EQ(configurations.size(), 2u);
+    const double radius = roomAround(configurations[1], free);
+    ASSERT_GT(radius, 0.02) << "the robot should pass that configuration off the polyline";
+    expectFreeReplanningConfiguration(configurations[1], radius, SECOND_REPLAN_TICK);
+}
+
+TEST(ManagerFaults, ReplansFromTheTrajectoryWhenThePolylineIsBlockedAtTheRobot)
+{
+    // As above, with the ball on the polyline at the robot's projection onto it, when the robot is farthest off
+    // the polyline: no free configuration is left on the polyline between the robot and the ball. The robot's own
+    // future state is free.
+    World reference;
+    std::vector<Eigen::VectorXd> configurations, detour;
+    const std::vector<Sample> free = runTransitionEpisode(reference, {}, 700, &configurations, &detour);
+    ASSERT_GE(detour.size(), 2u);
+    const trajectory::Path path(detour);
+    std::size_t tick = 0;
+    double farthest = 0.0;
+    Eigen::VectorXd projection;
+    for (const Sample &s : free)
+    {
+        const auto k = static_cast<std::size_t>(std::lround(s.t * 500.0));
+        if (k < 460 || k >= 700 || k % 5 != 0)  // from the switch to the detour (t = 0.91 s), at check ticks
+            continue;
+        const Eigen::VectorXd p = path.pointAt(path.project(s.q).abscissa);
+        if ((p - s.q).norm() > farthest)
+        {
+            farthest = (p - s.q).norm();
+            projection = p;
+            tick = k;
+        }
+    }
+    // The robot meets the polyline again later: the ball must only leave it room to brake (the check sees it).
+    const double radius = roomAround(projection, free, static_cast<double>(tick) / 500.0 + 0.3);
+    ASSERT_GT(radius, 0.02) << "the robot should be off the polyline";
+    expectFreeReplanningConfiguration(projection, radius, tick);
 }
