@@ -574,7 +574,7 @@ struct Job
     std::string line;
     tools::EpisodeConfig config = scenario.episodeConfig(job.episode, job.replanner);
     ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(config.seed));  // before any OMPL RNG exists in this process
-    ompl::msg::setLogLevel(options.verbose ? ompl::msg::LOG_INFO : ompl::msg::LOG_ERROR);
+    ompl::msg::setLogLevel(options.verbose ? ompl::msg::LOG_WARN : ompl::msg::LOG_ERROR);
     const auto start = std::chrono::steady_clock::now();
     try
     {

@@ -2,6 +2,7 @@
 // Author: the ompl_replan developers
 #include "ompl_replan/planners/MARS.h"
 
+#include "TerminationWatch.h"
 #include "ompl_replan/Exception.h"
 #include "ompl_replan/planners/ReplannerRegistry.h"
 
@@ -57,6 +58,9 @@ constexpr double TUBE_END_CLEARANCE = 1.5;
 // An alternative is rejected when more than this fraction of it runs within half a separation of a stored path.
 constexpr double MAX_NEAR_FRACTION = 0.5;
 constexpr unsigned int UNLIMITED_PASSES = std::numeric_limits<unsigned int>::max();
+// A replan() that goes longer than this without evaluating its termination condition says where (s): it could
+// return that much after its budget.
+constexpr double MAX_CHECK_GAP = 0.005;
 
 bool cheaper(double cost, double best)
 {
@@ -196,6 +200,8 @@ struct MARS::Call
     std::size_t checks{0};
     std::size_t iterations{0};
     std::size_t nodesAdded{0};
+    /** Where the call is, for the report of a long stretch without a termination check (may be null). */
+    TerminationWatch *watch{nullptr};
 
     void refresh(const Graph &graph)
     {
@@ -534,6 +540,7 @@ std::size_t MARS::prune()
 
 bool MARS::searchGraph(Call &call, const ob::PlannerTerminationCondition &ptc)
 {
+    const TerminationWatch::Phase phase(call.watch, "graph search");
     std::vector<Id> route;
     while (true)
     {
@@ -562,6 +569,7 @@ bool MARS::searchGraph(Call &call, const ob::PlannerTerminationCondition &ptc)
 bool MARS::connect(Call &call, Id from, Id to, double allowed, unsigned int iterations,
                    const ob::PlannerTerminationCondition &ptc)
 {
+    const TerminationWatch::Phase phase(call.watch, iterations == 0 ? "straight connection" : "sub-search");
     const ob::State *a = graph_->node(from).state;
     const ob::State *b = graph_->node(to).state;
     if (iterations == 0)
@@ -633,6 +641,7 @@ void MARS::improve(Call &call, unsigned int maxPass, const ob::PlannerTerminatio
             bool startValid = true;
             while (restart && startValid && !ptc && cheaper(g, call.best))
             {
+                const TerminationWatch::Phase candidatesPhase(call.watch, "candidate nodes");
                 restart = false;
                 call.refresh(*graph_);
                 inPrefix.assign(graph_->nodeSlots(), 0);
@@ -658,6 +667,7 @@ void MARS::improve(Call &call, unsigned int maxPass, const ob::PlannerTerminatio
                 std::sort(targets.begin(), targets.end(),
                           [](const Target &x, const Target &y)
                           { return x.bound < y.bound || (x.bound == y.bound && x.node < y.node); });
+                const TerminationWatch::Phase targetsPhase(call.watch, "connection targets");
 
                 for (const Target &t : targets)
                 {
@@ -773,8 +783,27 @@ ob::PlannerStatus MARS::solve(const ob::PlannerTerminationCondition &ptc)
     return ob::PlannerStatus::EXACT_SOLUTION;
 }
 
-ReplanResult MARS::replan(const ReplanRequest &request, const ob::PlannerTerminationCondition &ptc)
+ReplanResult MARS::replan(const ReplanRequest &request, const ob::PlannerTerminationCondition &budget)
 {
+    // Every step below gets the watched condition; a long stretch without a check is reported however the call
+    // returns.
+    TerminationWatch watch(budget);
+    const ob::PlannerTerminationCondition &ptc = watch.condition();
+    struct Report
+    {
+        TerminationWatch &watch;
+        const std::string &name;
+        ~Report()
+        {
+            watch.finish();
+            if (watch.longestGap() > MAX_CHECK_GAP)
+                OMPL_WARN("%s: replan() went %.1f ms without a termination check (from phase '%s' to '%s'); the call "
+                          "took %.1f ms, %.1f ms of them on the CPU",
+                          name.c_str(), 1e3 * watch.longestGap(), watch.gapBegan(), watch.gapEnded(),
+                          1e3 * watch.wallTime(), 1e3 * watch.cpuTime());
+        }
+    } report{watch, getName()};
+
     checkRequest(request);
     if (!isSetup())
         setup();
@@ -789,7 +818,9 @@ ReplanResult MARS::replan(const ReplanRequest &request, const ob::PlannerTermina
         return result;
     }
 
+    watch.enter("prune");
     result.statistics.nodesRemoved = prune();
+    watch.enter("current path");
     if (result.statistics.nodesRemoved > 0)
         blockedStraight_.clear();  // node ids are reused
     beginCall({request.snapshotRevision, true});
@@ -801,6 +832,7 @@ ReplanResult MARS::replan(const ReplanRequest &request, const ob::PlannerTermina
     // The current path in the graph: its states are nodes (most already are: the waypoints of earlier paths),
     // its edges take the request's verdicts (obstructed: known invalid; free: to be checked when used).
     Call call;
+    call.watch = &watch;
     std::vector<double> costs;
     for (std::size_t i = 0; i < requestPath.getStateCount(); ++i)
     {
@@ -875,12 +907,14 @@ ReplanResult MARS::replan(const ReplanRequest &request, const ob::PlannerTermina
 
     if (call.startNodes > 0)
     {
+        watch.enter("improve");
         if (fullNetSearch_)
             searchGraph(call, ptc);
         improve(call, UNLIMITED_PASSES, ptc);
     }
 
     // Every node and edge of the best route was checked in this call; make sure of it before returning it.
+    watch.enter("verify");
     if (!call.bestRoute.empty())
     {
         bool verified = true;
@@ -898,6 +932,7 @@ ReplanResult MARS::replan(const ReplanRequest &request, const ob::PlannerTermina
             call.bestRoute.clear();
     }
 
+    watch.enter("result");
     for (Id id : call.bestRoute)
         graph_->node(id).used = thisCall;
     for (Id id = 0; id < graph_->nodeSlots(); ++id)

@@ -4,7 +4,8 @@
 # replanner, on the simulated clock with the measured (wall-clock) budget, so that replanning times are real.
 # MPRRT plans with several threads: its episodes run one at a time, the others two at a time; the two folders are
 # then merged. Writes results/benchmarks/<scenario>/ (results.json, .csv, OMPL log, PNG plots, tables.md), with the
-# replay of every episode in its two_jobs/replays/ and one_job/replays/.
+# replay of every episode in its two_jobs/replays/ and one_job/replays/, and the episodes' OMPL and manager warnings
+# (budget overruns, long stretches without a termination check, dropped paths) in warnings.log.
 #
 #   scripts/run_benchmarks.sh                      # the whole suite (about 40 minutes on two cores)
 #   scripts/run_benchmarks.sh point3d_simple       # some scenarios
@@ -35,11 +36,15 @@ for s in "${scenarios[@]}"; do
     n=$(episodes_for "$s")
     dir=$out/$s
     rm -rf "$dir"
+    mkdir -p "$dir"
+    log=$dir/warnings.log
     echo "== $s: $n episodes per replanner ($(date -u +%H:%M:%S))"
-    "$tool" "$root/scenarios/$s.yaml" --budget measured --episodes "$n" --jobs 2 --quiet --record \
-        --replanners FromScratch,DRRT,AnytimeDRRT,DRRTstar,MARS --out "$dir/two_jobs" >/dev/null
-    "$tool" "$root/scenarios/$s.yaml" --budget measured --episodes "$n" --jobs 1 --quiet --record \
-        --replanners "$(mprrt_for "$s")" --out "$dir/one_job" >/dev/null
+    "$tool" "$root/scenarios/$s.yaml" --budget measured --episodes "$n" --jobs 2 --quiet --record --verbose \
+        --replanners FromScratch,DRRT,AnytimeDRRT,DRRTstar,MARS --out "$dir/two_jobs" >/dev/null 2>>"$log" ||
+        { tail -n 20 "$log" >&2; exit 1; }
+    "$tool" "$root/scenarios/$s.yaml" --budget measured --episodes "$n" --jobs 1 --quiet --record --verbose \
+        --replanners "$(mprrt_for "$s")" --out "$dir/one_job" >/dev/null 2>>"$log" || { tail -n 20 "$log" >&2; exit 1; }
+    echo "$(grep -c '^Warning' "$log" || true) warnings in $log"
     "$tool" --merge "$dir/two_jobs" "$dir/one_job" --out "$dir"
     /usr/bin/python3 "$root/scripts/plot_results.py" "$dir/results.json" --out "$dir" --table | grep -v '\.png$' \
         >"$dir/tables.md"

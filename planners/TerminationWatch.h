@@ -1,0 +1,140 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Author: the ompl_replan developers
+// Private to the replanners: how often a planner evaluates its termination condition.
+#ifndef OMPL_REPLAN_PLANNERS_TERMINATION_WATCH_
+#define OMPL_REPLAN_PLANNERS_TERMINATION_WATCH_
+
+#include <ompl/base/PlannerTerminationCondition.h>
+
+#include <chrono>
+#include <ctime>
+
+namespace ompl_replan::planners
+{
+/** Wraps a termination condition and records the longest stretch of wall time between two of its evaluations,
+    with the phases (names the planner sets) that stretch began and ended in. A planner returns within a few
+    milliseconds of its budget only if it evaluates the condition that often; a longer stretch names the step that
+    runs on (or, when the step is short, a thread that waited for a core). One thread at a time. */
+class TerminationWatch
+{
+public:
+    using Clock = std::chrono::steady_clock;
+
+    explicit TerminationWatch(const ompl::base::PlannerTerminationCondition &outer)
+      : outer_(outer), condition_([this] { return evaluate(); }), start_(Clock::now()), last_(start_),
+        startCpu_(threadCpuTime())
+    {
+    }
+    TerminationWatch(const TerminationWatch &) = delete;
+    TerminationWatch &operator=(const TerminationWatch &) = delete;
+
+    /** The condition to pass on instead of the wrapped one (valid while this watch lives). */
+    const ompl::base::PlannerTerminationCondition &condition() const
+    {
+        return condition_;
+    }
+
+    /** Enters phase \e name (a string literal); returns the phase left. Entering counts as an evaluation. */
+    const char *enter(const char *name)
+    {
+        mark();
+        const char *left = phase_;
+        phase_ = name;
+        return left;
+    }
+
+    /** Ends the watch (counts as an evaluation). */
+    void finish()
+    {
+        mark();
+        wall_ = std::chrono::duration<double>(last_ - start_).count();
+        cpu_ = threadCpuTime() - startCpu_;
+    }
+
+    /** From construction to finish(): wall time and the calling thread's CPU time (s). Less CPU than wall time:
+        the thread waited (for a core, a page, a lock). */
+    double wallTime() const
+    {
+        return wall_;
+    }
+    double cpuTime() const
+    {
+        return cpu_;
+    }
+
+    /** Longest stretch (s) without an evaluation, and the phases at its two ends. */
+    double longestGap() const
+    {
+        return longest_;
+    }
+    const char *gapBegan() const
+    {
+        return began_;
+    }
+    const char *gapEnded() const
+    {
+        return ended_;
+    }
+
+    /** Sets a phase for the lifetime of the scope, then goes back to the one before (no-op on a null watch). */
+    class Phase
+    {
+    public:
+        Phase(TerminationWatch *watch, const char *name) : watch_(watch), left_(watch ? watch->enter(name) : nullptr)
+        {
+        }
+        ~Phase()
+        {
+            if (watch_)
+                watch_->enter(left_);
+        }
+        Phase(const Phase &) = delete;
+        Phase &operator=(const Phase &) = delete;
+
+    private:
+        TerminationWatch *watch_;
+        const char *left_;
+    };
+
+private:
+    static double threadCpuTime()
+    {
+        timespec t{};
+        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+        return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+    }
+    bool evaluate()
+    {
+        mark();
+        return outer_();
+    }
+    void mark()
+    {
+        const Clock::time_point now = Clock::now();
+        const double gap = std::chrono::duration<double>(now - last_).count();
+        if (gap > longest_)
+        {
+            longest_ = gap;
+            began_ = lastPhase_;
+            ended_ = phase_;
+        }
+        last_ = now;
+        lastPhase_ = phase_;
+    }
+
+    ompl::base::PlannerTerminationCondition outer_;
+    ompl::base::PlannerTerminationCondition condition_;
+    Clock::time_point start_;
+    Clock::time_point last_;
+    double startCpu_;
+    double wall_{0.0};
+    double cpu_{0.0};
+    const char *phase_{"start"};
+    const char *lastPhase_{"start"};
+    double longest_{0.0};
+    const char *began_{"start"};
+    const char *ended_{"start"};
+};
+}  // namespace ompl_replan::planners
+
+#endif
