@@ -40,6 +40,7 @@ public:
         mark();
         const char *left = phase_;
         phase_ = name;
+        lastPhase_ = name;  // the stretch from here on runs in the new phase
         return left;
     }
 

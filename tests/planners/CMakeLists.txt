@@ -9,8 +9,10 @@ set(OMPL_REPLAN_PLANNER_TEST_SOURCES
     test_DRRTstar.cpp
     test_DeferredRemovalNearestNeighbors.cpp
     test_MARS.cpp
-    test_MPRRT.cpp)
+    test_MPRRT.cpp
+    test_TerminationWatch.cpp)
 add_ompl_replan_test(test_planners LABEL unit SOURCES ${OMPL_REPLAN_PLANNER_TEST_SOURCES})
+target_include_directories(test_planners PRIVATE ${PROJECT_SOURCE_DIR})  # the replanners' private headers
 # MPRRT runs threads: its tests also form an executable of their own, labelled "threads", which CI runs under
 # ThreadSanitizer.
 add_ompl_replan_test(test_mprrt LABEL threads SOURCES test_MPRRT.cpp PointScene.cpp)
