@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: BSD-3-Clause
-# Google Benchmark programs (not tests): see docs/benchmarks.md for how to run them.
+# Benchmark programs (not tests; bench_stalls is plain C++): see docs/benchmarks.md for how to run them.
 find_package(benchmark REQUIRED)
 file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
 foreach(src ${bench_sources})

@@ -6,8 +6,9 @@
 
 #include <ompl/base/PlannerTerminationCondition.h>
 
+#include <sys/resource.h>
+
 #include <chrono>
-#include <ctime>
 
 namespace ompl_replan::planners
 {
@@ -22,7 +23,7 @@ public:
 
     explicit TerminationWatch(const ompl::base::PlannerTerminationCondition &outer)
       : outer_(outer), condition_([this] { return evaluate(); }), start_(Clock::now()), last_(start_),
-        startCpu_(threadCpuTime())
+        startUsage_(threadUsage())
     {
     }
     TerminationWatch(const TerminationWatch &) = delete;
@@ -49,18 +50,29 @@ public:
     {
         mark();
         wall_ = std::chrono::duration<double>(last_ - start_).count();
-        cpu_ = threadCpuTime() - startCpu_;
+        const Usage end = threadUsage();
+        usage_ = {end.user - startUsage_.user,
+                  end.system - startUsage_.system,
+                  end.pageFaults - startUsage_.pageFaults,
+                  end.preemptions - startUsage_.preemptions};
     }
 
-    /** From construction to finish(): wall time and the calling thread's CPU time (s). Less CPU than wall time:
-        the thread waited (for a core, a page, a lock). */
+    /** What the calling thread got from construction to finish(): CPU time in user and kernel mode (s), page
+        faults, and the times it was preempted. Less CPU than wall time: it waited (for a core, a disk, a lock). */
+    struct Usage
+    {
+        double user{0.0};
+        double system{0.0};
+        long pageFaults{0};
+        long preemptions{0};
+    };
     double wallTime() const
     {
         return wall_;
     }
-    double cpuTime() const
+    const Usage &usage() const
     {
-        return cpu_;
+        return usage_;
     }
 
     /** Longest stretch (s) without an evaluation, and the phases at its two ends. */
@@ -98,11 +110,12 @@ public:
     };
 
 private:
-    static double threadCpuTime()
+    static Usage threadUsage()
     {
-        timespec t{};
-        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-        return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+        rusage r{};
+        getrusage(RUSAGE_THREAD, &r);
+        const auto seconds = [](const timeval &t) { return static_cast<double>(t.tv_sec) + 1e-6 * t.tv_usec; };
+        return {seconds(r.ru_utime), seconds(r.ru_stime), r.ru_minflt + r.ru_majflt, r.ru_nivcsw};
     }
     bool evaluate()
     {
@@ -127,9 +140,9 @@ private:
     ompl::base::PlannerTerminationCondition condition_;
     Clock::time_point start_;
     Clock::time_point last_;
-    double startCpu_;
+    Usage startUsage_;
     double wall_{0.0};
-    double cpu_{0.0};
+    Usage usage_;
     const char *phase_{"start"};
     const char *lastPhase_{"start"};
     double longest_{0.0};

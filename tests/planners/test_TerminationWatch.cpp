@@ -44,5 +44,5 @@ TEST(TerminationWatch, FindsTheLongestStretchAndItsPhases)
     EXPECT_STREQ(watch.gapBegan(), "outer");
     EXPECT_STREQ(watch.gapEnded(), "outer");
     EXPECT_GE(watch.wallTime(), watch.longestGap());
-    EXPECT_LT(watch.cpuTime(), watch.wallTime()) << "a sleeping thread uses no CPU";
+    EXPECT_LT(watch.usage().user + watch.usage().system, watch.wallTime()) << "a sleeping thread uses no CPU";
 }

@@ -97,6 +97,10 @@ OMPL_CLASS_FORWARD(MARS);
    solve() adds missing alternatives and then improves the route by path switching from the start while its
    termination condition allows.
 
+   Every step of replan() evaluates the termination condition within a few milliseconds. A call that goes more
+   than 5 ms without evaluating it says so (OMPL_WARN): how long, between which of its phases, and how much of
+   the call its thread spent on the CPU (a thread that waited for a core shows less).
+
    @par External documentation
    C. Tonola, M. Faroni, M. Beschi, N. Pedrocchi, "Anytime Informed Multi-Path Replanning Strategy for Complex
    Environments", IEEE Access 11:4105-4116, 2023.
