@@ -63,9 +63,11 @@ constexpr const char *toString(ReplanTrigger t)
 /** \brief What the manager knows when it asks for a new path.
 
     \e path is the current path cut so that its first state is the replanning configuration and its last state
-    is the goal. \e edgeCosts[i] is the cost of the edge from state i to state i+1 as the scene check computed
-    it on the snapshot of revision \e snapshotRevision: its length when free, +infinity when obstructed. The
-    replanner's SpaceInformation checks states against that same snapshot during the call. */
+    is the goal (the replanning configuration is free; when the robot is off the current path, on a transition
+    onto it, it may be the robot's own future state, and the first edge then joins it to the path). \e edgeCosts[i]
+    is the cost of the edge from state i to state i+1 as the scene check computed it on the snapshot of revision
+    \e snapshotRevision: its length when free, +infinity when obstructed. The replanner's SpaceInformation checks
+    states against that same snapshot during the call. */
 struct ReplanRequest
 {
     std::shared_ptr<const ompl::geometric::PathGeometric> path;
