@@ -708,8 +708,8 @@ void ReplanManager::Impl::checkStep(double time)
     PlanPtr plan = std::atomic_load(&active_);
     const auto snapshot = setup_.scene->snapshot();
     // A plan published but not switched to yet may have been timed on an older snapshot: check it on this one and
-    // withdraw it if it is blocked now (a path the robot is about to take is as much its path as the one it follows). If
-    // the execution step took it meanwhile, it is the plan to check below.
+    // withdraw it if it is blocked now (a path the robot is about to take is as much its path as the one it
+    // follows). If the execution step took it meanwhile, it is the plan to check below.
     if (const PlanPtr pending = std::atomic_load(&pending_);
         pending && pending->kind != Plan::Kind::BRAKE && pending->baseVersion == plan->version &&
         pending->version > plan->version && pending->claim.load() == Plan::Claim::OPEN &&
@@ -1022,27 +1022,30 @@ std::optional<PendingReplan> ReplanManager::Impl::replanCompute(double time)
         si->freeState(st);
     };
     append(pending.replanConfiguration);
-    for (std::size_t k = segment; k < path.segmentCount(); ++k)
+    std::size_t k = segment;
+    if (offPath)
     {
-        if (offPath && k == segment)
+        // The edge onto the polyline is no segment the check saw: check it here.
+        const Eigen::VectorXd &next = path.waypoint(k + 1);
+        const double length = (next - pending.replanConfiguration).norm();
+        if (length > trajectory::Path::DUPLICATE_TOLERANCE)
         {
-            // The edge onto the polyline is no segment the check saw: check it here.
-            const double length = (path.waypoint(k + 1) - pending.replanConfiguration).norm();
-            if (length <= trajectory::Path::DUPLICATE_TOLERANCE)
-                continue;
-            append(path.waypoint(k + 1));
-            request.edgeCosts.push_back(
-                checkSpace_.motionValidator->checkMotion(pending.replanConfiguration, path.waypoint(k + 1),
-                                                         *check->snapshot)
-                    ? length
-                    : INF);
-            continue;
+            append(next);
+            const bool free =
+                checkSpace_.motionValidator->checkMotion(pending.replanConfiguration, next, *check->snapshot);
+            request.edgeCosts.push_back(free ? length : INF);
         }
+        ++k;
+    }
+    const std::size_t blockedSegment = polylineBlocked < INF
+                                           ? std::min(path.segmentAt(polylineBlocked), path.segmentCount() - 1)
+                                           : path.segmentCount();  // none
+    for (; k < path.segmentCount(); ++k)
+    {
         if (path.abscissa(k + 1) - along <= trajectory::Path::DUPLICATE_TOLERANCE)
             continue;
         append(path.waypoint(k + 1));
-        const bool blocked = check->edgeCosts[k] == INF ||
-                             (path.abscissa(k) <= polylineBlocked && polylineBlocked <= path.abscissa(k + 1));
+        const bool blocked = check->edgeCosts[k] == INF || k == blockedSegment;
         request.edgeCosts.push_back(blocked ? INF : path.abscissa(k + 1) - std::max(along, path.abscissa(k)));
     }
     if (current->getStateCount() < 2)

@@ -318,6 +318,16 @@ private:
     std::size_t checkEvery_;
     std::size_t tick_{0};
 };
+
+/** A setup on the manual clock around a DETOUR replanner called on every replanning period, made here. */
+manager::ManagerSetup manualDetourSetup(World &world, std::shared_ptr<ScriptedReplanner> &replanner)
+{
+    replanner = std::make_shared<ScriptedReplanner>(world.space.si, Mode::DETOUR);
+    replanner->setTrigger(planners::ReplanTrigger::CONTINUOUS);
+    auto setup = world.setupWith(replanner);
+    setup.settings.clock = manager::ClockMode::MANUAL;
+    return setup;
+}
 }  // namespace
 
 TEST(ManagerFaults, APlanBlockedBeforeItsSwitchIsWithdrawn)
@@ -326,11 +336,8 @@ TEST(ManagerFaults, APlanBlockedBeforeItsSwitchIsWithdrawn)
     // path the robot follows. The scene check must check the plan the robot is about to take, withdraw it, and
     // keep the robot on the free straight path; switching to it would drive the robot at the ball.
     World world;
-    auto replanner = std::make_shared<ScriptedReplanner>(world.space.si, Mode::DETOUR);
-    replanner->setTrigger(planners::ReplanTrigger::CONTINUOUS);
-    auto setup = world.setupWith(replanner);
-    setup.settings.clock = manager::ClockMode::MANUAL;
-    manager::ReplanManager mgr(setup);
+    std::shared_ptr<ScriptedReplanner> replanner;
+    manager::ReplanManager mgr(manualDetourSetup(world, replanner));
     Recorder recorder;
     recorder.attach(mgr);
     mgr.start();
@@ -374,12 +381,9 @@ std::vector<Sample> runTransitionEpisode(World &world, const std::function<void(
                                          std::vector<Eigen::VectorXd> *configurations = nullptr,
                                          std::vector<Eigen::VectorXd> *pathThen = nullptr)
 {
-    auto replanner = std::make_shared<ScriptedReplanner>(world.space.si, Mode::DETOUR);
-    replanner->setTrigger(planners::ReplanTrigger::CONTINUOUS);
+    std::shared_ptr<ScriptedReplanner> replanner;
+    manager::ReplanManager mgr(manualDetourSetup(world, replanner));
     replanner->detourOffset = Eigen::Vector3d(0.0, 0.6, 0.0);
-    auto setup = world.setupWith(replanner);
-    setup.settings.clock = manager::ClockMode::MANUAL;
-    manager::ReplanManager mgr(setup);
     Recorder recorder;
     recorder.attach(mgr);
     mgr.start();

@@ -98,8 +98,9 @@ OMPL_CLASS_FORWARD(MARS);
    termination condition allows.
 
    Every step of replan() evaluates the termination condition within a few milliseconds. A call that goes more
-   than 5 ms without evaluating it says so (OMPL_WARN): how long, between which of its phases, and how much of
-   the call its thread spent on the CPU (a thread that waited for a core shows less).
+   than 5 ms without evaluating it says so (OMPL_WARN): how long, between which of its phases, and what its thread
+   got meanwhile (user and system CPU time, page faults, preemptions: a thread that waited for a core shows less
+   CPU time than wall time).
 
    @par External documentation
    C. Tonola, M. Faroni, M. Beschi, N. Pedrocchi, "Anytime Informed Multi-Path Replanning Strategy for Complex
