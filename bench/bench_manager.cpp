@@ -43,11 +43,10 @@ std::unique_ptr<manager::ReplanManager> makePandaManager(std::shared_ptr<collisi
     for (int i = 0; i < 10; ++i)  // ten spheres around the cell, off the straight path
         scene->addObstacle("sphere_" + std::to_string(i), robot::Shape::sphere(0.05),
                            Eigen::Isometry3d(Eigen::Translation3d(-0.6 + 0.02 * i, 0.6, 0.1 * i)));
-    auto space = collision::makeSpaceInformation(panda(), *scene);
     manager::ManagerSetup setup;
     setup.robot = panda();
     setup.scene = scene;
-    setup.replanner = planners::allocateReplanner("FromScratch", space.si);
+    setup.replanner = "FromScratch";
     setup.start.resize(7);
     setup.start << 0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785;
     setup.goal.resize(7);
@@ -118,11 +117,10 @@ void BM_RealTimeJitter(benchmark::State &state)
     {
         auto model = robot::RobotModel::makePointRobot(3, 0.05, {0.0}, {5.0}, 1.0, 2.0);
         auto scene = std::make_shared<collision::Scene>();
-        auto space = collision::makeSpaceInformation(model, *scene);
         manager::ManagerSetup setup;
         setup.robot = model;
         setup.scene = scene;
-        setup.replanner = planners::allocateReplanner("FromScratch", space.si);
+        setup.replanner = "FromScratch";
         setup.start = Eigen::Vector3d(0.5, 0.5, 0.5);
         setup.goal = Eigen::Vector3d(4.5, 0.5, 0.5);
         setup.settings.executionRate = rate;

@@ -105,7 +105,7 @@ public:
         if (e.type == manager::EventType::REPLAN_STARTED)
             return;
         if (e.type == manager::EventType::REPLAN_FINISHED)
-            std::printf("%7.3f s  replan finished: %s in %.1f ms\n", e.time, planners::toString(e.status),
+            std::printf("%7.3f s  replan finished: %s in %.1f ms\n", e.time, planners::toString(e.status.value_or(planners::ReplanStatus::FAILED)),
                         1e3 * e.value);
         else
             std::printf("%7.3f s  %s\n", e.time, manager::toString(e.type));

@@ -3,6 +3,7 @@
 // ompl_replan_benchmark: runs replanning episodes from scenario files and writes results.json, results.csv, an OMPL
 // benchmark log and a summary table. See --help and docs/benchmarks.md.
 #include <ompl_replan/Exception.h>
+#include <ompl_replan/planners/PlannerParameters.h>
 #include <ompl_replan/planners/ReplannerRegistry.h>
 #include <ompl_replan/tools/EpisodeRecorder.h>
 #include <ompl_replan/tools/Scenario.h>
@@ -635,7 +636,7 @@ void validateReplanners(const tools::Scenario &scenario, const std::vector<tools
             for (const auto &entry : entries)
             {
                 auto replanner = planners::allocateReplanner(entry.name, space.si);
-                tools::applyPlannerParameters(*replanner, entry.parameters);
+                planners::applyPlannerParameters(*replanner, entry.parameters);
             }
         }
         catch (const std::exception &e)

@@ -3,6 +3,7 @@
 list(APPEND OMPL_REPLAN_SOURCES
     planners/Replanner.cpp
     planners/ReplannerRegistry.cpp
+    planners/PlannerParameters.cpp
     planners/FromScratch.cpp
     planners/DRRT.cpp
     planners/AnytimeDRRT.cpp

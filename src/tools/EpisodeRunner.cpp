@@ -3,48 +3,12 @@
 #include "ompl_replan/tools/EpisodeRunner.h"
 
 #include "ompl_replan/Exception.h"
-#include "ompl_replan/planners/ReplannerRegistry.h"
 
 #include <algorithm>
 #include <cmath>
 
 namespace ompl_replan::tools
 {
-void applyPlannerParameters(ompl::base::Planner &planner, const std::map<std::string, std::string> &parameters)
-{
-    auto &params = planner.params();
-    for (const auto &[name, value] : parameters)
-    {
-        if (!params.hasParam(name))
-        {
-            std::vector<std::string> names;
-            params.getParamNames(names);
-            std::string known;
-            for (const auto &n : names)
-                known += (known.empty() ? "" : ", ") + n;
-            throw Exception("planner " + planner.getName() + " has no parameter '" + name + "'; its parameters: " +
-                            (known.empty() ? "none" : known));
-        }
-        bool accepted = false;
-        std::string why;
-        try
-        {
-            accepted = params.setParam(name, value);
-        }
-        catch (const Exception &)
-        {
-            throw;  // already names what is wrong (an unknown inner planner, ...)
-        }
-        catch (const std::exception &e)
-        {
-            why = std::string(": ") + e.what();  // OMPL's string conversions throw std::runtime_error
-        }
-        if (!accepted)
-            throw Exception("planner " + planner.getName() + " rejected the value '" + value + "' of parameter '" +
-                            name + "'" + why);
-    }
-}
-
 namespace
 {
 void fillMetrics(EpisodeMetrics &m, const manager::ManagerStatistics &stats)
@@ -98,16 +62,13 @@ EpisodeMetrics runEpisode(const EpisodeConfig &config, const std::vector<Episode
     worldOptions.keepFree = {config.start, config.goal};
     SimulatedWorld world(config.robot, config.staticObstacles, config.dynamicObstacles, worldOptions);
 
-    const auto space = collision::makeSpaceInformation(config.robot, *world.getPerceivedScene(), config.spaceOptions);
-    planners::ReplannerPtr replanner = planners::allocateReplanner(config.replanner, space.si);
-    applyPlannerParameters(*replanner, config.replannerParameters);
-
     EpisodeMonitor monitor(config.robot, world.getTrueScene(), config.monitor);
 
     manager::ManagerSetup setup;
     setup.robot = config.robot;
     setup.scene = world.getPerceivedScene();
-    setup.replanner = replanner;
+    setup.space = config.spaceOptions;
+    setup.replanner = manager::ReplannerFactory(config.replanner, config.replannerParameters);
     setup.start = config.start;
     setup.goal = config.goal;
     setup.settings = config.settings;

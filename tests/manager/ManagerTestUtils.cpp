@@ -54,7 +54,7 @@ World::World(double length)
     space = collision::makeSpaceInformation(model, *scene);
 }
 
-manager::ManagerSetup World::setupWith(planners::ReplannerPtr replanner)
+manager::ManagerSetup World::setupWith(manager::ReplannerFactory replanner)
 {
     manager::ManagerSetup setup;
     setup.robot = model;
@@ -71,7 +71,8 @@ manager::ManagerSetup World::setupWith(planners::ReplannerPtr replanner)
 
 manager::ManagerSetup World::fromScratchSetup(std::size_t workBudget)
 {
-    auto setup = setupWith(std::make_shared<planners::FromScratch>(space.si, "RRTConnect"));
+    auto setup = setupWith(
+        [](const ompl::base::SpaceInformationPtr &si) { return std::make_shared<planners::FromScratch>(si, "RRTConnect"); });
     setup.settings.workBudget = workBudget;
     return setup;
 }
@@ -108,8 +109,10 @@ Eigen::VectorXd pointAlong(const std::vector<Eigen::VectorXd> &path, double frac
     return path.back();
 }
 
-ScriptedReplanner::ScriptedReplanner(const ob::SpaceInformationPtr &si, Mode m) : Replanner(si, "Scripted"), mode(m)
+ScriptedReplanner::ScriptedReplanner(const ob::SpaceInformationPtr &si, Mode m, planners::ReplanTrigger trigger)
+  : Replanner(si, "Scripted"), mode(m)
 {
+    setTrigger(trigger);
 }
 
 ob::PlannerStatus ScriptedReplanner::solve(const ob::PlannerTerminationCondition &)

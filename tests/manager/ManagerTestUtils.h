@@ -60,11 +60,22 @@ struct World
     Eigen::VectorXd start, goal;
 
     explicit World(double length = 3.0);
-    /** A setup with FromScratch (RRTConnect) on a fresh SpaceInformation, simulated clock, WORK budget. */
+    /** A setup with FromScratch (RRTConnect), simulated clock, WORK budget. */
     manager::ManagerSetup fromScratchSetup(std::size_t workBudget = 5000);
-    /** A setup around \e replanner (built on space.si). */
-    manager::ManagerSetup setupWith(planners::ReplannerPtr replanner);
+    /** A setup around the replanner \e replanner makes (on the manager's planning space). */
+    manager::ManagerSetup setupWith(manager::ReplannerFactory replanner);
 };
+
+/** A factory that makes an \e R on the manager's space from (si, args...) and keeps it in \e out, for the test to
+    read once the manager is made. */
+template <typename R, typename... Args>
+manager::ReplannerFactory keepIn(std::shared_ptr<R> &out, Args... args)
+{
+    return [&out, args...](const ompl::base::SpaceInformationPtr &si) {
+        out = std::make_shared<R>(si, args...);
+        return out;
+    };
+}
 
 /** Samples in [from, to) in collision with \e snapshot (by the robot model, with an FCL checker). */
 std::vector<double> collidingTimes(const World &world, const std::vector<Sample> &samples,
@@ -97,7 +108,8 @@ public:
             goal. */
         DETOUR
     };
-    ScriptedReplanner(const ompl::base::SpaceInformationPtr &si, Mode mode);
+    ScriptedReplanner(const ompl::base::SpaceInformationPtr &si, Mode mode,
+                      planners::ReplanTrigger trigger = planners::ReplanTrigger::ON_OBSTRUCTION);
 
     ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition &ptc) override;
     planners::ReplanResult replan(const planners::ReplanRequest &request,

@@ -144,7 +144,7 @@ Digest seededEpisode()
         ++d.events;
         h.add(static_cast<double>(e.type));
         h.add(e.time);
-        h.add(static_cast<double>(e.status));
+        h.add(e.status ? static_cast<double>(*e.status) : -1.0);
         h.add(static_cast<double>(e.revision));
         h.add(static_cast<double>(e.pathVersion));
         if (e.type != EventType::REPLANNER_FAULT)

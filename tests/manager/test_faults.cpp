@@ -30,9 +30,7 @@ double secondsSince(std::chrono::steady_clock::time_point t0)
 /** A real-time manager whose replanner loops in replan() until its (1.9 s) budget ends. */
 std::unique_ptr<manager::ReplanManager> longReplanManager(World &world, std::shared_ptr<ScriptedReplanner> &replanner)
 {
-    replanner = std::make_shared<ScriptedReplanner>(world.space.si, Mode::LOOP_UNTIL_PTC);
-    replanner->setTrigger(planners::ReplanTrigger::CONTINUOUS);
-    auto setup = world.setupWith(replanner);
+    auto setup = world.setupWith(keepIn(replanner, Mode::LOOP_UNTIL_PTC, planners::ReplanTrigger::CONTINUOUS));
     setup.settings.clock = manager::ClockMode::REAL_TIME;
     setup.settings.budget = manager::BudgetMode::MEASURED;
     setup.settings.replanPeriod = 2.0;
@@ -93,9 +91,8 @@ TEST(ManagerStop, DestructorStopsDuringLongReplan)
 TEST(ManagerStop, DestructorStopsARunningSimulatedEpisode)
 {
     World world;
-    auto replanner = std::make_shared<ScriptedReplanner>(world.space.si, Mode::LOOP_UNTIL_PTC);
-    replanner->setTrigger(planners::ReplanTrigger::CONTINUOUS);
-    auto setup = world.setupWith(replanner);
+    std::shared_ptr<ScriptedReplanner> replanner;
+    auto setup = world.setupWith(keepIn(replanner, Mode::LOOP_UNTIL_PTC, planners::ReplanTrigger::CONTINUOUS));
     setup.settings.timeLimit = 1e9;
     auto mgr = std::make_unique<manager::ReplanManager>(setup);
     mgr->setSpeedScaling(0.0);  // never reaches the goal: runs until stopped
@@ -111,9 +108,8 @@ TEST(ManagerStatistics, ReplanCpuTimeIsTheCallingThreads)
     // A replanner that sleeps through its 50 ms budgets: each call lasts the budget, on almost no CPU. The
     // statistics keep both, call by call, so that a long call can be told from a thread that waited for a core.
     World world;
-    auto replanner = std::make_shared<ScriptedReplanner>(world.space.si, Mode::SLEEP_UNTIL_PTC);
-    replanner->setTrigger(planners::ReplanTrigger::CONTINUOUS);
-    auto setup = world.setupWith(replanner);
+    std::shared_ptr<ScriptedReplanner> replanner;
+    auto setup = world.setupWith(keepIn(replanner, Mode::SLEEP_UNTIL_PTC, planners::ReplanTrigger::CONTINUOUS));
     setup.settings.budget = manager::BudgetMode::MEASURED;
     setup.settings.replanBudget = 0.05;
     manager::ReplanManager mgr(setup);
@@ -142,8 +138,8 @@ struct FaultEpisode
 /** A ball appears on the straight path at t = 0.5 and goes at t = 3; the replanner misbehaves meanwhile. */
 FaultEpisode runFaultEpisode(World &world, Mode mode, Recorder &recorder)
 {
-    auto replanner = std::make_shared<ScriptedReplanner>(world.space.si, mode);
-    auto setup = world.setupWith(replanner);
+    std::shared_ptr<ScriptedReplanner> replanner;
+    auto setup = world.setupWith(keepIn(replanner, mode));
     manager::ReplanManager mgr(setup);
     recorder.attach(mgr);
     FaultEpisode episode;
@@ -221,9 +217,8 @@ TEST(ManagerFaults, PathThroughObstacleIsRejected)
 TEST(ManagerFaults, ThrowingReplannerInRealTimeKeepsRunning)
 {
     World world;
-    auto replanner = std::make_shared<ScriptedReplanner>(world.space.si, Mode::THROW);
-    replanner->setTrigger(planners::ReplanTrigger::CONTINUOUS);
-    auto setup = world.setupWith(replanner);
+    std::shared_ptr<ScriptedReplanner> replanner;
+    auto setup = world.setupWith(keepIn(replanner, Mode::THROW, planners::ReplanTrigger::CONTINUOUS));
     setup.settings.clock = manager::ClockMode::REAL_TIME;
     setup.settings.budget = manager::BudgetMode::MEASURED;
     setup.settings.timeLimit = 30.0;
@@ -244,8 +239,8 @@ TEST(ManagerFaults, NoReplanWhileTheGoalIsInCollision)
     // planners would wait out their budget for a valid goal sample); the robot keeps out of it, and goes on to the
     // goal once it leaves.
     World world;
-    auto replanner = std::make_shared<ScriptedReplanner>(world.space.si, Mode::STRAIGHT);
-    manager::ReplanManager mgr(world.setupWith(replanner));
+    std::shared_ptr<ScriptedReplanner> replanner;
+    manager::ReplanManager mgr(world.setupWith(keepIn(replanner, Mode::STRAIGHT)));
     Recorder recorder;
     recorder.attach(mgr);
     std::size_t callsWhenCovered = 0, callsWhenUncovered = 0;
@@ -322,9 +317,7 @@ private:
 /** A setup on the manual clock around a DETOUR replanner called on every replanning period, made here. */
 manager::ManagerSetup manualDetourSetup(World &world, std::shared_ptr<ScriptedReplanner> &replanner)
 {
-    replanner = std::make_shared<ScriptedReplanner>(world.space.si, Mode::DETOUR);
-    replanner->setTrigger(planners::ReplanTrigger::CONTINUOUS);
-    auto setup = world.setupWith(replanner);
+    auto setup = world.setupWith(keepIn(replanner, Mode::DETOUR, planners::ReplanTrigger::CONTINUOUS));
     setup.settings.clock = manager::ClockMode::MANUAL;
     return setup;
 }

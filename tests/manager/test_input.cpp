@@ -99,16 +99,48 @@ TEST(ManagerInput, MissingPartsThrow)
     using S = manager::ManagerSetup;
     expectRejected(world, [](S &s) { s.robot = nullptr; }, "no robot");
     expectRejected(world, [](S &s) { s.scene = nullptr; }, "no scene");
-    expectRejected(world, [](S &s) { s.replanner = nullptr; }, "no replanner");
+    expectRejected(world, [](S &s) { s.replanner = {}; }, "no replanner");
 }
 
-TEST(ManagerInput, ReplannerOfAnotherDimensionThrows)
+TEST(ManagerInput, ReplannerFactoryErrorsNameTheCause)
 {
+    // The manager builds the one planning space and makes the replanner on it: a factory that ignores that space
+    // (here: a replanner for another robot), returns nothing, or names no registered replanner is refused by name.
     World world;
     auto other = robot::RobotModel::makePointRobot(2, RADIUS, {LO}, {HI}, VMAX, AMAX);
     auto space = collision::makeSpaceInformation(other, *world.scene);
-    auto setup = world.setupWith(std::make_shared<ScriptedReplanner>(space.si, ScriptedReplanner::Mode::THROW));
-    EXPECT_THROW(manager::ReplanManager{setup}, ompl_replan::Exception);
+    const auto expectMessage = [&world](manager::ReplannerFactory factory, const std::string &part) {
+        auto setup = world.fromScratchSetup();
+        setup.replanner = std::move(factory);
+        try
+        {
+            manager::ReplanManager mgr(setup);
+            ADD_FAILURE() << "accepted; expected an error naming " << part;
+        }
+        catch (const ompl_replan::Exception &e)
+        {
+            EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+        }
+    };
+    expectMessage([&space](const ompl::base::SpaceInformationPtr &) {
+        return std::make_shared<ScriptedReplanner>(space.si, ScriptedReplanner::Mode::THROW);
+    }, "plans on another SpaceInformation");
+    expectMessage([](const ompl::base::SpaceInformationPtr &) { return planners::ReplannerPtr(); },
+                  "returned no replanner");
+    expectMessage("NoSuchReplanner", "NoSuchReplanner");
+    expectMessage(manager::ReplannerFactory("FromScratch", {{"no_such_parameter", "1"}}), "no_such_parameter");
+}
+
+TEST(ManagerInput, ReplannerByRegistryNameWithParameters)
+{
+    World world;
+    auto setup = world.fromScratchSetup();
+    setup.replanner = manager::ReplannerFactory("FromScratch", {{"planner", "RRT"}});
+    manager::ReplanManager mgr(setup);
+    const auto replanner = mgr.getReplanner();
+    ASSERT_TRUE(replanner);
+    EXPECT_EQ(replanner->getSpaceInformation(), mgr.getSpaceInformation().si);
+    EXPECT_EQ(replanner->params().getParam("planner")->getValue(), "RRT");
 }
 
 TEST(ManagerInput, StartTwiceThrows)

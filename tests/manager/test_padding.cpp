@@ -80,8 +80,8 @@ public:
 std::vector<Seen> runPast(World &world, double gap, double padding)
 {
     world.scene->addObstacle("ball", robot::Shape::sphere(BALL_RADIUS), at(2.0, 2.0 + RADIUS + BALL_RADIUS + gap, 2.0));
-    auto spy = std::make_shared<SnapshotSpy>(world.space.si);
-    auto setup = world.setupWith(spy);
+    std::shared_ptr<SnapshotSpy> spy;
+    auto setup = world.setupWith(keepIn(spy));
     setup.settings.planningPadding = padding;
     manager::ReplanManager mgr(setup);
     mgr.start();

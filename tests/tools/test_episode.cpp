@@ -5,6 +5,7 @@
 // replanner parameters; the percentile helpers; the replay's collision onsets.
 #include <ompl_replan/Exception.h>
 #include <ompl_replan/planners/FromScratch.h>
+#include <ompl_replan/planners/PlannerParameters.h>
 #include <ompl_replan/tools/EpisodeRecorder.h>
 #include <ompl_replan/tools/EpisodeRunner.h>
 
@@ -297,7 +298,7 @@ TEST(Episode, PlannerParametersAreApplied)
     const auto si = collision::makeSpaceInformation(config.robot, nullptr).si;
     planners::FromScratch planner(si);
     ASSERT_TRUE(planner.getSimplify());
-    tools::applyPlannerParameters(planner, {{"simplify", "0"}, {"planner", "RRT"}});
+    planners::applyPlannerParameters(planner, {{"simplify", "0"}, {"planner", "RRT"}});
     EXPECT_FALSE(planner.getSimplify());
     EXPECT_EQ(planner.getInnerPlannerName(), "RRT");
 }

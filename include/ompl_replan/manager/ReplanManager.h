@@ -5,6 +5,7 @@
 
 #include "ompl_replan/manager/Events.h"
 #include "ompl_replan/manager/ManagerSettings.h"
+#include "ompl_replan/manager/ManagerSetup.h"
 #include "ompl_replan/planners/Replanner.h"
 #include "ompl_replan/robot/RobotModel.h"
 
@@ -14,29 +15,8 @@
 #include <memory>
 #include <vector>
 
-namespace ompl_replan::collision
-{
-class Scene;
-}
-
 namespace ompl_replan::manager
 {
-/** \brief What a ReplanManager runs: a robot, the scene it perceives, a replanner, a query and its settings. */
-struct ManagerSetup
-{
-    robot::RobotModelConstPtr robot;
-    /** The perceived scene: the manager checks the path against its snapshots. */
-    std::shared_ptr<collision::Scene> scene;
-    /** The replanner, on a SpaceInformation made by collision::makeSpaceInformation() for \e robot (the manager
-        switches that checker to the snapshot each replan() call cites). */
-    planners::ReplannerPtr replanner;
-    Eigen::VectorXd start;
-    Eigen::VectorXd goal;
-    ManagerSettings settings;
-    /** Time for the first solve() (s of wall time; with BudgetMode::WORK, 10 x workBudget checks of work). */
-    double initialPlanningTime{5.0};
-};
-
 /** \brief One command to the robot controller. */
 struct Command
 {
@@ -117,7 +97,8 @@ struct ManagerStatistics
     the robot's position and publishes per-edge validity tagged with the path version and snapshot revision (and
     prepares a braking trajectory when the robot must stop before an obstruction, or a resume when it clears);
     replanStep() calls the replanner from the configuration the robot will reach after the look-ahead, checks
-    what it returns, joins it to the robot's trajectory and re-times it from the robot's state there.
+    what it returns, joins it to the robot's trajectory and re-times it from the robot's state there. Each step is
+    a part of its own (src/manager/, docs/architecture.md); this class assembles them.
 
     Every trajectory switch is spliced at a future instant of the current trajectory, computed off the execution
     step: the new trajectory starts from the current one's state at that instant, so the motion is continuous in
@@ -129,8 +110,9 @@ struct ManagerStatistics
 class ReplanManager
 {
 public:
-    /** \brief Validates everything (settings, dimensions, bounds, start and goal free on the current snapshot)
-        and throws ompl_replan::Exception naming what is wrong. */
+    /** \brief Validates everything (settings, dimensions, bounds, start and goal free on the current snapshot),
+        builds the planning space and makes the replanner on it; throws ompl_replan::Exception naming what is
+        wrong. */
     explicit ReplanManager(ManagerSetup setup);
     ~ReplanManager();
     ReplanManager(const ReplanManager &) = delete;
@@ -166,6 +148,11 @@ public:
     /** \brief The first path found by start(). */
     std::vector<Eigen::VectorXd> getInitialPath() const;
     const ManagerSettings &getSettings() const;
+    /** \brief The replanner (made by ManagerSetup::replanner), e.g. to read its PlannerData after a run. */
+    planners::ReplannerPtr getReplanner() const;
+    /** \brief The planning space the replanner plans on. Its checker's snapshot is switched before every replan()
+        call; check states on explicit snapshots (FCLStateValidityChecker::isValid(q, snapshot)). */
+    const collision::CollisionSpaceInformation &getSpaceInformation() const;
 
     /** \brief The steps, for tests and custom schedules. Each must be called from one thread at a time. */
     void executionStep(double time, double dt);

@@ -102,9 +102,6 @@ public:
     initialPathFound == false instead. */
 EpisodeMetrics runEpisode(const EpisodeConfig &config, const std::vector<EpisodeObserver *> &observers = {});
 
-/** \brief Applies \e parameters to \e planner with params().setParam(); throws ompl_replan::Exception naming the
-    planner, the parameter and the known names for an unknown parameter, or for a value the planner rejects. */
-void applyPlannerParameters(ompl::base::Planner &planner, const std::map<std::string, std::string> &parameters);
 }  // namespace ompl_replan::tools
 
 #endif

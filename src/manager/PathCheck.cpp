@@ -1,0 +1,171 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Author: the ompl_replan developers
+#include "PathCheck.h"
+
+#include <ompl/util/Console.h>
+
+#include <algorithm>
+
+namespace ompl_replan::manager::detail
+{
+PathCheck::PathCheck(const ManagerSettings &settings, const Validation &validation, PlanExchange &plans,
+                     Reporter &reporter)
+  : settings_(settings), validation_(validation), plans_(plans), reporter_(reporter)
+{
+}
+
+void PathCheck::step(double time, const collision::Scene &scene, const RobotStateChannel &robotState)
+{
+    PlanPtr plan = plans_.active();
+    const auto snapshot = scene.snapshot();
+    plan = withdrawBlockedPending(time, plan, *snapshot);
+    const ExecutionState state = robotState.copy();
+
+    const std::shared_ptr<CheckResult> result = inspect(*plan, snapshot, state);
+    std::atomic_store(&latest_, CheckResultPtr(result));
+    if (result->blocked() && !wasBlocked_)
+        reporter_.emit({EventType::OBSTRUCTION, time, result->blockedAbscissa, result->revision, plan->pathVersion});
+    if (!result->blocked() && wasBlocked_)
+        reporter_.emit({EventType::PATH_CLEARED, time, 0.0, result->revision, plan->pathVersion});
+    wasBlocked_ = result->blocked();
+    actOn(time, plan, *result, state);
+}
+
+PlanPtr PathCheck::withdrawBlockedPending(double time, PlanPtr plan, const collision::SceneSnapshot &snapshot)
+{
+    // A plan published but not switched to yet may have been timed on an older snapshot: check it on this one and
+    // withdraw it if it is blocked now (a path the robot is about to take is as much its path as the one it
+    // follows). If the execution step took it meanwhile, it is the plan to check.
+    const PlanPtr pending = plans_.pending();
+    if (!pending || pending->kind == Plan::Kind::BRAKE || !pending->follows(*plan) || !pending->open() ||
+        pending->checkedRevision == snapshot.getRevision() ||
+        validation_.firstCollision(*pending->trajectory, 0.0, snapshot) == INF)
+        return plan;
+    Plan::Claim seen;
+    if (plans_.withdraw(pending, seen))
+    {
+        OMPL_DEBUG("ReplanManager: withdrew plan %llu: it collides on snapshot %llu",
+                   static_cast<unsigned long long>(pending->version),
+                   static_cast<unsigned long long>(snapshot.getRevision()));
+        reporter_.emit({EventType::SWITCH_MISSED, time, 0.0, snapshot.getRevision(), pending->pathVersion});
+    }
+    else if (seen == Plan::Claim::SWITCHED)
+        return pending;
+    return plan;
+}
+
+std::shared_ptr<CheckResult> PathCheck::inspect(const Plan &plan, const collision::SceneSnapshotPtr &snapshot,
+                                                const ExecutionState &state)
+{
+    const trajectory::Path &path = *plan.path;
+    auto result = std::make_shared<CheckResult>();
+    result->pathVersion = plan.pathVersion;
+    result->revision = snapshot->getRevision();
+    result->snapshot = snapshot;
+    result->path = plan.path;
+    result->robot = checkedPathVersion_ == plan.pathVersion ? path.projectFrom(state.q, lastProjection_)
+                                                            : path.project(state.q);
+    checkedPathVersion_ = plan.pathVersion;
+    lastProjection_ = result->robot;
+
+    result->edgeCosts.resize(path.segmentCount());
+    for (std::size_t k = 0; k < path.segmentCount(); ++k)
+        result->edgeCosts[k] = path.abscissa(k + 1) - path.abscissa(k);
+    Eigen::VectorXd from = path.pointAt(result->robot.abscissa);
+    if (!validation_.isValid(state.q, *snapshot) || !validation_.isValid(from, *snapshot))
+        result->blockedAbscissa = result->robot.abscissa;
+    // While following a trajectory, check exactly the states it will command (its corner blends and its initial
+    // transition leave the polyline); the edge holding the first colliding one is the obstructed edge. While
+    // braking, check the rest of the polyline, which is what a resume would follow.
+    const bool braking = plan.kind == Plan::Kind::BRAKE;
+    if (!braking && !result->blocked())
+    {
+        const double local = state.tau - plan.switchTime;
+        const double t = validation_.firstCollision(*plan.trajectory, std::max(0.0, local), *snapshot);
+        if (t < INF)
+        {
+            result->blockedAbscissa = std::max(result->robot.abscissa, plan.trajectory->pathAbscissa(t));
+            result->edgeCosts[std::min(path.segmentAt(result->blockedAbscissa), path.segmentCount() - 1)] = INF;
+        }
+    }
+    for (std::size_t k = result->robot.segment; braking && k < path.segmentCount(); ++k)
+    {
+        const double s0 = k == result->robot.segment ? result->robot.abscissa : path.abscissa(k);
+        double lastValid = 1.0;
+        if (k != result->robot.segment)
+            from = path.waypoint(k);
+        if (!validation_.checkMotion(from, path.waypoint(k + 1), *snapshot, &lastValid))
+        {
+            result->edgeCosts[k] = INF;
+            if (!result->blocked())
+                result->blockedAbscissa = s0 + lastValid * (path.abscissa(k + 1) - s0);
+        }
+    }
+    if (result->blocked() && result->robot.segment < result->edgeCosts.size())
+        result->edgeCosts[std::min(path.segmentAt(result->blockedAbscissa), path.segmentCount() - 1)] = INF;
+    return result;
+}
+
+bool PathCheck::mustBrake(const Plan &plan, const CheckResult &check, double tauSwitch, double scaling) const
+{
+    const double limit = check.blockedAbscissa - settings_.stopMargin;
+    const double latestLocal = tauSwitch + scaling / settings_.checkRate - plan.switchTime;
+    if (plan.trajectory->stoppingAbscissa(latestLocal) >= limit)
+        return true;
+    // Abscissae alone can mislead: a transition onto a new path (from a robot moving elsewhere) runs off the path,
+    // where the abscissa it is given is only interpolated. So the states that braking later would command are
+    // checked too.
+    return validation_.firstCollision(*plan.trajectory->stoppingTrajectory(latestLocal), 0.0, *check.snapshot) < INF;
+}
+
+void PathCheck::actOn(double time, const PlanPtr &plan, const CheckResult &check, const ExecutionState &state)
+{
+    // Braking is prepared here, spliced in by the execution step a little ahead of the robot.
+    const double tauSwitch = state.tau + switchLead(settings_) * state.scaling;
+    const PlanPtr pending = plans_.pending();
+    const bool pendingFromActive = pending && pending->follows(*plan);
+    if (check.blocked())
+    {
+        // A braking plan already decelerates as hard as the limits allow: braking again from it changes nothing.
+        if (plan->kind != Plan::Kind::BRAKE && !(pendingFromActive && pending->kind == Plan::Kind::BRAKE) &&
+            mustBrake(*plan, check, tauSwitch, state.scaling))
+            brake(time, plan, check, tauSwitch);
+    }
+    else if (plan->kind == Plan::Kind::BRAKE && !pendingFromActive)
+        resume(plan, check, tauSwitch);
+}
+
+void PathCheck::brake(double time, const PlanPtr &plan, const CheckResult &check, double tauSwitch)
+{
+    auto brake = std::make_shared<Plan>();
+    brake->version = plans_.nextPlanVersion();
+    brake->pathVersion = plan->pathVersion;
+    brake->baseVersion = plan->version;
+    brake->kind = Plan::Kind::BRAKE;
+    brake->switchTime = tauSwitch;
+    brake->trajectory = plan->trajectory->stoppingTrajectory(tauSwitch - plan->switchTime);
+    brake->path = plan->path;
+    plans_.publish(brake);
+    reporter_.emit({EventType::STOPPING, time, check.blockedAbscissa, check.revision, plan->pathVersion});
+}
+
+void PathCheck::resume(const PlanPtr &plan, const CheckResult &check, double tauSwitch)
+{
+    // The path is free again: resume on it from the braking trajectory's state.
+    const trajectory::JointState resumeFrom = plan->trajectory->stateAt(tauSwitch - plan->switchTime);
+    const trajectory::Path &path = *plan->path;
+    auto resume = std::make_shared<Plan>();
+    resume->version = plans_.nextPlanVersion();
+    resume->pathVersion = plan->pathVersion;
+    resume->baseVersion = plan->version;
+    resume->kind = Plan::Kind::RESUME;
+    resume->switchTime = tauSwitch;
+    const trajectory::Path rest =
+        path.startFrom(resumeFrom.position, path.projectFrom(resumeFrom.position, check.robot));
+    resume->trajectory = validation_.retime(rest, resumeFrom, *check.snapshot);
+    resume->checkedRevision = check.revision;
+    resume->path = plan->path;
+    if (resume->trajectory)
+        plans_.publish(resume);
+}
+}  // namespace ompl_replan::manager::detail

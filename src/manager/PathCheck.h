@@ -1,0 +1,70 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Author: the ompl_replan developers
+#ifndef OMPL_REPLAN_MANAGER_PATH_CHECK_
+#define OMPL_REPLAN_MANAGER_PATH_CHECK_
+
+#include "PlanExchange.h"
+#include "Reporter.h"
+#include "SharedBlock.h"
+#include "Validation.h"
+
+#include "ompl_replan/collision/Scene.h"
+#include "ompl_replan/manager/ManagerSettings.h"
+
+namespace ompl_replan::manager::detail
+{
+/** The scene check (100 Hz): the rest of the path the robot follows, against the latest snapshot. It withdraws a
+    pending plan that a newer snapshot blocks, publishes what it found (projection, per-edge costs, first blocked
+    abscissa) for the replan step, and decides when the robot must brake and when it may resume. */
+class PathCheck
+{
+public:
+    PathCheck(const ManagerSettings &settings, const Validation &validation, PlanExchange &plans, Reporter &reporter);
+
+    /** One check of the active plan (or of the pending one, if the robot switches to it meanwhile) on the latest
+        snapshot of \e scene, the robot where \e robotState says. */
+    void step(double time, const collision::Scene &scene, const RobotStateChannel &robotState);
+
+    /** The last check result (any thread), null before the first check. */
+    CheckResultPtr latest() const
+    {
+        return std::atomic_load(&latest_);
+    }
+
+    /** What \e plan's path looks like on \e snapshot with the robot in \e state (no side effect but the
+        projection hint, kept per path version). */
+    std::shared_ptr<CheckResult> inspect(const Plan &plan, const collision::SceneSnapshotPtr &snapshot,
+                                         const ExecutionState &state);
+    /** Whether the robot on \e plan must brake now for the obstruction in \e check: braking one check period after
+        the switch instant \e tauSwitch would not stop before it, or the states that braking would command collide. */
+    bool mustBrake(const Plan &plan, const CheckResult &check, double tauSwitch, double scaling) const;
+
+    /** How far ahead of the robot (τ) a plan made now is spliced in. */
+    static double switchLead(const ManagerSettings &settings)
+    {
+        return std::max(0.01, 3.0 / settings.executionRate);
+    }
+
+private:
+    /** Withdraws the pending plan when \e snapshot, newer than the one it was timed on, blocks it; returns the plan
+        to check (the pending one if the execution step switched to it meanwhile). */
+    PlanPtr withdrawBlockedPending(double time, PlanPtr plan, const collision::SceneSnapshot &snapshot);
+    /** Brakes or resumes as \e check requires. */
+    void actOn(double time, const PlanPtr &plan, const CheckResult &check, const ExecutionState &state);
+    void brake(double time, const PlanPtr &plan, const CheckResult &check, double tauSwitch);
+    void resume(const PlanPtr &plan, const CheckResult &check, double tauSwitch);
+
+    const ManagerSettings &settings_;
+    const Validation &validation_;
+    PlanExchange &plans_;
+    Reporter &reporter_;
+
+    CheckResultPtr latest_;  // std::atomic_load / std::atomic_store
+    // The step's own data.
+    std::uint64_t checkedPathVersion_{0};
+    trajectory::Projection lastProjection_;
+    bool wasBlocked_{false};
+};
+}  // namespace ompl_replan::manager::detail
+
+#endif

@@ -1,0 +1,290 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Author: the ompl_replan developers
+#include "ReplanStep.h"
+
+#include "PathCheck.h"
+
+#include <ompl/util/Console.h>
+
+#include <algorithm>
+#include <ctime>  // clock_gettime (POSIX)
+
+namespace ob = ompl::base;
+
+namespace ompl_replan::manager::detail
+{
+namespace
+{
+/** CPU time of the calling thread (s). */
+double threadCpuTime()
+{
+    timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+}  // namespace
+
+ReplanStep::ReplanStep(const ManagerSettings &settings, const Validation &validation, planners::Replanner &replanner,
+                       PlanExchange &plans, const RobotStateChannel &robotState, Reporter &reporter, RunControl &run)
+  : settings_(settings)
+  , validation_(validation)
+  , replanner_(replanner)
+  , plans_(plans)
+  , robotState_(robotState)
+  , reporter_(reporter)
+  , run_(run)
+{
+}
+
+double ReplanStep::replanAbscissa(const CheckResult &check, const Plan &plan, double tauAhead,
+                                  double &polylineBlocked) const
+{
+    const trajectory::Path &path = *check.path;
+    // Latency compensation: replan from where the robot will be after the look-ahead, on the checked path, never
+    // behind the robot and never at or past the obstruction.
+    double s = plan.trajectory->pathAbscissa(tauAhead - plan.switchTime);
+    // And no nearer than where the robot would stop braking from there: the new path may turn sharply at the
+    // replanning configuration, and a robot that cannot slow down for the corner in time could not follow it.
+    s = std::max(s, plan.trajectory->stoppingAbscissa(tauAhead - plan.switchTime));
+    s = std::clamp(s, check.robot.abscissa, path.length());
+    if (check.blocked())
+        s = std::min(s, std::max(check.robot.abscissa, check.blockedAbscissa - settings_.stopMargin));
+    // The check follows the commanded states, which a transition onto a new path takes off the polyline (their
+    // abscissae only interpolated): the polyline up to s may be blocked where the trajectory is not, or before
+    // the abscissa the check found blocked. Replanning from a configuration in collision cannot succeed.
+    polylineBlocked = validation_.firstBlockedOnPath(path, check.robot.abscissa, s, *check.snapshot);
+    if (polylineBlocked < INF)
+        s = std::max(check.robot.abscissa, polylineBlocked - settings_.stopMargin);
+    return s;
+}
+
+std::optional<PreparedReplan> ReplanStep::prepare(const CheckResultPtr &check, const Plan &plan) const
+{
+    if (!check || check->pathVersion != plan.pathVersion)
+        return std::nullopt;  // the replanner reads only what was checked on the current path
+    if (replanner_.getTrigger() == planners::ReplanTrigger::ON_OBSTRUCTION && !check->blocked())
+        return std::nullopt;
+
+    const ExecutionState state = robotState_.copy();
+    const trajectory::Path &path = *check->path;
+    const double tauAhead = state.tau + settings_.effectiveLookahead() * state.scaling;
+    double polylineBlocked = INF;
+    const double s = replanAbscissa(*check, plan, tauAhead, polylineBlocked);
+    PreparedReplan prepared;
+    prepared.check = check;
+    prepared.abscissa = s;
+    prepared.configuration = path.pointAt(s);
+    // The request's path: from the configuration, along the polyline from abscissa `along` (in its segment) on.
+    double along = s;
+    std::size_t segment = path.segmentAt(s);
+    // Blocked right at the robot's projection (the robot is off the polyline): replan from the state the robot's
+    // own trajectory will be in, and join the new path straight to it (no polyline waypoints in between).
+    const bool offPath = polylineBlocked <= s;
+    if (offPath)
+    {
+        const Eigen::VectorXd ahead = plan.trajectory->stateAt(tauAhead - plan.switchTime).position;
+        if (!validation_.isValid(ahead, *check->snapshot))
+            return std::nullopt;  // nowhere free to replan from; the scene check brakes if it must
+        prepared.configuration = ahead;
+        prepared.abscissa = -INF;
+        const trajectory::Projection projection = path.project(ahead);
+        along = projection.abscissa;
+        segment = projection.segment;
+    }
+
+    std::vector<Eigen::VectorXd> waypoints{prepared.configuration};
+    std::vector<double> &costs = prepared.request.edgeCosts;
+    std::size_t k = segment;
+    if (offPath)
+    {
+        // The edge onto the polyline is no segment the check saw: check it here.
+        const Eigen::VectorXd &next = path.waypoint(k + 1);
+        const double length = (next - prepared.configuration).norm();
+        if (length > trajectory::Path::DUPLICATE_TOLERANCE)
+        {
+            waypoints.push_back(next);
+            costs.push_back(validation_.checkMotion(prepared.configuration, next, *check->snapshot) ? length : INF);
+        }
+        ++k;
+    }
+    const std::size_t blockedSegment = polylineBlocked < INF
+                                           ? std::min(path.segmentAt(polylineBlocked), path.segmentCount() - 1)
+                                           : path.segmentCount();  // none
+    for (; k < path.segmentCount(); ++k)
+    {
+        if (path.abscissa(k + 1) - along <= trajectory::Path::DUPLICATE_TOLERANCE)
+            continue;
+        waypoints.push_back(path.waypoint(k + 1));
+        const bool blocked = check->edgeCosts[k] == INF || k == blockedSegment;
+        costs.push_back(blocked ? INF : path.abscissa(k + 1) - std::max(along, path.abscissa(k)));
+    }
+    if (waypoints.size() < 2)
+        return std::nullopt;  // at the goal already
+    prepared.request.path = validation_.toPath(waypoints);
+    prepared.request.snapshotRevision = check->revision;
+    return prepared;
+}
+
+bool ReplanStep::runReplanner(const planners::ReplanRequest &request, const ob::PlannerTerminationCondition &ptc,
+                              planners::ReplanResult &result)
+{
+    try
+    {
+        result = replanner_.replan(request, ptc);
+        return true;
+    }
+    catch (const std::exception &e)
+    {
+        OMPL_WARN("ReplanManager: replanner %s threw: %s", replanner_.getName().c_str(), e.what());
+    }
+    catch (...)
+    {
+    }
+    result = {};
+    result.status = planners::ReplanStatus::FAILED;
+    return false;
+}
+
+PendingReplan ReplanStep::call(PreparedReplan prepared, double time)
+{
+    PendingReplan pending;
+    pending.startTime = time;
+    pending.prepared = std::move(prepared);
+    const CheckResult &check = *pending.prepared.check;
+    const collision::SceneSnapshotPtr planning =
+        validation_.planningSnapshot(check.snapshot, pending.prepared.configuration);
+    validation_.space().checker->setSnapshot(planning);
+    // With the goal in collision there is no path: the replanner is not called (OMPL's planners would spend the
+    // whole budget waiting for a valid goal sample, 10 ms per termination check).
+    const bool goalBlocked = !validation_.isValid(validation_.goal(), *planning);
+
+    reporter_.emit({EventType::REPLAN_STARTED, time, 0.0, check.revision, check.pathVersion});
+    const auto wallStart = Clock::now();
+    const double cpuStart = threadCpuTime();
+    ob::PlannerTerminationCondition ptc = ob::plannerNonTerminatingCondition();
+    if (settings_.budget == BudgetMode::WORK)
+    {
+        auto count = std::make_shared<std::atomic<std::size_t>>(0);
+        const std::size_t limit = settings_.workBudget;
+        ptc = ob::PlannerTerminationCondition([count, limit] { return ++*count > limit; });
+    }
+    else
+        ptc = ob::timedPlannerTerminationCondition(settings_.effectiveReplanBudget());
+    run_.setRunningCondition(&ptc);
+    const bool fault = !goalBlocked && !runReplanner(pending.prepared.request, ptc, pending.result);
+    run_.setRunningCondition(nullptr);  // with the goal blocked the result stays FAILED, its default
+    const double wall = std::chrono::duration<double>(Clock::now() - wallStart).count();
+    const double cpu = threadCpuTime() - cpuStart;
+    pending.duration = settings_.clock == ClockMode::SIMULATED && settings_.budget == BudgetMode::WORK ?
+                           settings_.effectiveReplanBudget() :
+                           wall;
+    countCall(pending, wall, cpu, fault, time);
+    return pending;
+}
+
+void ReplanStep::countCall(const PendingReplan &pending, double wall, double cpu, bool fault, double time)
+{
+    const CheckResult &check = *pending.prepared.check;
+    const bool obstructed = check.blocked();
+    const bool overrun = wall > 1.1 * settings_.effectiveReplanBudget() + 0.005;
+    reporter_.update([&](ManagerStatistics &stats) {
+        ++stats.replanCalls;
+        stats.replanTimes.push_back(wall);
+        stats.replanCpuTimes.push_back(cpu);
+        if (obstructed)
+        {
+            ++stats.obstructedReplanCalls;
+            stats.obstructedReplanTimes.push_back(wall);
+        }
+        if (fault)
+            ++stats.replannerFaults;
+        if (overrun)
+            ++stats.replanOverruns;
+    });
+    if (fault)
+        reporter_.emit({EventType::REPLANNER_FAULT, time, wall, check.revision, check.pathVersion});
+    if (overrun)
+    {
+        // Whether the replanner kept working past its budget or its thread waited for a core meanwhile.
+        OMPL_WARN("ReplanManager: replan() of %s took %.1f ms (budget %.1f ms), %.1f ms of them on the CPU of the "
+                  "calling thread",
+                  replanner_.getName().c_str(), 1e3 * wall, 1e3 * settings_.effectiveReplanBudget(), 1e3 * cpu);
+        reporter_.emit(
+            {EventType::REPLAN_OVERRUN, time, wall, check.revision, check.pathVersion, pending.result.status});
+    }
+}
+
+trajectory::Path ReplanStep::join(const PendingReplan &pending, const Plan &base,
+                                  const trajectory::JointState &from) const
+{
+    const PreparedReplan &prepared = pending.prepared;
+    const trajectory::Path &checked = *prepared.check->path;
+    std::vector<Eigen::VectorXd> joined;
+    if (base.pathVersion == prepared.check->pathVersion)
+    {
+        const auto projection = checked.project(from.position);
+        if (projection.abscissa <= prepared.abscissa)
+            for (std::size_t k = projection.segment + 1; k < checked.waypointCount(); ++k)
+                if (checked.abscissa(k) < prepared.abscissa - trajectory::Path::DUPLICATE_TOLERANCE)
+                    joined.push_back(checked.waypoint(k));
+    }
+    const std::vector<Eigen::VectorXd> waypoints = validation_.toWaypoints(*pending.result.path);
+    joined.insert(joined.end(), waypoints.begin(), waypoints.end());
+    return trajectory::Path(std::move(joined)).startFrom(from.position);
+}
+
+void ReplanStep::deliver(const PendingReplan &pending, double time, const collision::Scene &scene)
+{
+    const auto status = pending.result.status;
+    const CheckResult &check = *pending.prepared.check;
+    reporter_.emit({EventType::REPLAN_FINISHED, time, pending.duration, check.revision, check.pathVersion, status});
+    if (status != planners::ReplanStatus::NEW_PATH || !pending.result.path || !run_.running())
+        return;
+    std::string why;
+    if (!validation_.validateReplannedPath(*pending.result.path, pending.prepared.configuration, *check.snapshot, why))
+    {
+        OMPL_WARN("ReplanManager: dropped the path of %s: %s", replanner_.getName().c_str(), why.c_str());
+        reporter_.update([](ManagerStatistics &stats) { ++stats.replannerFaults; });
+        reporter_.emit({EventType::REPLANNER_FAULT, time, 0.0, check.revision, check.pathVersion});
+        return;
+    }
+    reporter_.update([](ManagerStatistics &stats) { ++stats.newPaths; });
+
+    // Join: from the robot's state a little ahead (where the switch will happen) along the checked path up to the
+    // replanning configuration, then the new path; re-timed from that state. The motion the robot will execute is
+    // checked on the newest snapshot, not only on the one the request cited (and the scene check checks it again on
+    // newer ones until the switch).
+    const collision::SceneSnapshotPtr newestSnapshot = scene.snapshot();
+    const collision::SceneSnapshot &newest = *newestSnapshot;
+    const PlanPtr base = plans_.active();
+    const ExecutionState state = robotState_.copy();
+    const double tauSwitch = state.tau + PathCheck::switchLead(settings_) * state.scaling;
+    const trajectory::JointState from = base->trajectory->stateAt(tauSwitch - base->switchTime);
+    const trajectory::Path startingHere = join(pending, *base, from);
+    // A connecting edge (the robot passed the replanning configuration) must be free too.
+    const Eigen::VectorXd &next = startingHere.waypoint(std::min<std::size_t>(1, startingHere.waypointCount() - 1));
+    if ((startingHere.waypoint(0) - next).norm() > 0.0 && !validation_.checkMotion(startingHere.waypoint(0), next, newest))
+    {
+        OMPL_DEBUG("ReplanManager: switch missed: the edge from the robot to the new path collides");
+        reporter_.emit({EventType::SWITCH_MISSED, time, 0.0, check.revision, check.pathVersion});
+        return;
+    }
+    auto plan = std::make_shared<Plan>();
+    plan->version = plans_.nextPlanVersion();
+    plan->pathVersion = plans_.nextPathVersion();
+    plan->baseVersion = base->version;
+    plan->kind = Plan::Kind::NEW_PATH;
+    plan->switchTime = tauSwitch;
+    plan->trajectory = validation_.retime(startingHere, from, newest);
+    plan->checkedRevision = newest.getRevision();
+    if (!plan->trajectory)
+    {
+        OMPL_DEBUG("ReplanManager: switch missed: the new trajectory from speed %g collides (snapshot %llu)",
+                   from.velocity.norm(), static_cast<unsigned long long>(newest.getRevision()));
+        reporter_.emit({EventType::SWITCH_MISSED, time, 0.0, check.revision, check.pathVersion});
+        return;
+    }
+    plan->path = std::make_shared<trajectory::Path>(plan->trajectory->path());
+    plans_.publish(plan);
+}
+}  // namespace ompl_replan::manager::detail

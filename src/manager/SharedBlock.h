@@ -1,0 +1,149 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Author: the ompl_replan developers
+// What passes between the manager's parts (docs/architecture.md, "The manager's parts"): plans, check results and
+// the robot's state. Every type here is immutable once published, or guarded by its own short lock.
+#ifndef OMPL_REPLAN_MANAGER_SHARED_BLOCK_
+#define OMPL_REPLAN_MANAGER_SHARED_BLOCK_
+
+#include "ompl_replan/collision/SceneSnapshot.h"
+#include "ompl_replan/trajectory/Path.h"
+#include "ompl_replan/trajectory/Trajectory.h"
+
+#include <Eigen/Core>
+
+#include <atomic>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <vector>
+
+namespace ompl_replan::manager::detail
+{
+constexpr double INF = std::numeric_limits<double>::infinity();
+
+/** A trajectory the execution step follows, from time-law instant switchTime on. Immutable but for its claim. */
+struct Plan
+{
+    enum class Kind
+    {
+        INITIAL,
+        NEW_PATH,
+        BRAKE,
+        RESUME
+    };
+    std::uint64_t version{0};
+    /** Bumped for every new geometric path (a brake or a resume keeps the path). */
+    std::uint64_t pathVersion{0};
+    /** The plan whose state at switchTime this one starts from. */
+    std::uint64_t baseVersion{0};
+    Kind kind{Kind::INITIAL};
+    double switchTime{0.0};
+    trajectory::TrajectoryConstPtr trajectory;
+    /** The path to the goal (for a brake, the path it brakes on, to resume on). */
+    std::shared_ptr<const trajectory::Path> path;
+    /** Revision of the snapshot the trajectory was checked on when it was built. */
+    std::uint64_t checkedRevision{0};
+
+    /** What became of a published plan: the execution step switches to it or finds it too late, or the scene
+        check withdraws it (blocked on a newer snapshot than it was timed on). One compare-exchange decides, so a
+        plan is never both followed and withdrawn. */
+    enum class Claim
+    {
+        OPEN,
+        SWITCHED,
+        MISSED,
+        WITHDRAWN
+    };
+    mutable std::atomic<Claim> claim{Claim::OPEN};
+
+    /** Claims an open plan; false if it was claimed already (\e seen then says how). */
+    bool tryClaim(Claim to, Claim &seen) const
+    {
+        seen = Claim::OPEN;
+        return claim.compare_exchange_strong(seen, to);
+    }
+    bool open() const
+    {
+        return claim.load() == Claim::OPEN;
+    }
+    /** Whether this plan was built on \e base and is newer than it (the only kind of plan that may follow it). */
+    bool follows(const Plan &base) const
+    {
+        return version > base.version && baseVersion == base.version;
+    }
+};
+using PlanPtr = std::shared_ptr<const Plan>;
+
+/** What the scene check found on one path version against one snapshot. Immutable once published. */
+struct CheckResult
+{
+    std::uint64_t pathVersion{0};
+    std::uint64_t revision{0};
+    collision::SceneSnapshotPtr snapshot;
+    std::shared_ptr<const trajectory::Path> path;
+    trajectory::Projection robot;
+    /** Per segment of path: its length when free, +inf when obstructed (segments behind the robot: length). */
+    std::vector<double> edgeCosts;
+    /** Abscissa of the first obstructed point ahead of the robot, +inf when the path is free. */
+    double blockedAbscissa{INF};
+    bool blocked() const
+    {
+        return blockedAbscissa < INF;
+    }
+};
+using CheckResultPtr = std::shared_ptr<const CheckResult>;
+
+/** The execution step's published state. */
+struct ExecutionState
+{
+    double time{0.0};
+    double tau{0.0};
+    double scaling{1.0};
+    std::uint64_t planVersion{0};
+    Eigen::VectorXd q, qd, qdd;
+};
+
+/** The robot's state as the execution step last commanded it: written by it every cycle, copied by the others,
+    each under one short lock (the vectors are preallocated: copying into them does not allocate). */
+class RobotStateChannel
+{
+public:
+    void reset(const Eigen::VectorXd &q)
+    {
+        std::scoped_lock lock(mutex_);
+        state_.q = q;
+        state_.qd = Eigen::VectorXd::Zero(q.size());
+        state_.qdd = Eigen::VectorXd::Zero(q.size());
+    }
+    void setPlan(std::uint64_t planVersion, double scaling)
+    {
+        std::scoped_lock lock(mutex_);
+        state_.planVersion = planVersion;
+        state_.scaling = scaling;
+    }
+    void write(double time, double tau, double scaling, std::uint64_t planVersion, const Eigen::VectorXd &q,
+               const Eigen::VectorXd &qd, const Eigen::VectorXd &qdd)
+    {
+        std::scoped_lock lock(mutex_);
+        state_.time = time;
+        state_.tau = tau;
+        state_.scaling = scaling;
+        state_.planVersion = planVersion;
+        state_.q = q;
+        state_.qd = qd;
+        state_.qdd = qdd;
+    }
+    ExecutionState copy() const
+    {
+        std::scoped_lock lock(mutex_);
+        return state_;
+    }
+
+private:
+    mutable std::mutex mutex_;
+    ExecutionState state_;
+};
+}  // namespace ompl_replan::manager::detail
+
+#endif

@@ -1,0 +1,192 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Author: the ompl_replan developers
+#include "Validation.h"
+
+#include "ompl_replan/robot/StateSpace.h"
+
+#include <algorithm>
+
+namespace ompl_replan::manager::detail
+{
+Validation::Validation(robot::RobotModelConstPtr robot, collision::CollisionSpaceInformation space,
+                       trajectory::TimeParameterizationPtr timeLaw, trajectory::TimeParameterizationPtr exactTimeLaw,
+                       const ManagerSettings &settings, Eigen::VectorXd goal)
+  : robot_(std::move(robot))
+  , space_(std::move(space))
+  , timeLaw_(std::move(timeLaw))
+  , exactTimeLaw_(std::move(exactTimeLaw))
+  , goalTolerance_(settings.goalTolerance)
+  , planningPadding_(settings.planningPadding)
+  , goal_(std::move(goal))
+{
+    const auto &si = *space_.si;
+    const double resolution = si.getStateValidityCheckingResolution() * si.getMaximumExtent();
+    sampleStep_ = std::clamp(resolution / robot_->getVelocityLimits().norm(), 1e-3, 0.05);
+}
+
+bool Validation::checkMotion(const Eigen::VectorXd &a, const Eigen::VectorXd &b,
+                             const collision::SceneSnapshot &snapshot, double *lastValid) const
+{
+    if (lastValid)
+        return space_.motionValidator->checkMotion(a, b, snapshot, lastValid);
+    return space_.motionValidator->checkMotion(a, b, snapshot);
+}
+
+double Validation::firstCollision(const trajectory::Trajectory &trajectory, double from,
+                                  const collision::SceneSnapshot &snapshot) const
+{
+    Eigen::VectorXd q(static_cast<Eigen::Index>(trajectory.dimension()));
+    Eigen::VectorXd qd(q.size()), qdd(q.size());
+    trajectory::SampleHint hint;
+    const double end = trajectory.duration();
+    double lastFree = from;
+    for (double t = from;; t += sampleStep_)
+    {
+        const double at = std::min(t, end);
+        trajectory.sample(at, q, qd, qdd, &hint);
+        if (!isValid(q, snapshot))
+            return lastFree;
+        if (at >= end)
+            return INF;
+        lastFree = at;
+    }
+}
+
+bool Validation::trajectoryValid(const trajectory::Trajectory &trajectory,
+                                 const collision::SceneSnapshot &snapshot) const
+{
+    return firstCollision(trajectory, 0.0, snapshot) == INF;
+}
+
+double Validation::firstBlockedOnPath(const trajectory::Path &path, double from, double to,
+                                      const collision::SceneSnapshot &snapshot) const
+{
+    if (!isValid(path.pointAt(from), snapshot))
+        return from;
+    for (std::size_t k = path.segmentAt(from); k < path.segmentCount() && path.abscissa(k) < to; ++k)
+    {
+        const double a = std::max(from, path.abscissa(k));
+        const double b = std::min(to, path.abscissa(k + 1));
+        if (b <= a)
+            continue;
+        double lastValid = 1.0;
+        if (!checkMotion(path.pointAt(a), path.pointAt(b), snapshot, &lastValid))
+            return a + lastValid * (b - a);
+    }
+    return INF;
+}
+
+trajectory::TrajectoryConstPtr Validation::retime(const trajectory::Path &path, const trajectory::JointState &from,
+                                                  const collision::SceneSnapshot &snapshot) const
+{
+    trajectory::TrajectoryConstPtr blended = timeLaw_->compute(path, from);
+    if (trajectoryValid(*blended, snapshot))
+        return blended;
+    trajectory::TrajectoryConstPtr exact = exactTimeLaw_->compute(path, from);
+    return trajectoryValid(*exact, snapshot) ? exact : nullptr;
+}
+
+bool Validation::validateReplannedPath(const ompl::geometric::PathGeometric &path, const Eigen::VectorXd &start,
+                                       const collision::SceneSnapshot &snapshot, std::string &why) const
+{
+    const auto &space = *space_.si->getStateSpace();
+    if (path.getStateCount() < 1)
+        return why = "empty path", false;
+    const Eigen::VectorXd first = robot::toEigen(space, path.getState(0));
+    if ((first - start).norm() > 1e-9)
+        return why = "it does not start at the replanning configuration", false;
+    const Eigen::VectorXd last = robot::toEigen(space, path.getState(path.getStateCount() - 1));
+    if ((last - goal_).norm() > goalTolerance_)
+        return why = "it does not end at the goal", false;
+    Eigen::VectorXd previous = first;
+    for (std::size_t i = 0; i < path.getStateCount(); ++i)
+    {
+        const Eigen::VectorXd q = robot::toEigen(space, path.getState(i));
+        if (!q.allFinite() || !robot_->satisfiesBounds(q))
+            return why = "state " + std::to_string(i) + " is out of bounds", false;
+        if (!isValid(q, snapshot))
+            return why = "state " + std::to_string(i) + " is in collision", false;
+        if (i > 0 && !checkMotion(previous, q, snapshot))
+            return why = "segment " + std::to_string(i - 1) + " is in collision", false;
+        previous = q;
+    }
+    return true;
+}
+
+collision::SceneSnapshotPtr Validation::planningSnapshot(const collision::SceneSnapshotPtr &snapshot,
+                                                         const Eigen::VectorXd &q) const
+{
+    if (planningPadding_ <= 0.0 || snapshot->getObstacles().empty())
+        return snapshot;
+    const auto inflate = [](collision::Obstacle obstacle, double padding)
+    {
+        robot::Shape &shape = obstacle.shape;
+        switch (shape.type)
+        {
+            case robot::ShapeType::SPHERE:
+            case robot::ShapeType::CAPSULE:
+                shape.radius += padding;
+                break;
+            case robot::ShapeType::CYLINDER:
+                shape.radius += padding;
+                shape.length += 2.0 * padding;
+                break;
+            case robot::ShapeType::BOX:
+                shape.size.array() += 2.0 * padding;
+                break;
+            case robot::ShapeType::MESH:
+                break;
+        }
+        return obstacle;
+    };
+    // Each obstacle gets the padding, halved until the configuration and the goal stay free of it (a floor the
+    // robot stands on gets none, a ball in the workspace all of it); meshes have no cheap exact offset.
+    constexpr int HALVINGS = 6;
+    std::vector<collision::Obstacle> inflated = snapshot->getObstacles();
+    bool changed = false;
+    for (collision::Obstacle &obstacle : inflated)
+    {
+        if (obstacle.shape.type == robot::ShapeType::MESH)
+            continue;
+        double padding = planningPadding_;
+        for (int k = 0; k <= HALVINGS; ++k, padding *= 0.5)
+        {
+            collision::Obstacle candidate = inflate(obstacle, padding);
+            const auto alone = collision::SceneSnapshot::create({candidate});
+            if (isValid(q, *alone) && isValid(goal_, *alone))
+            {
+                obstacle = std::move(candidate);
+                changed = true;
+                break;
+            }
+        }
+    }
+    if (!changed)
+        return snapshot;
+    return collision::SceneSnapshot::create(std::move(inflated), snapshot->getRevision(), snapshot->getTimestamp());
+}
+
+std::vector<Eigen::VectorXd> Validation::toWaypoints(const ompl::geometric::PathGeometric &path) const
+{
+    const auto &space = *space_.si->getStateSpace();
+    std::vector<Eigen::VectorXd> waypoints;
+    waypoints.reserve(path.getStateCount());
+    for (std::size_t i = 0; i < path.getStateCount(); ++i)
+        waypoints.push_back(robot::toEigen(space, path.getState(i)));
+    return waypoints;
+}
+
+std::shared_ptr<ompl::geometric::PathGeometric> Validation::toPath(const std::vector<Eigen::VectorXd> &waypoints) const
+{
+    const auto &si = space_.si;
+    auto path = std::make_shared<ompl::geometric::PathGeometric>(si);
+    ompl::base::State *state = si->allocState();
+    for (const Eigen::VectorXd &q : waypoints)
+    {
+        robot::fromEigen(*si->getStateSpace(), q, state);
+        path->append(state);
+    }
+    si->freeState(state);
+    return path;
+}
+}  // namespace ompl_replan::manager::detail

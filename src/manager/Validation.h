@@ -1,0 +1,99 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Author: the ompl_replan developers
+#ifndef OMPL_REPLAN_MANAGER_VALIDATION_
+#define OMPL_REPLAN_MANAGER_VALIDATION_
+
+#include "SharedBlock.h"
+
+#include "ompl_replan/collision/SpaceInformation.h"
+#include "ompl_replan/manager/ManagerSettings.h"
+#include "ompl_replan/robot/RobotModel.h"
+#include "ompl_replan/trajectory/Path.h"
+#include "ompl_replan/trajectory/TimeParameterization.h"
+#include "ompl_replan/trajectory/Trajectory.h"
+
+#include <ompl/geometric/PathGeometric.h>
+
+#include <Eigen/Core>
+
+#include <string>
+#include <vector>
+
+namespace ompl_replan::manager::detail
+{
+/** How the manager checks what it will command, on explicit snapshots (never the one the replanner's checker is
+    switched to): states, segments, timed trajectories, a returned path; and how it times a path so that the
+    timed motion is free. Shared, read-only, by the path check and the replan step. */
+class Validation
+{
+public:
+    /** \e space is the planning space (its checker and motion validator are used with explicit snapshots);
+        \e timeLaw and \e exactTimeLaw the time law with corner blends and without them. */
+    Validation(robot::RobotModelConstPtr robot, collision::CollisionSpaceInformation space,
+               trajectory::TimeParameterizationPtr timeLaw, trajectory::TimeParameterizationPtr exactTimeLaw,
+               const ManagerSettings &settings, Eigen::VectorXd goal);
+
+    bool isValid(const Eigen::VectorXd &q, const collision::SceneSnapshot &snapshot) const
+    {
+        return space_.checker->isValid(q, snapshot);
+    }
+    bool checkMotion(const Eigen::VectorXd &a, const Eigen::VectorXd &b, const collision::SceneSnapshot &snapshot,
+                     double *lastValid = nullptr) const;
+
+    /** Checks the states \e trajectory commands from local time \e from on, every sampleStep(), against
+        \e snapshot: +inf when none collides, else the time of the last sample before the first colliding one
+        (conservative: the motion is known free only up to there). */
+    double firstCollision(const trajectory::Trajectory &trajectory, double from,
+                          const collision::SceneSnapshot &snapshot) const;
+    bool trajectoryValid(const trajectory::Trajectory &trajectory, const collision::SceneSnapshot &snapshot) const;
+    /** The abscissa of the first point of \e path between abscissae \e from and \e to (checked like a motion)
+        that collides in \e snapshot; +inf when none does. */
+    double firstBlockedOnPath(const trajectory::Path &path, double from, double to,
+                              const collision::SceneSnapshot &snapshot) const;
+
+    /** The time law on \e path from \e from; with corner blends when the blended motion is free in \e snapshot,
+        else stopping at the corners (exactly on the checked polyline); null when neither is free. */
+    trajectory::TrajectoryConstPtr retime(const trajectory::Path &path, const trajectory::JointState &from,
+                                          const collision::SceneSnapshot &snapshot) const;
+
+    /** Whether a path a replanner returned can be used: it starts at \e start, ends at the goal, and every state
+        (in bounds) and segment is valid on \e snapshot. Else \e why says what is wrong. */
+    bool validateReplannedPath(const ompl::geometric::PathGeometric &path, const Eigen::VectorXd &start,
+                               const collision::SceneSnapshot &snapshot, std::string &why) const;
+
+    /** \e snapshot as the replanner sees it: every obstacle inflated by the planning padding, halved until \e q
+        and the goal stay free of it; \e snapshot itself when nothing is inflated. Same revision. */
+    collision::SceneSnapshotPtr planningSnapshot(const collision::SceneSnapshotPtr &snapshot,
+                                                 const Eigen::VectorXd &q) const;
+
+    std::vector<Eigen::VectorXd> toWaypoints(const ompl::geometric::PathGeometric &path) const;
+    /** A path of the planning space through \e waypoints. */
+    std::shared_ptr<ompl::geometric::PathGeometric> toPath(const std::vector<Eigen::VectorXd> &waypoints) const;
+
+    const collision::CollisionSpaceInformation &space() const
+    {
+        return space_;
+    }
+    const Eigen::VectorXd &goal() const
+    {
+        return goal_;
+    }
+    /** Time step at which commanded states are checked: one validity-checking resolution at full speed. */
+    double sampleStep() const
+    {
+        return sampleStep_;
+    }
+
+private:
+    robot::RobotModelConstPtr robot_;
+    collision::CollisionSpaceInformation space_;
+    trajectory::TimeParameterizationPtr timeLaw_;
+    trajectory::TimeParameterizationPtr exactTimeLaw_;
+    double goalTolerance_;
+    double planningPadding_;
+    Eigen::VectorXd goal_;
+    double sampleStep_{0.01};
+};
+}  // namespace ompl_replan::manager::detail
+
+#endif
