@@ -6,9 +6,7 @@
 
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/ScopedState.h>
-#include <ompl/base/goals/GoalStates.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
-#include <ompl/base/samplers/informed/PathLengthDirectInfSampler.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/util/String.h>
 
@@ -21,8 +19,6 @@ namespace ompl_replan::planners
 {
 namespace
 {
-// Attempts of the direct informed sampler per sample.
-constexpr unsigned int INFORMED_ATTEMPTS = 100;
 // A bound this close (relatively) to the distance from the robot to the goal cannot be met.
 constexpr double LOWER_BOUND_TOLERANCE = 1e-9;
 
@@ -112,34 +108,6 @@ void AnytimeDRRT::clear()
     bestCost_ = std::numeric_limits<double>::infinity();
 }
 
-std::shared_ptr<ob::InformedSampler> AnytimeDRRT::allocInformedSampler(
-    const std::vector<const ob::State *> &targets) const
-{
-    // The direct sampler draws from prolate hyperspheroids in the Euclidean part of these spaces, a superset of
-    // the informed set for their distances; grow() checks every sample against the exact heuristic.
-    const int type = si_->getStateSpace()->getType();
-    if ((type != ob::STATE_SPACE_REAL_VECTOR && type != ob::STATE_SPACE_SE2 && type != ob::STATE_SPACE_SE3) ||
-        roots_.empty() || targets.empty())
-        return nullptr;
-    auto problem = std::make_shared<ob::ProblemDefinition>(si_);
-    for (const ob::State *target : targets)
-        problem->addStartState(target);
-    auto goals = std::make_shared<ob::GoalStates>(si_);
-    for (const Motion *root : roots_)
-        goals->addState(root->state);
-    problem->setGoal(goals);
-    problem->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si_));
-    try
-    {
-        return std::make_shared<ob::PathLengthDirectInfSampler>(problem, INFORMED_ATTEMPTS);
-    }
-    catch (const ompl::Exception &e)
-    {
-        OMPL_DEBUG("%s: no direct informed sampler (%s); rejection sampling instead", getName().c_str(), e.what());
-        return nullptr;
-    }
-}
-
 void AnytimeDRRT::prune(const std::vector<const ob::State *> &targets, double bound)
 {
     // Protect the branch of the last returned path (the robot follows it). All ancestors of a protected node are
@@ -181,7 +149,8 @@ void AnytimeDRRT::improve(const std::vector<const ob::State *> &targets, Best &b
     for (const ob::State *target : targets)
         for (const Motion *root : roots_)
             lowerBound = std::min(lowerBound, si_->distance(target, root->state));
-    const std::shared_ptr<ob::InformedSampler> informed = allocInformedSampler(targets);
+    const std::shared_ptr<ob::InformedSampler> informed =
+        allocInformedSampler(targets, std::make_shared<ob::PathLengthOptimizationObjective>(si_));
 
     unsigned int failures = 0;
     unsigned int rounds = 0;

@@ -2,13 +2,12 @@
 // Author: the ompl_replan developers
 #include "ompl_replan/planners/DRRT.h"
 
+#include "drrt/ScopedState.h"
 #include "ompl_replan/Exception.h"
 
 #include <ompl/base/PlannerData.h>
-#include <ompl/base/goals/GoalStates.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/PathSimplifier.h>
-#include <ompl/tools/config/SelfConfig.h>
 #include <ompl/util/String.h>
 
 #include <algorithm>
@@ -22,47 +21,13 @@ namespace ompl_replan::planners
 {
 namespace
 {
-// Goal samples tried when the tree has no root.
-constexpr unsigned int MAX_ROOT_ATTEMPTS = 100;
 // Tree nodes near a target tried for a direct connection at the start of grow().
 constexpr std::size_t CONNECT_NEIGHBORS = 8;
 // Uniform samples tried per iteration for one below a finite bound, when there is no informed sampler.
 constexpr unsigned int REJECTION_ATTEMPTS = 100;
 
-/** Frees a state allocated for the duration of a scope. */
-class ScopedState
-{
-public:
-    explicit ScopedState(const ob::SpaceInformationPtr &si) : si_(si.get()), state_(si->allocState())
-    {
-    }
-    ~ScopedState()
-    {
-        si_->freeState(state_);
-    }
-    ScopedState(const ScopedState &) = delete;
-    ScopedState &operator=(const ScopedState &) = delete;
-    ob::State *get() const
-    {
-        return state_;
-    }
-
-private:
-    ob::SpaceInformation *si_;
-    ob::State *state_;
-};
+using drrt::ScopedState;
 }  // namespace
-
-// ---- Motion ----
-
-DRRT::Motion::Motion(const ob::SpaceInformationPtr &si) : state(si->allocState()), si_(si.get())
-{
-}
-
-DRRT::Motion::~Motion()
-{
-    si_->freeState(state);
-}
 
 // ---- construction and settings ----
 
@@ -70,43 +35,13 @@ DRRT::DRRT(const ob::SpaceInformationPtr &si) : DRRT(si, "DRRT")
 {
 }
 
-DRRT::DRRT(const ob::SpaceInformationPtr &si, const std::string &name) : Replanner(si, name)
+DRRT::DRRT(const ob::SpaceInformationPtr &si, const std::string &name) : GoalRootedTree(si, name)
 {
-    specs_.recognizedGoal = ob::GOAL_SAMPLEABLE_REGION;
-    specs_.approximateSolutions = false;
-    specs_.directed = true;
-    trigger_ = ReplanTrigger::ON_OBSTRUCTION;
-
-    declareParam<double>("range", this, &DRRT::setRange, &DRRT::getRange, "0.:1.:10000.");
-    declareParam<double>("goal_bias", this, &DRRT::setGoalBias, &DRRT::getGoalBias, "0.:.05:1.");
-    declareParam<bool>("simplify", this, &DRRT::setSimplify, &DRRT::getSimplify, "0,1");
     declareParam<bool>("recheck_all", this, &DRRT::setRecheckAll, &DRRT::getRecheckAll, "0,1");
     declareParam<double>("recheck_radius", this, &DRRT::setRecheckRadius, &DRRT::getRecheckRadius, "0.:.1:10.");
-
-    addPlannerProgressProperty("tree size INTEGER", [this] { return std::to_string(treeSize_.load()); });
-    addPlannerProgressProperty("iterations INTEGER", [this] { return std::to_string(iterations_.load()); });
-    addPlannerProgressProperty("replans INTEGER", [this] { return std::to_string(replans_.load()); });
 }
 
-DRRT::~DRRT()
-{
-    freeTree();
-    freeStarts();
-}
-
-void DRRT::setRange(double distance)
-{
-    if (!(distance >= 0.0))
-        throw Exception(getName(), "range must not be negative (got " + ompl::toString(distance) + ")");
-    maxDistance_ = distance;
-}
-
-void DRRT::setGoalBias(double goalBias)
-{
-    if (!(goalBias >= 0.0 && goalBias <= 1.0))
-        throw Exception(getName(), "goal_bias must lie in [0, 1] (got " + ompl::toString(goalBias) + ")");
-    goalBias_ = goalBias;
-}
+DRRT::~DRRT() = default;
 
 void DRRT::setRecheckRadius(double factor)
 {
@@ -115,157 +50,31 @@ void DRRT::setRecheckRadius(double factor)
     recheckRadius_ = factor;
 }
 
-void DRRT::setup()
-{
-    Replanner::setup();
-    ompl::tools::SelfConfig sc(si_, getName());
-    sc.configurePlannerRange(maxDistance_);
-    if (!nn_)
-    {
-        // Deleted nodes are handed over to the structure, which frees them once it no longer refers to them.
-        nn_ = std::make_shared<DeferredRemovalNearestNeighbors<Motion *>>(
-            [this] { return ompl::tools::SelfConfig::getDefaultNearestNeighbors<Motion *>(this); },
-            [](Motion *const &motion) { delete motion; });
-        for (const auto &motion : motions_)
-            nn_->add(motion.get());
-    }
-    nn_->setDistanceFunction([this](const Motion *a, const Motion *b) { return si_->distance(a->state, b->state); });
-}
-
 void DRRT::freeTree()
 {
-    if (nn_)
-        nn_->clear();
-    roots_.clear();
-    motions_.clear();
+    GoalRootedTree::freeTree();
     solveLeaf_ = nullptr;
     lastLeaf_ = nullptr;
-    maxEdgeLength_ = 0.0;
-    treeSize_ = 0;
 }
 
 void DRRT::freeStarts()
 {
-    for (ob::State *state : startStates_)
-        si_->freeState(state);
-    startStates_.clear();
-    startsFrom_ = nullptr;
-}
-
-void DRRT::clear()
-{
-    Replanner::clear();
-    sampler_.reset();
-    freeTree();
-    freeStarts();
-    treeGoal_.reset();
-    replans_ = 0;
-    iterations_ = 0;
-}
-
-void DRRT::clearQuery()
-{
-    ob::Planner::clear();  // the start and goal states this planner has taken from pdef_
-    freeStarts();
+    GoalRootedTree::freeStarts();
     solveLeaf_ = nullptr;
-}
-
-void DRRT::setProblemDefinition(const ob::ProblemDefinitionPtr &pdef)
-{
-    Replanner::setProblemDefinition(pdef);
-    if (pdef.get() != startsFrom_)
-    {
-        freeStarts();
-        solveLeaf_ = nullptr;
-    }
 }
 
 // ---- tree bookkeeping ----
 
-ob::GoalSampleableRegion *DRRT::sampleableGoal() const
-{
-    if (!pdef_ || !pdef_->getGoal())
-        throw Exception(getName(), "no problem definition with a goal; call setProblemDefinition() first");
-    auto *goal = dynamic_cast<ob::GoalSampleableRegion *>(pdef_->getGoal().get());
-    if (goal == nullptr)
-        throw Exception(getName(), "the goal must be a GoalSampleableRegion (the tree is rooted at goal states)");
-    return goal;
-}
-
-void DRRT::syncGoal()
-{
-    if (treeGoal_ != pdef_->getGoal())
-    {
-        freeTree();
-        treeGoal_ = pdef_->getGoal();
-    }
-}
-
-void DRRT::beginCall()
-{
-    ++epoch_;
-    callAdded_ = 0;
-    callRemoved_ = 0;
-    callIterations_ = 0;
-}
-
 DRRT::Motion *DRRT::addMotion(const ob::State *state, Motion *parent)
 {
-    auto owned = std::make_unique<Motion>(si_);
-    Motion *motion = owned.get();
-    si_->copyState(motion->state, state);
+    Motion *motion = newMotion(state);
     motion->parent = parent;
-    motion->created = epoch_;
     motion->checked = epoch_;
-    motion->index = motions_.size();
-    if (parent != nullptr)
-    {
-        const double length = si_->distance(state, parent->state);
-        motion->cost = parent->cost + length;
-        maxEdgeLength_ = std::max(maxEdgeLength_, length);
-        parent->children.push_back(motion);
-    }
-    else
-        roots_.push_back(motion);
-    motions_.push_back(std::move(owned));
-    nn_->add(motion);
-    ++callAdded_;
-    treeSize_ = motions_.size();
+    const double length = si_->distance(state, parent->state);
+    motion->cost = parent->cost + length;
+    maxEdgeLength_ = std::max(maxEdgeLength_, length);
+    parent->children.push_back(motion);
     return motion;
-}
-
-bool DRRT::ensureRoots(const ob::PlannerTerminationCondition &ptc)
-{
-    if (!roots_.empty())
-        return true;
-    ob::GoalSampleableRegion *goal = sampleableGoal();
-    if (!goal->canSample())
-        return false;
-    const bool countable = goal->hasType(ob::GOAL_STATES);
-    const unsigned int attempts = std::min(goal->maxSampleCount(), MAX_ROOT_ATTEMPTS);
-    ScopedState sample(si_);
-    for (unsigned int i = 0; i < attempts && !ptc; ++i)
-    {
-        goal->sampleGoal(sample.get());
-        if (!si_->satisfiesBounds(sample.get()) || !si_->isValid(sample.get()))
-            continue;
-        addMotion(sample.get(), nullptr);
-        if (!countable)
-            break;
-    }
-    return !roots_.empty();
-}
-
-void DRRT::collectStarts()
-{
-    if (startsFrom_ != pdef_.get())
-    {
-        freeStarts();
-        solveLeaf_ = nullptr;
-        startsFrom_ = pdef_.get();
-    }
-    while (const ob::State *start = pis_.nextStart())
-        startStates_.push_back(si_->cloneState(start));
 }
 
 std::size_t DRRT::removeSubtrees(const std::vector<Motion *> &subtreeRoots)
@@ -301,30 +110,14 @@ std::size_t DRRT::removeSubtrees(const std::vector<Motion *> &subtreeRoots)
         if (motion->parent == nullptr)
             roots_.erase(std::find(roots_.begin(), roots_.end(), motion));
         else if (motion->parent->visited != stamp)
-        {
-            auto &siblings = motion->parent->children;
-            siblings.erase(std::find(siblings.begin(), siblings.end(), motion));
-        }
+            unlinkFromParent(motion);
         if (motion == solveLeaf_)
             solveLeaf_ = nullptr;
         if (motion == lastLeaf_)
             lastLeaf_ = nullptr;
         nn_->remove(motion);
     }
-    for (Motion *motion : removed)
-    {
-        // Swap with the last node and drop it (the moved node gets the freed index).
-        const std::size_t index = motion->index;
-        if (index + 1 != motions_.size())
-        {
-            std::swap(motions_[index], motions_.back());
-            motions_[index]->index = index;
-        }
-        motions_.back().release();  // nn_ frees it
-        motions_.pop_back();
-    }
-    callRemoved_ += removed.size();
-    treeSize_ = motions_.size();
+    releaseMotions(removed);
     return removed.size();
 }
 
@@ -339,21 +132,12 @@ bool DRRT::checkEdge(Motion *motion) const
     return valid;
 }
 
-DRRT::BranchCheck DRRT::verifyBranch(Motion *leaf, const ob::PlannerTerminationCondition &ptc)
+bool DRRT::checkOrCut(Motion *motion)
 {
-    for (Motion *motion = leaf; motion != nullptr; motion = motion->parent)
-    {
-        if (motion->checked == epoch_)
-            continue;
-        if (ptc)
-            return BranchCheck::INTERRUPTED;
-        if (!checkEdge(motion))
-        {
-            removeSubtrees({motion});
-            return BranchCheck::INVALID;
-        }
-    }
-    return BranchCheck::VALID;
+    if (checkEdge(motion))
+        return true;
+    removeSubtrees({motion});
+    return false;
 }
 
 void DRRT::invalidate(const ReplanRequest &request, const ob::PlannerTerminationCondition &ptc)
@@ -386,10 +170,8 @@ void DRRT::invalidate(const ReplanRequest &request, const ob::PlannerTermination
         const double edge = std::max(maxEdgeLength_, maxDistance_);
         const double spacing = edge / 2.0;
         const double radius = recheckRadius_ * maxDistance_ + edge / 2.0 + spacing / 2.0;
-        Motion query(si_);
         ScopedState from(si_);
         ScopedState to(si_);
-        std::vector<Motion *> near;
         const og::PathGeometric &path = *request.path;
         for (std::size_t i = 0; i < request.edgeCosts.size() && !ptc; ++i)
         {
@@ -408,19 +190,8 @@ void DRRT::invalidate(const ReplanRequest &request, const ob::PlannerTermination
             const double last = std::clamp(1.0 - backward.second, first, 1.0);
             si_->getStateSpace()->interpolate(a, b, first, from.get());
             si_->getStateSpace()->interpolate(a, b, last, to.get());
-            const double length = si_->distance(from.get(), to.get());
-            const auto pieces = static_cast<unsigned int>(std::max(1.0, std::ceil(length / spacing)));
-            for (unsigned int j = 0; j <= pieces; ++j)
-            {
-                si_->getStateSpace()->interpolate(from.get(), to.get(), static_cast<double>(j) / pieces, query.state);
-                nn_->nearestR(&query, radius, near);
-                for (Motion *motion : near)
-                {
-                    consider(motion);  // its edge to the parent
-                    for (Motion *child : motion->children)
-                        consider(child);  // the edges to its children
-                }
-            }
+            visitNear(from.get(), to.get(), spacing, radius,
+                      [&](Motion *motion, const ob::State *) { consider(motion); });
         }
     }
 
@@ -448,10 +219,7 @@ double DRRT::heuristic(const ob::State *state, const std::vector<const ob::State
     double toTarget = std::numeric_limits<double>::infinity();
     for (const ob::State *target : targets)
         toTarget = std::min(toTarget, si_->distance(target, state));
-    double toRoot = std::numeric_limits<double>::infinity();
-    for (const Motion *root : roots_)
-        toRoot = std::min(toRoot, si_->distance(state, root->state));
-    return toTarget + toRoot;
+    return toTarget + rootDistance(state);
 }
 
 DRRT::Motion *DRRT::grow(const std::vector<const ob::State *> &targets, const ob::PlannerTerminationCondition &ptc,
@@ -625,14 +393,6 @@ DRRT::Motion *DRRT::grow(const std::vector<const ob::State *> &targets, const ob
     return nullptr;
 }
 
-std::shared_ptr<og::PathGeometric> DRRT::branchPath(const Motion *leaf) const
-{
-    auto path = std::make_shared<og::PathGeometric>(si_);
-    for (const Motion *motion = leaf; motion != nullptr; motion = motion->parent)
-        path->append(motion->state);
-    return path;
-}
-
 std::size_t DRRT::countReused(const Motion *leaf) const
 {
     std::size_t reused = 0;
@@ -646,16 +406,9 @@ std::size_t DRRT::countReused(const Motion *leaf) const
 
 DRRT::Motion *DRRT::solveInitial(const ob::PlannerTerminationCondition &ptc, ob::PlannerStatus &status)
 {
-    checkValidity();
-    if (dynamic_cast<ob::GoalSampleableRegion *>(pdef_->getGoal().get()) == nullptr)
-    {
-        OMPL_ERROR("%s: unknown type of goal (the tree is rooted at goal states)", getName().c_str());
-        status = ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE;
+    if (!beginSolve(status))
         return nullptr;
-    }
-    beginCall();
-    syncGoal();
-    collectStarts();
+    takeStarts();
     if (startStates_.empty())
     {
         OMPL_ERROR("%s: there are no valid initial states", getName().c_str());
@@ -718,38 +471,6 @@ ob::PlannerStatus DRRT::solve(const ob::PlannerTerminationCondition &ptc)
 
 // ---- replan ----
 
-void DRRT::validateRequest(const ReplanRequest &request) const
-{
-    checkRequest(request);
-    sampleableGoal();
-}
-
-bool DRRT::beginReplan(const ReplanRequest &request, ReplanResult &result)
-{
-    validateRequest(request);
-    if (!isSetup())
-        setup();
-    ++replans_;
-    beginCall();
-    syncGoal();
-    result = ReplanResult();
-    const ob::State *configuration = request.configuration();
-    if (!si_->satisfiesBounds(configuration) || !si_->isValid(configuration))
-    {
-        OMPL_DEBUG("%s: the replanning configuration is invalid", getName().c_str());
-        result.status = ReplanStatus::FAILED;
-        return true;
-    }
-    if (pdef_->getGoal()->isSatisfied(configuration))
-    {
-        // Already there: the path is the configuration alone.
-        result.path = std::make_shared<og::PathGeometric>(si_, configuration);
-        result.status = ReplanStatus::NEW_PATH;
-        return true;
-    }
-    return false;
-}
-
 DRRT::Motion *DRRT::repair(const ReplanRequest &request, const ob::PlannerTerminationCondition &ptc)
 {
     if (ptc)
@@ -793,17 +514,6 @@ ReplanResult DRRT::replan(const ReplanRequest &request, const ob::PlannerTermina
 
 void DRRT::getPlannerData(ob::PlannerData &data) const
 {
-    Replanner::getPlannerData(data);
-    for (const Motion *root : roots_)
-        data.addGoalVertex(ob::PlannerDataVertex(root->state));
-    for (const Motion *leaf : {lastLeaf_, solveLeaf_})
-        if (leaf != nullptr)
-            data.addStartVertex(ob::PlannerDataVertex(leaf->state));
-    for (const auto &motion : motions_)
-        if (motion->parent != nullptr)
-            data.addEdge(ob::PlannerDataVertex(motion->state), ob::PlannerDataVertex(motion->parent->state));
-    data.properties["tree size INTEGER"] = std::to_string(motions_.size());
-    data.properties["replans INTEGER"] = std::to_string(replans_.load());
-    data.properties["iterations INTEGER"] = std::to_string(iterations_.load());
+    exportTree(data, {lastLeaf_, solveLeaf_}, false, 0);
 }
 }  // namespace ompl_replan::planners

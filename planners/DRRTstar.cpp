@@ -2,14 +2,13 @@
 // Author: the ompl_replan developers
 #include "ompl_replan/planners/DRRTstar.h"
 
+#include "drrt/ScopedState.h"
 #include "ompl_replan/Exception.h"
 
 #include <ompl/base/PlannerData.h>
-#include <ompl/base/goals/GoalStates.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/PathSimplifier.h>
-#include <ompl/tools/config/SelfConfig.h>
 #include <ompl/util/GeometricEquations.h>
 #include <ompl/util/String.h>
 
@@ -25,90 +24,25 @@ namespace ompl_replan::planners
 namespace
 {
 constexpr double INF = std::numeric_limits<double>::infinity();
-// Motion checks spent on choosing the parent of a new node, cheapest candidate first (the RRT* choice, bounded so
-// that a node behind a new obstacle does not test its whole neighbourhood).
-constexpr unsigned int PARENT_ATTEMPTS = 16;
-// Detached neighbours one rewiring tries to adopt, nearest first.
-constexpr unsigned int ADOPT_ATTEMPTS = 8;
-// Reconnection searches a detached subtree within this many ranges of its root.
-constexpr double RECONNECT_RADIUS = 2.0;
-// Goal samples tried when the tree has no root.
-constexpr unsigned int MAX_ROOT_ATTEMPTS = 100;
 // Samples tried per iteration for one inside the informed set, when it is rejection-sampled.
 constexpr unsigned int REJECTION_ATTEMPTS = 100;
-// Attempts of the direct informed sampler per sample.
-constexpr unsigned int INFORMED_ATTEMPTS = 100;
 // The reference's local ball: 1.1 times half the distance between the ends of the blocked stretch.
 constexpr double LOCAL_BALL_FACTOR = 1.1;
-// Edges of the range's length, up to rounding (steps are interpolated to exactly the range), count as within it.
-constexpr double RANGE_TOLERANCE = 1e-9;
 // A branch within this relative distance of the straight line cannot be improved.
 constexpr double LOWER_BOUND_TOLERANCE = 1e-9;
-// First neighbourhood size searched for the nearest attached node (multiplied by 4 until one is found).
-constexpr std::size_t NEAREST_ATTACHED_K = 8;
 
-/** Frees a state allocated for the duration of a scope. */
-class ScopedState
-{
-public:
-    explicit ScopedState(const ob::SpaceInformationPtr &si) : si_(si.get()), state_(si->allocState())
-    {
-    }
-    ~ScopedState()
-    {
-        si_->freeState(state_);
-    }
-    ScopedState(const ScopedState &) = delete;
-    ScopedState &operator=(const ScopedState &) = delete;
-    ob::State *get() const
-    {
-        return state_;
-    }
-
-private:
-    ob::SpaceInformation *si_;
-    ob::State *state_;
-};
-
-/** Orders (key, node) pairs by key alone, so that ties keep a deterministic order. */
-template <typename T>
-bool keyLess(const std::pair<double, T> &a, const std::pair<double, T> &b)
-{
-    return a.first < b.first;
-}
-
+using drrt::ScopedState;
 }  // namespace
-
-// ---- Motion ----
-
-bool DRRTstar::candidateGreater(const Candidate &a, const Candidate &b)
-{
-    return a.key > b.key;  // a min-heap on the key
-}
-
-DRRTstar::Motion::Motion(const ob::SpaceInformationPtr &si) : state(si->allocState()), si_(si.get())
-{
-}
-
-DRRTstar::Motion::~Motion()
-{
-    si_->freeState(state);
-}
 
 // ---- construction and settings ----
 
-DRRTstar::DRRTstar(const ob::SpaceInformationPtr &si) : Replanner(si, "DRRTstar")
+DRRTstar::DRRTstar(const ob::SpaceInformationPtr &si) : GoalRootedTree(si, "DRRTstar")
 {
-    specs_.recognizedGoal = ob::GOAL_SAMPLEABLE_REGION;
-    specs_.approximateSolutions = false;
     specs_.optimizingPaths = true;
     specs_.canReportIntermediateSolutions = true;
-    specs_.directed = true;
-    trigger_ = ReplanTrigger::ON_OBSTRUCTION;
     opt_ = std::make_shared<ob::PathLengthOptimizationObjective>(si_);
+    simplify_ = false;
 
-    declareParam<double>("range", this, &DRRTstar::setRange, &DRRTstar::getRange, "0.:1.:10000.");
-    declareParam<double>("goal_bias", this, &DRRTstar::setGoalBias, &DRRTstar::getGoalBias, "0.:.05:1.");
     declareParam<double>("rewire_factor", this, &DRRTstar::setRewireFactor, &DRRTstar::getRewireFactor, "1.0:0.01:2.0");
     declareParam<bool>("use_k_nearest", this, &DRRTstar::setKNearest, &DRRTstar::getKNearest, "0,1");
     declareParam<double>("local_bias", this, &DRRTstar::setLocalBias, &DRRTstar::getLocalBias, "0.:.05:1.");
@@ -116,35 +50,13 @@ DRRTstar::DRRTstar(const ob::SpaceInformationPtr &si) : Replanner(si, "DRRTstar"
     declareParam<double>("recheck_radius", this, &DRRTstar::setRecheckRadius, &DRRTstar::getRecheckRadius, "0.:.1:10.");
     declareParam<unsigned int>("improvement_iterations", this, &DRRTstar::setImprovementIterations,
                                &DRRTstar::getImprovementIterations, "0:1:1000000");
-    declareParam<bool>("simplify", this, &DRRTstar::setSimplify, &DRRTstar::getSimplify, "0,1");
     declareParam<bool>("keep_detached", this, &DRRTstar::setKeepDetached, &DRRTstar::getKeepDetached, "0,1");
     declareParam<bool>("continuous", this, &DRRTstar::setContinuous, &DRRTstar::getContinuous, "0,1");
 
-    addPlannerProgressProperty("tree size INTEGER", [this] { return std::to_string(treeSize_.load()); });
-    addPlannerProgressProperty("iterations INTEGER", [this] { return std::to_string(iterations_.load()); });
-    addPlannerProgressProperty("replans INTEGER", [this] { return std::to_string(replans_.load()); });
     addPlannerProgressProperty("best cost REAL", [this] { return ompl::toString(bestCost_.load()); });
 }
 
-DRRTstar::~DRRTstar()
-{
-    freeTree();
-    freeStarts();
-}
-
-void DRRTstar::setRange(double distance)
-{
-    if (!(distance >= 0.0))
-        throw Exception(getName(), "range must not be negative (got " + ompl::toString(distance) + ")");
-    maxDistance_ = distance;
-}
-
-void DRRTstar::setGoalBias(double goalBias)
-{
-    if (!(goalBias >= 0.0 && goalBias <= 1.0))
-        throw Exception(getName(), "goal_bias must lie in [0, 1] (got " + ompl::toString(goalBias) + ")");
-    goalBias_ = goalBias;
-}
+DRRTstar::~DRRTstar() = default;
 
 void DRRTstar::setRewireFactor(double factor)
 {
@@ -178,19 +90,7 @@ void DRRTstar::setRecheckRadius(double factor)
 
 void DRRTstar::setup()
 {
-    Replanner::setup();
-    ompl::tools::SelfConfig sc(si_, getName());
-    sc.configurePlannerRange(maxDistance_);
-    if (!nn_)
-    {
-        // Deleted nodes are handed over to the structure, which frees them once it no longer refers to them.
-        nn_ = std::make_shared<DeferredRemovalNearestNeighbors<Motion *>>(
-            [this] { return ompl::tools::SelfConfig::getDefaultNearestNeighbors<Motion *>(this); },
-            [](Motion *const &motion) { delete motion; });
-        for (const auto &motion : motions_)
-            nn_->add(motion.get());
-    }
-    nn_->setDistanceFunction([this](const Motion *a, const Motion *b) { return si_->distance(a->state, b->state); });
+    GoalRootedTree::setup();
     calculateRewiringLowerBounds();
 }
 
@@ -206,101 +106,33 @@ void DRRTstar::calculateRewiringLowerBounds()
 
 void DRRTstar::freeTree()
 {
-    if (nn_)
-        nn_->clear();
-    roots_.clear();
+    GoalRootedTree::freeTree();
     pendingRemoval_.clear();
     pendingReconnect_.clear();
-    motions_.clear();
     std::fill(startNodes_.begin(), startNodes_.end(), nullptr);
     lastTarget_ = nullptr;
-    maxEdgeLength_ = 0.0;
-    treeSize_ = 0;
     bestCost_ = INF;
 }
 
 void DRRTstar::freeStarts()
 {
-    for (ob::State *state : startStates_)
-        si_->freeState(state);
-    startStates_.clear();
+    GoalRootedTree::freeStarts();
     startNodes_.clear();
-    startsFrom_ = nullptr;
-}
-
-void DRRTstar::clear()
-{
-    Replanner::clear();
-    sampler_.reset();
-    freeTree();
-    freeStarts();
-    treeGoal_.reset();
-    replans_ = 0;
-    iterations_ = 0;
-}
-
-void DRRTstar::clearQuery()
-{
-    ob::Planner::clear();  // the start and goal states this planner has taken from pdef_
-    freeStarts();
-}
-
-void DRRTstar::setProblemDefinition(const ob::ProblemDefinitionPtr &pdef)
-{
-    Replanner::setProblemDefinition(pdef);
-    if (pdef.get() != startsFrom_)
-        freeStarts();
 }
 
 // ---- tree bookkeeping ----
 
-ob::GoalSampleableRegion *DRRTstar::sampleableGoal() const
-{
-    if (!pdef_ || !pdef_->getGoal())
-        throw Exception(getName(), "no problem definition with a goal; call setProblemDefinition() first");
-    auto *goal = dynamic_cast<ob::GoalSampleableRegion *>(pdef_->getGoal().get());
-    if (goal == nullptr)
-        throw Exception(getName(), "the goal must be a GoalSampleableRegion (the tree is rooted at goal states)");
-    return goal;
-}
-
-void DRRTstar::syncGoal()
-{
-    if (treeGoal_ != pdef_->getGoal())
-    {
-        freeTree();
-        treeGoal_ = pdef_->getGoal();
-    }
-}
-
 void DRRTstar::beginCall()
 {
-    ++epoch_;
-    callAdded_ = 0;
-    callRemoved_ = 0;
-    callIterations_ = 0;
+    GoalRootedTree::beginCall();
     pendingRemoval_.clear();
     pendingReconnect_.clear();
 }
 
-DRRTstar::Motion *DRRTstar::addMotion(const ob::State *state, Motion *parent, bool goalRoot)
+DRRTstar::Motion *DRRTstar::addMotion(const ob::State *state, Motion *parent)
 {
-    auto owned = std::make_unique<Motion>(si_);
-    Motion *motion = owned.get();
-    si_->copyState(motion->state, state);
-    motion->created = epoch_;
-    motion->index = motions_.size();
-    motion->goalRoot = goalRoot;
-    motions_.push_back(std::move(owned));
-    nn_->add(motion);
-    ++callAdded_;
-    treeSize_ = motions_.size();
-    if (goalRoot)
-    {
-        motion->cost = 0.0;
-        roots_.push_back(motion);
-    }
-    else if (parent != nullptr)
+    Motion *motion = newMotion(state);
+    if (parent != nullptr)
         setParent(motion, parent, opt_->motionCost(state, parent->state).value());
     return motion;
 }
@@ -308,10 +140,7 @@ DRRTstar::Motion *DRRTstar::addMotion(const ob::State *state, Motion *parent, bo
 void DRRTstar::setParent(Motion *child, Motion *parent, double incCost)
 {
     if (child->parent != nullptr)
-    {
-        auto &siblings = child->parent->children;
-        siblings.erase(std::find(siblings.begin(), siblings.end(), child));
-    }
+        unlinkFromParent(child);
     child->parent = parent;
     child->incCost = incCost;
     parent->children.push_back(child);
@@ -323,8 +152,7 @@ void DRRTstar::detach(Motion *child)
 {
     if (child->parent == nullptr)
         return;
-    auto &siblings = child->parent->children;
-    siblings.erase(std::find(siblings.begin(), siblings.end(), child));
+    unlinkFromParent(child);
     child->parent = nullptr;
     updateSubtreeCosts(child);
     pendingReconnect_.push_back(child);
@@ -399,10 +227,7 @@ std::size_t DRRTstar::removeMotions(const std::vector<Motion *> &doomed)
         }
         motion->children.clear();
         if (motion->parent != nullptr && motion->parent->visited != stamp)
-        {
-            auto &siblings = motion->parent->children;
-            siblings.erase(std::find(siblings.begin(), siblings.end(), motion));
-        }
+            unlinkFromParent(motion);
         motion->parent = nullptr;
         if (motion->goalRoot)
             roots_.erase(std::find(roots_.begin(), roots_.end(), motion));
@@ -415,20 +240,7 @@ std::size_t DRRTstar::removeMotions(const std::vector<Motion *> &doomed)
     pendingReconnect_.erase(std::remove_if(pendingReconnect_.begin(), pendingReconnect_.end(), gone),
                             pendingReconnect_.end());
     pendingRemoval_.erase(std::remove_if(pendingRemoval_.begin(), pendingRemoval_.end(), gone), pendingRemoval_.end());
-    for (Motion *motion : doomed)
-    {
-        // Swap with the last node and drop it (the moved node gets the freed index).
-        const std::size_t index = motion->index;
-        if (index + 1 != motions_.size())
-        {
-            std::swap(motions_[index], motions_.back());
-            motions_[index]->index = index;
-        }
-        motions_.back().release();  // nn_ frees it
-        motions_.pop_back();
-    }
-    callRemoved_ += doomed.size();
-    treeSize_ = motions_.size();
+    releaseMotions(doomed);
     return doomed.size();
 }
 
@@ -439,305 +251,7 @@ bool DRRTstar::ensureRoots(const ob::PlannerTerminationCondition &ptc)
         if (root->checked != epoch_ && stateValid(root))
             root->checked = epoch_;
     flushRemovals();
-    if (!roots_.empty())
-        return true;
-    ob::GoalSampleableRegion *goal = sampleableGoal();
-    if (!goal->canSample())
-        return false;
-    const bool countable = goal->hasType(ob::GOAL_STATES);
-    const unsigned int attempts = std::min(goal->maxSampleCount(), MAX_ROOT_ATTEMPTS);
-    ScopedState sample(si_);
-    for (unsigned int i = 0; i < attempts && !ptc; ++i)
-    {
-        goal->sampleGoal(sample.get());
-        if (!si_->satisfiesBounds(sample.get()) || !si_->isValid(sample.get()))
-            continue;
-        Motion *root = addMotion(sample.get(), nullptr, true);
-        root->stateChecked = epoch_;
-        root->checked = epoch_;
-        if (!countable)
-            break;
-    }
-    return !roots_.empty();
-}
-
-// ---- neighbourhoods and rewiring ----
-
-void DRRTstar::getNeighbors(Motion *motion, std::vector<Motion *> &neighbors) const
-{
-    const auto card = static_cast<double>(nn_->size() + 1u);
-    if (useKNearest_)
-    {
-        // Edges are never longer than the range, so that the region re-checked around an obstruction stays local.
-        const auto k = static_cast<unsigned int>(std::ceil(k_rrt_ * std::log(card)));
-        nn_->nearestK(motion, k, neighbors);
-        const double reach = maxDistance_ * (1.0 + RANGE_TOLERANCE);
-        neighbors.erase(std::remove_if(neighbors.begin(), neighbors.end(),
-                                       [this, motion, reach](const Motion *n)
-                                       { return si_->distance(n->state, motion->state) > reach; }),
-                        neighbors.end());
-    }
-    else
-    {
-        const double r =
-            std::min(maxDistance_ * (1.0 + RANGE_TOLERANCE),
-                     r_rrt_ * std::pow(std::log(card) / card, 1.0 / static_cast<double>(si_->getStateDimension())));
-        nn_->nearestR(motion, r, neighbors);
-    }
-}
-
-DRRTstar::Motion *DRRTstar::nearestAttached(Motion *motion) const
-{
-    std::vector<Motion *> near;
-    for (std::size_t k = NEAREST_ATTACHED_K;; k *= 4)
-    {
-        nn_->nearestK(motion, k, near);
-        for (Motion *candidate : near)
-            if (candidate != motion && candidate->cost < INF && candidate->invalid != epoch_)
-                return candidate;
-        if (near.size() < k)
-            return nullptr;
-    }
-}
-
-void DRRTstar::propagate(std::vector<Candidate> &heap, const ob::PlannerTerminationCondition &ptc)
-{
-    const std::uint64_t stamp = ++stamp_;
-    std::make_heap(heap.begin(), heap.end(), candidateGreater);
-    while (!heap.empty())
-    {
-        if (ptc)
-        {
-            heap.clear();
-            return;
-        }
-        std::pop_heap(heap.begin(), heap.end(), candidateGreater);
-        Motion *x = heap.back().motion;
-        const bool rewire = heap.back().rewire;
-        heap.pop_back();
-        if (x->visited == stamp || !(x->cost < INF) || x->invalid == epoch_)
-            continue;
-        x->visited = stamp;
-        rewireAround(x, heap, ptc, rewire);
-    }
-}
-
-void DRRTstar::rewireAround(Motion *x, std::vector<Candidate> &heap, const ob::PlannerTerminationCondition &ptc,
-                            bool rewire, const std::vector<Motion *> *known)
-{
-    std::vector<Motion *> own;
-    if (known == nullptr)
-        getNeighbors(x, own);
-    const std::vector<Motion *> &neighbors = known != nullptr ? *known : own;
-    std::vector<std::pair<double, Motion *>> detached;
-    for (Motion *n : neighbors)
-    {
-        if (n == x || n == x->parent || n->goalRoot || n->invalid == epoch_)
-            continue;
-        const double d = opt_->motionCost(n->state, x->state).value();
-        if (n->cost < INF)
-        {
-            if (!rewire)
-                continue;
-            // RRT* rewiring. x cannot lie in n's subtree: costs grow away from the root, so an ancestor of x is
-            // never improved through x.
-            if (x->cost + d < n->cost)
-            {
-                if (ptc)
-                    return;
-                if (edgeValid(n, x))
-                {
-                    setParent(n, x, d);
-                    n->checked = epoch_;
-                }
-            }
-        }
-        else
-            detached.emplace_back(d, n);
-    }
-    // Adoption of detached nodes (x is attached, so it is in none of their subtrees).
-    std::stable_sort(detached.begin(), detached.end(), keyLess<Motion *>);
-    unsigned int attempts = 0;
-    for (const auto &candidate : detached)
-    {
-        Motion *n = candidate.second;
-        if (attempts >= ADOPT_ATTEMPTS)
-            break;
-        if (n->cost < INF || n->invalid == epoch_)
-            continue;  // adopted meanwhile with a subtree above it, or found invalid
-        if (ptc)
-            return;
-        ++attempts;
-        if (edgeValid(n, x))
-        {
-            setParent(n, x, candidate.first);
-            n->checked = epoch_;
-            heap.push_back({n->cost, n, false});
-            std::push_heap(heap.begin(), heap.end(), candidateGreater);
-        }
-    }
-}
-
-bool DRRTstar::tryAttach(Motion *orphan, unsigned int attempts, const ob::PlannerTerminationCondition &ptc)
-{
-    if (!stateValid(orphan))
-        return false;
-    std::vector<Motion *> neighbors;
-    getNeighbors(orphan, neighbors);
-    std::vector<std::pair<double, Motion *>> candidates;
-    for (Motion *n : neighbors)
-        if (n->cost < INF && n->invalid != epoch_)  // attached, so not in the orphan's subtree
-            candidates.emplace_back(n->cost + opt_->motionCost(orphan->state, n->state).value(), n);
-    std::stable_sort(candidates.begin(), candidates.end(), keyLess<Motion *>);
-    unsigned int tried = 0;
-    for (const auto &candidate : candidates)
-    {
-        if (tried++ >= attempts || ptc)
-            return false;
-        if (candidate.second->invalid != epoch_ && si_->checkMotion(orphan->state, candidate.second->state))
-        {
-            setParent(orphan, candidate.second, opt_->motionCost(orphan->state, candidate.second->state).value());
-            orphan->checked = epoch_;
-            return true;
-        }
-    }
-    return false;
-}
-
-void DRRTstar::reconnect(const ob::PlannerTerminationCondition &ptc)
-{
-    if (pendingReconnect_.empty())
-        return;
-    std::vector<Motion *> detachedRoots;
-    detachedRoots.swap(pendingReconnect_);
-    // Each detached subtree is searched breadth-first from its root, within two ranges of the root (around the
-    // cut): a node that reaches a valid attached neighbour is hung under the cheapest one with its subtree; the
-    // children of one that does not are tried next.
-    std::vector<Candidate> heap;
-    std::vector<Motion *> queue;
-    for (Motion *root : detachedRoots)
-    {
-        if (ptc)
-            break;
-        if (root->cost < INF || root->parent != nullptr || root->invalid == epoch_)
-            continue;  // re-attached or hung elsewhere since, or about to be deleted
-        queue.assign(1, root);
-        for (std::size_t next = 0; next < queue.size() && !ptc; ++next)
-        {
-            Motion *orphan = queue[next];
-            if (orphan->cost < INF || orphan->invalid == epoch_)
-                continue;
-            if (tryAttach(orphan, PARENT_ATTEMPTS, ptc))
-            {
-                heap.push_back({orphan->cost, orphan, false});
-                continue;
-            }
-            if (orphan->invalid == epoch_)
-                continue;  // its children come back as detached roots when it is deleted
-            for (Motion *child : orphan->children)
-                if (si_->distance(child->state, root->state) <= RECONNECT_RADIUS * maxDistance_)
-                    queue.push_back(child);
-        }
-    }
-    // The re-attached nodes adopt their detached neighbours, which do the same in turn.
-    propagate(heap, ptc);
-}
-
-DRRTstar::Motion *DRRTstar::insertState(const ob::State *state, Motion *fallback,
-                                        const ob::PlannerTerminationCondition &ptc)
-{
-    Motion query(si_);
-    si_->copyState(query.state, state);
-    std::vector<Motion *> neighbors;
-    getNeighbors(&query, neighbors);
-    std::vector<std::pair<double, Motion *>> candidates;
-    for (Motion *n : neighbors)
-        if (n->cost < INF && n->invalid != epoch_)
-            candidates.emplace_back(n->cost + opt_->motionCost(state, n->state).value(), n);
-    std::stable_sort(candidates.begin(), candidates.end(), keyLess<Motion *>);
-
-    // Choose the cheapest valid parent (delayed collision checking, as RRTstar's default).
-    Motion *parent = nullptr;
-    unsigned int attempts = 0;
-    for (const auto &candidate : candidates)
-    {
-        if (candidate.second == fallback)
-        {
-            parent = fallback;  // its edge is known to be valid
-            break;
-        }
-        if (attempts >= PARENT_ATTEMPTS)
-            break;
-        if (ptc)
-            return nullptr;
-        ++attempts;
-        if (si_->checkMotion(state, candidate.second->state))
-        {
-            parent = candidate.second;
-            break;
-        }
-    }
-    if (parent == nullptr)
-        parent = fallback;  // attached beyond the attempts, or detached: the node joins its subtree
-    if (parent == nullptr)
-        return nullptr;
-
-    Motion *motion = addMotion(state, parent);
-    motion->stateChecked = epoch_;
-    motion->checked = epoch_;
-    if (motion->cost < INF)
-    {
-        // RRT* rewiring of the same neighbourhood, then the adoption cascade.
-        std::vector<Candidate> heap;
-        rewireAround(motion, heap, ptc, true, &neighbors);
-        propagate(heap, ptc);
-    }
-    return motion;
-}
-
-DRRTstar::Motion *DRRTstar::insertTarget(const ob::State *state, const ob::PlannerTerminationCondition &ptc)
-{
-    Motion query(si_);
-    si_->copyState(query.state, state);
-    if (nn_->size() > 0)
-    {
-        Motion *nearest = nn_->nearest(&query);
-        if (si_->distance(nearest->state, state) == 0.0 && nearest->invalid != epoch_)
-        {
-            nearest->stateChecked = epoch_;
-            return nearest;
-        }
-    }
-
-    Motion *target = addMotion(state, nullptr);
-    target->stateChecked = epoch_;
-    target->checked = epoch_;
-    if (tryAttach(target, PARENT_ATTEMPTS, ptc))
-    {
-        std::vector<Candidate> heap{{target->cost, target, false}};
-        propagate(heap, ptc);
-        return target;
-    }
-    // Else hang it under the nearest detached neighbour it reaches: it comes back with that subtree.
-    std::vector<Motion *> neighbors;
-    getNeighbors(target, neighbors);
-    std::vector<std::pair<double, Motion *>> detached;
-    for (Motion *n : neighbors)
-        if (n != target && !(n->cost < INF) && n->invalid != epoch_)
-            detached.emplace_back(opt_->motionCost(state, n->state).value(), n);
-    std::stable_sort(detached.begin(), detached.end(), keyLess<Motion *>);
-    unsigned int attempts = 0;
-    for (const auto &candidate : detached)
-    {
-        if (attempts++ >= ADOPT_ATTEMPTS || ptc)
-            break;
-        if (si_->checkMotion(state, candidate.second->state))
-        {
-            setParent(target, candidate.second, candidate.first);
-            break;
-        }
-    }
-    return target;
+    return GoalRootedTree::ensureRoots(ptc);
 }
 
 // ---- invalidation and verification ----
@@ -768,28 +282,14 @@ void DRRTstar::invalidate(const ReplanRequest &request, const ob::PlannerTermina
             candidates.push_back(motion);  // once
         best = std::min(best, lower);
     };
-    Motion query(si_);
-    std::vector<Motion *> near;
+    const auto visit = [&](Motion *motion, const ob::State *p)
+    { consider(motion, p, si_->distance(motion->state, p)); };
     const og::PathGeometric &path = *request.path;
     for (std::size_t i = 0; i < request.edgeCosts.size() && !ptc; ++i)
     {
         if (request.edgeCosts[i] != INF)
             continue;
-        const ob::State *a = path.getState(i);
-        const ob::State *b = path.getState(i + 1);
-        const auto pieces = static_cast<unsigned int>(std::max(1.0, std::ceil(si_->distance(a, b) / spacing)));
-        for (unsigned int j = 0; j <= pieces; ++j)
-        {
-            si_->getStateSpace()->interpolate(a, b, static_cast<double>(j) / pieces, query.state);
-            nn_->nearestR(&query, radius, near);
-            for (Motion *motion : near)
-            {
-                const double d = si_->distance(motion->state, query.state);
-                consider(motion, query.state, d);  // its edge to the parent
-                for (Motion *child : motion->children)
-                    consider(child, query.state, si_->distance(child->state, query.state));  // those to its children
-            }
-        }
+        visitNear(path.getState(i), path.getState(i + 1), spacing, radius, visit);
     }
     std::stable_sort(candidates.begin(), candidates.end(),
                      [&bound](const Motion *x, const Motion *y) { return bound[x->index] < bound[y->index]; });
@@ -815,25 +315,17 @@ void DRRTstar::invalidate(const ReplanRequest &request, const ob::PlannerTermina
                candidates.size(), cut.size(), pendingRemoval_.size());
 }
 
-DRRTstar::BranchCheck DRRTstar::verifyBranch(Motion *leaf, const ob::PlannerTerminationCondition &ptc)
+bool DRRTstar::checkOrCut(Motion *motion)
 {
-    for (Motion *motion = leaf; motion != nullptr; motion = motion->parent)
+    if (!stateValid(motion))
+        return false;  // deleted at the next safe point, its children detached
+    if (motion->parent == nullptr || si_->checkMotion(motion->state, motion->parent->state))
     {
-        if (motion->checked == epoch_)
-            continue;
-        if (ptc)
-            return BranchCheck::INTERRUPTED;
-        if (!stateValid(motion))
-            return BranchCheck::INVALID;  // deleted at the next safe point, its children detached
-        if (motion->parent == nullptr || si_->checkMotion(motion->state, motion->parent->state))
-            motion->checked = epoch_;
-        else
-        {
-            detach(motion);
-            return BranchCheck::INVALID;
-        }
+        motion->checked = epoch_;
+        return true;
     }
-    return BranchCheck::VALID;
+    detach(motion);
+    return false;
 }
 
 // ---- sampling and growth ----
@@ -843,37 +335,7 @@ double DRRTstar::heuristic(const ob::State *state, const std::vector<Motion *> &
     double toTarget = INF;
     for (const Motion *target : targets)
         toTarget = std::min(toTarget, si_->distance(target->state, state));
-    double toRoot = INF;
-    for (const Motion *root : roots_)
-        toRoot = std::min(toRoot, si_->distance(state, root->state));
-    return toTarget + toRoot;
-}
-
-std::shared_ptr<ob::InformedSampler> DRRTstar::allocInformedSampler(const Search &search) const
-{
-    // OMPL's direct sampler draws from prolate hyperspheroids in the Euclidean part of these spaces, a superset
-    // of the informed set for their distances; every sample is checked against the exact heuristic.
-    const int type = si_->getStateSpace()->getType();
-    if ((type != ob::STATE_SPACE_REAL_VECTOR && type != ob::STATE_SPACE_SE2 && type != ob::STATE_SPACE_SE3) ||
-        roots_.empty() || search.targets.empty())
-        return nullptr;
-    auto problem = std::make_shared<ob::ProblemDefinition>(si_);
-    for (const Motion *target : search.targets)
-        problem->addStartState(target->state);
-    auto goals = std::make_shared<ob::GoalStates>(si_);
-    for (const Motion *root : roots_)
-        goals->addState(root->state);
-    problem->setGoal(goals);
-    problem->setOptimizationObjective(opt_);
-    try
-    {
-        return opt_->allocInformedStateSampler(problem, INFORMED_ATTEMPTS);
-    }
-    catch (const ompl::Exception &e)
-    {
-        OMPL_DEBUG("%s: no direct informed sampler (%s); rejection sampling instead", getName().c_str(), e.what());
-        return nullptr;
-    }
+    return toTarget + rootDistance(state);
 }
 
 bool DRRTstar::sample(Search &search, ob::State *state)
@@ -884,7 +346,10 @@ bool DRRTstar::sample(Search &search, ob::State *state)
     {
         if (!search.informedTried)
         {
-            search.informed = allocInformedSampler(search);
+            std::vector<const ob::State *> targets;
+            for (const Motion *target : search.targets)
+                targets.push_back(target->state);
+            search.informed = allocInformedSampler(targets, opt_);
             search.informedTried = true;
         }
         if (search.informed)
@@ -975,14 +440,6 @@ void DRRTstar::iterate(Search &search, const ob::PlannerTerminationCondition &pt
     // The robot moves from child to parent: check in that direction (the new state itself first).
     if (si_->isValid(search.extended) && si_->checkMotion(search.extended, nearest->state))
         insertState(search.extended, nearest, ptc);
-}
-
-std::shared_ptr<og::PathGeometric> DRRTstar::branchPath(const Motion *leaf) const
-{
-    auto path = std::make_shared<og::PathGeometric>(si_);
-    for (const Motion *motion = leaf; motion != nullptr; motion = motion->parent)
-        path->append(motion->state);
-    return path;
 }
 
 void DRRTstar::recordBest(Search &search, Motion *target)
@@ -1103,16 +560,8 @@ void DRRTstar::dropDetached()
 
 void DRRTstar::collectStarts(const ob::PlannerTerminationCondition &ptc)
 {
-    if (startsFrom_ != pdef_.get())
-    {
-        freeStarts();
-        startsFrom_ = pdef_.get();
-    }
-    while (const ob::State *start = pis_.nextStart())
-    {
-        startStates_.push_back(si_->cloneState(start));
-        startNodes_.push_back(nullptr);
-    }
+    takeStarts();
+    startNodes_.resize(startStates_.size(), nullptr);
     for (std::size_t i = 0; i < startStates_.size(); ++i)
     {
         if (startNodes_[i] != nullptr && stateValid(startNodes_[i]))
@@ -1125,14 +574,9 @@ void DRRTstar::collectStarts(const ob::PlannerTerminationCondition &ptc)
 
 ob::PlannerStatus DRRTstar::solve(const ob::PlannerTerminationCondition &ptc)
 {
-    checkValidity();
-    if (dynamic_cast<ob::GoalSampleableRegion *>(pdef_->getGoal().get()) == nullptr)
-    {
-        OMPL_ERROR("%s: unknown type of goal (the tree is rooted at goal states)", getName().c_str());
-        return ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE;
-    }
-    beginCall();
-    syncGoal();
+    ob::PlannerStatus status;
+    if (!beginSolve(status))
+        return status;
     if (!ensureRoots(ptc))
     {
         if (ptc)
@@ -1174,35 +618,12 @@ ob::PlannerStatus DRRTstar::solve(const ob::PlannerTerminationCondition &ptc)
 
 // ---- replan ----
 
-void DRRTstar::validateRequest(const ReplanRequest &request) const
-{
-    checkRequest(request);
-    sampleableGoal();
-}
-
 ReplanResult DRRTstar::replan(const ReplanRequest &request, const ob::PlannerTerminationCondition &ptc)
 {
-    validateRequest(request);
-    if (!isSetup())
-        setup();
-    ++replans_;
-    beginCall();
-    syncGoal();
     ReplanResult result;
+    if (beginReplan(request, result))
+        return result;
     const ob::State *configuration = request.configuration();
-    if (!si_->satisfiesBounds(configuration) || !si_->isValid(configuration))
-    {
-        OMPL_DEBUG("%s: the replanning configuration is invalid", getName().c_str());
-        result.status = ReplanStatus::FAILED;
-        return result;
-    }
-    if (pdef_->getGoal()->isSatisfied(configuration))
-    {
-        // Already there: the path is the configuration alone.
-        result.path = std::make_shared<og::PathGeometric>(si_, configuration);
-        result.status = ReplanStatus::NEW_PATH;
-        return result;
-    }
     const bool obstructed = request.obstructed();
     if (!obstructed && !getContinuous())
     {
@@ -1282,31 +703,14 @@ ReplanResult DRRTstar::replan(const ReplanRequest &request, const ob::PlannerTer
 
 void DRRTstar::getPlannerData(ob::PlannerData &data) const
 {
-    Replanner::getPlannerData(data);
-    const auto tag = [](const Motion *motion) { return motion->cost < INF ? 0 : DETACHED_VERTEX_TAG; };
-    for (const Motion *root : roots_)
-        data.addGoalVertex(ob::PlannerDataVertex(root->state));
-    for (const Motion *start : startNodes_)
-        if (start != nullptr)
-            data.addStartVertex(ob::PlannerDataVertex(start->state, tag(start)));
-    if (lastTarget_ != nullptr)
-        data.addStartVertex(ob::PlannerDataVertex(lastTarget_->state, tag(lastTarget_)));
+    std::vector<const Motion *> starts(startNodes_.begin(), startNodes_.end());
+    starts.push_back(lastTarget_);
+    exportTree(data, starts, true, DETACHED_VERTEX_TAG);
     std::size_t detached = 0;
     for (const auto &motion : motions_)
-    {
         if (!(motion->cost < INF))
             ++detached;
-        if (motion->parent != nullptr)
-            data.addEdge(ob::PlannerDataVertex(motion->state, tag(motion.get())),
-                         ob::PlannerDataVertex(motion->parent->state, tag(motion->parent)), ob::PlannerDataEdge(),
-                         ob::Cost(motion->incCost));
-        else if (!motion->goalRoot)
-            data.addVertex(ob::PlannerDataVertex(motion->state, tag(motion.get())));
-    }
-    data.properties["tree size INTEGER"] = std::to_string(motions_.size());
     data.properties["detached nodes INTEGER"] = std::to_string(detached);
-    data.properties["replans INTEGER"] = std::to_string(replans_.load());
-    data.properties["iterations INTEGER"] = std::to_string(iterations_.load());
     data.properties["best cost REAL"] = ompl::toString(bestCost_.load());
 }
 }  // namespace ompl_replan::planners

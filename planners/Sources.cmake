@@ -4,10 +4,12 @@ list(APPEND OMPL_REPLAN_SOURCES
     planners/Replanner.cpp
     planners/ReplannerRegistry.cpp
     planners/FromScratch.cpp
+    planners/drrt/GoalRootedTree.cpp
     planners/DRRT.cpp
     planners/AnytimeDRRT.cpp
     planners/MARS.cpp
     planners/mars/Graph.cpp
     planners/mars/ConnectionSearch.cpp
     planners/DRRTstar.cpp
+    planners/drrt/DRRTstarRewiring.cpp
     planners/MPRRT.cpp)

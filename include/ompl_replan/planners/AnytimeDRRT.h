@@ -168,10 +168,6 @@ protected:
         keeping the branch of the last returned path. */
     void prune(const std::vector<const ompl::base::State *> &targets, double bound);
 
-    /** \brief The direct informed sampler for \e targets and the roots, or null where it does not apply. */
-    std::shared_ptr<ompl::base::InformedSampler> allocInformedSampler(
-        const std::vector<const ompl::base::State *> &targets) const;
-
     double costImprovement_{0.1};
     double distanceBias_{0.9};
     double biasDelta_{0.1};

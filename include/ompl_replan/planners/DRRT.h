@@ -3,18 +3,11 @@
 #ifndef OMPL_REPLAN_PLANNERS_DRRT_
 #define OMPL_REPLAN_PLANNERS_DRRT_
 
-#include "ompl_replan/planners/DeferredRemovalNearestNeighbors.h"
-#include "ompl_replan/planners/Replanner.h"
+#include "ompl_replan/planners/drrt/GoalRootedTree.h"
 
-#include <ompl/base/StateSampler.h>
-#include <ompl/base/goals/GoalSampleableRegion.h>
 #include <ompl/base/samplers/InformedStateSampler.h>
-#include <ompl/datastructures/NearestNeighbors.h>
-#include <ompl/util/RandomNumbers.h>
 
-#include <atomic>
 #include <cstddef>
-#include <cstdint>
 #include <limits>
 #include <memory>
 #include <string>
@@ -83,8 +76,9 @@ OMPL_CLASS_FORWARD(DRRT);
    10.1109/ROBOT.2006.1641879</a>.
 */
 
-/** \brief Dynamic RRT (Ferguson, Kalra, Stentz 2006): a goal-rooted RRT that is trimmed and regrown. */
-class DRRT : public Replanner
+/** \brief Dynamic RRT (Ferguson, Kalra, Stentz 2006): a goal-rooted RRT that is trimmed and regrown. The tree, its
+    bookkeeping and the parameters \e range, \e goal_bias and \e simplify are GoalRootedTree's. */
+class DRRT : public GoalRootedTree
 {
 public:
     explicit DRRT(const ompl::base::SpaceInformationPtr &si);
@@ -94,44 +88,10 @@ public:
 
     ReplanResult replan(const ReplanRequest &request, const ompl::base::PlannerTerminationCondition &ptc) override;
 
-    void setup() override;
-
-    /** \brief Frees the tree and the start states. */
-    void clear() override;
-
-    /** \brief Forgets the start states but keeps the goal-rooted tree for a new start. */
-    void clearQuery() override;
-
-    void setProblemDefinition(const ompl::base::ProblemDefinitionPtr &pdef) override;
-
     /** \brief The tree: edges from child to parent, roots as goal vertices, the start of the last result as
         start vertex; properties "tree size INTEGER", "replans INTEGER" and "iterations INTEGER". The
         vertices point into the planner's memory until the next call or clear(). */
     void getPlannerData(ompl::base::PlannerData &data) const override;
-
-    /** \brief Longest extension (0: self-configured at setup()). */
-    void setRange(double distance);
-    double getRange() const
-    {
-        return maxDistance_;
-    }
-
-    /** \brief Probability of sampling the robot's configuration. */
-    void setGoalBias(double goalBias);
-    double getGoalBias() const
-    {
-        return goalBias_;
-    }
-
-    /** \brief Whether returned paths are shortcut. */
-    void setSimplify(bool simplify)
-    {
-        simplify_ = simplify;
-    }
-    bool getSimplify() const
-    {
-        return simplify_;
-    }
 
     /** \brief Whether replan() re-checks every tree edge instead of those near the obstruction. */
     void setRecheckAll(bool recheckAll)
@@ -150,51 +110,9 @@ public:
         return recheckRadius_;
     }
 
-    /** \brief Nodes in the tree. */
-    std::size_t treeSize() const
-    {
-        return treeSize_.load();
-    }
-
-    /** \brief replan() calls since construction or the last clear(). */
-    std::size_t numReplans() const
-    {
-        return replans_.load();
-    }
-
 protected:
     /** \brief Constructor for derived planners, under their own name. */
     DRRT(const ompl::base::SpaceInformationPtr &si, const std::string &name);
-
-    /** \brief A tree node. It owns its state; the planner owns the node (motions_). */
-    class Motion
-    {
-    public:
-        explicit Motion(const ompl::base::SpaceInformationPtr &si);
-        ~Motion();
-        Motion(const Motion &) = delete;
-        Motion &operator=(const Motion &) = delete;
-
-        /** The configuration. */
-        ompl::base::State *state{nullptr};
-        /** Towards the root (the goal); null for a root. Non-owning. */
-        Motion *parent{nullptr};
-        /** The nodes whose parent this is. Non-owning. */
-        std::vector<Motion *> children;
-        /** Length of the branch from here to the root. */
-        double cost{0.0};
-        /** Position in DRRT::motions_. */
-        std::size_t index{0};
-        /** The call (DRRT::epoch_) that added the node. */
-        std::uint64_t created{0};
-        /** The call in which the edge to the parent (for a root: the state) was last found valid. */
-        std::uint64_t checked{0};
-        /** Scratch mark of tree traversals (DRRT::stamp_). */
-        std::uint64_t visited{0};
-
-    private:
-        ompl::base::SpaceInformation *si_;
-    };
 
     /** \brief How grow() extends the tree. The defaults are DRRT's plain RRT growth. */
     struct GrowOptions
@@ -212,33 +130,7 @@ protected:
         std::shared_ptr<ompl::base::InformedSampler> informed;
     };
 
-    /** \brief Outcome of verifyBranch(). */
-    enum class BranchCheck
-    {
-        VALID,
-        INVALID,
-        INTERRUPTED
-    };
-
-    /** \brief Throws ompl_replan::Exception for a malformed request or a missing problem definition. */
-    void validateRequest(const ReplanRequest &request) const;
-
-    /** \brief Starts a solve() or replan() call: a new epoch, zeroed counters. */
-    void beginCall();
-
-    /** \brief The goal of the problem definition; throws ompl_replan::Exception when it cannot be sampled. */
-    ompl::base::GoalSampleableRegion *sampleableGoal() const;
-
-    /** \brief Frees the tree when the problem's goal is not the one it is rooted at. */
-    void syncGoal();
-
-    /** \brief Adds roots from the goal when there are none; false when no valid goal state was found. */
-    bool ensureRoots(const ompl::base::PlannerTerminationCondition &ptc);
-
-    /** \brief Stores the start states the problem definition has not given yet. */
-    void collectStarts();
-
-    /** \brief A new node at a copy of \e state under \e parent (null: a root), its edge taken as checked. */
+    /** \brief A new node at a copy of \e state under \e parent, its edge taken as checked. */
     Motion *addMotion(const ompl::base::State *state, Motion *parent);
 
     /** \brief Removes the subtrees under \e subtreeRoots (which may overlap) in one pass; returns how many
@@ -249,21 +141,17 @@ protected:
         recording success. */
     bool checkEdge(Motion *motion) const;
 
+    /** \brief checkEdge(); an invalid edge removes its subtree. */
+    bool checkOrCut(Motion *motion) override;
+
     /** \brief Re-checks the edges near the request's obstructed edges (or all) and removes the subtrees
         under the invalid ones. */
     void invalidate(const ReplanRequest &request, const ompl::base::PlannerTerminationCondition &ptc);
-
-    /** \brief Checks every edge of the branch from \e leaf to its root not yet checked in this call; on an
-        invalid one removes its subtree (with \e leaf). */
-    BranchCheck verifyBranch(Motion *leaf, const ompl::base::PlannerTerminationCondition &ptc);
 
     /** \brief Grows the tree until one of \e targets is connected by a verified branch; returns its node, or
         null (termination, iteration limit, or no valid goal state). */
     Motion *grow(const std::vector<const ompl::base::State *> &targets,
                  const ompl::base::PlannerTerminationCondition &ptc, const GrowOptions &options);
-
-    /** \brief The branch from \e leaf to its root as a path. */
-    std::shared_ptr<ompl::geometric::PathGeometric> branchPath(const Motion *leaf) const;
 
     /** \brief Nodes of the branch from \e leaf to its root that existed before this call. */
     std::size_t countReused(const Motion *leaf) const;
@@ -274,37 +162,14 @@ protected:
     /** \brief The first part of solve(): grows to a start and returns its node (null: no solution). */
     Motion *solveInitial(const ompl::base::PlannerTerminationCondition &ptc, ompl::base::PlannerStatus &status);
 
-    /** \brief The first part of replan(): checks the request and the configuration; true when \e result is
-        already final. */
-    bool beginReplan(const ReplanRequest &request, ReplanResult &result);
-
     /** \brief DRRT's repair: invalidation, trimming, regrowth to \e configuration; its node or null. */
     Motion *repair(const ReplanRequest &request, const ompl::base::PlannerTerminationCondition &ptc);
 
-    /** \brief Frees every node. */
-    void freeTree();
+    /** \brief Frees every node (and forgets the leaves). */
+    void freeTree() override;
 
-    /** \brief Frees the stored start states. */
-    void freeStarts();
-
-    /** \brief The nodes; owns them. */
-    std::vector<std::unique_ptr<Motion>> motions_;
-
-    /** \brief Nodes without a parent (goal states). Non-owning. */
-    std::vector<Motion *> roots_;
-
-    /** \brief Nearest-neighbour structure over motions_. Owns the deleted nodes until it releases them. */
-    std::shared_ptr<DeferredRemovalNearestNeighbors<Motion *>> nn_;
-
-    /** \brief Uniform sampler of the space. */
-    ompl::base::StateSamplerPtr sampler_;
-
-    /** \brief The goal the tree is rooted at. */
-    ompl::base::GoalPtr treeGoal_;
-
-    /** \brief Start states taken from the problem definition (owned), and the definition they came from. */
-    std::vector<ompl::base::State *> startStates_;
-    const ompl::base::ProblemDefinition *startsFrom_{nullptr};
+    /** \brief Frees the stored start states (and forgets the start's leaf). */
+    void freeStarts() override;
 
     /** \brief The node of the start connected by the last solve() (null if removed since). Non-owning. */
     Motion *solveLeaf_{nullptr};
@@ -312,32 +177,8 @@ protected:
     /** \brief The first node of the branch of the last returned path (null if removed since). Non-owning. */
     Motion *lastLeaf_{nullptr};
 
-    double maxDistance_{0.0};
-    double goalBias_{0.05};
-    bool simplify_{true};
     bool recheckAll_{false};
     double recheckRadius_{0.5};
-
-    /** \brief Longest edge in the tree (an upper bound). */
-    double maxEdgeLength_{0.0};
-
-    /** \brief Number of the current call; Motion::created and Motion::checked refer to it. */
-    std::uint64_t epoch_{0};
-
-    /** \brief Mark of the current traversal (Motion::visited). */
-    std::uint64_t stamp_{0};
-
-    /** \brief Counters of the current call. */
-    std::size_t callAdded_{0};
-    std::size_t callRemoved_{0};
-    std::size_t callIterations_{0};
-
-    ompl::RNG rng_;
-
-    /** \brief Read by progress properties from other threads. */
-    std::atomic<std::size_t> treeSize_{0};
-    std::atomic<std::size_t> replans_{0};
-    std::atomic<std::size_t> iterations_{0};
 };
 }  // namespace ompl_replan::planners
 

@@ -3,23 +3,16 @@
 #ifndef OMPL_REPLAN_PLANNERS_DRRTSTAR_
 #define OMPL_REPLAN_PLANNERS_DRRTSTAR_
 
-#include "ompl_replan/planners/DeferredRemovalNearestNeighbors.h"
-#include "ompl_replan/planners/Replanner.h"
+#include "ompl_replan/planners/drrt/GoalRootedTree.h"
 
 #include <ompl/base/OptimizationObjective.h>
-#include <ompl/base/StateSampler.h>
-#include <ompl/base/goals/GoalSampleableRegion.h>
 #include <ompl/base/samplers/InformedStateSampler.h>
-#include <ompl/datastructures/NearestNeighbors.h>
-#include <ompl/util/RandomNumbers.h>
 
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <memory>
-#include <string>
-#include <utility>
 #include <vector>
 
 namespace ompl_replan::planners
@@ -114,8 +107,9 @@ OMPL_CLASS_FORWARD(DRRTstar);
 */
 
 /** \brief Dynamic RRT* (Adiyatov & Varol 2017; Connell & La 2017): a goal-rooted RRT* that is repaired by local
-    rewiring around new obstacles. */
-class DRRTstar : public Replanner
+    rewiring around new obstacles. The tree, its bookkeeping and the parameters \e range, \e goal_bias and
+    \e simplify are GoalRootedTree's. */
+class DRRTstar : public GoalRootedTree
 {
 public:
     /** \brief The tag of detached nodes in getPlannerData() (attached nodes have tag 0). */
@@ -130,32 +124,10 @@ public:
 
     void setup() override;
 
-    /** \brief Frees the tree and forgets the start states. */
-    void clear() override;
-
-    /** \brief Forgets the start states but keeps the goal-rooted tree for a new start. */
-    void clearQuery() override;
-
-    void setProblemDefinition(const ompl::base::ProblemDefinitionPtr &pdef) override;
-
     /** \brief The tree as described in the class documentation; properties "tree size INTEGER", "detached nodes
         INTEGER", "replans INTEGER", "iterations INTEGER" and "best cost REAL". The vertices point into the
         planner's memory until the next call or clear(). */
     void getPlannerData(ompl::base::PlannerData &data) const override;
-
-    /** \brief Longest extension (0: self-configured at setup()). */
-    void setRange(double distance);
-    double getRange() const
-    {
-        return maxDistance_;
-    }
-
-    /** \brief Probability of steering to the robot's configuration while it is detached. */
-    void setGoalBias(double goalBias);
-    double getGoalBias() const
-    {
-        return goalBias_;
-    }
 
     /** \brief Scale of the RRT* neighbourhood bounds (at least 1). */
     void setRewireFactor(double factor);
@@ -205,16 +177,6 @@ public:
         return improvementIterations_;
     }
 
-    /** \brief Whether returned paths are shortcut. */
-    void setSimplify(bool simplify)
-    {
-        simplify_ = simplify;
-    }
-    bool getSimplify() const
-    {
-        return simplify_;
-    }
-
     /** \brief Whether detached nodes are kept between calls. */
     void setKeepDetached(bool keep)
     {
@@ -235,18 +197,6 @@ public:
         return trigger_ == ReplanTrigger::CONTINUOUS;
     }
 
-    /** \brief Nodes in the tree, detached ones included. */
-    std::size_t treeSize() const
-    {
-        return treeSize_.load();
-    }
-
-    /** \brief replan() calls since construction or the last clear(). */
-    std::size_t numReplans() const
-    {
-        return replans_.load();
-    }
-
     /** \brief Cost of the last path found (+infinity before the first). */
     double getBestCost() const
     {
@@ -254,47 +204,6 @@ public:
     }
 
 protected:
-    /** \brief A tree node. It owns its state; the planner owns the node (motions_). */
-    class Motion
-    {
-    public:
-        explicit Motion(const ompl::base::SpaceInformationPtr &si);
-        ~Motion();
-        Motion(const Motion &) = delete;
-        Motion &operator=(const Motion &) = delete;
-
-        /** The configuration. */
-        ompl::base::State *state{nullptr};
-        /** Towards the root (the goal); null for a goal root and for the root of a detached subtree. Non-owning. */
-        Motion *parent{nullptr};
-        /** The nodes whose parent this is. Non-owning. */
-        std::vector<Motion *> children;
-        /** Length of the branch from here to the goal root; +infinity in a detached subtree. */
-        double cost{std::numeric_limits<double>::infinity()};
-        /** Length of the edge to the parent. */
-        double incCost{0.0};
-        /** Whether this is a root at a goal state. */
-        bool goalRoot{false};
-        /** Position in DRRTstar::motions_. */
-        std::size_t index{0};
-        /** The call (DRRTstar::epoch_) that added the node. */
-        std::uint64_t created{0};
-        /** The call in which the state and the edge to the parent (for a root: the state) were found valid. */
-        std::uint64_t checked{0};
-        /** The call in which the state was found valid. */
-        std::uint64_t stateChecked{0};
-        /** The call in which the state was found invalid (the node is deleted at the next safe point). */
-        std::uint64_t invalid{0};
-        /** The call in which the node went from detached to attached. */
-        std::uint64_t reattached{0};
-        /** Scratch marks of traversals (DRRTstar::stamp_). */
-        std::uint64_t visited{0};
-        std::uint64_t used{0};
-
-    private:
-        ompl::base::SpaceInformation *si_;
-    };
-
     /** \brief An entry of the propagation heap of propagate(). */
     struct Candidate
     {
@@ -307,14 +216,6 @@ protected:
 
     /** \brief The heap order of propagate(): cheapest first. */
     static bool candidateGreater(const Candidate &a, const Candidate &b);
-
-    /** \brief Outcome of verifyBranch(). */
-    enum class BranchCheck
-    {
-        VALID,
-        INVALID,
-        INTERRUPTED
-    };
 
     /** \brief What one solve() or replan() call searches for. */
     struct Search
@@ -343,24 +244,15 @@ protected:
         ompl::base::State *extended{nullptr};
     };
 
-    /** \brief Throws ompl_replan::Exception for a malformed request or a missing problem definition. */
-    void validateRequest(const ReplanRequest &request) const;
-
-    /** \brief Starts a solve() or replan() call: a new epoch, zeroed counters. */
-    void beginCall();
-
-    /** \brief The goal of the problem definition; throws ompl_replan::Exception when it cannot be sampled. */
-    ompl::base::GoalSampleableRegion *sampleableGoal() const;
-
-    /** \brief Frees the tree when the problem's goal is not the one it is rooted at. */
-    void syncGoal();
+    /** \brief Starts a call: besides GoalRootedTree's, forgets the pending removals and reconnections. */
+    void beginCall() override;
 
     /** \brief Computes the RRT* neighbourhood constants (k_rrt, r_rrt). */
     void calculateRewiringLowerBounds();
 
     /** \brief Checks the roots, then adds roots from the goal when there are none; false when no valid goal state
         was found. */
-    bool ensureRoots(const ompl::base::PlannerTerminationCondition &ptc);
+    bool ensureRoots(const ompl::base::PlannerTerminationCondition &ptc) override;
 
     /** \brief The RRT* neighbourhood of \e motion (which may be outside the tree). */
     void getNeighbors(Motion *motion, std::vector<Motion *> &neighbors) const;
@@ -368,8 +260,8 @@ protected:
     /** \brief The nearest attached node to \e motion's state, or null. */
     Motion *nearestAttached(Motion *motion) const;
 
-    /** \brief A new node at a copy of \e state: a goal root, or under \e parent (null: a detached root). */
-    Motion *addMotion(const ompl::base::State *state, Motion *parent, bool goalRoot = false);
+    /** \brief A new node at a copy of \e state under \e parent (null: a detached root). */
+    Motion *addMotion(const ompl::base::State *state, Motion *parent);
 
     /** \brief Hangs \e child (and its subtree) under \e parent, updating the subtree's costs. */
     void setParent(Motion *child, Motion *parent, double incCost);
@@ -423,8 +315,9 @@ protected:
     /** \brief Re-checks the edges near the request's obstructed edges and cuts the invalid ones. */
     void invalidate(const ReplanRequest &request, const ompl::base::PlannerTerminationCondition &ptc);
 
-    /** \brief Checks every edge of the branch from \e leaf not yet checked in this call; an invalid one is cut. */
-    BranchCheck verifyBranch(Motion *leaf, const ompl::base::PlannerTerminationCondition &ptc);
+    /** \brief Checks the node's state and its edge to the parent; an invalid edge is cut (detached), an invalid
+        state deleted at the next safe point. */
+    bool checkOrCut(Motion *motion) override;
 
     /** \brief One RRT* iteration of \e search. */
     void iterate(Search &search, const ompl::base::PlannerTerminationCondition &ptc);
@@ -441,9 +334,6 @@ protected:
     /** \brief Records the branch of \e target as the best of \e search. */
     void recordBest(Search &search, Motion *target);
 
-    /** \brief The branch from \e leaf to its root as a path. */
-    std::shared_ptr<ompl::geometric::PathGeometric> branchPath(const Motion *leaf) const;
-
     /** \brief Old nodes used by the result of \e search: on its branch or re-attached during the call. */
     std::size_t countReused(const Search &search) const;
 
@@ -454,20 +344,11 @@ protected:
         each valid start state that has none. */
     void collectStarts(const ompl::base::PlannerTerminationCondition &ptc);
 
-    /** \brief The informed sampler of \e search (null: rejection sampling only). */
-    std::shared_ptr<ompl::base::InformedSampler> allocInformedSampler(const Search &search) const;
+    /** \brief Frees every node (and forgets the start and target nodes). */
+    void freeTree() override;
 
-    /** \brief Frees every node. */
-    void freeTree();
-
-    /** \brief Frees the stored start states. */
-    void freeStarts();
-
-    /** \brief The nodes; owns them. */
-    std::vector<std::unique_ptr<Motion>> motions_;
-
-    /** \brief The goal roots. Non-owning. */
-    std::vector<Motion *> roots_;
+    /** \brief Frees the stored start states and forgets their nodes. */
+    void freeStarts() override;
 
     /** \brief Nodes marked invalid, to delete at the next safe point. Non-owning. */
     std::vector<Motion *> pendingRemoval_;
@@ -475,62 +356,28 @@ protected:
     /** \brief Detached roots to reconnect at the next safe point. Non-owning. */
     std::vector<Motion *> pendingReconnect_;
 
-    /** \brief Nearest-neighbour structure over motions_. Owns the deleted nodes until it releases them. */
-    std::shared_ptr<DeferredRemovalNearestNeighbors<Motion *>> nn_;
-
-    /** \brief Uniform sampler of the space. */
-    ompl::base::StateSamplerPtr sampler_;
-
     /** \brief The path-length objective of the tree's costs. */
     ompl::base::OptimizationObjectivePtr opt_;
 
-    /** \brief The goal the tree is rooted at. */
-    ompl::base::GoalPtr treeGoal_;
-
-    /** \brief Start states taken from the problem definition \e startsFrom_ (owned), and their nodes (null when
-        not in the tree). */
-    std::vector<ompl::base::State *> startStates_;
+    /** \brief The nodes of startStates_ (null when not in the tree). */
     std::vector<Motion *> startNodes_;
-    const ompl::base::ProblemDefinition *startsFrom_{nullptr};
 
     /** \brief The replanning configuration's node of the last replan() (null if deleted since). Non-owning. */
     Motion *lastTarget_{nullptr};
 
-    double maxDistance_{0.0};
-    double goalBias_{0.05};
     double rewireFactor_{1.1};
     bool useKNearest_{true};
     double localBias_{0.5};
     double localRadius_{1.0};
     double recheckRadius_{1.0};
     unsigned int improvementIterations_{0};
-    bool simplify_{false};
     bool keepDetached_{true};
 
     /** \brief RRT* neighbourhood constants. */
     double k_rrt_{0.0};
     double r_rrt_{0.0};
 
-    /** \brief Longest edge in the tree (an upper bound). */
-    double maxEdgeLength_{0.0};
-
-    /** \brief Number of the current call; the Motion epochs refer to it. */
-    std::uint64_t epoch_{0};
-
-    /** \brief Mark of the current traversal (Motion::visited, Motion::used). */
-    std::uint64_t stamp_{0};
-
-    /** \brief Counters of the current call. */
-    std::size_t callAdded_{0};
-    std::size_t callRemoved_{0};
-    std::size_t callIterations_{0};
-
-    ompl::RNG rng_;
-
-    /** \brief Read by progress properties from other threads. */
-    std::atomic<std::size_t> treeSize_{0};
-    std::atomic<std::size_t> replans_{0};
-    std::atomic<std::size_t> iterations_{0};
+    /** \brief Read by a progress property from other threads. */
     std::atomic<double> bestCost_{std::numeric_limits<double>::infinity()};
 };
 }  // namespace ompl_replan::planners
