@@ -7,6 +7,7 @@ set(OMPL_REPLAN_PLANNER_TEST_SOURCES
     test_FromScratch.cpp
     test_DRRT.cpp
     test_DRRTstar.cpp
+    test_GoalRootedTree.cpp
     test_DeferredRemovalNearestNeighbors.cpp
     test_MARS.cpp
     test_MPRRT.cpp
