@@ -5,10 +5,12 @@ list(APPEND OMPL_REPLAN_SOURCES
     planners/ReplannerRegistry.cpp
     planners/PlannerParameters.cpp
     planners/FromScratch.cpp
+    planners/drrt/GoalRootedTree.cpp
     planners/DRRT.cpp
     planners/AnytimeDRRT.cpp
     planners/MARS.cpp
     planners/mars/Graph.cpp
     planners/mars/ConnectionSearch.cpp
     planners/DRRTstar.cpp
+    planners/drrt/DRRTstarRewiring.cpp
     planners/MPRRT.cpp)
