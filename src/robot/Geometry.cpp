@@ -134,6 +134,48 @@ Eigen::AlignedBox3d Shape::localBounds() const
     return {};
 }
 
+Shape Shape::padded(double padding) const
+{
+    if (!std::isfinite(padding) || padding < 0.0)
+        throw Exception("Shape::padded: the padding must be finite and non-negative (got " + std::to_string(padding) +
+                        ")");
+    if (padding == 0.0)
+        return *this;
+    Shape s = *this;
+    switch (type)
+    {
+        case ShapeType::SPHERE:
+        case ShapeType::CAPSULE:
+            s.radius += padding;
+            break;
+        case ShapeType::CYLINDER:
+            s.radius += padding;
+            s.length += 2.0 * padding;
+            break;
+        case ShapeType::BOX:
+            s.size.array() += 2.0 * padding;
+            break;
+        case ShapeType::MESH:
+        {
+            if (!mesh)
+                throw Exception("Shape::padded: mesh shape without a mesh");
+            const Eigen::AlignedBox3d box = localBounds();
+            const Eigen::Vector3d centre = box.center();
+            const Eigen::Vector3d half = 0.5 * box.sizes();
+            Eigen::Vector3d scale = Eigen::Vector3d::Ones();
+            for (int a = 0; a < 3; ++a)
+                if (half[a] > 0.0)
+                    scale[a] = (half[a] + padding) / half[a];
+            auto grown = std::make_shared<TriangleMesh>(*mesh);
+            for (auto &v : grown->vertices)
+                v = centre + scale.cwiseProduct(v - centre);
+            s.mesh = std::move(grown);
+            break;
+        }
+    }
+    return s;
+}
+
 std::shared_ptr<const TriangleMesh> loadMesh(const std::string &filename, const Eigen::Vector3d &scale)
 {
     if (!scale.allFinite() || (scale.array() == 0.0).any())

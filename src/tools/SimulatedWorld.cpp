@@ -161,7 +161,7 @@ SimulatedWorld::Impl::Impl(robot::RobotModelConstPtr robot, std::vector<collisio
             Entry e;
             e.id = id;
             e.shape = spec.shape;
-            e.perceivedShape = padShape(spec.shape, options_.perceptionPadding);
+            e.perceivedShape = spec.shape.padded(options_.perceptionPadding);
             e.orientation = spec.orientation;
             e.appearTime = spec.appearTime;
             entries_.push_back(std::move(e));
@@ -416,44 +416,6 @@ void SimulatedWorld::Impl::publish(double t)
             perceivedScene_->moveObstacle(e.id, perceivedPose);
         e.perceivedPosition = position;
     }
-}
-
-// ---------------------------------------------------------------------------------------------------------------
-robot::Shape padShape(const robot::Shape &shape, double padding)
-{
-    if (!std::isfinite(padding) || padding < 0.0)
-        throw Exception("padShape: the padding must be finite and non-negative (got " + std::to_string(padding) + ")");
-    if (padding == 0.0)
-        return shape;
-    switch (shape.type)
-    {
-        case robot::ShapeType::SPHERE:
-            return robot::Shape::sphere(shape.radius + padding);
-        case robot::ShapeType::BOX:
-            return robot::Shape::box(shape.size.x() + 2 * padding, shape.size.y() + 2 * padding,
-                                     shape.size.z() + 2 * padding);
-        case robot::ShapeType::CYLINDER:
-            return robot::Shape::cylinder(shape.radius + padding, shape.length + 2 * padding);
-        case robot::ShapeType::CAPSULE:
-            return robot::Shape::capsule(shape.radius + padding, shape.length);
-        case robot::ShapeType::MESH:
-        {
-            if (!shape.mesh)
-                throw Exception("padShape: mesh shape without a mesh");
-            const Eigen::AlignedBox3d box = shape.localBounds();
-            const Eigen::Vector3d centre = box.center();
-            const Eigen::Vector3d half = 0.5 * box.sizes();
-            Eigen::Vector3d scale = Eigen::Vector3d::Ones();
-            for (int a = 0; a < 3; ++a)
-                if (half[a] > 0.0)
-                    scale[a] = (half[a] + padding) / half[a];
-            auto mesh = std::make_shared<robot::TriangleMesh>(*shape.mesh);
-            for (auto &v : mesh->vertices)
-                v = centre + scale.cwiseProduct(v - centre);
-            return robot::Shape::fromMesh(std::move(mesh));
-        }
-    }
-    throw Exception("padShape: unknown shape type");
 }
 
 // ---------------------------------------------------------------------------------------------------------------

@@ -15,6 +15,8 @@
 #include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <limits>
+#include <memory>
 #include <set>
 #include <string>
 #include <tuple>
@@ -360,4 +362,123 @@ TEST(RobotGeometry, ShapeValidateAndBounds)
     expectBoxNear(Shape::capsule(0.1, 0.4).localBounds(), {-0.1, -0.1, -0.3}, {0.1, 0.1, 0.3}, 1e-15);
     EXPECT_STREQ(toString(ShapeType::CAPSULE), "capsule");
     EXPECT_STREQ(toString(ShapeType::MESH), "mesh");
+}
+
+namespace
+{
+/** An axis-aligned box as a closed 12-triangle mesh, centred on \e c with full sides \e size. */
+std::shared_ptr<TriangleMesh> boxMesh(const Eigen::Vector3d &c, const Eigen::Vector3d &size)
+{
+    auto mesh = std::make_shared<TriangleMesh>();
+    for (int i = 0; i < 8; ++i)
+        mesh->vertices.push_back(c + 0.5 * Eigen::Vector3d((i & 1) ? size.x() : -size.x(),
+                                                           (i & 2) ? size.y() : -size.y(),
+                                                           (i & 4) ? size.z() : -size.z()));
+    mesh->triangles = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                       {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+    mesh->source = "box.stl";
+    return mesh;
+}
+}  // namespace
+
+TEST(RobotGeometry, PaddedPrimitives)
+{
+    const Shape sphere = Shape::sphere(0.3).padded(0.1);
+    EXPECT_EQ(sphere.type, ShapeType::SPHERE);
+    EXPECT_DOUBLE_EQ(sphere.radius, 0.4);
+
+    const Shape capsule = Shape::capsule(0.2, 1.0).padded(0.1);
+    EXPECT_EQ(capsule.type, ShapeType::CAPSULE);
+    EXPECT_DOUBLE_EQ(capsule.radius, 0.3);
+    EXPECT_DOUBLE_EQ(capsule.length, 1.0) << "the hemispherical ends already carry the padding";
+
+    const Shape cylinder = Shape::cylinder(0.2, 1.0).padded(0.1);
+    EXPECT_EQ(cylinder.type, ShapeType::CYLINDER);
+    EXPECT_DOUBLE_EQ(cylinder.radius, 0.3);
+    EXPECT_DOUBLE_EQ(cylinder.length, 1.2);
+
+    const Shape box = Shape::box(1.0, 2.0, 3.0).padded(0.1);
+    EXPECT_EQ(box.type, ShapeType::BOX);
+    EXPECT_DOUBLE_EQ(box.size.x(), 1.2);
+    EXPECT_DOUBLE_EQ(box.size.y(), 2.2);
+    EXPECT_DOUBLE_EQ(box.size.z(), 3.2);
+
+    const Shape same = Shape::cylinder(0.2, 1.0).padded(0.0);
+    EXPECT_DOUBLE_EQ(same.radius, 0.2);
+    EXPECT_DOUBLE_EQ(same.length, 1.0);
+}
+
+TEST(RobotGeometry, PaddedBoxMeshContainsTheOffsetBox)
+{
+    const Eigen::Vector3d c(1.0, -2.0, 0.5);
+    const auto original = boxMesh(c, {0.4, 1.0, 2.0});
+    const Shape mesh = Shape::fromMesh(original);
+    const double p = 0.05;
+    const Shape padded = mesh.padded(p);
+    ASSERT_EQ(padded.type, ShapeType::MESH);
+    ASSERT_TRUE(padded.mesh);
+    EXPECT_NE(padded.mesh, mesh.mesh) << "copied, not changed in place";
+    EXPECT_EQ(padded.mesh->source, "box.stl");
+    EXPECT_EQ(padded.mesh->triangles, original->triangles);
+    ASSERT_EQ(padded.mesh->vertices.size(), original->vertices.size());
+    // Every corner moves out by p along each axis: the mesh of the padded box.
+    for (std::size_t i = 0; i < original->vertices.size(); ++i)
+    {
+        const Eigen::Vector3d &v = original->vertices[i];
+        const Eigen::Vector3d out = v + p * (v - c).cwiseSign();
+        for (int a = 0; a < 3; ++a)
+            EXPECT_NEAR(padded.mesh->vertices[i][a], out[a], 1e-12) << "vertex " << i << " axis " << a;
+    }
+    EXPECT_EQ(original->vertices[0], c - Eigen::Vector3d(0.2, 0.5, 1.0)) << "the original is untouched";
+    // Every point within p of the original (each corner pushed out by p along any direction) is inside.
+    const Eigen::AlignedBox3d bounds = padded.localBounds();
+    const Eigen::AlignedBox3d tolerant(bounds.min() - Eigen::Vector3d::Constant(1e-12),
+                                       bounds.max() + Eigen::Vector3d::Constant(1e-12));
+    for (const Eigen::Vector3d &v : original->vertices)
+        for (int dx = -1; dx <= 1; ++dx)
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dz = -1; dz <= 1; ++dz)
+                {
+                    if (dx == 0 && dy == 0 && dz == 0)
+                        continue;
+                    const Eigen::Vector3d d = Eigen::Vector3d(dx, dy, dz).normalized();
+                    EXPECT_TRUE(tolerant.contains(v + p * d)) << (v + p * d).transpose();
+                }
+    expectBoxNear(bounds, c - Eigen::Vector3d(0.25, 0.55, 1.05), c + Eigen::Vector3d(0.25, 0.55, 1.05), 1e-12);
+    EXPECT_EQ(mesh.padded(0.0).mesh, mesh.mesh) << "padding 0 keeps the shape";
+}
+
+TEST(RobotGeometry, PaddedMeshGrowsItsBoundingBox)
+{
+    // Any mesh: the bounding box grows by p on every side (the guarantee that holds beyond convex centred meshes).
+    auto tetra = std::make_shared<TriangleMesh>();
+    tetra->vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 2}};
+    tetra->triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+    const Shape padded = Shape::fromMesh(tetra).padded(0.1);
+    expectBoxNear(padded.localBounds(), {-0.1, -0.1, -0.1}, {1.1, 1.1, 2.1}, 1e-12);
+    // A flat mesh stays flat: the rule scales, and a zero extent has nothing to scale.
+    auto quad = std::make_shared<TriangleMesh>();
+    quad->vertices = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+    quad->triangles = {{0, 1, 2}, {0, 2, 3}};
+    expectBoxNear(Shape::fromMesh(quad).padded(0.1).localBounds(), {-0.1, -0.1, 0.0}, {1.1, 1.1, 0.0}, 1e-12);
+}
+
+TEST(RobotGeometry, PaddedRejectsBadPadding)
+{
+    for (double bad : {-0.01, std::nan(""), std::numeric_limits<double>::infinity(),
+                       -std::numeric_limits<double>::infinity()})
+    {
+        try
+        {
+            (void)Shape::sphere(0.1).padded(bad);
+            ADD_FAILURE() << "padding " << bad << " should be rejected";
+        }
+        catch (const Exception &e)
+        {
+            EXPECT_THAT(e.what(), HasSubstr("padding"));
+        }
+    }
+    Shape noMesh;
+    noMesh.type = ShapeType::MESH;
+    EXPECT_THROW((void)noMesh.padded(0.1), Exception);
 }

@@ -22,13 +22,6 @@ class ReplanManager;
 
 namespace ompl_replan::tools
 {
-/** \brief \e shape grown by \e padding (m, >= 0) so that it contains every point within \e padding of the original:
-    spheres and capsules gain \e padding in radius, boxes 2 x \e padding on every side length, cylinders both.
-    A mesh is scaled about the centre of its bounding box so that the box grows by \e padding on each side (which
-    contains the grown mesh only for shapes that are convex and centred; approximate otherwise). Throws
-    ompl_replan::Exception for a negative or non-finite padding. */
-robot::Shape padShape(const robot::Shape &shape, double padding);
-
 /** \brief An obstacle put on the robot's path by a SPAWN_ON_PATH spec. */
 struct SpawnEvent
 {
@@ -46,7 +39,7 @@ struct SimulatedWorldOptions
     /** Seconds between the true scene and what the perceived scene shows (>= 0). */
     double perceptionDelay{0.0};
     /** Safety margin (m, >= 0) for what perception reports: the perceived scene shows every dynamic obstacle grown
-        by this much (padShape()), so that what the planner avoids contains what is really there. Static obstacles
+        by this much (robot::Shape::padded()), so that what the planner avoids contains what is really there. Static obstacles
         are shown as they are (they are known exactly, and the robot often stands on or next to one). The motion
         checks of the planner and the manager are discrete, so a path may graze an obstacle by a fraction of a
         millimetre; a margin of a centimetre keeps the true scene untouched. */
