@@ -6,4 +6,5 @@ list(APPEND OMPL_REPLAN_SOURCES
     src/collision/SnapshotMotionValidator.cpp
     src/collision/DiscreteMotionValidator.cpp
     src/collision/ContinuousMotionValidator.cpp
-    src/collision/SpaceInformation.cpp)
+    src/collision/SpaceInformation.cpp
+    src/collision/Inflation.cpp)

@@ -1,0 +1,36 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Author: the ompl_replan developers
+#ifndef OMPL_REPLAN_COLLISION_INFLATION_
+#define OMPL_REPLAN_COLLISION_INFLATION_
+
+#include "ompl_replan/collision/SceneSnapshot.h"
+
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace ompl_replan::collision
+{
+class FCLStateValidityChecker;
+
+/** \brief A copy of \e snapshot with every obstacle grown by \e padding (robot::Shape::padded()), so that a planner
+    keeps that margin from what it avoids, while the configurations in \e keepFree stay free.
+
+    Each obstacle gets \e padding, halved (up to 6 times, so down to \e padding / 64) until every configuration of
+    \e keepFree is free of the padded obstacle; an obstacle that cannot be padded even by the smallest amount
+    without touching one of them stays as it is (a floor the robot stands on gets no padding, a ball in the
+    workspace all of it). Each candidate is checked alone, in a snapshot holding just that obstacle, with
+    \e checker (the robot's FCL checker; its bounds and self-collision checks apply too, so the configurations
+    should be valid without obstacles). Meshes are padded like every other shape, with the rule and limits that
+    robot::Shape::padded() documents.
+
+    The result has the revision and timestamp of \e snapshot. Returns \e snapshot itself when \e padding <= 0, when
+    it has no obstacles or when no obstacle could be padded. Typical \e keepFree: the replanning configuration and
+    the goal. Builds snapshots: for the planning side, not for executor cycles. Throws ompl_replan::Exception for
+    a non-finite \e padding, or (from the checker) for a configuration of the wrong size. */
+SceneSnapshotPtr inflatedSnapshot(const SceneSnapshotPtr &snapshot, double padding,
+                                  const FCLStateValidityChecker &checker,
+                                  const std::vector<Eigen::VectorXd> &keepFree);
+}  // namespace ompl_replan::collision
+
+#endif
