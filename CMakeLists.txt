@@ -6,6 +6,9 @@ project(ompl_replan VERSION 0.1.0 LANGUAGES CXX
 option(OMPL_REPLAN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(OMPL_REPLAN_BUILD_DEMOS "Build the demos and the benchmark tool" ON)
 option(OMPL_REPLAN_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+find_package(Doxygen QUIET)
+option(OMPL_REPLAN_BUILD_DOCS "Build the Doxygen documentation (target docs; default ON when doxygen is found)"
+       ${DOXYGEN_FOUND})
 option(OMPL_REPLAN_WERROR "Treat compiler warnings as errors" OFF)
 set(OMPL_REPLAN_SANITIZE "" CACHE STRING "Sanitizers to build with: empty, 'address,undefined' or 'thread'")
 
@@ -78,6 +81,12 @@ if(OMPL_REPLAN_BUILD_TESTS)
 endif()
 if(OMPL_REPLAN_BUILD_BENCHMARKS)
     add_subdirectory(bench)
+endif()
+if(OMPL_REPLAN_BUILD_DOCS)
+    if(NOT DOXYGEN_FOUND)
+        message(FATAL_ERROR "OMPL_REPLAN_BUILD_DOCS is ON but doxygen was not found (scripts/setup.sh installs it)")
+    endif()
+    add_subdirectory(docs)
 endif()
 
 # ---- install and package config ----
