@@ -20,9 +20,7 @@ namespace
 {
 Eigen::Isometry3d at(double x, double y, double z)
 {
-    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-    pose.translation() = Eigen::Vector3d(x, y, z);
-    return pose;
+    return Eigen::Isometry3d(Eigen::Translation3d(x, y, z));
 }
 
 /** A point robot: a sphere of radius 0.1 centred at q (3 dof, bounds [-2, 2]). */
