@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Author: the ompl_replan developers
 // The true and the perceived scene: the perceived pose at t is the true pose at t - delay, late obstacles appear
-// late; obstacles spawned on the robot's remaining path (point robot and planar arm), clear of the stretch it brakes
-// through.
+// late, dynamic obstacles are seen padded (static ones as they are); obstacles spawned on the robot's remaining
+// path (point robot and planar arm), clear of the stretch it brakes through.
 #include <ompl_replan/Exception.h>
 #include <ompl_replan/trajectory/Path.h>
 #include <ompl_replan/tools/SimulatedWorld.h>
@@ -124,6 +124,34 @@ TEST(PerceptionDelay, ZeroDelayShowsTheTrueScene)
         ASSERT_EQ(truth.size(), seen.size());
         for (std::size_t k = 0; k < truth.size(); ++k)
             EXPECT_TRUE(truth[k].pose.isApprox(seen[k].pose, 1e-15));
+    }
+}
+
+TEST(PerceptionPadding, DynamicObstaclesAreSeenPaddedStaticOnesAsTheyAre)
+{
+    tools::SimulatedWorldOptions options;
+    options.perceptionPadding = 0.02;
+    SimulatedWorld world(pointRobot(), {{"table", robot::Shape::box(1.0, 1.0, 0.1), Eigen::Isometry3d::Identity()}},
+                         {DynamicObstacleSpec::linear(robot::Shape::cylinder(0.1, 0.4), Eigen::Vector3d(1, 1, 1),
+                                                      Eigen::Vector3d(3, 1, 1), 1.0)},
+                         options);
+    world.update(0.1);
+    const auto truth = world.getTrueScene()->snapshot()->getObstacles();
+    const auto seen = world.getPerceivedScene()->snapshot()->getObstacles();
+    ASSERT_EQ(truth.size(), 2u);
+    ASSERT_EQ(seen.size(), 2u);
+    for (std::size_t k = 0; k < truth.size(); ++k)
+    {
+        ASSERT_EQ(truth[k].id, seen[k].id);
+        if (truth[k].id == "table")
+        {
+            EXPECT_TRUE(seen[k].shape.size.isApprox(Eigen::Vector3d(1.0, 1.0, 0.1))) << "static: as it is";
+            continue;
+        }
+        // Shape::padded: a cylinder gains the padding in radius and twice it in length.
+        EXPECT_DOUBLE_EQ(truth[k].shape.radius, 0.1);
+        EXPECT_DOUBLE_EQ(seen[k].shape.radius, 0.12);
+        EXPECT_DOUBLE_EQ(seen[k].shape.length, 0.44);
     }
 }
 
