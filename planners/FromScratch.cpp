@@ -3,7 +3,7 @@
 #include "ompl_replan/planners/FromScratch.h"
 
 #include "ompl_replan/Exception.h"
-#include "ompl_replan/planners/ReplannerRegistry.h"
+#include "ompl_replan/planners/GeometricPlanners.h"
 
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/goals/GoalRegion.h>

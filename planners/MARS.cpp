@@ -4,7 +4,7 @@
 
 #include "TerminationWatch.h"
 #include "ompl_replan/Exception.h"
-#include "ompl_replan/planners/ReplannerRegistry.h"
+#include "ompl_replan/planners/GeometricPlanners.h"
 
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/ProblemDefinition.h>

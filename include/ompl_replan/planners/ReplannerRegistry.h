@@ -3,6 +3,7 @@
 #ifndef OMPL_REPLAN_PLANNERS_REPLANNER_REGISTRY_
 #define OMPL_REPLAN_PLANNERS_REPLANNER_REGISTRY_
 
+#include "ompl_replan/planners/GeometricPlanners.h"  // allocateGeometricPlanner(), for the code that used it from here
 #include "ompl_replan/planners/Replanner.h"
 
 #include <functional>
@@ -10,8 +11,9 @@
 #include <vector>
 
 /** \file
-    Allocation of replanners and of OMPL geometric planners by name, for configuration files, the
-    benchmark tool and the replanners that wrap OMPL planners. All functions are thread-safe. */
+    Allocation of replanners by name, for configuration files, the benchmark tool and the demos; replanners
+    from shared libraries register here too (ReplannerPlugin.h). OMPL's geometric planners by name are in
+    GeometricPlanners.h. All functions are thread-safe. */
 
 namespace ompl_replan::planners
 {
@@ -30,14 +32,6 @@ void registerReplanner(const std::string &name, ReplannerAllocator allocator);
 /** \brief The registered replanner names, sorted. */
 std::vector<std::string> registeredReplanners();
 
-/** \brief A new OMPL geometric planner by name ("RRTConnect", "RRTstar", "BITstar", "PRM", ...; see
-    geometricPlannerNames()), with OMPL's default settings except that "BITstar" and "ABITstar" use an r-disc
-    neighbourhood (the k-nearest versions are "kBITstar" and "kABITstar"). Throws ompl_replan::Exception,
-    listing the known names, when \e name is unknown or \e si is null. */
-ompl::base::PlannerPtr allocateGeometricPlanner(const std::string &name, const ompl::base::SpaceInformationPtr &si);
-
-/** \brief The names allocateGeometricPlanner() knows, sorted. */
-std::vector<std::string> geometricPlannerNames();
 }  // namespace ompl_replan::planners
 
 #endif
