@@ -67,13 +67,14 @@ target_include_directories(ompl_replan PUBLIC
     PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(ompl_replan
     PUBLIC ompl::ompl Eigen3::Eigen Threads::Threads
-    PRIVATE fcl urdfdom::urdfdom_model assimp::assimp yaml-cpp $<BUILD_INTERFACE:ompl_replan_warnings>)
+    PRIVATE fcl urdfdom::urdfdom_model assimp::assimp yaml-cpp ${CMAKE_DL_LIBS} $<BUILD_INTERFACE:ompl_replan_warnings>)
 
 if(OMPL_REPLAN_BUILD_DEMOS)
     add_subdirectory(demos)
 endif()
 if(OMPL_REPLAN_BUILD_TESTS)
     enable_testing()
+    add_subdirectory(src/testing)  # the conformance suite's library, installed for plugins' tests
     add_subdirectory(tests)
 endif()
 if(OMPL_REPLAN_BUILD_BENCHMARKS)

@@ -3,6 +3,8 @@
 list(APPEND OMPL_REPLAN_SOURCES
     planners/Replanner.cpp
     planners/ReplannerRegistry.cpp
+    planners/GeometricPlanners.cpp
+    planners/ReplannerPlugin.cpp
     planners/FromScratch.cpp
     planners/DRRT.cpp
     planners/AnytimeDRRT.cpp
