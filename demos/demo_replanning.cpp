@@ -4,6 +4,7 @@
 // its workspace. The world is simulated (tools::SimulatedWorld: a true scene, and the perceived one the manager
 // sees); collisions are counted against the true scene with every link. Prints a line per event and a summary,
 // and writes a replay of the episode (commands, obstacle poses, paths, events) to a CSV file.
+#include <ompl_replan/planners/ReplannerPlugin.h>
 #include <ompl_replan/planners/ReplannerRegistry.h>
 #include <ompl_replan/robot/RobotModel.h>
 #include <ompl_replan/robot/StateSpace.h>
@@ -16,6 +17,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 using namespace ompl_replan;
 
@@ -33,8 +35,9 @@ struct Options
 
 void usage()
 {
-    std::printf("usage: demo_replanning [--robot arm|panda] [--replanner NAME] [--seed N] [--real-time] "
-                "[--delay SECONDS] [--record FILE]\n  replanners:");
+    std::printf("usage: demo_replanning [--robot arm|panda] [--replanner NAME] [--plugin FILE.so]... [--seed N] "
+                "[--real-time] [--delay SECONDS] [--record FILE]\n  --plugin loads the replanners of a plugin "
+                "(docs/newReplanner.md) before --replanner is resolved\n  replanners:");
     for (const auto &name : planners::registeredReplanners())
         std::printf(" %s", name.c_str());
     std::printf("\n  The Panda is read from $OMPL_REPLAN_ROBOTS_DIR (default %s).\n", OMPL_REPLAN_DEFAULT_ROBOTS_DIR);
@@ -43,7 +46,9 @@ void usage()
 Options parse(int argc, char **argv)
 {
     Options o;
-    for (int i = 1; i < argc; ++i)
+    std::vector<std::string> plugins;
+    const char *unknown = nullptr;
+    for (int i = 1; i < argc && !unknown; ++i)
     {
         const std::string a = argv[i];
         auto value = [&]() -> std::string {
@@ -58,6 +63,8 @@ Options parse(int argc, char **argv)
             o.robot = value();
         else if (a == "--replanner")
             o.replanner = value();
+        else if (a == "--plugin")
+            plugins.push_back(value());
         else if (a == "--seed")
             o.seed = static_cast<unsigned int>(std::stoul(value()));
         else if (a == "--record")
@@ -67,10 +74,22 @@ Options parse(int argc, char **argv)
         else if (a == "--real-time")
             o.realTime = true;
         else
-        {
-            usage();
-            std::exit(a == "--help" || a == "-h" ? 0 : 2);
-        }
+            unknown = argv[i];
+    }
+    try
+    {
+        for (const auto &plugin : plugins)
+            planners::loadReplannerPlugin(plugin);
+    }
+    catch (const std::exception &e)
+    {
+        std::fprintf(stderr, "demo_replanning: %s\n", e.what());
+        std::exit(2);
+    }
+    if (unknown)
+    {
+        usage();  // with the plugins' replanners
+        std::exit(std::string(unknown) == "--help" || std::string(unknown) == "-h" ? 0 : 2);
     }
     return o;
 }

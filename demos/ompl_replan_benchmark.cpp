@@ -3,6 +3,7 @@
 // ompl_replan_benchmark: runs replanning episodes from scenario files and writes results.json, results.csv, an OMPL
 // benchmark log and a summary table. See --help and docs/benchmarks.md.
 #include <ompl_replan/Exception.h>
+#include <ompl_replan/planners/ReplannerPlugin.h>
 #include <ompl_replan/planners/ReplannerRegistry.h>
 #include <ompl_replan/tools/EpisodeRecorder.h>
 #include <ompl_replan/tools/Scenario.h>
@@ -49,6 +50,8 @@ simulated-clock episode with a work-based budget gives the same result whatever 
 
 options:
   --replanners A,B     replanners to run instead of the scenario's (NAME or NAME:param=value;param=value)
+  --plugin FILE.so     load the replanners of a plugin (docs/newReplanner.md) before any name is resolved;
+                       repeatable (a scenario's plugins: key loads more)
   --episodes N         episodes per replanner (overrides the scenario)
   --seed S             first seed (overrides the scenario); episode i uses S + i
   --budget B           measured (each replan() gets the wall-clock replan_budget, and the simulated clock
@@ -62,13 +65,14 @@ options:
   --merge DIR...       join results.csv files of shard folders into --out
   --quiet              no progress output
   --verbose            OMPL's and the manager's warnings from the episodes
-  -h, --help           this text
+  -h, --help           this text (after --plugin: with the plugins' replanners)
 Replanners: )";
 
 struct Options
 {
     std::vector<std::string> scenarios;
     std::vector<std::string> replanners;
+    std::vector<std::string> plugins;
     long episodes{-1};
     long seed{-1};
     std::string budget;
@@ -494,17 +498,14 @@ Options parse(int argc, char **argv)
         return argv[++i];
     };
     bool merging = false;
+    bool help = false;
     for (int i = 1; i < argc; ++i)
     {
         const std::string a = argv[i];
         if (a == "-h" || a == "--help")
-        {
-            std::printf("%s", USAGE);
-            for (const auto &n : planners::registeredReplanners())
-                std::printf("%s ", n.c_str());
-            std::printf("\n");
-            std::exit(0);
-        }
+            help = true;
+        else if (a == "--plugin")
+            o.plugins.push_back(needValue(i));
         else if (a == "--replanners")
         {
             std::stringstream list(needValue(i));
@@ -554,6 +555,17 @@ Options parse(int argc, char **argv)
             o.merge.push_back(a);
         else
             o.scenarios.push_back(a);
+    }
+    // Before any replanner name is resolved (and before --help lists them).
+    for (const auto &plugin : o.plugins)
+        planners::loadReplannerPlugin(plugin);
+    if (help)
+    {
+        std::printf("%s", USAGE);
+        for (const auto &n : planners::registeredReplanners())
+            std::printf("%s ", n.c_str());
+        std::printf("\n");
+        std::exit(0);
     }
     if (o.scenarios.empty() && o.merge.empty())
         throw Exception("no scenario file given (see --help)");

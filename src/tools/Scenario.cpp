@@ -5,6 +5,7 @@
 #include "ompl_replan/Exception.h"
 #include "ompl_replan/collision/FCLStateValidityChecker.h"
 #include "ompl_replan/collision/SpaceInformation.h"
+#include "ompl_replan/planners/ReplannerPlugin.h"
 #include "ompl_replan/planners/ReplannerRegistry.h"
 #include "ompl_replan/robot/StateSpace.h"
 
@@ -540,11 +541,32 @@ Scenario loadScenario(const std::string &file, const std::string &robotsDir)
     }
     r.keys(root,
            {"name", "seed", "episodes", "robot", "start", "goal", "queries", "static_obstacles", "dynamic_obstacles",
-            "manager", "replanners"},
+            "manager", "plugins", "replanners"},
            "the scenario");
     const std::string dir = directoryOf(file);
     Scenario scenario;
     scenario.file = file;
+    // Plugins first: the replanners below may come from them.
+    if (root["plugins"])
+    {
+        if (!root["plugins"].IsSequence())
+            r.fail(root["plugins"], "'plugins' must be a list of shared library files");
+        for (const auto &p : root["plugins"])
+        {
+            std::string plugin = r.text(p, "a plugin file in 'plugins'");
+            if (!plugin.empty() && plugin[0] != '/')
+                plugin = dir + "/" + plugin;
+            try
+            {
+                planners::loadReplannerPlugin(plugin);
+            }
+            catch (const Exception &e)
+            {
+                r.fail(p, std::string("'plugins': ") + e.what());
+            }
+            scenario.plugins.push_back(plugin);
+        }
+    }
     scenario.name = root["name"] ? r.text(root["name"], "'name'") : file.substr(file.find_last_of('/') + 1);
     if (scenario.name.size() > 5 && scenario.name.substr(scenario.name.size() - 5) == ".yaml")
         scenario.name.resize(scenario.name.size() - 5);

@@ -46,6 +46,9 @@ struct Scenario
     double initialPlanningTime{5.0};
     double perceptionDelay{0.0};
     collision::SpaceInformationOptions spaceOptions;
+    /** The plugin files of 'plugins' (relative ones resolved against the scenario file's folder), loaded by
+        loadScenario() before the replanners were read. */
+    std::vector<std::string> plugins;
     std::vector<ReplannerEntry> replanners;
 
     /** \brief The configuration of episode \e episode (0-based) with replanner \e entry. */
@@ -54,7 +57,9 @@ struct Scenario
 
 /** \brief Reads and checks a scenario file. Every mistake (unknown key, wrong type, wrong dimension of a start or
     goal, a start or goal out of bounds or in collision, an unknown replanner, OMPL planner or parameter, a missing
-    robot file) throws ompl_replan::Exception naming the file, the line and what was expected.
+    robot file, a plugin that cannot be loaded) throws ompl_replan::Exception naming the file, the line and what
+    was expected. The plugins of 'plugins' are loaded (planners::loadReplannerPlugin()) before the replanners are
+    resolved, so that 'replanners' can name theirs.
     Robot files are looked up as given (absolute), relative to the scenario file, then relative to
     \e robotsDir ($OMPL_REPLAN_ROBOTS_DIR, or the default passed by the caller). */
 Scenario loadScenario(const std::string &file, const std::string &robotsDir = "");
