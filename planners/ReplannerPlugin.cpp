@@ -83,7 +83,8 @@ std::vector<std::string> loadReplannerPlugin(const std::string &file)
         const std::string why = lastDlError();
         dlclose(handle);  // none of its code has run
         fail(file, "not an ompl_replan plugin: it has no entry point " OMPL_REPLAN_PLUGIN_ENTRY_POINT
-                   " (define it with OMPL_REPLAN_PLUGIN() of ompl_replan/planners/ReplannerPlugin.h): " + why);
+                   " (define it with OMPL_REPLAN_PLUGIN() of ompl_replan/planners/ReplannerPlugin.h): " +
+                       why);
     }
 
     // From here on the handle stays open, whatever happens: the plugin's code has run.

@@ -83,15 +83,15 @@ extern "C" unsigned int ompl_replan_register_replanners(unsigned int hostAbiVers
 
 /** \brief Defines the plugin's entry point; the braces that follow are the body of a function of
     ompl_replan::planners::PluginRegistrar &\e registrar. Use it once per shared library. */
-#define OMPL_REPLAN_PLUGIN(registrar)                                                                              \
-    static void ompl_replan_plugin_register(::ompl_replan::planners::PluginRegistrar &registrar);                  \
-    extern "C" __attribute__((visibility("default"))) unsigned int ompl_replan_register_replanners(                \
-        unsigned int hostAbiVersion, void *registrarPointer)                                                       \
-    {                                                                                                              \
-        if (hostAbiVersion == OMPL_REPLAN_PLUGIN_ABI_VERSION)                                                      \
+#define OMPL_REPLAN_PLUGIN(registrar)                                                                                \
+    static void ompl_replan_plugin_register(::ompl_replan::planners::PluginRegistrar &registrar);                    \
+    extern "C" __attribute__((visibility("default"))) unsigned int ompl_replan_register_replanners(                  \
+        unsigned int hostAbiVersion, void *registrarPointer)                                                         \
+    {                                                                                                                \
+        if (hostAbiVersion == OMPL_REPLAN_PLUGIN_ABI_VERSION)                                                        \
             ompl_replan_plugin_register(*static_cast<::ompl_replan::planners::PluginRegistrar *>(registrarPointer)); \
-        return OMPL_REPLAN_PLUGIN_ABI_VERSION;                                                                     \
-    }                                                                                                              \
+        return OMPL_REPLAN_PLUGIN_ABI_VERSION;                                                                       \
+    }                                                                                                                \
     static void ompl_replan_plugin_register(::ompl_replan::planners::PluginRegistrar &registrar)
 
 #endif
