@@ -7,8 +7,8 @@ include(GoogleTest)
 # environment overrides it when the tests run.
 set(OMPL_REPLAN_TEST_ROBOTS_DIR "${PROJECT_SOURCE_DIR}/../shared/robots" CACHE PATH "Robot models for the tests")
 
-add_library(ompl_replan_test_main STATIC TestMain.cpp TestUtils.cpp)
-target_link_libraries(ompl_replan_test_main PUBLIC ompl_replan GTest::gtest GTest::gmock
+add_library(ompl_replan_test_main STATIC TestUtils.cpp)  # main() from ompl_replan_testing_main (src/testing/)
+target_link_libraries(ompl_replan_test_main PUBLIC ompl_replan ompl_replan_testing_main GTest::gtest GTest::gmock
                       PRIVATE ompl_replan_warnings)
 target_include_directories(ompl_replan_test_main PUBLIC ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(ompl_replan_test_main PUBLIC
@@ -27,7 +27,7 @@ function(add_ompl_replan_test name)
     gtest_discover_tests(${name} PROPERTIES LABELS ${ARG_LABEL} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-foreach(area robot collision trajectory planners manager tools benchmark)
+foreach(area robot collision trajectory planners manager tools benchmark plugins)
     if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt")
         add_subdirectory(${area})
     endif()

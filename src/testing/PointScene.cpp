@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Author: the ompl_replan developers
 // The scenes of the conformance suite (ReplannerConformance.h).
-#include "ReplannerConformance.h"
+#include "ompl_replan/testing/ReplannerConformance.h"
 
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>

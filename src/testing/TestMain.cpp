@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Author: the ompl_replan developers
-// The test main: a fixed OMPL seed before any RNG exists (each test runs in its own process under
-// gtest_discover_tests, so every test starts from the same seed) and quiet OMPL logging.
+// The test main (ompl_replan::testing_main; the project's tests use it too): a fixed OMPL seed before any RNG
+// exists (each test runs in its own process under gtest_discover_tests, so every test starts from the same seed)
+// and quiet OMPL logging.
 #include <gtest/gtest.h>
 
 #include <ompl/util/Console.h>

@@ -2,11 +2,10 @@
 // Author: the ompl_replan developers
 // MARS: the conformance suite, plus tests of the alternative paths, path switching (against FromScratch under the
 // same work budget), graph reuse, lazy checking, anytime improvement, fuzzing and other state spaces.
-#include "ReplannerConformance.h"
-
 #include "ompl_replan/planners/FromScratch.h"
 #include "ompl_replan/planners/MARS.h"
 #include "ompl_replan/planners/ReplannerRegistry.h"
+#include "ompl_replan/testing/ReplannerConformance.h"
 
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/ScopedState.h>

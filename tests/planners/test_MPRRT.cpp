@@ -6,10 +6,9 @@
 // rates, preemption from another thread with no thread left behind, exceptions from workers, shared goals,
 // other state spaces. Built twice: into test_planners (suite MPRRT, label "unit") and alone as test_mprrt (suite
 // MPRRTThreads, label "threads"), which CI runs under ThreadSanitizer; under TSan the loops are shorter.
-#include "ReplannerConformance.h"
-
 #include "ompl_replan/planners/MPRRT.h"
 #include "ompl_replan/planners/ReplannerRegistry.h"
+#include "ompl_replan/testing/ReplannerConformance.h"
 
 #include <ompl/base/goals/GoalStates.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>

@@ -1,9 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Author: the ompl_replan developers
-#include "ReplannerConformance.h"
-
 #include "ompl_replan/planners/FromScratch.h"
 #include "ompl_replan/planners/ReplannerRegistry.h"
+#include "ompl_replan/testing/ReplannerConformance.h"
 
 #include <algorithm>
 #include <atomic>

@@ -2,9 +2,19 @@
 // Author: the ompl_replan developers
 //
 // The conformance suite every replanner passes (OMPL's PlannerTest idea, as a typed GoogleTest suite), and the
-// small scenes it runs on: a point in [0,1]^2 or [0,1]^3 among spheres and boxes.
+// small scenes it runs on: a point in [0,1]^2 or [0,1]^3 among spheres and boxes. Installed with the library;
+// the scenes are in the library ompl_replan::testing (CMake: find_package(ompl_replan COMPONENTS testing)).
 //
-// To add a replanner, write a traits struct and one instantiation line in a .cpp of tests/planners:
+// The one line that runs it on a replanner (a registered name, or anything callable with a SpaceInformationPtr
+// that returns a ReplannerPtr), at namespace scope of a test .cpp:
+//
+//     OMPL_REPLAN_CONFORMANCE(MyReplanner, "MyReplanner", /*reusesNodes=*/true, /*budget=*/5000);
+//     OMPL_REPLAN_CONFORMANCE(MyPlugin, ompl_replan::test::fromPlugin("my_plugin.so", "MyReplanner"), false, 5000);
+//
+// linked to ompl_replan::testing and ompl_replan::testing_main (a main() that fixes OMPL's seed and quietens its
+// log, as the suite's success rates assume). The arguments are the traits described next.
+//
+// The long form, as the in-tree tests write it: a traits struct and one instantiation line
 //
 //     struct MyReplannerTraits
 //     {
@@ -23,12 +33,13 @@
 //     using MyTypes = ::testing::Types<MyReplannerTraits>;
 //     INSTANTIATE_TYPED_TEST_SUITE_P(MyReplanner, ReplannerConformance, MyTypes, ConformanceNames);
 //
-// and add the .cpp to tests/planners/CMakeLists.txt.
-#ifndef OMPL_REPLAN_TESTS_PLANNERS_REPLANNER_CONFORMANCE_
-#define OMPL_REPLAN_TESTS_PLANNERS_REPLANNER_CONFORMANCE_
+// (inside namespace ompl_replan::test; in the tree, in a .cpp of tests/planners/ listed in its CMakeLists.txt).
+#ifndef OMPL_REPLAN_TESTING_REPLANNER_CONFORMANCE_
+#define OMPL_REPLAN_TESTING_REPLANNER_CONFORMANCE_
 
 #include "ompl_replan/Exception.h"
 #include "ompl_replan/planners/Replanner.h"
+#include "ompl_replan/planners/ReplannerRegistry.h"
 
 #include <gtest/gtest.h>
 
@@ -43,6 +54,7 @@
 #include <memory>
 #include <random>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace ompl_replan::test
@@ -638,6 +650,45 @@ REGISTER_TYPED_TEST_SUITE_P(ReplannerConformance, SolveResumeClearSolve, TinyBud
                             PlannerDataIsConsistent, ReplanAfterObstruction, InvalidConfigurationFails,
                             ReplanWithoutProblemThrows, EnclosedGoalFailsThenRecovers, FuzzObstacleChanges,
                             SuccessRates, TreeReuse);
+
+// ---- the one-line form ----
+
+/** \brief An allocator that loads the plugin \e file (planners::loadReplannerPlugin(), once) and allocates its
+    replanner \e name; for OMPL_REPLAN_CONFORMANCE(). A plugin that cannot be loaded fails the test that
+    allocates, with the loader's message. */
+planners::ReplannerAllocator fromPlugin(const std::string &file, const std::string &name);
+
+/** \brief The replanner \e replanner stands for: allocateReplanner(\e replanner, \e si) for a name, else
+    \e replanner(\e si). */
+template <typename R>
+planners::ReplannerPtr allocateForConformance(const R &replanner, const ompl::base::SpaceInformationPtr &si)
+{
+    if constexpr (std::is_convertible_v<const R &, std::string>)
+        return planners::allocateReplanner(replanner, si);
+    else
+        return replanner(si);
+}
 }  // namespace ompl_replan::test
+
+/** \brief Runs the conformance suite on a replanner, at namespace scope: \e Name names the tests (letters, digits,
+    underscores), \e replanner is a registered name or a callable (const ompl::base::SpaceInformationPtr &) ->
+    ReplannerPtr, \e reusesNodes and \e budget are the traits REUSES_NODES and BUDGET described at the top. */
+#define OMPL_REPLAN_CONFORMANCE(Name, replanner, reusesNodes, budget)                                             \
+    namespace ompl_replan::test                                                                                    \
+    {                                                                                                              \
+    struct ConformanceTraits_##Name                                                                                \
+    {                                                                                                              \
+        static constexpr const char *NAME = #Name;                                                                 \
+        static constexpr bool REUSES_NODES = (reusesNodes);                                                        \
+        static constexpr unsigned int BUDGET = (budget);                                                           \
+        static planners::ReplannerPtr allocate(const ompl::base::SpaceInformationPtr &si)                          \
+        {                                                                                                          \
+            return allocateForConformance((replanner), si);                                                        \
+        }                                                                                                          \
+    };                                                                                                             \
+    INSTANTIATE_TYPED_TEST_SUITE_P(Name, ReplannerConformance, ::testing::Types<ConformanceTraits_##Name>,         \
+                                   ConformanceNames);                                                              \
+    }                                                                                                              \
+    static_assert(true, "a semicolon after OMPL_REPLAN_CONFORMANCE()")
 
 #endif
