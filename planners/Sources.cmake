@@ -4,6 +4,8 @@ list(APPEND OMPL_REPLAN_SOURCES
     planners/Replanner.cpp
     planners/ReplannerRegistry.cpp
     planners/PlannerParameters.cpp
+    planners/GeometricPlanners.cpp
+    planners/ReplannerPlugin.cpp
     planners/FromScratch.cpp
     planners/drrt/GoalRootedTree.cpp
     planners/DRRT.cpp

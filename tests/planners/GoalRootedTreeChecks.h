@@ -5,7 +5,7 @@
 #ifndef OMPL_REPLAN_TEST_GOAL_ROOTED_TREE_CHECKS_
 #define OMPL_REPLAN_TEST_GOAL_ROOTED_TREE_CHECKS_
 
-#include "ReplannerConformance.h"
+#include "ompl_replan/testing/ReplannerConformance.h"
 
 #include "ompl_replan/planners/DRRTstar.h"
 

@@ -3,7 +3,7 @@
 // DRRT and Anytime DRRT: the conformance suite, plus what only they do: exact and local invalidation, anytime
 // improvement (the tests shared with DRRT* are in test_GoalRootedTree.cpp).
 #include "GoalRootedTreeChecks.h"
-#include "ReplannerConformance.h"
+#include "ompl_replan/testing/ReplannerConformance.h"
 
 #include "ompl_replan/planners/AnytimeDRRT.h"
 #include "ompl_replan/planners/DRRT.h"

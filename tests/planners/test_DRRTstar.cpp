@@ -4,7 +4,7 @@
 // costs), verification of returned paths, the detached forest, anytime improvement, continuous replanning (the
 // tests shared with DRRT are in test_GoalRootedTree.cpp).
 #include "GoalRootedTreeChecks.h"
-#include "ReplannerConformance.h"
+#include "ompl_replan/testing/ReplannerConformance.h"
 
 #include "ompl_replan/planners/DRRTstar.h"
 #include "ompl_replan/planners/ReplannerRegistry.h"

@@ -4,7 +4,7 @@
 // seeded obstacle fuzzing, success rates, queries and goals, requests and dead ends, termination from another
 // thread. What only one of them does is tested in test_DRRT.cpp and test_DRRTstar.cpp.
 #include "GoalRootedTreeChecks.h"
-#include "ReplannerConformance.h"
+#include "ompl_replan/testing/ReplannerConformance.h"
 
 #include "ompl_replan/planners/AnytimeDRRT.h"
 #include "ompl_replan/planners/DRRT.h"
