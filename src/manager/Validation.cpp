@@ -2,6 +2,7 @@
 // Author: the ompl_replan developers
 #include "Validation.h"
 
+#include "ompl_replan/collision/Inflation.h"
 #include "ompl_replan/robot/StateSpace.h"
 
 #include <algorithm>
@@ -116,54 +117,7 @@ bool Validation::validateReplannedPath(const ompl::geometric::PathGeometric &pat
 collision::SceneSnapshotPtr Validation::planningSnapshot(const collision::SceneSnapshotPtr &snapshot,
                                                          const Eigen::VectorXd &q) const
 {
-    if (planningPadding_ <= 0.0 || snapshot->getObstacles().empty())
-        return snapshot;
-    const auto inflate = [](collision::Obstacle obstacle, double padding)
-    {
-        robot::Shape &shape = obstacle.shape;
-        switch (shape.type)
-        {
-            case robot::ShapeType::SPHERE:
-            case robot::ShapeType::CAPSULE:
-                shape.radius += padding;
-                break;
-            case robot::ShapeType::CYLINDER:
-                shape.radius += padding;
-                shape.length += 2.0 * padding;
-                break;
-            case robot::ShapeType::BOX:
-                shape.size.array() += 2.0 * padding;
-                break;
-            case robot::ShapeType::MESH:
-                break;
-        }
-        return obstacle;
-    };
-    // Each obstacle gets the padding, halved until the configuration and the goal stay free of it (a floor the
-    // robot stands on gets none, a ball in the workspace all of it); meshes have no cheap exact offset.
-    constexpr int HALVINGS = 6;
-    std::vector<collision::Obstacle> inflated = snapshot->getObstacles();
-    bool changed = false;
-    for (collision::Obstacle &obstacle : inflated)
-    {
-        if (obstacle.shape.type == robot::ShapeType::MESH)
-            continue;
-        double padding = planningPadding_;
-        for (int k = 0; k <= HALVINGS; ++k, padding *= 0.5)
-        {
-            collision::Obstacle candidate = inflate(obstacle, padding);
-            const auto alone = collision::SceneSnapshot::create({candidate});
-            if (isValid(q, *alone) && isValid(goal_, *alone))
-            {
-                obstacle = std::move(candidate);
-                changed = true;
-                break;
-            }
-        }
-    }
-    if (!changed)
-        return snapshot;
-    return collision::SceneSnapshot::create(std::move(inflated), snapshot->getRevision(), snapshot->getTimestamp());
+    return collision::inflatedSnapshot(snapshot, planningPadding_, *space_.checker, {q, goal_});
 }
 
 std::vector<Eigen::VectorXd> Validation::toWaypoints(const ompl::geometric::PathGeometric &path) const

@@ -61,7 +61,7 @@ struct ManagerSettings
     double timeLimit{60.0};
     /** Distance along the path (joint-space units) kept free before an obstruction when stopping. */
     double stopMargin{0.02};
-    /** The replanner plans around the obstacles inflated by this much (m; meshes are not inflated), so that the
+    /** The replanner plans around the obstacles inflated by this much (m; collision::inflatedSnapshot()), so that the
         executed trajectory, whose samples fall between the states the replanner checked, keeps clear of the real
         obstacles the manager checks it against. Without it, a path that grazes an obstacle passes the
         replanner's discrete check but not the manager's, and a replanner that keeps returning it leaves the robot

@@ -1,0 +1,216 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Author: the ompl_replan developers
+// The manager's parts driven alone, without threads or a ReplanManager: the plan exchange's claims, the path check
+// on a hand-made plan and snapshot, the execution step on a hand-made plan; and the time-law seam of ManagerSetup.
+#include "manager/ManagerTestUtils.h"
+
+#include "ExecutionStep.h"
+#include "PathCheck.h"
+#include "PlanExchange.h"
+#include "Reporter.h"
+#include "RunControl.h"
+#include "Validation.h"
+
+#include <ompl_replan/Exception.h>
+#include <ompl_replan/robot/Geometry.h>
+#include <ompl_replan/trajectory/TimeParameterization.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace ompl_replan;
+using namespace ompl_replan::test;
+using manager::detail::Plan;
+using manager::detail::PlanPtr;
+
+namespace
+{
+/** The parts' common pieces on the test world: its planning space, the default time laws, the settings. */
+struct Parts
+{
+    World world;
+    manager::ManagerSettings settings;
+    std::unique_ptr<manager::detail::Validation> validation;
+    manager::detail::PlanExchange plans;
+    manager::detail::Reporter reporter;
+    manager::detail::RunControl run;
+    manager::detail::RobotStateChannel robotState;
+
+    Parts()
+    {
+        const trajectory::JointLimits limits{world.model->getVelocityLimits(), world.model->getAccelerationLimits()};
+        trajectory::TimeParameterizationOptions options;
+        options.scalingReserve = settings.speedScalingReserve;
+        auto blended = trajectory::makeTimeParameterization(trajectory::TimeParameterizationType::PATH_FOLLOWING,
+                                                            limits, options);
+        options.blendTolerance = 0.0;
+        auto exact = trajectory::makeTimeParameterization(trajectory::TimeParameterizationType::PATH_FOLLOWING,
+                                                          limits, options);
+        validation = std::make_unique<manager::detail::Validation>(world.model, world.space, blended, exact, settings,
+                                                                   world.goal);
+        robotState.reset(world.start);
+    }
+
+    /** The straight path from start to goal, timed from rest, as plan \e version. */
+    std::shared_ptr<Plan> straightPlan(std::uint64_t version = 1) const
+    {
+        auto plan = std::make_shared<Plan>();
+        plan->version = version;
+        plan->pathVersion = version;
+        const trajectory::Path path({world.start, world.goal});
+        plan->trajectory = validation->retime(path, trajectory::JointState::atRest(world.start),
+                                              *collision::SceneSnapshot::empty());
+        plan->path = std::make_shared<trajectory::Path>(plan->trajectory->path());
+        return plan;
+    }
+};
+
+collision::SceneSnapshotPtr ballAt(double x, double radius = 0.1)
+{
+    return collision::SceneSnapshot::create({{"ball", robot::Shape::sphere(radius), at(x, 2.0, 2.0)}}, 7);
+}
+}  // namespace
+
+TEST(ManagerParts, PlanExchangeDecidesBetweenSwitchAndWithdrawal)
+{
+    manager::detail::PlanExchange plans;
+    auto first = std::make_shared<Plan>();
+    first->version = 1;
+    plans.begin(first);
+    auto next = std::make_shared<Plan>();
+    next->version = 2;
+    next->baseVersion = 1;
+    plans.publish(next);
+    ASSERT_EQ(plans.pending(), next);
+    EXPECT_TRUE(next->follows(*first));
+
+    Plan::Claim seen;
+    ASSERT_TRUE(next->tryClaim(Plan::Claim::SWITCHED, seen));  // the execution step took it
+    plans.switchTo(next);
+    EXPECT_FALSE(plans.withdraw(next, seen));  // so the check cannot withdraw it
+    EXPECT_EQ(seen, Plan::Claim::SWITCHED);
+    EXPECT_EQ(plans.active(), next);
+
+    auto third = std::make_shared<Plan>();
+    third->version = 3;
+    third->baseVersion = 2;
+    plans.publish(third);
+    ASSERT_TRUE(plans.withdraw(third, seen));
+    EXPECT_EQ(plans.pending(), nullptr);
+    EXPECT_FALSE(third->tryClaim(Plan::Claim::SWITCHED, seen));  // and then the execution step cannot take it
+    EXPECT_EQ(seen, Plan::Claim::WITHDRAWN);
+}
+
+TEST(ManagerParts, PathCheckFindsTheBlockedAbscissaOnAHandMadePlan)
+{
+    Parts parts;
+    manager::detail::PathCheck check(parts.settings, *parts.validation, parts.plans, parts.reporter);
+    const auto plan = parts.straightPlan();
+    const manager::detail::ExecutionState atStart = parts.robotState.copy();
+
+    const auto free = check.inspect(*plan, collision::SceneSnapshot::empty(), atStart);
+    EXPECT_FALSE(free->blocked());
+    ASSERT_EQ(free->edgeCosts.size(), 1u);
+    EXPECT_NEAR(free->edgeCosts[0], 3.0, 1e-9);
+
+    // A ball of radius 0.1 at x = 2 on the path (x from 0.5): the robot (radius 0.05) touches it from x = 1.85 on.
+    const auto blocked = check.inspect(*plan, ballAt(2.0), atStart);
+    ASSERT_TRUE(blocked->blocked());
+    EXPECT_EQ(blocked->revision, 7u);
+    EXPECT_LE(blocked->blockedAbscissa, 1.35 + 1e-9);
+    EXPECT_GT(blocked->blockedAbscissa, 1.35 - 0.05);
+    EXPECT_EQ(blocked->edgeCosts[0], manager::detail::INF);
+}
+
+TEST(ManagerParts, PathCheckBrakesOnlyWhenBrakingLaterWouldNotStopInTime)
+{
+    Parts parts;
+    manager::detail::PathCheck check(parts.settings, *parts.validation, parts.plans, parts.reporter);
+    const auto plan = parts.straightPlan();
+    // Cruising at 1 m/s, the robot brakes (with the whole 2 m/s^2) in 0.25 m, plus what it travels until the next
+    // check. Take it at t = 1.5 s of the plan's time law, 1.15 m along the path.
+    manager::detail::ExecutionState state = parts.robotState.copy();
+    state.tau = 1.5;
+    state.q = plan->trajectory->stateAt(state.tau).position;
+    const double tauSwitch = state.tau + manager::detail::PathCheck::switchLead(parts.settings);
+
+    const auto near = check.inspect(*plan, ballAt(state.q.x() + 0.35), state);
+    ASSERT_TRUE(near->blocked());
+    EXPECT_TRUE(check.mustBrake(*plan, *near, tauSwitch, 1.0));
+    const auto far = check.inspect(*plan, ballAt(state.q.x() + 1.3), state);
+    ASSERT_TRUE(far->blocked());
+    EXPECT_FALSE(check.mustBrake(*plan, *far, tauSwitch, 1.0));
+}
+
+TEST(ManagerParts, ExecutionStepSwitchesOnTimeAndReportsALateSwitchMissed)
+{
+    Parts parts;
+    manager::detail::ExecutionStep execution(parts.settings, parts.world.goal, parts.plans, parts.robotState,
+                                             parts.reporter, parts.run);
+    const auto first = parts.straightPlan(1);
+    parts.plans.begin(first);
+    execution.begin(first);
+    ASSERT_TRUE(parts.run.begin());
+    const double dt = 1.0 / parts.settings.executionRate;
+    for (int k = 0; k < 10; ++k)
+        execution.step(k * dt, dt);
+    EXPECT_GT(parts.robotState.copy().q.x(), parts.world.start.x());
+    EXPECT_EQ(parts.robotState.copy().planVersion, 1u);
+
+    // A plan due 5 cycles ago is too late to be spliced in continuously: missed, and the robot keeps its plan.
+    auto late = parts.straightPlan(2);
+    late->baseVersion = 1;
+    late->switchTime = parts.robotState.copy().tau - 5 * dt;
+    parts.plans.publish(late);
+    execution.step(10 * dt, dt);
+    EXPECT_EQ(late->claim.load(), Plan::Claim::MISSED);
+    EXPECT_EQ(parts.plans.active(), first);
+
+    // One due at the next cycle is taken.
+    auto onTime = parts.straightPlan(3);
+    onTime->baseVersion = 1;
+    onTime->switchTime = parts.robotState.copy().tau + 0.5 * dt;
+    parts.plans.publish(onTime);
+    execution.step(11 * dt, dt);
+    EXPECT_EQ(onTime->claim.load(), Plan::Claim::SWITCHED);
+    EXPECT_EQ(parts.plans.active(), onTime);
+    EXPECT_EQ(parts.robotState.copy().planVersion, 3u);
+}
+
+TEST(ManagerTimeLaw, TheManagerFollowsTheTimeLawOfItsSetup)
+{
+    // A deliberately slower law: the path-following law with half the velocity limits. Every command must keep to
+    // them, and the episode takes longer than with the default law.
+    World world;
+    Recorder fast, slow;
+    auto setup = world.fromScratchSetup();
+    {
+        manager::ReplanManager mgr(setup);
+        fast.attach(mgr);
+        ASSERT_EQ(mgr.run(), manager::ManagerState::GOAL_REACHED);
+    }
+    setup.timeLaw = [](const trajectory::JointLimits &limits, const trajectory::TimeParameterizationOptions &options) {
+        trajectory::JointLimits halved = limits;
+        halved.maxVelocity *= 0.5;
+        return trajectory::makeTimeParameterization(trajectory::TimeParameterizationType::PATH_FOLLOWING, halved,
+                                                    options);
+    };
+    {
+        manager::ReplanManager mgr(setup);
+        slow.attach(mgr);
+        ASSERT_EQ(mgr.run(), manager::ManagerState::GOAL_REACHED);
+    }
+    ASSERT_FALSE(slow.samples.empty());
+    double fastest = 0.0;
+    for (const Sample &s : slow.samples)
+        fastest = std::max(fastest, s.qd.cwiseAbs().maxCoeff());
+    EXPECT_LE(fastest, 0.5 * VMAX * (1.0 + 1e-6));
+    EXPECT_GT(fastest, 0.4 * VMAX);  // it does move at the slower law's speed
+    EXPECT_GT(slow.samples.back().t, fast.samples.back().t + 1.0);
+
+    setup.timeLaw = [](const trajectory::JointLimits &, const trajectory::TimeParameterizationOptions &) {
+        return trajectory::TimeParameterizationPtr();
+    };
+    EXPECT_THROW(manager::ReplanManager{setup}, ompl_replan::Exception);
+}
