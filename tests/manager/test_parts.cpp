@@ -2,6 +2,7 @@
 // Author: the ompl_replan developers
 // The manager's parts driven alone, without threads or a ReplanManager: the plan exchange's claims, the path check
 // on a hand-made plan and snapshot, the execution step on a hand-made plan; and the time-law seam of ManagerSetup.
+#include "MallocCounter.h"
 #include "manager/ManagerTestUtils.h"
 
 #include "ExecutionStep.h"
@@ -176,6 +177,43 @@ TEST(ManagerParts, ExecutionStepSwitchesOnTimeAndReportsALateSwitchMissed)
     EXPECT_EQ(onTime->claim.load(), Plan::Claim::SWITCHED);
     EXPECT_EQ(parts.plans.active(), onTime);
     EXPECT_EQ(parts.robotState.copy().planVersion, 3u);
+}
+
+TEST(ManagerParts, ExecutionStepDoesNotAllocate)
+{
+#ifndef OMPL_REPLAN_COUNT_MALLOC
+    GTEST_SKIP() << "malloc cannot be counted in this build (sanitizers, or not glibc)";
+#else
+    Parts parts;
+    manager::detail::ExecutionStep execution(parts.settings, parts.world.goal, parts.plans, parts.robotState,
+                                             parts.reporter, parts.run);
+    Eigen::VectorXd last(3);
+    execution.setSink([&last](double, const Eigen::VectorXd &q, const Eigen::VectorXd &, const Eigen::VectorXd &) {
+        last = q;  // preallocated: a copy, no allocation
+    });
+    const auto first = parts.straightPlan(1);
+    parts.plans.begin(first);
+    execution.begin(first);
+    ASSERT_TRUE(parts.run.begin());
+    auto next = parts.straightPlan(2);
+    next->baseVersion = 1;
+    next->switchTime = 0.5;  // a switch on the way, and events (path switched) queued from the step
+    parts.plans.publish(next);
+    execution.requestScaling(0.5);  // and a changing scaling
+
+    void *(*volatile allocate)(std::size_t) = &malloc;
+    long before = mallocCount;
+    free(allocate(16));
+    ASSERT_GT(mallocCount, before);  // the counter does count
+
+    const double dt = 1.0 / parts.settings.executionRate;
+    before = mallocCount;
+    for (int k = 0; k < 1000; ++k)
+        execution.step(k * dt, dt);
+    EXPECT_EQ(mallocCount - before, 0);
+    EXPECT_EQ(next->claim.load(), Plan::Claim::SWITCHED);
+    EXPECT_GT(last.x(), parts.world.start.x());
+#endif
 }
 
 TEST(ManagerTimeLaw, TheManagerFollowsTheTimeLawOfItsSetup)

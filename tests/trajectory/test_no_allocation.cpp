@@ -1,50 +1,14 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Author: the ompl_replan developers
 // The control-cycle calls of the trajectory layer (sample, sampleScaled, the abscissa queries, the local
-// projection) must not allocate. malloc is counted by interposing it (glibc only; not under the sanitizers, which
-// interpose it themselves).
+// projection) must not allocate (MallocCounter.h counts malloc).
 #include "ompl_replan/trajectory/PathFollowingTrajectory.h"
+
+#include "MallocCounter.h"
 
 #include <gtest/gtest.h>
 
 #include <cstdlib>
-
-#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
-#define OMPL_REPLAN_COUNT_MALLOC 1
-extern "C"
-{
-    void *__libc_malloc(std::size_t size);
-    void *__libc_calloc(std::size_t count, std::size_t size);
-    void *__libc_realloc(void *p, std::size_t size);
-    void __libc_free(void *p);
-}
-
-namespace
-{
-thread_local long mallocCount = 0;
-}
-
-// Every allocation of the process goes through these (operator new and Eigen's aligned_malloc call malloc).
-extern "C" void *malloc(std::size_t size) noexcept
-{
-    ++mallocCount;
-    return __libc_malloc(size);
-}
-extern "C" void *calloc(std::size_t count, std::size_t size) noexcept
-{
-    ++mallocCount;
-    return __libc_calloc(count, size);
-}
-extern "C" void *realloc(void *p, std::size_t size) noexcept
-{
-    ++mallocCount;
-    return __libc_realloc(p, size);
-}
-extern "C" void free(void *p) noexcept
-{
-    __libc_free(p);
-}
-#endif
 
 using namespace ompl_replan::trajectory;
 
