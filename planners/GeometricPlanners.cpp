@@ -4,6 +4,8 @@
 
 #include "ompl_replan/Exception.h"
 
+#include "JoinedNames.h"
+
 #include <ompl/base/spaces/RealVectorStateProjections.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/planners/est/BiEST.h>
@@ -164,13 +166,6 @@ const std::map<std::string, GeometricAllocator> &geometricAllocators()
     return allocators;
 }
 
-std::string joined(const std::vector<std::string> &names)
-{
-    std::string result;
-    for (const auto &name : names)
-        result += (result.empty() ? "" : ", ") + name;
-    return result;
-}
 }  // namespace
 
 ob::PlannerPtr allocateGeometricPlanner(const std::string &name, const ob::SpaceInformationPtr &si)
@@ -180,8 +175,8 @@ ob::PlannerPtr allocateGeometricPlanner(const std::string &name, const ob::Space
     const auto &allocators = geometricAllocators();
     auto it = allocators.find(name);
     if (it == allocators.end())
-        throw Exception("allocateGeometricPlanner",
-                        "unknown geometric planner '" + name + "'; known: " + joined(geometricPlannerNames()));
+        throw Exception("allocateGeometricPlanner", "unknown geometric planner '" + name +
+                                                        "'; known: " + detail::joinedNames(geometricPlannerNames()));
     return it->second(si);
 }
 

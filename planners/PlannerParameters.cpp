@@ -4,6 +4,8 @@
 
 #include "ompl_replan/Exception.h"
 
+#include "JoinedNames.h"
+
 #include <vector>
 
 namespace ompl_replan::planners
@@ -17,9 +19,7 @@ void applyPlannerParameters(ompl::base::Planner &planner, const std::map<std::st
         {
             std::vector<std::string> names;
             params.getParamNames(names);
-            std::string known;
-            for (const auto &n : names)
-                known += (known.empty() ? "" : ", ") + n;
+            const std::string known = detail::joinedNames(names);
             throw Exception("planner " + planner.getName() + " has no parameter '" + name + "'; its parameters: " +
                             (known.empty() ? "none" : known));
         }

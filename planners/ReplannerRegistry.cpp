@@ -3,6 +3,8 @@
 #include "ompl_replan/planners/ReplannerRegistry.h"
 
 #include "ompl_replan/Exception.h"
+
+#include "JoinedNames.h"
 #include "ompl_replan/planners/AnytimeDRRT.h"
 #include "ompl_replan/planners/DRRT.h"
 #include "ompl_replan/planners/DRRTstar.h"
@@ -76,13 +78,6 @@ Registry &registry()
     return instance;
 }
 
-std::string joined(const std::vector<std::string> &names)
-{
-    std::string result;
-    for (const auto &name : names)
-        result += (result.empty() ? "" : ", ") + name;
-    return result;
-}
 }  // namespace
 
 ReplannerPtr allocateReplanner(const std::string &name, const ob::SpaceInformationPtr &si)
@@ -93,7 +88,7 @@ ReplannerPtr allocateReplanner(const std::string &name, const ob::SpaceInformati
     ReplannerAllocator allocator = registry().find(name);
     if (!allocator)
         throw Exception("allocateReplanner",
-                        "unknown replanner '" + name + "'; registered: " + joined(registeredReplanners()));
+                        "unknown replanner '" + name + "'; registered: " + detail::joinedNames(registeredReplanners()));
     ReplannerPtr replanner = allocator(si);
     if (!replanner)
         throw Exception("allocateReplanner", "the allocator registered as '" + name + "' returned no replanner");

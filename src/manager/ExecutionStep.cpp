@@ -99,7 +99,8 @@ bool ExecutionStep::reportProgress(double time, bool atEnd)
         reportedStopped_ = true;
         reporter_.emitFromExecution({EventType::STOPPED, time, 0.0, 0, plan_->pathVersion});
     }
-    const bool goalReached = plan_->kind != Plan::Kind::BRAKE && atEnd && (q_ - goal_).norm() <= settings_.goalTolerance;
+    const bool goalReached =
+        plan_->kind != Plan::Kind::BRAKE && atEnd && (q_ - goal_).norm() <= settings_.goalTolerance;
     if (!goalReached && time < settings_.timeLimit)
         return true;
     reporter_.emitFromExecution({goalReached ? EventType::GOAL_REACHED : EventType::FAILED, time,

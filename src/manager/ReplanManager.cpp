@@ -38,8 +38,8 @@ void checkInBounds(const robot::RobotModel &robot, const Eigen::VectorXd &q, con
     {
         const auto &j = robot.getVariableJoint(i);
         if (q[i] < j.lower || q[i] > j.upper)
-            throw Exception(std::string("ReplanManager: ") + what + " is out of bounds: joint '" + j.name + "' = " +
-                            std::to_string(q[i]) + " outside [" + std::to_string(j.lower) + ", " +
+            throw Exception(std::string("ReplanManager: ") + what + " is out of bounds: joint '" + j.name +
+                            "' = " + std::to_string(q[i]) + " outside [" + std::to_string(j.lower) + ", " +
                             std::to_string(j.upper) + "]");
     }
 }
@@ -67,9 +67,9 @@ trajectory::TimeParameterizationPtr makeTimeLaw(const TimeLawFactory &factory, c
     options.blendTolerance = blendTolerance;
     options.scalingReserve = settings.speedScalingReserve;
     trajectory::TimeParameterizationPtr law =
-        factory ? factory(limits, options) :
-                        trajectory::makeTimeParameterization(trajectory::TimeParameterizationType::PATH_FOLLOWING,
-                                                             limits, options);
+        factory ? factory(limits, options)
+                : trajectory::makeTimeParameterization(trajectory::TimeParameterizationType::PATH_FOLLOWING, limits,
+                                                       options);
     if (!law)
         throw Exception("ReplanManager: the time law factory returned no time parameterization");
     return law;
@@ -175,8 +175,8 @@ ReplanManager::Impl::Impl(ManagerSetup setup)
     robotState_.reset(start_);
     execution_ = std::make_unique<detail::ExecutionStep>(settings_, goal_, plans_, robotState_, reporter_, run_);
     pathCheck_ = std::make_unique<detail::PathCheck>(settings_, *validation_, plans_, reporter_);
-    replanStep_ =
-        std::make_unique<detail::ReplanStep>(settings_, *validation_, *replanner_, plans_, robotState_, reporter_, run_);
+    replanStep_ = std::make_unique<detail::ReplanStep>(settings_, *validation_, *replanner_, plans_, robotState_,
+                                                       reporter_, run_);
 }
 
 detail::PlanPtr ReplanManager::Impl::planFirstPath()

@@ -175,9 +175,9 @@ PendingReplan ReplanStep::call(PreparedReplan prepared, double time)
     run_.setRunningCondition(nullptr);  // with the goal blocked the result stays FAILED, its default
     const double wall = std::chrono::duration<double>(Clock::now() - wallStart).count();
     const double cpu = threadCpuTime() - cpuStart;
-    pending.duration = settings_.clock == ClockMode::SIMULATED && settings_.budget == BudgetMode::WORK ?
-                           settings_.effectiveReplanBudget() :
-                           wall;
+    pending.duration = settings_.clock == ClockMode::SIMULATED && settings_.budget == BudgetMode::WORK
+                           ? settings_.effectiveReplanBudget()
+                           : wall;
     countCall(pending, wall, cpu, fault, time);
     return pending;
 }
@@ -187,28 +187,31 @@ void ReplanStep::countCall(const PendingReplan &pending, double wall, double cpu
     const CheckResult &check = *pending.prepared.check;
     const bool obstructed = check.blocked();
     const bool overrun = wall > 1.1 * settings_.effectiveReplanBudget() + 0.005;
-    reporter_.update([&](ManagerStatistics &stats) {
-        ++stats.replanCalls;
-        stats.replanTimes.push_back(wall);
-        stats.replanCpuTimes.push_back(cpu);
-        if (obstructed)
+    reporter_.update(
+        [&](ManagerStatistics &stats)
         {
-            ++stats.obstructedReplanCalls;
-            stats.obstructedReplanTimes.push_back(wall);
-        }
-        if (fault)
-            ++stats.replannerFaults;
-        if (overrun)
-            ++stats.replanOverruns;
-    });
+            ++stats.replanCalls;
+            stats.replanTimes.push_back(wall);
+            stats.replanCpuTimes.push_back(cpu);
+            if (obstructed)
+            {
+                ++stats.obstructedReplanCalls;
+                stats.obstructedReplanTimes.push_back(wall);
+            }
+            if (fault)
+                ++stats.replannerFaults;
+            if (overrun)
+                ++stats.replanOverruns;
+        });
     if (fault)
         reporter_.emit({EventType::REPLANNER_FAULT, time, wall, check.revision, check.pathVersion});
     if (overrun)
     {
         // Whether the replanner kept working past its budget or its thread waited for a core meanwhile.
-        OMPL_WARN("ReplanManager: replan() of %s took %.1f ms (budget %.1f ms), %.1f ms of them on the CPU of the "
-                  "calling thread",
-                  replanner_.getName().c_str(), 1e3 * wall, 1e3 * settings_.effectiveReplanBudget(), 1e3 * cpu);
+        OMPL_WARN(
+            "ReplanManager: replan() of %s took %.1f ms (budget %.1f ms), %.1f ms of them on the CPU of the "
+            "calling thread",
+            replanner_.getName().c_str(), 1e3 * wall, 1e3 * settings_.effectiveReplanBudget(), 1e3 * cpu);
         reporter_.emit(
             {EventType::REPLAN_OVERRUN, time, wall, check.revision, check.pathVersion, pending.result.status});
     }
@@ -263,7 +266,8 @@ void ReplanStep::deliver(const PendingReplan &pending, double time, const collis
     const trajectory::Path startingHere = join(pending, *base, from);
     // A connecting edge (the robot passed the replanning configuration) must be free too.
     const Eigen::VectorXd &next = startingHere.waypoint(std::min<std::size_t>(1, startingHere.waypointCount() - 1));
-    if ((startingHere.waypoint(0) - next).norm() > 0.0 && !validation_.checkMotion(startingHere.waypoint(0), next, newest))
+    if ((startingHere.waypoint(0) - next).norm() > 0.0 &&
+        !validation_.checkMotion(startingHere.waypoint(0), next, newest))
     {
         OMPL_DEBUG("ReplanManager: switch missed: the edge from the robot to the new path collides");
         reporter_.emit({EventType::SWITCH_MISSED, time, 0.0, check.revision, check.pathVersion});

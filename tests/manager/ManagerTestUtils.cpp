@@ -19,12 +19,16 @@ namespace ompl_replan::test
 void Recorder::attach(manager::ReplanManager &mgr)
 {
     samples.reserve(20000);
-    mgr.setCommandSink([this](double t, const Eigen::VectorXd &q, const Eigen::VectorXd &qd,
-                              const Eigen::VectorXd &qdd) { samples.push_back({t, q, qd, qdd}); });
-    mgr.addObserver([this](const manager::Event &e) {
-        std::scoped_lock lock(eventMutex);
-        events.push_back(e);
-    });
+    mgr.setCommandSink(
+        [this](double t, const Eigen::VectorXd &q, const Eigen::VectorXd &qd, const Eigen::VectorXd &qdd) {
+            samples.push_back({t, q, qd, qdd});
+        });
+    mgr.addObserver(
+        [this](const manager::Event &e)
+        {
+            std::scoped_lock lock(eventMutex);
+            events.push_back(e);
+        });
 }
 
 std::size_t Recorder::count(manager::EventType type)
@@ -71,8 +75,8 @@ manager::ManagerSetup World::setupWith(manager::ReplannerFactory replanner)
 
 manager::ManagerSetup World::fromScratchSetup(std::size_t workBudget)
 {
-    auto setup = setupWith(
-        [](const ompl::base::SpaceInformationPtr &si) { return std::make_shared<planners::FromScratch>(si, "RRTConnect"); });
+    auto setup = setupWith([](const ompl::base::SpaceInformationPtr &si)
+                           { return std::make_shared<planners::FromScratch>(si, "RRTConnect"); });
     setup.settings.workBudget = workBudget;
     return setup;
 }

@@ -39,8 +39,8 @@ public:
     {
     }
     /** \brief Any callable from a SpaceInformationPtr to a ReplannerPtr. */
-    template <typename F, typename = std::enable_if_t<
-                              std::is_invocable_r_v<planners::ReplannerPtr, F, const ompl::base::SpaceInformationPtr &>>>
+    template <typename F, typename = std::enable_if_t<std::is_invocable_r_v<planners::ReplannerPtr, F,
+                                                                            const ompl::base::SpaceInformationPtr &>>>
     ReplannerFactory(F allocate) : allocate_(std::move(allocate))
     {
     }
