@@ -13,6 +13,7 @@ list(APPEND OMPL_REPLAN_SOURCES
     planners/MARS.cpp
     planners/mars/Graph.cpp
     planners/mars/ConnectionSearch.cpp
+    planners/mars/Paths.cpp
     planners/DRRTstar.cpp
     planners/drrt/DRRTstarRewiring.cpp
     planners/MPRRT.cpp)
