@@ -17,14 +17,7 @@ void RunControl::finish(ManagerState state)
 {
     ManagerState running = ManagerState::RUNNING;
     if (state_.compare_exchange_strong(running, state))
-    {
-        {
-            std::scoped_lock lock(sleepMutex_);
-            stopRequested_ = true;
-        }
-        sleepCondition_.notify_all();
-        terminateRunningCondition();
-    }
+        requestStop();
     notifyDone();
 }
 
