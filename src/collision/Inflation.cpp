@@ -5,12 +5,65 @@
 #include "ompl_replan/Exception.h"
 #include "ompl_replan/collision/FCLStateValidityChecker.h"
 
+#include "ompl_replan/collision/Prediction.h"
+
+#include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <utility>
 
 namespace ompl_replan::collision
 {
+namespace
+{
+constexpr int HALVINGS = 6;
+
+/** Whether every configuration of \e keepFree is free of \e candidate alone. */
+bool keepsFree(const Obstacle &candidate, const FCLStateValidityChecker &checker,
+               const std::vector<Eigen::VectorXd> &keepFree)
+{
+    const SceneSnapshotPtr alone = SceneSnapshot::create({candidate});
+    return std::all_of(keepFree.begin(), keepFree.end(),
+                       [&](const Eigen::VectorXd &q) { return checker.isValid(q, *alone); });
+}
+
+/** \e snapshot with each obstacle for which \e grow(obstacle, scale) gives a candidate replaced by the candidate of
+    the largest scale 1, 1/2, ..., 1/64 that keeps \e keepFree free, or, when none does, by \e settle(obstacle)
+    (null: kept as it is); the snapshot itself when none is replaced. */
+template <typename Grow, typename Settle>
+SceneSnapshotPtr relaxed(const SceneSnapshotPtr &snapshot, const FCLStateValidityChecker &checker,
+                         const std::vector<Eigen::VectorXd> &keepFree, const Grow &grow, const Settle &settle)
+{
+    std::vector<Obstacle> grown = snapshot->getObstacles();
+    bool changed = false;
+    for (Obstacle &obstacle : grown)
+    {
+        double scale = 1.0;
+        bool replaced = false;
+        for (int k = 0; k <= HALVINGS && !replaced; ++k, scale *= 0.5)
+        {
+            std::optional<Obstacle> candidate = grow(obstacle, scale);
+            if (!candidate)
+                break;
+            if (keepsFree(*candidate, checker, keepFree))
+            {
+                obstacle = std::move(*candidate);
+                replaced = true;
+            }
+        }
+        if (!replaced)
+            if (std::optional<Obstacle> settled = settle(obstacle))
+                obstacle = std::move(*settled), replaced = true;
+        changed = changed || replaced;
+    }
+    if (!changed)
+        return snapshot;
+    return SceneSnapshot::create(std::move(grown), snapshot->getRevision(), snapshot->getTimestamp(),
+                                 snapshot->getPrediction());
+}
+}  // namespace
+
 SceneSnapshotPtr inflatedSnapshot(const SceneSnapshotPtr &snapshot, double padding,
                                   const FCLStateValidityChecker &checker,
                                   const std::vector<Eigen::VectorXd> &keepFree)
@@ -19,34 +72,43 @@ SceneSnapshotPtr inflatedSnapshot(const SceneSnapshotPtr &snapshot, double paddi
         throw Exception("inflatedSnapshot: the padding must be finite (got " + std::to_string(padding) + ")");
     if (!snapshot || padding <= 0.0 || snapshot->getObstacles().empty())
         return snapshot;
-    constexpr int HALVINGS = 6;
-    std::vector<Obstacle> inflated = snapshot->getObstacles();
-    bool changed = false;
-    for (Obstacle &obstacle : inflated)
-    {
-        double p = padding;
-        for (int k = 0; k <= HALVINGS; ++k, p *= 0.5)
-        {
-            Obstacle candidate = obstacle;
-            candidate.shape = obstacle.shape.padded(p);
-            const SceneSnapshotPtr alone = SceneSnapshot::create({candidate});
-            bool free = true;
-            for (const Eigen::VectorXd &q : keepFree)
-                if (!checker.isValid(q, *alone))
-                {
-                    free = false;
-                    break;
-                }
-            if (free)
-            {
-                obstacle = std::move(candidate);
-                changed = true;
-                break;
-            }
-        }
-    }
-    if (!changed)
+    return relaxed(snapshot, checker, keepFree,
+                   [&](const Obstacle &obstacle, double scale)
+                   {
+                       Obstacle candidate = obstacle;
+                       candidate.shape = obstacle.shape.padded(scale * padding);
+                       return std::optional<Obstacle>(std::move(candidate));
+                   },
+                   [](const Obstacle &) { return std::optional<Obstacle>(); });
+}
+
+SceneSnapshotPtr sweptSnapshot(const SceneSnapshotPtr &snapshot, double from, double to,
+                               const FCLStateValidityChecker &checker, const std::vector<Eigen::VectorXd> &keepFree)
+{
+    if (!std::isfinite(from) || !std::isfinite(to) || to < from)
+        throw Exception("sweptSnapshot: the window must be finite with from <= to (got [" + std::to_string(from) +
+                        ", " + std::to_string(to) + "])");
+    if (!snapshot || !snapshot->hasMovingObstacles())
         return snapshot;
-    return SceneSnapshot::create(std::move(inflated), snapshot->getRevision(), snapshot->getTimestamp());
+    const PredictionOptions &prediction = snapshot->getPrediction();
+    return relaxed(
+        snapshot, checker, keepFree,
+        [&](const Obstacle &obstacle, double scale)
+        {
+            if (!obstacle.isMoving())
+                return std::optional<Obstacle>();
+            return std::optional<Obstacle>(sweptObstacle(obstacle, from, from + scale * (to - from), prediction));
+        },
+        // No sweep keeps the configurations free: the obstacle stays where it is, without velocity, so that the
+        // result is a static snapshot all the same.
+        [](const Obstacle &obstacle)
+        {
+            if (!obstacle.isMoving())
+                return std::optional<Obstacle>();
+            Obstacle still = obstacle;
+            still.linearVelocity.setZero();
+            still.angularVelocity.setZero();
+            return std::optional<Obstacle>(std::move(still));
+        });
 }
 }  // namespace ompl_replan::collision

@@ -82,6 +82,16 @@ void validatePose(const Eigen::Isometry3d &pose, const std::string &context)
         throw Exception(context + ": the pose is not a rigid transform (last row is not 0 0 0 1)");
 }
 
+void validateMotion(const Obstacle &obstacle, const std::string &context)
+{
+    if (!obstacle.linearVelocity.allFinite())
+        throw Exception(context + ": the linear velocity has a non-finite (NaN or infinite) entry");
+    if (!obstacle.angularVelocity.allFinite())
+        throw Exception(context + ": the angular velocity has a non-finite (NaN or infinite) entry");
+    if (!std::isfinite(obstacle.stamp))
+        throw Exception(context + ": the stamp is not finite");
+}
+
 double shapeRadius(const robot::Shape &shape)
 {
     switch (shape.type)
@@ -106,10 +116,12 @@ double shapeRadius(const robot::Shape &shape)
     return 0.0;
 }
 
-std::shared_ptr<const ObstacleEntry> ObstacleEntry::create(Obstacle obstacle, GeometryPtr geometry)
+std::shared_ptr<const ObstacleEntry> ObstacleEntry::create(Obstacle obstacle, GeometryPtr geometry,
+                                                           const VelocityEstimate &estimate)
 {
     auto entry = std::make_shared<ObstacleEntry>();
     entry->obstacle = std::move(obstacle);
+    entry->estimate = estimate;
     entry->geometry = std::move(geometry);
     const Eigen::Isometry3d &pose = entry->obstacle.pose;
     // The constructor writes the geometry's local AABB: fine here, the geometry is still private to this entry.
@@ -163,9 +175,13 @@ SnapshotData::SnapshotData(std::vector<ObstacleEntryConstPtr> sortedEntries) : e
         // The manager stores non-const pointers but only reads the objects (their AABBs, set at construction).
         objects.push_back(const_cast<fcl::CollisionObjectd *>(e->object.get()));
     }
+    // Only large snapshots are searched through the tree: small ones (the per-instant snapshots of the in-time check
+    // among them) do without building it.
+    useTree = entries.size() > TREE_THRESHOLD;
+    if (!useTree)
+        return;
     manager.registerObjects(objects);
     manager.setup();
-    useTree = entries.size() > TREE_THRESHOLD;
 }
 
 SnapshotData::~SnapshotData() = default;
@@ -186,6 +202,7 @@ std::vector<ObstacleEntryConstPtr> makeEntries(std::vector<Obstacle> obstacles)
             throw Exception("SceneSnapshot: duplicate obstacle id '" + o.id + "'");
         o.shape.validate(context);
         validatePose(o.pose, context);
+        validateMotion(o, context);
         GeometryPtr geometry = makeGeometry(o.shape, context);
         entries.push_back(ObstacleEntry::create(std::move(o), std::move(geometry)));
     }
@@ -197,23 +214,63 @@ std::vector<ObstacleEntryConstPtr> makeEntries(std::vector<Obstacle> obstacles)
 }  // namespace
 }  // namespace detail
 
+double PredictionOptions::marginAt(double dt) const
+{
+    return margin + marginRate * std::clamp(dt, 0.0, horizon);
+}
+
+void PredictionOptions::validate(const std::string &context) const
+{
+    if (!std::isfinite(horizon) || horizon <= 0.0)
+        throw Exception(context + ": prediction horizon must be finite and > 0 s (got " + std::to_string(horizon) +
+                        ")");
+    if (!std::isfinite(margin) || margin < 0.0)
+        throw Exception(context + ": prediction margin must be finite and >= 0 m (got " + std::to_string(margin) +
+                        ")");
+    if (!std::isfinite(marginRate) || marginRate < 0.0)
+        throw Exception(context + ": prediction margin rate must be finite and >= 0 m/s (got " +
+                        std::to_string(marginRate) + ")");
+}
+
+Eigen::Isometry3d Obstacle::poseAt(double t, double horizon) const
+{
+    const double dt = std::clamp(t - stamp, 0.0, horizon);
+    if (dt <= 0.0 || !isMoving())
+        return pose;
+    Eigen::Isometry3d predicted = pose;
+    predicted.translation() += dt * linearVelocity;
+    const double angle = dt * angularVelocity.norm();
+    if (angle > 0.0)
+        predicted.linear() = Eigen::AngleAxisd(angle, angularVelocity.normalized()).toRotationMatrix() * pose.linear();
+    return predicted;
+}
+
+double Obstacle::boundingRadius() const
+{
+    return detail::shapeRadius(shape);
+}
+
 SceneSnapshot::SceneSnapshot(std::uint64_t revision, Clock::time_point timestamp,
-                             std::unique_ptr<detail::SnapshotData> data)
-  : revision_(revision), timestamp_(timestamp)
+                             const PredictionOptions &prediction, std::unique_ptr<detail::SnapshotData> data)
+  : revision_(revision), timestamp_(timestamp), prediction_(prediction)
 {
     obstacles_.reserve(data->entries.size());
     for (const auto &e : data->entries)
+    {
         obstacles_.push_back(e->obstacle);
+        numMoving_ += e->obstacle.isMoving() ? 1 : 0;
+    }
     data_ = std::move(data);
 }
 
 SceneSnapshot::~SceneSnapshot() = default;
 
 SceneSnapshotPtr SceneSnapshot::create(std::vector<Obstacle> obstacles, std::uint64_t revision,
-                                       Clock::time_point timestamp)
+                                       Clock::time_point timestamp, const PredictionOptions &prediction)
 {
+    prediction.validate("SceneSnapshot");
     auto data = std::make_unique<detail::SnapshotData>(detail::makeEntries(std::move(obstacles)));
-    return SceneSnapshotPtr(new SceneSnapshot(revision, timestamp, std::move(data)));
+    return SceneSnapshotPtr(new SceneSnapshot(revision, timestamp, prediction, std::move(data)));
 }
 
 SceneSnapshotPtr SceneSnapshot::empty(std::uint64_t revision)

@@ -75,6 +75,9 @@ GeometryPtr makeGeometry(const robot::Shape &shape, const std::string &context);
     transform (orthonormal rotation, determinant +1, last row 0 0 0 1). */
 void validatePose(const Eigen::Isometry3d &pose, const std::string &context);
 
+/** Throws ompl_replan::Exception naming \e context for a non-finite velocity or stamp. */
+void validateMotion(const Obstacle &obstacle, const std::string &context);
+
 /** Largest distance from the shape's frame origin to a point of the shape. */
 double shapeRadius(const robot::Shape &shape);
 
@@ -82,9 +85,19 @@ double shapeRadius(const robot::Shape &shape);
     the geometry and the collision object are only read after construction (never re-posed), so concurrent
     queries from any number of snapshots and threads are safe. A moved obstacle gets a new entry with its own copy
     of the geometry, because the CollisionObject constructor writes the geometry's local AABB. */
+/** The velocity filter's state of an obstacle (Scene, VelocityEstimation): the unthresholded estimates, and whether
+    the pose came with a stamp (an estimate can go on from it). */
+struct VelocityEstimate
+{
+    Eigen::Vector3d linear{Eigen::Vector3d::Zero()};
+    Eigen::Vector3d angular{Eigen::Vector3d::Zero()};
+    bool timed{false};
+};
+
 struct ObstacleEntry
 {
     Obstacle obstacle;
+    VelocityEstimate estimate;
     GeometryPtr geometry;
     std::unique_ptr<fcl::CollisionObjectd> object;
     /** Tight world box (from the mesh vertices for meshes), tighter than FCL's for rotated shapes. */
@@ -94,7 +107,8 @@ struct ObstacleEntry
     double sphereRadius;
 
     /** Builds an entry; the geometry must not be shared with anything else (see above). Validates nothing. */
-    static std::shared_ptr<const ObstacleEntry> create(Obstacle obstacle, GeometryPtr geometry);
+    static std::shared_ptr<const ObstacleEntry> create(Obstacle obstacle, GeometryPtr geometry,
+                                                       const VelocityEstimate &estimate = {});
     /** A private copy of \e source's geometry (a BVH copy for meshes, a fresh primitive otherwise). */
     static GeometryPtr copyGeometry(const ObstacleEntry &source);
 };

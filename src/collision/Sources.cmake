@@ -7,4 +7,5 @@ list(APPEND OMPL_REPLAN_SOURCES
     src/collision/DiscreteMotionValidator.cpp
     src/collision/ContinuousMotionValidator.cpp
     src/collision/SpaceInformation.cpp
-    src/collision/Inflation.cpp)
+    src/collision/Inflation.cpp
+    src/collision/Prediction.cpp)

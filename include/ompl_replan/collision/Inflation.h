@@ -31,6 +31,18 @@ class FCLStateValidityChecker;
 SceneSnapshotPtr inflatedSnapshot(const SceneSnapshotPtr &snapshot, double padding,
                                   const FCLStateValidityChecker &checker,
                                   const std::vector<Eigen::VectorXd> &keepFree);
+
+/** \brief A static copy of \e snapshot in which every moving obstacle is replaced by the cover of the volume it is
+    predicted to sweep over the times [\e from, \e to] (sweptObstacle()), so that a planner avoids where the
+    obstacle goes while the robot passes, while the configurations in \e keepFree stay free.
+
+    As in inflatedSnapshot(), the window of an obstacle is halved (from + (to - from) / 2^k, k <= 6) until the
+    configurations are free of its cover alone; an obstacle whose every cover touches them (it is about to reach
+    the robot or the goal) stays at its pose, without velocity. Static obstacles are kept as they are. The result
+    has no moving obstacle and the revision, timestamp and prediction options of \e snapshot; it is \e snapshot
+    itself when nothing moves. Throws ompl_replan::Exception for a non-finite window or \e to < \e from. */
+SceneSnapshotPtr sweptSnapshot(const SceneSnapshotPtr &snapshot, double from, double to,
+                               const FCLStateValidityChecker &checker, const std::vector<Eigen::VectorXd> &keepFree);
 }  // namespace ompl_replan::collision
 
 #endif
