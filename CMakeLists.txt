@@ -53,7 +53,7 @@ configure_file(src/robot/EmbeddedModels.cpp.in "${PROJECT_BINARY_DIR}/generated/
 
 set(OMPL_REPLAN_SOURCES "")
 # Each layer lists its own sources (src/<layer>/Sources.cmake; the replanners in planners/Sources.cmake).
-foreach(area src/robot src/collision src/trajectory planners src/manager src/tools)
+foreach(area src/robot src/collision src/trajectory src/safety planners src/manager src/tools)
     if(EXISTS "${PROJECT_SOURCE_DIR}/${area}/Sources.cmake")
         include("${PROJECT_SOURCE_DIR}/${area}/Sources.cmake")
     endif()
