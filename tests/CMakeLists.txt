@@ -27,7 +27,7 @@ function(add_ompl_replan_test name)
     gtest_discover_tests(${name} PROPERTIES LABELS ${ARG_LABEL} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-foreach(area robot collision trajectory planners manager tools benchmark plugins)
+foreach(area robot collision trajectory safety planners manager tools benchmark plugins)
     if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt")
         add_subdirectory(${area})
     endif()
