@@ -10,7 +10,12 @@
 
 /** \brief Speed and separation monitoring (SSM) after ISO/TS 15066:2016, clause 5.5.4: the protective separation
     distance and the largest speed scaling that keeps to it. Plain functions on plain structs; see
-    \ref speed_separation_monitoring "Speed and separation monitoring". */
+    \ref speed_separation_monitoring "Speed and separation monitoring".
+
+    @par External documentation
+    J. A. Marvel and R. Norcross, Implementing speed and separation monitoring in collaborative robot workcells,
+    Robotics and Computer-Integrated Manufacturing 44 (2017) 144-155,
+    <a href="https://doi.org/10.1016/j.rcim.2016.08.001">DOI: 10.1016/j.rcim.2016.08.001</a> */
 namespace ompl_replan::safety
 {
 /** \brief The fixed quantities of the protective separation distance (ISO/TS 15066, 5.5.4.2.3), in SI units
