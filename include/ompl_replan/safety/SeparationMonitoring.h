@@ -24,7 +24,7 @@ namespace ompl_replan::safety
 struct SeparationParameters
 {
     /** \brief v_h (m/s): the speed of the person toward the robot. Default 1.6 m/s, the walking speed K of
-        ISO 13855 (clause 6.2.3.2 there: 1600 mm/s for minimum distances above 500 mm; 2000 mm/s below).
+        ISO 13855 (1600 mm/s where the minimum distance exceeds 500 mm, 2000 mm/s below).
 
         Used when no speed is measured, and otherwise as a floor (effectiveHumanSpeed()): a measured speed above it
         is used as measured, one below it only when useMeasuredHumanSpeed is set. Must be positive. */
@@ -123,7 +123,8 @@ double protectiveSeparationDistance(const SeparationParameters &p, double humanS
     time is s T1 and its stopping distance s v1 s T1 / 2, so
     S_p(s) = v_h (T_r + s T1) + s v1 T_r + s^2 v1 T1 / 2 + C + Z_d + Z_r, which grows with s. The result is the
     root of that quadratic (computed without cancellation, and without dividing by zero when v1 or T1 is 0), then
-    lowered by a few ulps if rounding put S_p above \e separation. It is 0 when even s = 0 violates it
+    stepped down where rounding put S_p above \e separation, so that protectiveSeparationDistance() at the returned
+    scaling never exceeds \e separation, not even by an ulp. It is 0 when even s = 0 violates it
     (\e separation < v_h T_r + C + Z_d + Z_r: the robot must stop), 1 when s = 1 keeps to it.
 
     \param p the fixed quantities (C, Z_d, Z_r, the resume hysteresis)
