@@ -265,6 +265,10 @@ CheckerCore::CheckerCore(robot::RobotModelConstPtr model, ob::StateSpacePtr spac
             elements_.push_back(std::move(el));
         }
 
+    linkRadii_.assign(links.size(), 0.0);
+    for (const Element &el : elements_)
+        linkRadii_[el.link] = std::max(linkRadii_[el.link], el.linkRadius);
+
     // Swept-distance coefficients (see ContinuousMotionValidator), against the fixed world.
     sweepCoefficients_.assign(elements_.size() * dimension_, 0.0);
     for (std::size_t e = 0; e < elements_.size(); ++e)

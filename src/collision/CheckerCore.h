@@ -129,6 +129,11 @@ public:
         return referenceContactPairs_;
     }
 
+    /** Per link: the largest linkRadius of its elements (0 without elements). */
+    const std::vector<double> &linkRadii() const
+    {
+        return linkRadii_;
+    }
     /** Within the space's bounds (OMPL's epsilon tolerance); false for NaN. */
     bool inBounds(const double *q) const;
     /** FK, element poses and world boxes into \e c. */
@@ -193,6 +198,7 @@ private:
     std::vector<std::pair<int, int>> elementPairs_;
     std::vector<std::pair<int, int>> selfLinkPairs_;
     std::vector<std::pair<int, int>> referenceContactPairs_;
+    std::vector<double> linkRadii_;
     /** elements_.size() x dimension_, row-major: coefficient of |dq_v| in sweptBound(). */
     std::vector<double> sweepCoefficients_;
     /** elementPairs_.size() x dimension_: the same for the pairs' relative motion. */

@@ -158,4 +158,24 @@ const std::vector<std::pair<int, int>> &FCLStateValidityChecker::getReferenceCon
 {
     return core_->referenceContactPairs();
 }
+
+void FCLStateValidityChecker::linkClearances(const Eigen::Ref<const Eigen::VectorXd> &q,
+                                             const SceneSnapshot &snapshot, double cap, std::vector<double> &out) const
+{
+    checkSize(q, *core_, "linkClearances");
+    out.assign(core_->linkRadii().size(), cap);
+    detail::CheckerCore::Lease c(*core_);
+    core_->computePoses(q.data(), *c);
+    for (std::size_t e = 0; e < core_->elements().size(); ++e)
+    {
+        const int link = core_->elements()[e].link;
+        const double d = core_->elementSceneDistance(static_cast<int>(e), *c, snapshot.getData(), out[link]);
+        out[link] = std::max(0.0, std::min(out[link], d));
+    }
+}
+
+const std::vector<double> &FCLStateValidityChecker::getLinkRadii() const
+{
+    return core_->linkRadii();
+}
 }  // namespace ompl_replan::collision

@@ -1,0 +1,94 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Author: the ompl_replan developers
+#include "ompl_replan/safety/SeparationMonitor.h"
+
+#include "ompl_replan/Exception.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ompl_replan::safety
+{
+SeparationMonitor::SeparationMonitor(collision::FCLStateValidityCheckerConstPtr checker,
+                                     const SeparationParameters &parameters, double reactionTime)
+  : checker_(std::move(checker)), parameters_(parameters), reactionTime_(parameters.effectiveReactionTime(reactionTime))
+{
+    if (!checker_)
+        throw Exception("SeparationMonitor: the checker is null");
+    parameters_.validate("SeparationMonitor");
+    if (!std::isfinite(reactionTime_) || reactionTime_ < 0.0)
+        throw Exception("SeparationMonitor: the reaction time T_r must be finite and >= 0 s (got " +
+                        std::to_string(reactionTime_) + ")");
+}
+
+void SeparationMonitor::linkSpeeds(const Eigen::VectorXd &q, const Eigen::VectorXd &velocity,
+                                   std::vector<double> &out) const
+{
+    // Forward kinematics at q and a short step along the velocity: the links' origin velocities and turn rates.
+    const robot::RobotModel &model = *checker_->getRobotModel();
+    const std::size_t n = model.getLinks().size();
+    const double h = 1e-4;
+    std::vector<Eigen::Isometry3d> now(n), next(n);
+    model.computeLinkTransforms(q.data(), now.data());
+    const Eigen::VectorXd ahead = q + h * velocity;
+    model.computeLinkTransforms(ahead.data(), next.data());
+    const std::vector<double> &radii = checker_->getLinkRadii();
+    out.resize(n);
+    for (std::size_t l = 0; l < n; ++l)
+    {
+        const double linear = (next[l].translation() - now[l].translation()).norm() / h;
+        const double angular = Eigen::AngleAxisd(next[l].linear() * now[l].linear().transpose()).angle() / h;
+        out[l] = linear + angular * radii[l];
+    }
+}
+
+SeparationAssessment SeparationMonitor::assess(const Eigen::VectorXd &q, const Eigen::VectorXd &unitVelocity,
+                                               double scaling, double unitStoppingTime,
+                                               const collision::SceneSnapshot &snapshot, double time,
+                                               bool stopped) const
+{
+    SeparationAssessment result;
+    const double cap = 1e3;
+    std::vector<double> speeds, distances;
+    for (const collision::Obstacle &obstacle : snapshot.getObstacles())
+    {
+        if (!obstacle.human)
+            continue;
+        if (!result.peoplePresent)
+            linkSpeeds(q, unitVelocity, speeds);
+        result.peoplePresent = true;
+        collision::Obstacle person = obstacle;
+        person.linearVelocity.setZero();
+        person.angularVelocity.setZero();
+        checker_->linkClearances(q, *collision::SceneSnapshot::create({person}), cap, distances);
+        const double measured = obstacle.linearVelocity.norm();
+        const double humanSpeed =
+            parameters_.effectiveHumanSpeed(obstacle.isMoving() ? std::optional<double>(measured) : std::nullopt);
+        const double age = std::max(0.0, time - obstacle.stamp);
+        for (std::size_t l = 0; l < distances.size(); ++l)
+        {
+            if (distances[l] >= cap)
+                continue;  // a link without geometry
+            const double separation = std::max(0.0, distances[l] - humanSpeed * age);
+            const double limit = maxSpeedScaling(parameters_, separation, humanSpeed, speeds[l], reactionTime_,
+                                                 unitStoppingTime, stopped);
+            const double required =
+                protectiveSeparationDistance(parameters_, humanSpeed, scaling * speeds[l], reactionTime_,
+                                             scaling * unitStoppingTime, 0.5 * scaling * speeds[l] * scaling *
+                                                                             unitStoppingTime);
+            result.separation = std::min(result.separation, separation);
+            if (separation < required)
+                result.violated = true;
+            if (result.link < 0 || limit < result.speedScaling ||
+                (limit == result.speedScaling && separation - required < 0.0))
+            {
+                result.speedScaling = std::min(result.speedScaling, limit);
+                result.required = required;
+                result.person = obstacle.id;
+                result.link = static_cast<int>(l);
+            }
+        }
+    }
+    return result;
+}
+}  // namespace ompl_replan::safety
