@@ -78,6 +78,12 @@ void Reporter::count(const Event &event)
         case EventType::SWITCH_MISSED:
             ++stats_.missedSwitches;
             break;
+        case EventType::ESCAPE_STARTED:
+            ++stats_.escapes;
+            break;
+        case EventType::SEPARATION_STOP:
+            ++stats_.separationStops;
+            break;
         default:
             break;
     }

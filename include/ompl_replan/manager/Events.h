@@ -45,7 +45,13 @@ enum class EventType
     /** A new trajectory was dropped before it was followed: it came too late to be spliced in continuously, it
         was built on a plan no longer active, or the scene check found it blocked on a newer snapshot before its
         switch instant (it is rebuilt). */
-    SWITCH_MISSED
+    SWITCH_MISSED,
+    /** A moving obstacle is predicted to reach the robot where it stands or brakes, and the robot takes a path to
+        a nearby configuration clear of it (value: the predicted contact time, manager time). */
+    ESCAPE_STARTED,
+    /** The robot brakes to a protective stop because a person is closer than the protective separation distance
+        (speed and separation monitoring; value: the separation, m). */
+    SEPARATION_STOP
 };
 
 constexpr const char *toString(EventType t)
@@ -80,6 +86,10 @@ constexpr const char *toString(EventType t)
             return "cycle overrun";
         case EventType::SPEED_SCALING_CLAMPED:
             return "speed scaling clamped";
+        case EventType::ESCAPE_STARTED:
+            return "escape started";
+        case EventType::SEPARATION_STOP:
+            return "separation stop";
         case EventType::SWITCH_MISSED:
             return "switch missed";
     }

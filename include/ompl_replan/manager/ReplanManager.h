@@ -82,6 +82,10 @@ struct ManagerStatistics
     std::size_t missedSwitches{0};
     std::size_t cycleOverruns{0};
     std::size_t speedScalingClamps{0};
+    /** Escape paths taken (EventType::ESCAPE_STARTED). */
+    std::size_t escapes{0};
+    /** Protective stops for people (EventType::SEPARATION_STOP). */
+    std::size_t separationStops{0};
     /** From first obstruction of a path to the switch onto a valid path (s), per obstruction. */
     std::vector<double> obstructionToPathTimes;
     double executionTime{0.0};
