@@ -36,6 +36,11 @@ void ManagerSettings::validate() const
         throw Exception("manager settings: stop_margin must be zero or positive");
     if (!(std::isfinite(planningPadding) && planningPadding >= 0.0))
         throw Exception("manager settings: planning_padding must be zero or positive");
+    if (!std::isfinite(checkHorizon) || checkHorizon == 0.0)
+        throw Exception("manager settings: check_horizon must be positive (or negative for the default) and finite "
+                        "(got " + std::to_string(checkHorizon) + ")");
+    requirePositive(predictionSlab, "prediction_slab");
+    separation.validate("manager settings: separation");
     if (effectiveReplanBudget() > replanPeriod)
         throw Exception("manager settings: replan_budget (" + std::to_string(effectiveReplanBudget()) +
                         " s) is longer than replan_period (" + std::to_string(replanPeriod) + " s)");

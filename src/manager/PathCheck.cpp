@@ -121,7 +121,7 @@ bool PathCheck::mustBrake(const Plan &plan, const CheckResult &check, double tau
 void PathCheck::actOn(double time, const PlanPtr &plan, const CheckResult &check, const ExecutionState &state)
 {
     // Braking is prepared here, spliced in by the execution step a little ahead of the robot.
-    const double tauSwitch = state.tau + switchLead(settings_) * state.scaling;
+    const double tauSwitch = state.tau + settings_.spliceLead() * state.scaling;
     const PlanPtr pending = plans_.pending();
     const bool pendingFromActive = pending && pending->follows(*plan);
     if (check.blocked())

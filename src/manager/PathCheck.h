@@ -39,12 +39,6 @@ public:
         the switch instant \e tauSwitch would not stop before it, or the states that braking would command collide. */
     bool mustBrake(const Plan &plan, const CheckResult &check, double tauSwitch, double scaling) const;
 
-    /** How far ahead of the robot (τ) a plan made now is spliced in. */
-    static double switchLead(const ManagerSettings &settings)
-    {
-        return std::max(0.01, 3.0 / settings.executionRate);
-    }
-
 private:
     /** Withdraws the pending plan when \e snapshot, newer than the one it was timed on, blocks it; returns the plan
         to check (the pending one if the execution step switched to it meanwhile). */

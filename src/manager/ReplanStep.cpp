@@ -261,7 +261,7 @@ void ReplanStep::deliver(const PendingReplan &pending, double time, const collis
     const collision::SceneSnapshot &newest = *newestSnapshot;
     const PlanPtr base = plans_.active();
     const ExecutionState state = robotState_.copy();
-    const double tauSwitch = state.tau + PathCheck::switchLead(settings_) * state.scaling;
+    const double tauSwitch = state.tau + settings_.spliceLead() * state.scaling;
     const trajectory::JointState from = base->trajectory->stateAt(tauSwitch - base->switchTime);
     const trajectory::Path startingHere = join(pending, *base, from);
     // A connecting edge (the robot passed the replanning configuration) must be free too.

@@ -134,7 +134,7 @@ TEST(ManagerParts, PathCheckBrakesOnlyWhenBrakingLaterWouldNotStopInTime)
     manager::detail::ExecutionState state = parts.robotState.copy();
     state.tau = 1.5;
     state.q = plan->trajectory->stateAt(state.tau).position;
-    const double tauSwitch = state.tau + manager::detail::PathCheck::switchLead(parts.settings);
+    const double tauSwitch = state.tau + parts.settings.spliceLead();
 
     const auto near = check.inspect(*plan, ballAt(state.q.x() + 0.35), state);
     ASSERT_TRUE(near->blocked());

@@ -3,6 +3,9 @@
 #ifndef OMPL_REPLAN_MANAGER_MANAGER_SETTINGS_
 #define OMPL_REPLAN_MANAGER_MANAGER_SETTINGS_
 
+#include "ompl_replan/safety/SeparationMonitoring.h"
+
+#include <algorithm>
 #include <cstddef>
 #include <string>
 
@@ -79,6 +82,33 @@ struct ManagerSettings
         checked path. */
     double blendTolerance{0.01};
 
+    /** How far ahead (s of manager time) the path check checks the timed trajectory against where moving obstacles
+        are predicted to be at each instant (collision::PredictedScene); past it, against where the prediction leaves
+        them at its end. Negative: the robot's braking time from full speed plus one replanning period (the
+        shortest horizon that lets it stop for what it sees and replan once). */
+    double checkHorizon{-1.0};
+    /** The slab of time each predicted snapshot of the in-time check covers (s): a moving obstacle is grown by
+        what it sweeps in a slab, so shorter slabs are tighter and cost more snapshots. */
+    double predictionSlab{0.05};
+    /** Ask the replanner for an escape (a path to a nearby configuration clear of a moving obstacle's predicted
+        sweep) when an obstacle is predicted to reach the robot where it stands or brakes. */
+    bool escape{true};
+    /** Speed and separation monitoring for obstacles marked human (docs/safety.md); the reaction time T_r, when
+        negative, is separationReactionTime(). */
+    safety::SeparationParameters separation;
+
+    /** \brief How far ahead of the robot (s of the time law) a trajectory made now is spliced in: three execution
+        cycles, at least 10 ms. */
+    double spliceLead() const
+    {
+        return std::max(0.01, 3.0 / executionRate);
+    }
+    /** \brief T_r derived from the rates: a person is seen at the next scene check, and the brake it calls for is
+        spliced in spliceLead() later, then commanded in the next execution cycle. */
+    double separationReactionTime() const
+    {
+        return 1.0 / checkRate + spliceLead() + 1.0 / executionRate;
+    }
     /** \brief The replan budget with the default applied. */
     double effectiveReplanBudget() const
     {
