@@ -93,8 +93,7 @@ double segmentDistanceSquared(const Eigen::Vector3d &p1, const Eigen::Vector3d &
 }
 
 /** Capsule against capsule in closed form: FCL 0.7 runs its generic GJK for this pair, which allocates. */
-bool capsulesOverlap(const Eigen::Isometry3d &a, double ra, double ha, const Eigen::Isometry3d &b, double rb,
-                     double hb)
+bool capsulesOverlap(const Eigen::Isometry3d &a, double ra, double ha, const Eigen::Isometry3d &b, double rb, double hb)
 {
     const Eigen::Vector3d za = a.linear().col(2) * ha, zb = b.linear().col(2) * hb;
     const Eigen::Vector3d ca = a.translation(), cb = b.translation();
@@ -469,11 +468,11 @@ bool CheckerCore::elementHitsObstacle(int e, const ObstacleEntry &o, Context &c)
         return sphereHitsMesh(*el.mesh, 0, centre, shape.radius);
     }
     if (el.capsuleRadius > 0.0 && shape.type == robot::ShapeType::CAPSULE)
-        return capsulesOverlap(c.elementPoses[e], el.capsuleRadius, el.capsuleHalfLength, o.obstacle.pose,
-                               shape.radius, 0.5 * shape.length);
+        return capsulesOverlap(c.elementPoses[e], el.capsuleRadius, el.capsuleHalfLength, o.obstacle.pose, shape.radius,
+                               0.5 * shape.length);
     c.collision.clear();
-    fcl::collide(elements_[e].geometry.get(), c.elementPoses[e], o.geometry.get(), o.obstacle.pose,
-                 collisionRequest_, c.collision);
+    fcl::collide(elements_[e].geometry.get(), c.elementPoses[e], o.geometry.get(), o.obstacle.pose, collisionRequest_,
+                 c.collision);
     return c.collision.isCollision();
 }
 
@@ -510,8 +509,7 @@ bool CheckerCore::selfCollision(Context &c) const
     return false;
 }
 
-double CheckerCore::elementObstacleDistance(int e, const ObstacleEntry &o, Context &c, double best,
-                                            double relErr) const
+double CheckerCore::elementObstacleDistance(int e, const ObstacleEntry &o, Context &c, double best, double relErr) const
 {
     const Element &el = elements_[e];
     if (el.mesh != nullptr && o.obstacle.shape.type == robot::ShapeType::SPHERE)

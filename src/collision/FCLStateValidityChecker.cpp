@@ -159,8 +159,8 @@ const std::vector<std::pair<int, int>> &FCLStateValidityChecker::getReferenceCon
     return core_->referenceContactPairs();
 }
 
-void FCLStateValidityChecker::linkClearances(const Eigen::Ref<const Eigen::VectorXd> &q,
-                                             const SceneSnapshot &snapshot, double cap, std::vector<double> &out) const
+void FCLStateValidityChecker::linkClearances(const Eigen::Ref<const Eigen::VectorXd> &q, const SceneSnapshot &snapshot,
+                                             double cap, std::vector<double> &out) const
 {
     checkSize(q, *core_, "linkClearances");
     out.assign(core_->linkRadii().size(), cap);

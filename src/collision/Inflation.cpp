@@ -65,21 +65,21 @@ SceneSnapshotPtr relaxed(const SceneSnapshotPtr &snapshot, const FCLStateValidit
 }  // namespace
 
 SceneSnapshotPtr inflatedSnapshot(const SceneSnapshotPtr &snapshot, double padding,
-                                  const FCLStateValidityChecker &checker,
-                                  const std::vector<Eigen::VectorXd> &keepFree)
+                                  const FCLStateValidityChecker &checker, const std::vector<Eigen::VectorXd> &keepFree)
 {
     if (!std::isfinite(padding))
         throw Exception("inflatedSnapshot: the padding must be finite (got " + std::to_string(padding) + ")");
     if (!snapshot || padding <= 0.0 || snapshot->getObstacles().empty())
         return snapshot;
-    return relaxed(snapshot, checker, keepFree,
-                   [&](const Obstacle &obstacle, double scale)
-                   {
-                       Obstacle candidate = obstacle;
-                       candidate.shape = obstacle.shape.padded(scale * padding);
-                       return std::optional<Obstacle>(std::move(candidate));
-                   },
-                   [](const Obstacle &) { return std::optional<Obstacle>(); });
+    return relaxed(
+        snapshot, checker, keepFree,
+        [&](const Obstacle &obstacle, double scale)
+        {
+            Obstacle candidate = obstacle;
+            candidate.shape = obstacle.shape.padded(scale * padding);
+            return std::optional<Obstacle>(std::move(candidate));
+        },
+        [](const Obstacle &) { return std::optional<Obstacle>(); });
 }
 
 SceneSnapshotPtr sweptSnapshot(const SceneSnapshotPtr &snapshot, double from, double to,

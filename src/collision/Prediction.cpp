@@ -14,8 +14,7 @@ namespace ompl_replan::collision
 namespace
 {
 /** A capsule of radius \e radius from \e a to \e b (a sphere when they coincide). */
-robot::Shape capsuleBetween(const Eigen::Vector3d &a, const Eigen::Vector3d &b, double radius,
-                            Eigen::Isometry3d &pose)
+robot::Shape capsuleBetween(const Eigen::Vector3d &a, const Eigen::Vector3d &b, double radius, Eigen::Isometry3d &pose)
 {
     const Eigen::Vector3d d = b - a;
     pose = Eigen::Isometry3d::Identity();

@@ -132,38 +132,40 @@ void Scene::moveObstacle(const std::string &id, const Eigen::Isometry3d &pose)
 
 void Scene::moveObstacle(const std::string &id, const Eigen::Isometry3d &pose, double stamp)
 {
-    replace(id,
-            [&](const detail::ObstacleEntry &old)
-            {
-                Obstacle moved = old.obstacle;
-                moved.pose = pose;
-                moved.stamp = stamp;
-                const double dt = stamp - old.obstacle.stamp;
-                // The same stamp again: a corrected pose, no new information on the motion.
-                const detail::VelocityEstimate next =
-                    dt > 0.0 ? estimate(options_.estimation, old.estimate, old.obstacle.pose, pose, dt)
-                             : detail::VelocityEstimate{old.estimate.linear, old.estimate.angular, true};
-                moved.linearVelocity = deadband(next.linear, options_.estimation.minSpeed);
-                moved.angularVelocity = deadband(next.angular, options_.estimation.minAngularSpeed);
-                return std::make_pair(moved, next);
-            },
-            true);
+    replace(
+        id,
+        [&](const detail::ObstacleEntry &old)
+        {
+            Obstacle moved = old.obstacle;
+            moved.pose = pose;
+            moved.stamp = stamp;
+            const double dt = stamp - old.obstacle.stamp;
+            // The same stamp again: a corrected pose, no new information on the motion.
+            const detail::VelocityEstimate next =
+                dt > 0.0 ? estimate(options_.estimation, old.estimate, old.obstacle.pose, pose, dt)
+                         : detail::VelocityEstimate{old.estimate.linear, old.estimate.angular, true};
+            moved.linearVelocity = deadband(next.linear, options_.estimation.minSpeed);
+            moved.angularVelocity = deadband(next.angular, options_.estimation.minAngularSpeed);
+            return std::make_pair(moved, next);
+        },
+        true);
 }
 
 void Scene::moveObstacle(const std::string &id, const Eigen::Isometry3d &pose, double stamp,
                          const Eigen::Vector3d &linearVelocity, const Eigen::Vector3d &angularVelocity)
 {
-    replace(id,
-            [&](const detail::ObstacleEntry &old)
-            {
-                Obstacle moved = old.obstacle;
-                moved.pose = pose;
-                moved.stamp = stamp;
-                moved.linearVelocity = linearVelocity;
-                moved.angularVelocity = angularVelocity;
-                return std::make_pair(moved, detail::VelocityEstimate{linearVelocity, angularVelocity, true});
-            },
-            true);
+    replace(
+        id,
+        [&](const detail::ObstacleEntry &old)
+        {
+            Obstacle moved = old.obstacle;
+            moved.pose = pose;
+            moved.stamp = stamp;
+            moved.linearVelocity = linearVelocity;
+            moved.angularVelocity = angularVelocity;
+            return std::make_pair(moved, detail::VelocityEstimate{linearVelocity, angularVelocity, true});
+        },
+        true);
 }
 
 template <typename Update>
@@ -182,8 +184,8 @@ void Scene::replace(const std::string &id, const Update &make, bool timed)
                 old = it->second;
         }
         if (!old)
-            reject(first ? "Scene: cannot move unknown obstacle '" + id + "'" :
-                           "Scene: cannot move obstacle '" + id + "': it was removed meanwhile");
+            reject(first ? "Scene: cannot move unknown obstacle '" + id + "'"
+                         : "Scene: cannot move obstacle '" + id + "': it was removed meanwhile");
         auto [moved, estimate] = make(*old);
         try
         {

@@ -225,8 +225,7 @@ void PredictionOptions::validate(const std::string &context) const
         throw Exception(context + ": prediction horizon must be finite and > 0 s (got " + std::to_string(horizon) +
                         ")");
     if (!std::isfinite(margin) || margin < 0.0)
-        throw Exception(context + ": prediction margin must be finite and >= 0 m (got " + std::to_string(margin) +
-                        ")");
+        throw Exception(context + ": prediction margin must be finite and >= 0 m (got " + std::to_string(margin) + ")");
     if (!std::isfinite(marginRate) || marginRate < 0.0)
         throw Exception(context + ": prediction margin rate must be finite and >= 0 m/s (got " +
                         std::to_string(marginRate) + ")");
@@ -250,8 +249,8 @@ double Obstacle::boundingRadius() const
     return detail::shapeRadius(shape);
 }
 
-SceneSnapshot::SceneSnapshot(std::uint64_t revision, Clock::time_point timestamp,
-                             const PredictionOptions &prediction, std::unique_ptr<detail::SnapshotData> data)
+SceneSnapshot::SceneSnapshot(std::uint64_t revision, Clock::time_point timestamp, const PredictionOptions &prediction,
+                             std::unique_ptr<detail::SnapshotData> data)
   : revision_(revision), timestamp_(timestamp), prediction_(prediction)
 {
     obstacles_.reserve(data->entries.size());

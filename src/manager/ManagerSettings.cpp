@@ -37,8 +37,10 @@ void ManagerSettings::validate() const
     if (!(std::isfinite(planningPadding) && planningPadding >= 0.0))
         throw Exception("manager settings: planning_padding must be zero or positive");
     if (!std::isfinite(checkHorizon) || checkHorizon == 0.0)
-        throw Exception("manager settings: check_horizon must be positive (or negative for the default) and finite "
-                        "(got " + std::to_string(checkHorizon) + ")");
+        throw Exception(
+            "manager settings: check_horizon must be positive (or negative for the default) and finite "
+            "(got " +
+            std::to_string(checkHorizon) + ")");
     requirePositive(predictionSlab, "prediction_slab");
     separation.validate("manager settings: separation");
     if (effectiveReplanBudget() > replanPeriod)

@@ -9,11 +9,13 @@
 namespace ompl_replan::manager
 {
 ReplannerFactory::ReplannerFactory(std::string name, std::map<std::string, std::string> parameters)
-  : allocate_([name = std::move(name), parameters = std::move(parameters)](const ompl::base::SpaceInformationPtr &si) {
-      planners::ReplannerPtr replanner = planners::allocateReplanner(name, si);
-      planners::applyPlannerParameters(*replanner, parameters);
-      return replanner;
-  })
+  : allocate_(
+        [name = std::move(name), parameters = std::move(parameters)](const ompl::base::SpaceInformationPtr &si)
+        {
+            planners::ReplannerPtr replanner = planners::allocateReplanner(name, si);
+            planners::applyPlannerParameters(*replanner, parameters);
+            return replanner;
+        })
 {
 }
 

@@ -9,17 +9,23 @@
 namespace ompl_replan::manager::detail
 {
 PathCheck::PathCheck(const ManagerSettings &settings, const Validation &validation, PlanExchange &plans,
-                     Reporter &reporter)
-  : settings_(settings), validation_(validation), plans_(plans), reporter_(reporter)
+                     Reporter &reporter, SafetyLimit &safety)
+  : settings_(settings), validation_(validation), plans_(plans), reporter_(reporter), safety_(safety)
 {
+}
+
+void PathCheck::enableSeparationMonitoring(collision::FCLStateValidityCheckerConstPtr checker)
+{
+    const double reactionTime = settings_.separationReactionTime();
+    monitor_.emplace(std::move(checker), settings_.separation, reactionTime, 1.0 / settings_.checkRate);
 }
 
 void PathCheck::step(double time, const collision::Scene &scene, const RobotStateChannel &robotState)
 {
     PlanPtr plan = plans_.active();
     const auto snapshot = scene.snapshot();
-    plan = withdrawBlockedPending(time, plan, *snapshot);
     const ExecutionState state = robotState.copy();
+    plan = withdrawBlockedPending(plan, *predicted(snapshot, state.time), Timing::of(state, 0.0), time);
 
     const std::shared_ptr<CheckResult> result = inspect(*plan, snapshot, state);
     std::atomic_store(&latest_, CheckResultPtr(result));
@@ -28,18 +34,31 @@ void PathCheck::step(double time, const collision::Scene &scene, const RobotStat
     if (!result->blocked() && wasBlocked_)
         reporter_.emit({EventType::PATH_CLEARED, time, 0.0, result->revision, plan->pathVersion});
     wasBlocked_ = result->blocked();
-    actOn(time, plan, *result, state);
+    const bool separationStop = monitorSeparation(plan, *result, state);
+    actOn(time, plan, *result, state, separationStop);
 }
 
-PlanPtr PathCheck::withdrawBlockedPending(double time, PlanPtr plan, const collision::SceneSnapshot &snapshot)
+std::shared_ptr<const collision::PredictedScene> PathCheck::predicted(const collision::SceneSnapshotPtr &snapshot,
+                                                                      double time)
+{
+    // The slabs are anchored at the prediction's start: it serves the checks of one slab of time on one snapshot.
+    if (!prediction_ || prediction_->getSnapshot() != snapshot || time < prediction_->getStart() ||
+        time >= prediction_->getStart() + settings_.predictionSlab)
+        prediction_ = validation_.predict(snapshot, time);
+    return prediction_;
+}
+
+PlanPtr PathCheck::withdrawBlockedPending(PlanPtr plan, const collision::PredictedScene &scene, const Timing &now,
+                                          double time)
 {
     // A plan published but not switched to yet may have been timed on an older snapshot: check it on this one and
     // withdraw it if it is blocked now (a path the robot is about to take is as much its path as the one it
     // follows). If the execution step took it meanwhile, it is the plan to check.
     const PlanPtr pending = plans_.pending();
+    const collision::SceneSnapshot &snapshot = *scene.getSnapshot();
     if (!pending || pending->kind == Plan::Kind::BRAKE || !pending->follows(*plan) || !pending->open() ||
         pending->checkedRevision == snapshot.getRevision() ||
-        validation_.firstCollision(*pending->trajectory, 0.0, snapshot) == INF)
+        validation_.firstCollision(*pending->trajectory, 0.0, scene, now.startingAt(pending->switchTime)) == INF)
         return plan;
     Plan::Claim seen;
     if (plans_.withdraw(pending, seen))
@@ -62,26 +81,33 @@ std::shared_ptr<CheckResult> PathCheck::inspect(const Plan &plan, const collisio
     result->pathVersion = plan.pathVersion;
     result->revision = snapshot->getRevision();
     result->snapshot = snapshot;
+    result->predicted = predicted(snapshot, state.time);
+    result->timing = Timing::of(state, 0.0);
     result->path = plan.path;
-    result->robot = checkedPathVersion_ == plan.pathVersion ? path.projectFrom(state.q, lastProjection_)
-                                                            : path.project(state.q);
+    result->robot =
+        checkedPathVersion_ == plan.pathVersion ? path.projectFrom(state.q, lastProjection_) : path.project(state.q);
     checkedPathVersion_ = plan.pathVersion;
     lastProjection_ = result->robot;
+    const collision::PredictedScene &scene = *result->predicted;
+    // The polyline (what a resume or a replan would follow) is checked where the obstacles are now.
+    const collision::SceneSnapshot &now = scene.at(state.time);
 
     result->edgeCosts.resize(path.segmentCount());
     for (std::size_t k = 0; k < path.segmentCount(); ++k)
         result->edgeCosts[k] = path.abscissa(k + 1) - path.abscissa(k);
     Eigen::VectorXd from = path.pointAt(result->robot.abscissa);
-    if (!validation_.isValid(state.q, *snapshot) || !validation_.isValid(from, *snapshot))
+    if (!validation_.isValid(state.q, now) || !validation_.isValid(from, now))
         result->blockedAbscissa = result->robot.abscissa;
     // While following a trajectory, check exactly the states it will command (its corner blends and its initial
-    // transition leave the polyline); the edge holding the first colliding one is the obstructed edge. While
-    // braking, check the rest of the polyline, which is what a resume would follow.
+    // transition leave the polyline), each where the obstacles will be when the robot gets there; the edge holding
+    // the first colliding one is the obstructed edge. While braking, check the rest of the polyline, which is what
+    // a resume would follow.
     const bool braking = plan.kind == Plan::Kind::BRAKE;
     if (!braking && !result->blocked())
     {
         const double local = state.tau - plan.switchTime;
-        const double t = validation_.firstCollision(*plan.trajectory, std::max(0.0, local), *snapshot);
+        const double t = validation_.firstCollision(*plan.trajectory, std::max(0.0, local), scene,
+                                                    result->timing.startingAt(plan.switchTime));
         if (t < INF)
         {
             result->blockedAbscissa = std::max(result->robot.abscissa, plan.trajectory->pathAbscissa(t));
@@ -94,7 +120,7 @@ std::shared_ptr<CheckResult> PathCheck::inspect(const Plan &plan, const collisio
         double lastValid = 1.0;
         if (k != result->robot.segment)
             from = path.waypoint(k);
-        if (!validation_.checkMotion(from, path.waypoint(k + 1), *snapshot, &lastValid))
+        if (!validation_.checkMotion(from, path.waypoint(k + 1), now, &lastValid))
         {
             result->edgeCosts[k] = INF;
             if (!result->blocked())
@@ -113,25 +139,60 @@ bool PathCheck::mustBrake(const Plan &plan, const CheckResult &check, double tau
     if (plan.trajectory->stoppingAbscissa(latestLocal) >= limit)
         return true;
     // Abscissae alone can mislead: a transition onto a new path (from a robot moving elsewhere) runs off the path,
-    // where the abscissa it is given is only interpolated. So the states that braking later would command are
-    // checked too.
-    return validation_.firstCollision(*plan.trajectory->stoppingTrajectory(latestLocal), 0.0, *check.snapshot) < INF;
+    // where the abscissa it is given is only interpolated; and a moving obstacle may come to where the robot stops.
+    // So the states that braking later would command are checked too, each at the time the robot is there.
+    return validation_.firstCollision(*plan.trajectory->stoppingTrajectory(latestLocal), 0.0, *check.predicted,
+                                      check.timing.startingAt(plan.switchTime + latestLocal)) < INF;
 }
 
-void PathCheck::actOn(double time, const PlanPtr &plan, const CheckResult &check, const ExecutionState &state)
+bool PathCheck::monitorSeparation(const PlanPtr &plan, const CheckResult &check, const ExecutionState &state)
+{
+    if (!monitor_)
+        return false;
+    // The motion at speed scaling 1 from the robot's instant of its trajectory: the fastest velocity it reaches
+    // before a stop decided now or at the next checks could take effect (it may be accelerating), and its
+    // braking time.
+    const double local = std::max(0.0, state.tau - plan->switchTime);
+    Eigen::VectorXd unitVelocity = plan->trajectory->stateAt(local).velocity;
+    double unitStoppingTime = plan->trajectory->stoppingTrajectory(local)->duration();
+    for (const double ahead : {monitor_->getReactionTime() + 1.0 / settings_.checkRate, 0.25, 0.5})
+    {
+        const double at = local + ahead * state.scaling;
+        const Eigen::VectorXd later = plan->trajectory->stateAt(at).velocity;
+        if (later.norm() > unitVelocity.norm())
+            unitVelocity = later;
+        unitStoppingTime = std::max(unitStoppingTime, plan->trajectory->stoppingTrajectory(at)->duration());
+    }
+    const safety::SeparationAssessment assessment = monitor_->assess(
+        state.q, unitVelocity, state.scaling, unitStoppingTime, *check.snapshot, state.time, heldForPeople_);
+    safety_.scaling.store(assessment.speedScaling, std::memory_order_relaxed);
+    heldForPeople_ = assessment.peoplePresent && assessment.speedScaling <= 0.0;
+    const bool moving = state.qd.norm() > 1e-9 && plan->kind != Plan::Kind::BRAKE;
+    lastSeparation_ = assessment.separation;
+    return assessment.mustStop && moving;
+}
+
+void PathCheck::actOn(double time, const PlanPtr &plan, const CheckResult &check, const ExecutionState &state,
+                      bool separationStop)
 {
     // Braking is prepared here, spliced in by the execution step a little ahead of the robot.
     const double tauSwitch = state.tau + settings_.spliceLead() * state.scaling;
     const PlanPtr pending = plans_.pending();
     const bool pendingFromActive = pending && pending->follows(*plan);
-    if (check.blocked())
+    const bool brakingAlready =
+        plan->kind == Plan::Kind::BRAKE || (pendingFromActive && pending->kind == Plan::Kind::BRAKE);
+    if (separationStop && !brakingAlready)
+    {
+        reporter_.emit({EventType::SEPARATION_STOP, time, lastSeparation_, check.revision, plan->pathVersion});
+        brake(time, plan, check, tauSwitch);
+    }
+    else if (check.blocked())
     {
         // A braking plan already decelerates as hard as the limits allow: braking again from it changes nothing.
-        if (plan->kind != Plan::Kind::BRAKE && !(pendingFromActive && pending->kind == Plan::Kind::BRAKE) &&
-            mustBrake(*plan, check, tauSwitch, state.scaling))
+        if (!brakingAlready && mustBrake(*plan, check, tauSwitch, state.scaling))
             brake(time, plan, check, tauSwitch);
     }
-    else if (plan->kind == Plan::Kind::BRAKE && !pendingFromActive)
+    else if (plan->kind == Plan::Kind::BRAKE && !pendingFromActive && !heldForPeople_)
         resume(plan, check, tauSwitch);
 }
 
@@ -162,7 +223,7 @@ void PathCheck::resume(const PlanPtr &plan, const CheckResult &check, double tau
     resume->switchTime = tauSwitch;
     const trajectory::Path rest =
         path.startFrom(resumeFrom.position, path.projectFrom(resumeFrom.position, check.robot));
-    resume->trajectory = validation_.retime(rest, resumeFrom, *check.snapshot);
+    resume->trajectory = validation_.retime(rest, resumeFrom, *check.predicted, check.timing.startingAt(tauSwitch));
     resume->checkedRevision = check.revision;
     resume->path = plan->path;
     if (resume->trajectory)

@@ -10,6 +10,9 @@
 
 #include "ompl_replan/collision/Scene.h"
 #include "ompl_replan/manager/ManagerSettings.h"
+#include "ompl_replan/safety/SeparationMonitor.h"
+
+#include <optional>
 
 namespace ompl_replan::manager::detail
 {
@@ -19,7 +22,13 @@ namespace ompl_replan::manager::detail
 class PathCheck
 {
 public:
-    PathCheck(const ManagerSettings &settings, const Validation &validation, PlanExchange &plans, Reporter &reporter);
+    PathCheck(const ManagerSettings &settings, const Validation &validation, PlanExchange &plans, Reporter &reporter,
+              SafetyLimit &safety);
+
+    /** Speed and separation monitoring from now on, with the robot's link geometry from \e checker: each check
+        limits the speed scaling so that every link keeps the protective separation distance from every person,
+        and brakes to a protective stop when one is closer than that at the current speed. */
+    void enableSeparationMonitoring(collision::FCLStateValidityCheckerConstPtr checker);
 
     /** One check of the active plan (or of the pending one, if the robot switches to it meanwhile) on the latest
         snapshot of \e scene, the robot where \e robotState says. */
@@ -40,11 +49,18 @@ public:
     bool mustBrake(const Plan &plan, const CheckResult &check, double tauSwitch, double scaling) const;
 
 private:
-    /** Withdraws the pending plan when \e snapshot, newer than the one it was timed on, blocks it; returns the plan
+    /** The prediction of \e snapshot for a check at \e time (the previous one while it serves). */
+    std::shared_ptr<const collision::PredictedScene> predicted(const collision::SceneSnapshotPtr &snapshot,
+                                                               double time);
+    /** Withdraws the pending plan when \e scene, newer than the one it was timed on, blocks it; returns the plan
         to check (the pending one if the execution step switched to it meanwhile). */
-    PlanPtr withdrawBlockedPending(double time, PlanPtr plan, const collision::SceneSnapshot &snapshot);
-    /** Brakes or resumes as \e check requires. */
-    void actOn(double time, const PlanPtr &plan, const CheckResult &check, const ExecutionState &state);
+    PlanPtr withdrawBlockedPending(PlanPtr plan, const collision::PredictedScene &scene, const Timing &now,
+                                   double time);
+    /** Limits the speed for the people in \e check's snapshot; true when the robot must stop for one. */
+    bool monitorSeparation(const PlanPtr &plan, const CheckResult &check, const ExecutionState &state);
+    /** Brakes or resumes as \e check and the separation monitoring require. */
+    void actOn(double time, const PlanPtr &plan, const CheckResult &check, const ExecutionState &state,
+               bool separationStop);
     void brake(double time, const PlanPtr &plan, const CheckResult &check, double tauSwitch);
     void resume(const PlanPtr &plan, const CheckResult &check, double tauSwitch);
 
@@ -52,12 +68,17 @@ private:
     const Validation &validation_;
     PlanExchange &plans_;
     Reporter &reporter_;
+    SafetyLimit &safety_;
+    std::optional<safety::SeparationMonitor> monitor_;
 
     CheckResultPtr latest_;  // std::atomic_load / std::atomic_store
     // The step's own data.
     std::uint64_t checkedPathVersion_{0};
     trajectory::Projection lastProjection_;
     bool wasBlocked_{false};
+    bool heldForPeople_{false};
+    double lastSeparation_{INF};
+    std::shared_ptr<const collision::PredictedScene> prediction_;
 };
 }  // namespace ompl_replan::manager::detail
 

@@ -62,9 +62,9 @@ public:
     }
 
 private:
-    PlanPtr active_;   // std::atomic_load / std::atomic_store
-    PlanPtr pending_;  // std::atomic_load / std::atomic_store
-    PlanPtr retired_;  // the plan last taken out of pending_, kept alive for the execution step
+    PlanPtr active_;           // std::atomic_load / std::atomic_store
+    PlanPtr pending_;          // std::atomic_load / std::atomic_store
+    PlanPtr retired_;          // the plan last taken out of pending_, kept alive for the execution step
     std::mutex publishMutex_;  // serialises the producers
     std::atomic<std::uint64_t> nextPlanVersion_{1};
     std::atomic<std::uint64_t> nextPathVersion_{1};

@@ -5,6 +5,7 @@
 #include "ompl_replan/manager/ReplanManager.h"
 
 #include "ExecutionStep.h"
+#include "ompl_replan/collision/Inflation.h"
 #include "PathCheck.h"
 #include "PlanExchange.h"
 #include "ReplanStep.h"
@@ -131,6 +132,7 @@ public:
     detail::Reporter reporter_;
     detail::PlanExchange plans_;
     detail::RobotStateChannel robotState_;
+    detail::SafetyLimit safetyLimit_;
     std::unique_ptr<detail::Validation> validation_;
     std::unique_ptr<detail::ExecutionStep> execution_;
     std::unique_ptr<detail::PathCheck> pathCheck_;
@@ -173,8 +175,10 @@ ReplanManager::Impl::Impl(ManagerSetup setup)
         robot_, space_, makeTimeLaw(setup.timeLaw, robot, settings_, settings_.blendTolerance),
         makeTimeLaw(setup.timeLaw, robot, settings_, 0.0), settings_, goal_);
     robotState_.reset(start_);
-    execution_ = std::make_unique<detail::ExecutionStep>(settings_, goal_, plans_, robotState_, reporter_, run_);
-    pathCheck_ = std::make_unique<detail::PathCheck>(settings_, *validation_, plans_, reporter_);
+    execution_ =
+        std::make_unique<detail::ExecutionStep>(settings_, goal_, plans_, robotState_, safetyLimit_, reporter_, run_);
+    pathCheck_ = std::make_unique<detail::PathCheck>(settings_, *validation_, plans_, reporter_, safetyLimit_);
+    pathCheck_->enableSeparationMonitoring(space_.checker);
     replanStep_ = std::make_unique<detail::ReplanStep>(settings_, *validation_, *replanner_, plans_, robotState_,
                                                        reporter_, run_);
 }
@@ -182,7 +186,7 @@ ReplanManager::Impl::Impl(ManagerSetup setup)
 detail::PlanPtr ReplanManager::Impl::planFirstPath()
 {
     const auto &si = space_.si;
-    space_.checker->setSnapshot(validation_->planningSnapshot(scene_->snapshot(), start_));
+    space_.checker->setSnapshot(validation_->planningSnapshot(scene_->snapshot(), start_, 0.0));
     auto pdef = std::make_shared<ob::ProblemDefinition>(si);
     ob::ScopedState<> start(si->getStateSpace()), goal(si->getStateSpace());
     robot::fromEigen(*si->getStateSpace(), start_, start.get());
@@ -210,7 +214,17 @@ detail::PlanPtr ReplanManager::Impl::planFirstPath()
     plan->version = plans_.nextPlanVersion();
     plan->pathVersion = plans_.nextPathVersion();
     plan->kind = detail::Plan::Kind::INITIAL;
-    plan->trajectory = validation_->retime(path, trajectory::JointState::atRest(path.front()), *scene_->snapshot());
+    // Timed where the obstacles are predicted to be; failing that, where they are now, as the planner saw them (the
+    // path check then brakes or replans for what is predicted before the robot gets there).
+    const auto snapshot = scene_->snapshot();
+    const auto atRest = trajectory::JointState::atRest(path.front());
+    detail::Timing timing;
+    plan->trajectory = validation_->retime(path, atRest, *validation_->predict(snapshot, 0.0), timing);
+    if (!plan->trajectory && snapshot->hasMovingObstacles())
+    {
+        const auto still = collision::sweptSnapshot(snapshot, 0.0, 0.0, *space_.checker, {start_, goal_});
+        plan->trajectory = validation_->retime(path, atRest, *validation_->predict(still, 0.0), timing);
+    }
     if (!plan->trajectory)
         throw Exception("ReplanManager: the first path of " + replanner_->getName() +
                         " cannot be followed without collision");

@@ -152,7 +152,7 @@ PendingReplan ReplanStep::call(PreparedReplan prepared, double time)
     pending.prepared = std::move(prepared);
     const CheckResult &check = *pending.prepared.check;
     const collision::SceneSnapshotPtr planning =
-        validation_.planningSnapshot(check.snapshot, pending.prepared.configuration);
+        validation_.planningSnapshot(check.snapshot, pending.prepared.configuration, check.timing.time);
     validation_.space().checker->setSnapshot(planning);
     // With the goal in collision there is no path: the replanner is not called (OMPL's planners would spend the
     // whole budget waiting for a valid goal sample, 10 ms per termination check).
@@ -261,13 +261,14 @@ void ReplanStep::deliver(const PendingReplan &pending, double time, const collis
     const collision::SceneSnapshot &newest = *newestSnapshot;
     const PlanPtr base = plans_.active();
     const ExecutionState state = robotState_.copy();
+    const auto predicted = validation_.predict(newestSnapshot, state.time);
     const double tauSwitch = state.tau + settings_.spliceLead() * state.scaling;
     const trajectory::JointState from = base->trajectory->stateAt(tauSwitch - base->switchTime);
     const trajectory::Path startingHere = join(pending, *base, from);
     // A connecting edge (the robot passed the replanning configuration) must be free too.
     const Eigen::VectorXd &next = startingHere.waypoint(std::min<std::size_t>(1, startingHere.waypointCount() - 1));
     if ((startingHere.waypoint(0) - next).norm() > 0.0 &&
-        !validation_.checkMotion(startingHere.waypoint(0), next, newest))
+        !validation_.checkMotion(startingHere.waypoint(0), next, predicted->at(state.time)))
     {
         OMPL_DEBUG("ReplanManager: switch missed: the edge from the robot to the new path collides");
         reporter_.emit({EventType::SWITCH_MISSED, time, 0.0, check.revision, check.pathVersion});
@@ -279,7 +280,7 @@ void ReplanStep::deliver(const PendingReplan &pending, double time, const collis
     plan->baseVersion = base->version;
     plan->kind = Plan::Kind::NEW_PATH;
     plan->switchTime = tauSwitch;
-    plan->trajectory = validation_.retime(startingHere, from, newest);
+    plan->trajectory = validation_.retime(startingHere, from, *predicted, Timing::of(state, tauSwitch));
     plan->checkedRevision = newest.getRevision();
     if (!plan->trajectory)
     {

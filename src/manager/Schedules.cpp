@@ -13,35 +13,40 @@ void startRealTime(Steps &steps, const ManagerSettings &settings, RunControl &ru
     const Clock::time_point startWall = Clock::now();
     const double execPeriod = 1.0 / settings.executionRate;
     auto elapsed = [startWall] { return std::chrono::duration<double>(Clock::now() - startWall).count(); };
-    auto at = [startWall](double t) {
-        return startWall + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(t));
-    };
-    threads.emplace_back([&steps, &run, execPeriod, at] {
-        for (std::size_t cycle = 0; !run.stopRequested();)
+    auto at = [startWall](double t)
+    { return startWall + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(t)); };
+    threads.emplace_back(
+        [&steps, &run, execPeriod, at]
         {
-            steps.execute(static_cast<double>(cycle) * execPeriod, execPeriod);
-            ++cycle;
-            run.sleepUntil(at(static_cast<double>(cycle) * execPeriod));
-        }
-    });
-    threads.emplace_back([&steps, &run, checkRate = settings.checkRate, elapsed, at] {
-        for (std::size_t cycle = 0; !run.stopRequested();)
+            for (std::size_t cycle = 0; !run.stopRequested();)
+            {
+                steps.execute(static_cast<double>(cycle) * execPeriod, execPeriod);
+                ++cycle;
+                run.sleepUntil(at(static_cast<double>(cycle) * execPeriod));
+            }
+        });
+    threads.emplace_back(
+        [&steps, &run, checkRate = settings.checkRate, elapsed, at]
         {
-            steps.check(elapsed());
-            steps.deliverEvents();
-            ++cycle;
-            run.sleepUntil(at(static_cast<double>(cycle) / checkRate));
-        }
-    });
-    threads.emplace_back([&steps, &run, period = settings.replanPeriod, elapsed, at] {
-        for (std::size_t cycle = 0; !run.stopRequested();)
+            for (std::size_t cycle = 0; !run.stopRequested();)
+            {
+                steps.check(elapsed());
+                steps.deliverEvents();
+                ++cycle;
+                run.sleepUntil(at(static_cast<double>(cycle) / checkRate));
+            }
+        });
+    threads.emplace_back(
+        [&steps, &run, period = settings.replanPeriod, elapsed, at]
         {
-            if (auto pending = steps.replan(elapsed()))
-                steps.deliver(*pending, elapsed());
-            ++cycle;
-            run.sleepUntil(at(static_cast<double>(cycle) * period));
-        }
-    });
+            for (std::size_t cycle = 0; !run.stopRequested();)
+            {
+                if (auto pending = steps.replan(elapsed()))
+                    steps.deliver(*pending, elapsed());
+                ++cycle;
+                run.sleepUntil(at(static_cast<double>(cycle) * period));
+            }
+        });
 }
 
 void runSimulated(Steps &steps, const ManagerSettings &settings, RunControl &run)
@@ -74,8 +79,8 @@ void runSimulated(Steps &steps, const ManagerSettings &settings, RunControl &run
                 if (inFlight)
                 {
                     deliverAt = t + inFlight->duration;
-                    nextReplanTick = std::max(nextReplanTick,
-                                              static_cast<std::size_t>(std::ceil(deliverAt / dt - 1e-9)));
+                    nextReplanTick =
+                        std::max(nextReplanTick, static_cast<std::size_t>(std::ceil(deliverAt / dt - 1e-9)));
                 }
             }
             steps.execute(t, dt);

@@ -5,12 +5,14 @@
 #ifndef OMPL_REPLAN_MANAGER_SHARED_BLOCK_
 #define OMPL_REPLAN_MANAGER_SHARED_BLOCK_
 
+#include "ompl_replan/collision/Prediction.h"
 #include "ompl_replan/collision/SceneSnapshot.h"
 #include "ompl_replan/trajectory/Path.h"
 #include "ompl_replan/trajectory/Trajectory.h"
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdint>
 #include <limits>
@@ -75,12 +77,76 @@ struct Plan
 };
 using PlanPtr = std::shared_ptr<const Plan>;
 
+/** The execution step's published state. */
+struct ExecutionState
+{
+    double time{0.0};
+    double tau{0.0};
+    double scaling{1.0};
+    /** The scaling the applied one moves toward (the user's request within the safety limit). */
+    double targetScaling{1.0};
+    std::uint64_t planVersion{0};
+    Eigen::VectorXd q, qd, qdd;
+};
+
+/** The speed scaling that speed and separation monitoring allows: written by the path check, read by the execution
+    step, which moves the applied scaling toward the smaller of it and the user's request. */
+struct SafetyLimit
+{
+    std::atomic<double> scaling{1.0};
+};
+
+/** When the robot will be at the instants of a trajectory that starts at time-law instant \e start: the robot is at
+    instant \e tau at manager time \e time and the time law runs at the applied scaling, moving toward the target
+    one. Future scalings lie between the two, so an instant \e local of the trajectory is reached in the window
+    [earliest(local), latest(local)] (unbounded when the robot is stopping). */
+struct Timing
+{
+    double time{0.0};
+    double tau{0.0};
+    double scaling{1.0};
+    double targetScaling{1.0};
+    double start{0.0};
+
+    /** The timing of the plan the robot follows in \e state (whose trajectory starts at \e start). */
+    static Timing of(const ExecutionState &state, double start)
+    {
+        return {state.time, state.tau, state.scaling, state.targetScaling, start};
+    }
+    /** The same robot, for a trajectory that starts at instant \e begin. */
+    Timing startingAt(double begin) const
+    {
+        Timing timing = *this;
+        timing.start = begin;
+        return timing;
+    }
+    double earliest(double local) const
+    {
+        return time + ahead(local) / std::max(scaling, targetScaling);
+    }
+    double latest(double local) const
+    {
+        const double slowest = std::min(scaling, targetScaling);
+        return slowest > 1e-3 ? time + ahead(local) / slowest : INF;
+    }
+
+private:
+    double ahead(double local) const
+    {
+        return std::max(0.0, start + local - tau);
+    }
+};
+
 /** What the scene check found on one path version against one snapshot. Immutable once published. */
 struct CheckResult
 {
     std::uint64_t pathVersion{0};
     std::uint64_t revision{0};
     collision::SceneSnapshotPtr snapshot;
+    /** The snapshot predicted over the check horizon from the check's time. */
+    std::shared_ptr<const collision::PredictedScene> predicted;
+    /** The robot's timing when it was checked (start: 0; Timing::of() a plan's switch time for its trajectory). */
+    Timing timing;
     std::shared_ptr<const trajectory::Path> path;
     trajectory::Projection robot;
     /** Per segment of path: its length when free, +inf when obstructed (segments behind the robot: length). */
@@ -93,16 +159,6 @@ struct CheckResult
     }
 };
 using CheckResultPtr = std::shared_ptr<const CheckResult>;
-
-/** The execution step's published state. */
-struct ExecutionState
-{
-    double time{0.0};
-    double tau{0.0};
-    double scaling{1.0};
-    std::uint64_t planVersion{0};
-    Eigen::VectorXd q, qd, qdd;
-};
 
 /** The robot's state as the execution step last commanded it: written by it every cycle, copied by the others,
     each under one short lock (the vectors are preallocated: copying into them does not allocate). */
@@ -122,13 +178,14 @@ public:
         state_.planVersion = planVersion;
         state_.scaling = scaling;
     }
-    void write(double time, double tau, double scaling, std::uint64_t planVersion, const Eigen::VectorXd &q,
-               const Eigen::VectorXd &qd, const Eigen::VectorXd &qdd)
+    void write(double time, double tau, double scaling, double targetScaling, std::uint64_t planVersion,
+               const Eigen::VectorXd &q, const Eigen::VectorXd &qd, const Eigen::VectorXd &qdd)
     {
         std::scoped_lock lock(mutex_);
         state_.time = time;
         state_.tau = tau;
         state_.scaling = scaling;
+        state_.targetScaling = targetScaling;
         state_.planVersion = planVersion;
         state_.q = q;
         state_.qd = qd;

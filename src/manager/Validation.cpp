@@ -19,10 +19,15 @@ Validation::Validation(robot::RobotModelConstPtr robot, collision::CollisionSpac
   , goalTolerance_(settings.goalTolerance)
   , planningPadding_(settings.planningPadding)
   , goal_(std::move(goal))
+  , predictionSlab_(settings.predictionSlab)
 {
     const auto &si = *space_.si;
     const double resolution = si.getStateValidityCheckingResolution() * si.getMaximumExtent();
     sampleStep_ = std::clamp(resolution / robot_->getVelocityLimits().norm(), 1e-3, 0.05);
+    // Braking from full speed with the acceleration the time law leaves (the scaling reserve is not braked with).
+    const Eigen::ArrayXd brake = robot_->getVelocityLimits().array() /
+                                 ((1.0 - settings.speedScalingReserve) * robot_->getAccelerationLimits().array());
+    checkHorizon_ = settings.checkHorizon > 0.0 ? settings.checkHorizon : brake.maxCoeff() + settings.replanPeriod;
 }
 
 bool Validation::checkMotion(const Eigen::VectorXd &a, const Eigen::VectorXd &b,
@@ -33,8 +38,18 @@ bool Validation::checkMotion(const Eigen::VectorXd &a, const Eigen::VectorXd &b,
     return space_.motionValidator->checkMotion(a, b, snapshot);
 }
 
+bool Validation::isValidDuring(const Eigen::VectorXd &q, const collision::PredictedScene &scene, double from,
+                               double to) const
+{
+    const std::size_t last = scene.slabAt(to);
+    for (std::size_t k = scene.slabAt(from); k <= last; ++k)
+        if (!isValid(q, scene.slab(k)))
+            return false;
+    return true;
+}
+
 double Validation::firstCollision(const trajectory::Trajectory &trajectory, double from,
-                                  const collision::SceneSnapshot &snapshot) const
+                                  const collision::PredictedScene &scene, const Timing &timing) const
 {
     Eigen::VectorXd q(static_cast<Eigen::Index>(trajectory.dimension()));
     Eigen::VectorXd qd(q.size()), qdd(q.size());
@@ -45,7 +60,9 @@ double Validation::firstCollision(const trajectory::Trajectory &trajectory, doub
     {
         const double at = std::min(t, end);
         trajectory.sample(at, q, qd, qdd, &hint);
-        if (!isValid(q, snapshot))
+        // The robot stays at the last state once the trajectory ends.
+        const double latest = at >= end ? INF : timing.latest(at);
+        if (!isValidDuring(q, scene, timing.earliest(at), latest))
             return lastFree;
         if (at >= end)
             return INF;
@@ -53,10 +70,10 @@ double Validation::firstCollision(const trajectory::Trajectory &trajectory, doub
     }
 }
 
-bool Validation::trajectoryValid(const trajectory::Trajectory &trajectory,
-                                 const collision::SceneSnapshot &snapshot) const
+std::shared_ptr<const collision::PredictedScene> Validation::predict(const collision::SceneSnapshotPtr &snapshot,
+                                                                     double time) const
 {
-    return firstCollision(trajectory, 0.0, snapshot) == INF;
+    return std::make_shared<const collision::PredictedScene>(snapshot, time, predictionSlab_, checkHorizon_);
 }
 
 double Validation::firstBlockedOnPath(const trajectory::Path &path, double from, double to,
@@ -78,13 +95,13 @@ double Validation::firstBlockedOnPath(const trajectory::Path &path, double from,
 }
 
 trajectory::TrajectoryConstPtr Validation::retime(const trajectory::Path &path, const trajectory::JointState &from,
-                                                  const collision::SceneSnapshot &snapshot) const
+                                                  const collision::PredictedScene &scene, const Timing &timing) const
 {
     trajectory::TrajectoryConstPtr blended = timeLaw_->compute(path, from);
-    if (trajectoryValid(*blended, snapshot))
+    if (trajectoryValid(*blended, scene, timing))
         return blended;
     trajectory::TrajectoryConstPtr exact = exactTimeLaw_->compute(path, from);
-    return trajectoryValid(*exact, snapshot) ? exact : nullptr;
+    return trajectoryValid(*exact, scene, timing) ? exact : nullptr;
 }
 
 bool Validation::validateReplannedPath(const ompl::geometric::PathGeometric &path, const Eigen::VectorXd &start,
@@ -115,9 +132,12 @@ bool Validation::validateReplannedPath(const ompl::geometric::PathGeometric &pat
 }
 
 collision::SceneSnapshotPtr Validation::planningSnapshot(const collision::SceneSnapshotPtr &snapshot,
-                                                         const Eigen::VectorXd &q) const
+                                                         const Eigen::VectorXd &q, double time) const
 {
-    return collision::inflatedSnapshot(snapshot, planningPadding_, *space_.checker, {q, goal_});
+    const std::vector<Eigen::VectorXd> keepFree{q, goal_};
+    const collision::SceneSnapshotPtr swept =
+        collision::sweptSnapshot(snapshot, time, time + checkHorizon_, *space_.checker, keepFree);
+    return collision::inflatedSnapshot(swept, planningPadding_, *space_.checker, keepFree);
 }
 
 std::vector<Eigen::VectorXd> Validation::toWaypoints(const ompl::geometric::PathGeometric &path) const

@@ -5,6 +5,7 @@
 
 #include "SharedBlock.h"
 
+#include "ompl_replan/collision/Prediction.h"
 #include "ompl_replan/collision/SpaceInformation.h"
 #include "ompl_replan/manager/ManagerSettings.h"
 #include "ompl_replan/robot/RobotModel.h"
@@ -16,6 +17,8 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -40,31 +43,48 @@ public:
     bool checkMotion(const Eigen::VectorXd &a, const Eigen::VectorXd &b, const collision::SceneSnapshot &snapshot,
                      double *lastValid = nullptr) const;
 
-    /** Checks the states \e trajectory commands from local time \e from on, every sampleStep(), against
-        \e snapshot: +inf when none collides, else the time of the last sample before the first colliding one
-        (conservative: the motion is known free only up to there). */
-    double firstCollision(const trajectory::Trajectory &trajectory, double from,
-                          const collision::SceneSnapshot &snapshot) const;
-    bool trajectoryValid(const trajectory::Trajectory &trajectory, const collision::SceneSnapshot &snapshot) const;
+    /** Whether \e q is free at every instant of [\e from, \e to] (manager time) in \e scene. */
+    bool isValidDuring(const Eigen::VectorXd &q, const collision::PredictedScene &scene, double from, double to) const;
+    /** Checks the states \e trajectory commands from local time \e from on, every sampleStep(), against \e scene
+        at the instants \e timing says the robot is there: +inf when none collides, else the time of the last sample
+        before the first colliding one (conservative: the motion is known free only up to there). */
+    double firstCollision(const trajectory::Trajectory &trajectory, double from, const collision::PredictedScene &scene,
+                          const Timing &timing) const;
+    bool trajectoryValid(const trajectory::Trajectory &trajectory, const collision::PredictedScene &scene,
+                         const Timing &timing) const
+    {
+        return firstCollision(trajectory, 0.0, scene, timing) == INF;
+    }
+    /** \e snapshot predicted from manager time \e time over the check horizon. */
+    std::shared_ptr<const collision::PredictedScene> predict(const collision::SceneSnapshotPtr &snapshot,
+                                                             double time) const;
+    /** How far ahead (s) the path check checks in time (ManagerSettings::checkHorizon with its default). */
+    double checkHorizon() const
+    {
+        return checkHorizon_;
+    }
     /** The abscissa of the first point of \e path between abscissae \e from and \e to (checked like a motion)
         that collides in \e snapshot; +inf when none does. */
     double firstBlockedOnPath(const trajectory::Path &path, double from, double to,
                               const collision::SceneSnapshot &snapshot) const;
 
-    /** The time law on \e path from \e from; with corner blends when the blended motion is free in \e snapshot,
-        else stopping at the corners (exactly on the checked polyline); null when neither is free. */
+    /** The time law on \e path from \e from; with corner blends when the blended motion is free in \e scene at the
+        instants \e timing gives, else stopping at the corners (exactly on the checked polyline); null when neither
+        is free. */
     trajectory::TrajectoryConstPtr retime(const trajectory::Path &path, const trajectory::JointState &from,
-                                          const collision::SceneSnapshot &snapshot) const;
+                                          const collision::PredictedScene &scene, const Timing &timing) const;
 
     /** Whether a path a replanner returned can be used: it starts at \e start, ends at the goal, and every state
         (in bounds) and segment is valid on \e snapshot. Else \e why says what is wrong. */
     bool validateReplannedPath(const ompl::geometric::PathGeometric &path, const Eigen::VectorXd &start,
                                const collision::SceneSnapshot &snapshot, std::string &why) const;
 
-    /** \e snapshot as the replanner sees it: every obstacle inflated by the planning padding, halved until \e q
-        and the goal stay free of it; \e snapshot itself when nothing is inflated. Same revision. */
-    collision::SceneSnapshotPtr planningSnapshot(const collision::SceneSnapshotPtr &snapshot,
-                                                 const Eigen::VectorXd &q) const;
+    /** \e snapshot as the replanner sees it at manager time \e time: every moving obstacle by what it sweeps while
+        the robot passes (the check horizon; collision::sweptSnapshot()), then every obstacle inflated by the
+        planning padding, each halved until \e q and the goal stay free of it; \e snapshot itself when nothing
+        changes. Same revision. */
+    collision::SceneSnapshotPtr planningSnapshot(const collision::SceneSnapshotPtr &snapshot, const Eigen::VectorXd &q,
+                                                 double time) const;
 
     std::vector<Eigen::VectorXd> toWaypoints(const ompl::geometric::PathGeometric &path) const;
     /** A path of the planning space through \e waypoints. */
@@ -93,6 +113,8 @@ private:
     double planningPadding_;
     Eigen::VectorXd goal_;
     double sampleStep_{0.01};
+    double checkHorizon_{1.0};
+    double predictionSlab_{0.05};
 };
 }  // namespace ompl_replan::manager::detail
 

@@ -10,9 +10,14 @@
 namespace ompl_replan::safety
 {
 SeparationMonitor::SeparationMonitor(collision::FCLStateValidityCheckerConstPtr checker,
-                                     const SeparationParameters &parameters, double reactionTime)
-  : checker_(std::move(checker)), parameters_(parameters), reactionTime_(parameters.effectiveReactionTime(reactionTime))
+                                     const SeparationParameters &parameters, double reactionTime, double period)
+  : checker_(std::move(checker))
+  , parameters_(parameters)
+  , reactionTime_(parameters.effectiveReactionTime(reactionTime))
+  , period_(period)
 {
+    if (!std::isfinite(period) || period < 0.0)
+        throw Exception("SeparationMonitor: the period must be finite and >= 0 s (got " + std::to_string(period) + ")");
     if (!checker_)
         throw Exception("SeparationMonitor: the checker is null");
     parameters_.validate("SeparationMonitor");
@@ -70,19 +75,22 @@ SeparationAssessment SeparationMonitor::assess(const Eigen::VectorXd &q, const E
             if (distances[l] >= cap)
                 continue;  // a link without geometry
             const double separation = std::max(0.0, distances[l] - humanSpeed * age);
-            const double limit = maxSpeedScaling(parameters_, separation, humanSpeed, speeds[l], reactionTime_,
-                                                 unitStoppingTime, stopped);
-            const double required =
-                protectiveSeparationDistance(parameters_, humanSpeed, scaling * speeds[l], reactionTime_,
-                                             scaling * unitStoppingTime, 0.5 * scaling * speeds[l] * scaling *
-                                                                             unitStoppingTime);
+            // The stop must begin before S_p is reached: the next assessment and the reaction come first. The limit
+            // keeps that margin at full speed, so that a robot moving at the limit never has to stop.
+            const double reaction = period_ + reactionTime_;
+            const double limit =
+                maxSpeedScaling(parameters_, std::max(0.0, separation - (humanSpeed + speeds[l]) * reaction),
+                                humanSpeed, speeds[l], reactionTime_, unitStoppingTime, stopped);
+            const double required = protectiveSeparationDistance(
+                parameters_, humanSpeed, scaling * speeds[l], reactionTime_, scaling * unitStoppingTime,
+                0.5 * scaling * speeds[l] * scaling * unitStoppingTime);
+            const double closing = (humanSpeed + scaling * speeds[l]) * reaction;
             result.separation = std::min(result.separation, separation);
-            if (separation < required)
-                result.violated = true;
-            if (result.link < 0 || limit < result.speedScaling ||
-                (limit == result.speedScaling && separation - required < 0.0))
+            result.violated = result.violated || separation < required;
+            result.mustStop = result.mustStop || separation < required + closing;
+            if (result.link < 0 || limit < result.speedScaling)
             {
-                result.speedScaling = std::min(result.speedScaling, limit);
+                result.speedScaling = limit;
                 result.required = required;
                 result.person = obstacle.id;
                 result.link = static_cast<int>(l);

@@ -4,5 +4,5 @@
 # long replan, replanner faults, planning on inflated obstacles, bad input, and the parts driven alone. Label
 # "threads": CI also runs it under ThreadSanitizer.
 add_ompl_replan_test(test_manager LABEL threads
-    SOURCES test_episodes.cpp test_faults.cpp test_input.cpp test_padding.cpp test_parts.cpp ManagerTestUtils.cpp)
+    SOURCES test_episodes.cpp test_faults.cpp test_input.cpp test_padding.cpp test_parts.cpp test_moving.cpp ManagerTestUtils.cpp)
 target_include_directories(test_manager PRIVATE ${PROJECT_SOURCE_DIR}/src/manager)  # the parts' private headers

@@ -37,17 +37,18 @@ struct Parts
     manager::detail::Reporter reporter;
     manager::detail::RunControl run;
     manager::detail::RobotStateChannel robotState;
+    manager::detail::SafetyLimit safety;
 
     Parts()
     {
         const trajectory::JointLimits limits{world.model->getVelocityLimits(), world.model->getAccelerationLimits()};
         trajectory::TimeParameterizationOptions options;
         options.scalingReserve = settings.speedScalingReserve;
-        auto blended = trajectory::makeTimeParameterization(trajectory::TimeParameterizationType::PATH_FOLLOWING,
-                                                            limits, options);
+        auto blended =
+            trajectory::makeTimeParameterization(trajectory::TimeParameterizationType::PATH_FOLLOWING, limits, options);
         options.blendTolerance = 0.0;
-        auto exact = trajectory::makeTimeParameterization(trajectory::TimeParameterizationType::PATH_FOLLOWING,
-                                                          limits, options);
+        auto exact =
+            trajectory::makeTimeParameterization(trajectory::TimeParameterizationType::PATH_FOLLOWING, limits, options);
         validation = std::make_unique<manager::detail::Validation>(world.model, world.space, blended, exact, settings,
                                                                    world.goal);
         robotState.reset(world.start);
@@ -61,7 +62,7 @@ struct Parts
         plan->pathVersion = version;
         const trajectory::Path path({world.start, world.goal});
         plan->trajectory = validation->retime(path, trajectory::JointState::atRest(world.start),
-                                              *collision::SceneSnapshot::empty());
+                                              *validation->predict(collision::SceneSnapshot::empty(), 0.0), {});
         plan->path = std::make_shared<trajectory::Path>(plan->trajectory->path());
         return plan;
     }
@@ -106,7 +107,7 @@ TEST(ManagerParts, PlanExchangeDecidesBetweenSwitchAndWithdrawal)
 TEST(ManagerParts, PathCheckFindsTheBlockedAbscissaOnAHandMadePlan)
 {
     Parts parts;
-    manager::detail::PathCheck check(parts.settings, *parts.validation, parts.plans, parts.reporter);
+    manager::detail::PathCheck check(parts.settings, *parts.validation, parts.plans, parts.reporter, parts.safety);
     const auto plan = parts.straightPlan();
     const manager::detail::ExecutionState atStart = parts.robotState.copy();
 
@@ -127,7 +128,7 @@ TEST(ManagerParts, PathCheckFindsTheBlockedAbscissaOnAHandMadePlan)
 TEST(ManagerParts, PathCheckBrakesOnlyWhenBrakingLaterWouldNotStopInTime)
 {
     Parts parts;
-    manager::detail::PathCheck check(parts.settings, *parts.validation, parts.plans, parts.reporter);
+    manager::detail::PathCheck check(parts.settings, *parts.validation, parts.plans, parts.reporter, parts.safety);
     const auto plan = parts.straightPlan();
     // Cruising at 1 m/s, the robot brakes (with the whole 2 m/s^2) in 0.25 m, plus what it travels until the next
     // check. Take it at t = 1.5 s of the plan's time law, 1.15 m along the path.
@@ -144,11 +145,36 @@ TEST(ManagerParts, PathCheckBrakesOnlyWhenBrakingLaterWouldNotStopInTime)
     EXPECT_FALSE(check.mustBrake(*plan, *far, tauSwitch, 1.0));
 }
 
+TEST(ManagerParts, PathCheckFindsAMovingObstacleWhereTheRobotWillMeetIt)
+{
+    Parts parts;
+    manager::detail::PathCheck check(parts.settings, *parts.validation, parts.plans, parts.reporter, parts.safety);
+    const auto plan = parts.straightPlan();
+    // At t = tau = 1 the robot cruises at 1 m/s (it accelerates at 2 x (1 - reserve) = 1.4 m/s^2, up to x = 0.857):
+    // x = 1.143, at x = 2 at t = 1.857. A ball (radius 0.1) beside the path at x = 2 comes toward it at 0.8 m/s
+    // and is on it at that time.
+    manager::detail::ExecutionState state = parts.robotState.copy();
+    state.time = state.tau = 1.0;
+    state.q = plan->trajectory->stateAt(state.tau).position;
+    const double meet = state.tau + (2.0 - state.q.x()) / 1.0;
+    ASSERT_NEAR(meet, 1.857, 1e-3);
+    collision::Obstacle ball{"ball", robot::Shape::sphere(0.1), at(2.0, 2.0 + 0.8 * (meet - 1.0), 2.0)};
+    ball.stamp = 1.0;
+    const auto still = check.inspect(*plan, collision::SceneSnapshot::create({ball}, 1), state);
+    EXPECT_FALSE(still->blocked()) << "where the ball is now, it is 0.5 m clear of the robot's way";
+    ball.linearVelocity = Eigen::Vector3d(0.0, -0.8, 0.0);
+    const auto moving = check.inspect(*plan, collision::SceneSnapshot::create({ball}, 2), state);
+    ASSERT_TRUE(moving->blocked());
+    // Contact from x = 1.85 (abscissa 1.35) at the latest; the sweep and the margin make it a little earlier.
+    EXPECT_LE(moving->blockedAbscissa, 1.35 + 1e-9);
+    EXPECT_GT(moving->blockedAbscissa, state.q.x() - 0.5);
+}
+
 TEST(ManagerParts, ExecutionStepSwitchesOnTimeAndReportsALateSwitchMissed)
 {
     Parts parts;
     manager::detail::ExecutionStep execution(parts.settings, parts.world.goal, parts.plans, parts.robotState,
-                                             parts.reporter, parts.run);
+                                             parts.safety, parts.reporter, parts.run);
     const auto first = parts.straightPlan(1);
     parts.plans.begin(first);
     execution.begin(first);
@@ -186,11 +212,13 @@ TEST(ManagerParts, ExecutionStepDoesNotAllocate)
 #else
     Parts parts;
     manager::detail::ExecutionStep execution(parts.settings, parts.world.goal, parts.plans, parts.robotState,
-                                             parts.reporter, parts.run);
+                                             parts.safety, parts.reporter, parts.run);
     Eigen::VectorXd last(3);
-    execution.setSink([&last](double, const Eigen::VectorXd &q, const Eigen::VectorXd &, const Eigen::VectorXd &) {
-        last = q;  // preallocated: a copy, no allocation
-    });
+    execution.setSink(
+        [&last](double, const Eigen::VectorXd &q, const Eigen::VectorXd &, const Eigen::VectorXd &)
+        {
+            last = q;  // preallocated: a copy, no allocation
+        });
     const auto first = parts.straightPlan(1);
     parts.plans.begin(first);
     execution.begin(first);
@@ -228,7 +256,8 @@ TEST(ManagerTimeLaw, TheManagerFollowsTheTimeLawOfItsSetup)
         fast.attach(mgr);
         ASSERT_EQ(mgr.run(), manager::ManagerState::GOAL_REACHED);
     }
-    setup.timeLaw = [](const trajectory::JointLimits &limits, const trajectory::TimeParameterizationOptions &options) {
+    setup.timeLaw = [](const trajectory::JointLimits &limits, const trajectory::TimeParameterizationOptions &options)
+    {
         trajectory::JointLimits halved = limits;
         halved.maxVelocity *= 0.5;
         return trajectory::makeTimeParameterization(trajectory::TimeParameterizationType::PATH_FOLLOWING, halved,
@@ -247,8 +276,7 @@ TEST(ManagerTimeLaw, TheManagerFollowsTheTimeLawOfItsSetup)
     EXPECT_GT(fastest, 0.4 * VMAX);  // it does move at the slower law's speed
     EXPECT_GT(slow.samples.back().t, fast.samples.back().t + 1.0);
 
-    setup.timeLaw = [](const trajectory::JointLimits &, const trajectory::TimeParameterizationOptions &) {
-        return trajectory::TimeParameterizationPtr();
-    };
+    setup.timeLaw = [](const trajectory::JointLimits &, const trajectory::TimeParameterizationOptions &)
+    { return trajectory::TimeParameterizationPtr(); };
     EXPECT_THROW(manager::ReplanManager{setup}, ompl_replan::Exception);
 }

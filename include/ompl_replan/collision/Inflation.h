@@ -29,8 +29,7 @@ class FCLStateValidityChecker;
     the goal. Builds snapshots: for the planning side, not for executor cycles. Throws ompl_replan::Exception for
     a non-finite \e padding, or (from the checker) for a configuration of the wrong size. */
 SceneSnapshotPtr inflatedSnapshot(const SceneSnapshotPtr &snapshot, double padding,
-                                  const FCLStateValidityChecker &checker,
-                                  const std::vector<Eigen::VectorXd> &keepFree);
+                                  const FCLStateValidityChecker &checker, const std::vector<Eigen::VectorXd> &keepFree);
 
 /** \brief A static copy of \e snapshot in which every moving obstacle is replaced by the cover of the volume it is
     predicted to sweep over the times [\e from, \e to] (sweptObstacle()), so that a planner avoids where the

@@ -28,8 +28,8 @@ struct Command
 
 /** \brief The controller side: called every execution cycle with (t, q, qd, qdd). It runs inside the execution
     step, so it must be quick; its duration counts in the cycle (overruns are reported, not hidden). */
-using CommandSink = std::function<void(double t, const Eigen::VectorXd &q, const Eigen::VectorXd &qd,
-                                       const Eigen::VectorXd &qdd)>;
+using CommandSink =
+    std::function<void(double t, const Eigen::VectorXd &q, const Eigen::VectorXd &qd, const Eigen::VectorXd &qdd)>;
 
 /** \brief Called before each scene check with the manager time, in the loop that checks (to move simulated
     obstacles in step with the simulated clock). */

@@ -30,6 +30,10 @@ struct SeparationAssessment
     double speedScaling{1.0};
     /** Whether some link is closer to some person than S_p at the current speed. */
     bool violated{false};
+    /** Whether some link would be closer than S_p before a stop decided at the next assessment could begin (the
+        person and the link closing in at their speeds for one period and the reaction time): the robot must start
+        its protective stop now. */
+    bool mustStop{false};
     /** The person and the link that limit the speed most (empty and -1 without people). */
     std::string person;
     int link{-1};
@@ -50,10 +54,11 @@ class SeparationMonitor
 {
 public:
     /** \brief \e checker gives the robot's link geometry; \e reactionTime is T_r (s), with the parameters' own
-        value taking precedence (SeparationParameters::effectiveReactionTime()). Throws ompl_replan::Exception for
+        value taking precedence (SeparationParameters::effectiveReactionTime()); \e period is the time between two
+        assessments (s, >= 0), for SeparationAssessment::mustStop. Throws ompl_replan::Exception for
         bad parameters or a negative or non-finite reaction time. */
     SeparationMonitor(collision::FCLStateValidityCheckerConstPtr checker, const SeparationParameters &parameters,
-                      double reactionTime);
+                      double reactionTime, double period = 0.0);
 
     /** \brief The robot at \e q moves with joint velocity \e unitVelocity times \e scaling (\e unitVelocity: the
         velocity of its trajectory at speed scaling 1) and, braking from scaling 1, stops in \e unitStoppingTime
@@ -80,6 +85,7 @@ private:
     collision::FCLStateValidityCheckerConstPtr checker_;
     SeparationParameters parameters_;
     double reactionTime_;
+    double period_;
 };
 }  // namespace ompl_replan::safety
 
