@@ -8,15 +8,8 @@
 namespace ompl_replan::manager::detail
 {
 ExecutionStep::ExecutionStep(const ManagerSettings &settings, Eigen::VectorXd goal, PlanExchange &plans,
-                             RobotStateChannel &robotState, const SafetyLimit &safety, Reporter &reporter,
-                             RunControl &run)
-  : settings_(settings)
-  , goal_(std::move(goal))
-  , plans_(plans)
-  , robotState_(robotState)
-  , safety_(safety)
-  , reporter_(reporter)
-  , run_(run)
+                             RobotStateChannel &robotState, Reporter &reporter, RunControl &run)
+  : settings_(settings), goal_(std::move(goal)), plans_(plans), robotState_(robotState), reporter_(reporter), run_(run)
 {
     const Eigen::Index n = goal_.size();
     q_ = Eigen::VectorXd::Zero(n);
@@ -29,7 +22,7 @@ void ExecutionStep::begin(PlanPtr plan)
     plan_ = std::move(plan);
     // The robot is at rest at the start: the applied scaling may start at the requested one without a jump in
     // the commanded velocity (a request made before start() then applies from the first cycle).
-    scaling_ = std::min(requestedScaling_.load(), safety_.scaling.load());
+    scaling_ = requestedScaling_.load();
     robotState_.setPlan(plan_->version, scaling_);
 }
 
@@ -52,10 +45,9 @@ void ExecutionStep::step(double time, double dt)
 
     // Speed scaling follows the request smoothly, within what the trajectory's reserve allows.
     const double maxRate = std::min(settings_.speedScalingRate, plan_->trajectory->maxScalingRate());
-    const double target =
-        std::min(requestedScaling_.load(std::memory_order_relaxed), safety_.scaling.load(std::memory_order_relaxed));
-    // At the end of its trajectory (a brake that has stopped) the robot is at rest whatever the scaling: it may take
-    // the target at once, so that it resumes at the speed it is allowed.
+    const double target = requestedScaling_.load(std::memory_order_relaxed);
+    // At the end of its trajectory (a brake that has stopped) the robot is at rest whatever the scaling: it takes the
+    // requested one at once, so that it resumes at that speed.
     const bool atRest = tau_ - plan_->switchTime >= plan_->trajectory->duration();
     const double change = atRest ? target - scaling_ : std::clamp(target - scaling_, -maxRate * dt, maxRate * dt);
     scaling_ += change;

@@ -22,7 +22,7 @@ class ExecutionStep
 {
 public:
     ExecutionStep(const ManagerSettings &settings, Eigen::VectorXd goal, PlanExchange &plans,
-                  RobotStateChannel &robotState, const SafetyLimit &safety, Reporter &reporter, RunControl &run);
+                  RobotStateChannel &robotState, Reporter &reporter, RunControl &run);
 
     /** Before the first step: the plan to follow from τ = 0 (also the exchange's active plan). */
     void begin(PlanPtr plan);
@@ -50,7 +50,6 @@ private:
     const Eigen::VectorXd goal_;
     PlanExchange &plans_;
     RobotStateChannel &robotState_;
-    const SafetyLimit &safety_;
     Reporter &reporter_;
     RunControl &run_;
     CommandSink sink_;

@@ -9,13 +9,16 @@
 namespace ompl_replan::manager::detail
 {
 PathCheck::PathCheck(const ManagerSettings &settings, const Validation &validation, PlanExchange &plans,
-                     Reporter &reporter, SafetyLimit &safety)
-  : settings_(settings), validation_(validation), plans_(plans), reporter_(reporter), safety_(safety)
+                     Reporter &reporter)
+  : settings_(settings), validation_(validation), plans_(plans), reporter_(reporter)
 {
 }
 
 void PathCheck::enableSeparationMonitoring(collision::FCLStateValidityCheckerConstPtr checker)
 {
+    const robot::RobotModel &robot = *checker->getRobotModel();
+    fullSpeed_ = robot.getVelocityLimits();
+    fullSpeedStoppingTime_ = (fullSpeed_.array() / robot.getAccelerationLimits().array()).maxCoeff();
     const double reactionTime = settings_.separationReactionTime();
     monitor_.emplace(std::move(checker), settings_.separation, reactionTime, 1.0 / settings_.checkRate);
 }
@@ -152,11 +155,16 @@ bool PathCheck::monitorSeparation(const PlanPtr &plan, const CheckResult &check,
     // The motion at speed scaling 1 from the robot's instant of its trajectory: the fastest velocity it reaches
     // before a stop decided now or at the next checks could take effect (it may be accelerating), and its
     // braking time.
+    // A brake says nothing of the motion that will follow it: the limit for resuming is that of full speed.
+    const bool braking = plan->kind == Plan::Kind::BRAKE;
     const double local = std::max(0.0, state.tau - plan->switchTime);
-    Eigen::VectorXd unitVelocity = plan->trajectory->stateAt(local).velocity;
-    double unitStoppingTime = plan->trajectory->stoppingTrajectory(local)->duration();
+    Eigen::VectorXd unitVelocity = braking ? fullSpeed_ : plan->trajectory->stateAt(local).velocity;
+    double unitStoppingTime =
+        braking ? fullSpeedStoppingTime_ : plan->trajectory->stoppingTrajectory(local)->duration();
     for (const double ahead : {monitor_->getReactionTime() + 1.0 / settings_.checkRate, 0.25, 0.5})
     {
+        if (braking)
+            break;
         const double at = local + ahead * state.scaling;
         const Eigen::VectorXd later = plan->trajectory->stateAt(at).velocity;
         if (later.norm() > unitVelocity.norm())
@@ -165,8 +173,10 @@ bool PathCheck::monitorSeparation(const PlanPtr &plan, const CheckResult &check,
     }
     const safety::SeparationAssessment assessment = monitor_->assess(
         state.q, unitVelocity, state.scaling, unitStoppingTime, *check.snapshot, state.time, heldForPeople_);
-    safety_.scaling.store(assessment.speedScaling, std::memory_order_relaxed);
-    heldForPeople_ = assessment.peoplePresent && assessment.speedScaling <= 0.0;
+    // Protective stops only, for now: a brake is followed at the applied speed scaling, so under a scaling s < 1 it
+    // decelerates with s^2 times the limits and stops later than S_p assumes. So the robot keeps its speed, stops
+    // when the next check would be too late, and resumes only when full speed keeps S_p.
+    heldForPeople_ = assessment.peoplePresent && assessment.speedScaling < 1.0;
     const bool moving = state.qd.norm() > 1e-9 && plan->kind != Plan::Kind::BRAKE;
     lastSeparation_ = assessment.separation;
     return assessment.mustStop && moving;

@@ -83,17 +83,10 @@ struct ExecutionState
     double time{0.0};
     double tau{0.0};
     double scaling{1.0};
-    /** The scaling the applied one moves toward (the user's request within the safety limit). */
+    /** The scaling the applied one moves toward (the user's request). */
     double targetScaling{1.0};
     std::uint64_t planVersion{0};
     Eigen::VectorXd q, qd, qdd;
-};
-
-/** The speed scaling that speed and separation monitoring allows: written by the path check, read by the execution
-    step, which moves the applied scaling toward the smaller of it and the user's request. */
-struct SafetyLimit
-{
-    std::atomic<double> scaling{1.0};
 };
 
 /** When the robot will be at the instants of a trajectory that starts at time-law instant \e start: the robot is at

@@ -48,8 +48,8 @@ void expectWithinLimits(const std::vector<Sample> &samples, double dt)
         const double dqd = (s.qd - p.qd).cwiseAbs().maxCoeff();
         if (!(dq <= VMAX * dt * tol) || !(dqd <= AMAX * dt * tol + 1e-9))
         {
-            ADD_FAILURE() << "t = " << s.t << ": position step " << dq << " (max " << VMAX * dt
-                          << "), velocity step " << dqd << " (max " << AMAX * dt << ")";
+            ADD_FAILURE() << "t = " << s.t << ": position step " << dq << " (max " << VMAX * dt << "), velocity step "
+                          << dqd << " (max " << AMAX * dt << ")";
             ++bad;
         }
     }
@@ -119,14 +119,16 @@ Digest seededEpisode()
     Recorder recorder;
     recorder.attach(mgr);
     bool spawned = false;
-    mgr.setWorldUpdate([&](double t) {
-        if (!spawned && t >= 1.0)
+    mgr.setWorldUpdate(
+        [&](double t)
         {
-            const Eigen::VectorXd c = pointAlong(mgr.getInitialPath(), 0.6);
-            world.scene->addObstacle("ball", robot::Shape::sphere(0.3), at(c[0], c[1], c[2]));
-            spawned = true;
-        }
-    });
+            if (!spawned && t >= 1.0)
+            {
+                const Eigen::VectorXd c = pointAlong(mgr.getInitialPath(), 0.6);
+                world.scene->addObstacle("ball", robot::Shape::sphere(0.3), at(c[0], c[1], c[2]));
+                spawned = true;
+            }
+        });
     d.state = static_cast<int>(mgr.run());
     Hash h;
     for (const auto &s : recorder.samples)
@@ -235,14 +237,16 @@ TEST(ManagerEpisode, RealTimeEpisodeAvoidsSpawnedObstacle)
     Recorder recorder;
     recorder.attach(mgr);
     std::atomic<bool> spawned{false};
-    mgr.setWorldUpdate([&](double t) {
-        if (!spawned && t >= 0.8)
+    mgr.setWorldUpdate(
+        [&](double t)
         {
-            const Eigen::VectorXd c = pointAlong(mgr.getInitialPath(), 0.65);
-            world.scene->addObstacle("ball", robot::Shape::sphere(0.3), at(c[0], c[1], c[2]));
-            spawned = true;
-        }
-    });
+            if (!spawned && t >= 0.8)
+            {
+                const Eigen::VectorXd c = pointAlong(mgr.getInitialPath(), 0.65);
+                world.scene->addObstacle("ball", robot::Shape::sphere(0.3), at(c[0], c[1], c[2]));
+                spawned = true;
+            }
+        });
     mgr.start();
     ASSERT_TRUE(mgr.waitForCompletion(90.0)) << "no outcome in 90 s";
     mgr.stop();
@@ -271,20 +275,22 @@ TEST(ManagerEpisode, StopsBeforeImpassableWallAndResumes)
     recorder.attach(mgr);
     collision::SceneSnapshotPtr wallSnapshot;
     bool added = false, removed = false;
-    mgr.setWorldUpdate([&](double t) {
-        if (!added && t >= 0.5)
+    mgr.setWorldUpdate(
+        [&](double t)
         {
-            // x in [1.95, 2.05], the whole y-z cross-section of the box [0, 4]^3.
-            world.scene->addObstacle("wall", robot::Shape::box(0.1, 4.4, 4.4), at(2.0, 2.0, 2.0));
-            wallSnapshot = world.scene->snapshot();
-            added = true;
-        }
-        if (added && !removed && t >= 3.0)
-        {
-            world.scene->removeObstacle("wall");
-            removed = true;
-        }
-    });
+            if (!added && t >= 0.5)
+            {
+                // x in [1.95, 2.05], the whole y-z cross-section of the box [0, 4]^3.
+                world.scene->addObstacle("wall", robot::Shape::box(0.1, 4.4, 4.4), at(2.0, 2.0, 2.0));
+                wallSnapshot = world.scene->snapshot();
+                added = true;
+            }
+            if (added && !removed && t >= 3.0)
+            {
+                world.scene->removeObstacle("wall");
+                removed = true;
+            }
+        });
     const auto state = mgr.run();
     ASSERT_TRUE(added && removed);
     EXPECT_EQ(state, ManagerState::GOAL_REACHED);
@@ -310,8 +316,8 @@ TEST(ManagerEpisode, StopsBeforeImpassableWallAndResumes)
             ASSERT_LE(s.qd.norm(), 1e-9) << "moving at t = " << s.t;
             ASSERT_LE(s.qdd.norm(), 1e-9) << "accelerating at t = " << s.t;
         }
-    const double resumed = std::max(recorder.firstTime(EventType::RESUMED, 3.0),
-                                    recorder.firstTime(EventType::PATH_SWITCHED, 3.0));
+    const double resumed =
+        std::max(recorder.firstTime(EventType::RESUMED, 3.0), recorder.firstTime(EventType::PATH_SWITCHED, 3.0));
     EXPECT_GE(resumed, 3.0) << "neither RESUMED nor PATH_SWITCHED after the wall went";
     EXPECT_EQ(recorder.count(EventType::GOAL_REACHED), 1u);
     EXPECT_LE((recorder.samples.back().q - world.goal).norm(), 1e-3);
@@ -347,12 +353,14 @@ TEST(ManagerEpisode, ZeroSpeedScalingHoldsTheRobot)
     manager::ReplanManager mgr(setup);
     Recorder recorder;
     recorder.attach(mgr);
-    mgr.setWorldUpdate([&](double t) {
-        if (t >= 1.0 && t < 8.0)
-            mgr.setSpeedScaling(0.0);
-        else if (t >= 8.0)
-            mgr.setSpeedScaling(1.0);
-    });
+    mgr.setWorldUpdate(
+        [&](double t)
+        {
+            if (t >= 1.0 && t < 8.0)
+                mgr.setSpeedScaling(0.0);
+            else if (t >= 8.0)
+                mgr.setSpeedScaling(1.0);
+        });
     ASSERT_EQ(mgr.run(), ManagerState::GOAL_REACHED);
     expectWithinLimits(recorder.samples, 1.0 / 500.0);
     // The first sample at rest after the request; then still until the request is lifted.
@@ -394,13 +402,15 @@ TEST(ManagerEpisode, OutOfRangeSpeedScalingIsClamped)
     mgr.setSpeedScaling(1.0);
     EXPECT_EQ(mgr.getStatistics().speedScalingClamps, 3u);
     bool requested = false;
-    mgr.setWorldUpdate([&](double t) {
-        if (!requested && t >= 1.0)
+    mgr.setWorldUpdate(
+        [&](double t)
         {
-            mgr.setSpeedScaling(std::numeric_limits<double>::infinity());  // clamped to 1
-            requested = true;
-        }
-    });
+            if (!requested && t >= 1.0)
+            {
+                mgr.setSpeedScaling(std::numeric_limits<double>::infinity());  // clamped to 1
+                requested = true;
+            }
+        });
     ASSERT_EQ(mgr.run(), ManagerState::GOAL_REACHED);
     EXPECT_EQ(mgr.getStatistics().speedScalingClamps, 4u);
     EXPECT_EQ(recorder.count(EventType::SPEED_SCALING_CLAMPED), 4u);

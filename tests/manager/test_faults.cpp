@@ -144,19 +144,21 @@ FaultEpisode runFaultEpisode(World &world, Mode mode, Recorder &recorder)
     recorder.attach(mgr);
     FaultEpisode episode;
     bool added = false, removed = false;
-    mgr.setWorldUpdate([&](double t) {
-        if (!added && t >= 0.5)
+    mgr.setWorldUpdate(
+        [&](double t)
         {
-            world.scene->addObstacle("ball", robot::Shape::sphere(0.3), at(2.3, 2.0, 2.0));
-            episode.ballSnapshot = world.scene->snapshot();
-            added = true;
-        }
-        if (added && !removed && t >= 3.0)
-        {
-            world.scene->removeObstacle("ball");
-            removed = true;
-        }
-    });
+            if (!added && t >= 0.5)
+            {
+                world.scene->addObstacle("ball", robot::Shape::sphere(0.3), at(2.3, 2.0, 2.0));
+                episode.ballSnapshot = world.scene->snapshot();
+                added = true;
+            }
+            if (added && !removed && t >= 3.0)
+            {
+                world.scene->removeObstacle("ball");
+                removed = true;
+            }
+        });
     episode.state = mgr.run();
     episode.stats = mgr.getStatistics();
     EXPECT_GE(replanner->calls, 1u);
@@ -246,21 +248,23 @@ TEST(ManagerFaults, NoReplanWhileTheGoalIsInCollision)
     std::size_t callsWhenCovered = 0, callsWhenUncovered = 0;
     collision::SceneSnapshotPtr ballSnapshot;
     bool added = false, removed = false;
-    mgr.setWorldUpdate([&](double t) {
-        if (!added && t >= 0.5)
+    mgr.setWorldUpdate(
+        [&](double t)
         {
-            world.scene->addObstacle("ball", robot::Shape::sphere(0.2), at(world.goal[0], 2.0, 2.0));
-            ballSnapshot = world.scene->snapshot();
-            callsWhenCovered = replanner->calls;
-            added = true;
-        }
-        if (added && !removed && t >= 2.0)
-        {
-            callsWhenUncovered = replanner->calls;
-            world.scene->removeObstacle("ball");
-            removed = true;
-        }
-    });
+            if (!added && t >= 0.5)
+            {
+                world.scene->addObstacle("ball", robot::Shape::sphere(0.2), at(world.goal[0], 2.0, 2.0));
+                ballSnapshot = world.scene->snapshot();
+                callsWhenCovered = replanner->calls;
+                added = true;
+            }
+            if (added && !removed && t >= 2.0)
+            {
+                callsWhenUncovered = replanner->calls;
+                world.scene->removeObstacle("ball");
+                removed = true;
+            }
+        });
     EXPECT_EQ(mgr.run(), ManagerState::GOAL_REACHED);
     ASSERT_TRUE(removed);
     EXPECT_EQ(callsWhenUncovered, callsWhenCovered);
@@ -276,10 +280,11 @@ class ManualSchedule
 {
 public:
     ManualSchedule(manager::ReplanManager &mgr, std::function<void(double)> beforeCheck = {})
-      : mgr_(mgr),
-        beforeCheck_(std::move(beforeCheck)),
-        dt_(1.0 / mgr.getSettings().executionRate),
-        checkEvery_(static_cast<std::size_t>(std::lround(mgr.getSettings().executionRate / mgr.getSettings().checkRate)))
+      : mgr_(mgr)
+      , beforeCheck_(std::move(beforeCheck))
+      , dt_(1.0 / mgr.getSettings().executionRate)
+      , checkEvery_(
+            static_cast<std::size_t>(std::lround(mgr.getSettings().executionRate / mgr.getSettings().checkRate)))
     {
     }
     std::size_t tick() const
@@ -381,7 +386,8 @@ std::vector<Sample> runTransitionEpisode(World &world, const std::function<void(
     recorder.attach(mgr);
     mgr.start();
     ManualSchedule schedule(mgr, update);
-    replanner->duringReplan = [&] {
+    replanner->duringReplan = [&]
+    {
         if (replanner->calls == 1)
             for (int k = 0; k < 150; ++k)  // 0.3 s
                 schedule.step();
@@ -426,13 +432,16 @@ TEST(ManagerFaults, BrakesInTimeForAnObstacleOnATransition)
 
     World world;
     collision::SceneSnapshotPtr ballSnapshot;
-    const std::vector<Sample> samples = runTransitionEpisode(world, [&](double t) {
-        if (!ballSnapshot && t >= 0.96 - 1e-9)
+    const std::vector<Sample> samples = runTransitionEpisode(
+        world,
+        [&](double t)
         {
-            world.scene->addObstacle("ball", robot::Shape::sphere(0.1), at(ball[0], ball[1], ball[2]));
-            ballSnapshot = world.scene->snapshot();
-        }
-    });
+            if (!ballSnapshot && t >= 0.96 - 1e-9)
+            {
+                world.scene->addObstacle("ball", robot::Shape::sphere(0.1), at(ball[0], ball[1], ball[2]));
+                ballSnapshot = world.scene->snapshot();
+            }
+        });
     ASSERT_TRUE(ballSnapshot);
     const auto colliding = collidingTimes(world, samples, *ballSnapshot, 0.0, 1e9);
     EXPECT_TRUE(colliding.empty()) << colliding.size() << " commands in collision, first at t = " << colliding[0];
@@ -460,7 +469,8 @@ void expectFreeReplanningConfiguration(const Eigen::VectorXd &centre, double rad
     std::vector<Eigen::VectorXd> configurations;
     const std::vector<Sample> samples = runTransitionEpisode(
         world,
-        [&](double t) {
+        [&](double t)
+        {
             if (!ballSnapshot && t >= static_cast<double>(tick) / 500.0 - 0.03)
             {
                 world.scene->addObstacle("ball", robot::Shape::sphere(radius), at(centre[0], centre[1], centre[2]));

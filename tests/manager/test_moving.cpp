@@ -68,7 +68,7 @@ TEST(ManagerMovingWorld, BrakesForABallOnACollisionCourseBeforeItReachesThePath)
 TEST(ManagerMovingWorld, StopsForAPersonWalkingUpAt1600mmPerSecondBeforeTheSeparationIsTooSmall)
 {
     // A person (a sphere of radius 0.25 standing for the torso) walks along the path toward the robot at 1.6 m/s,
-    // from x = 5 to x = 3.0, stays there for 2 s, then steps aside (to y = 3.5) and the robot goes on.
+    // from x = 5 to x = 3.0, stays there for 2 s, then walks away sideways (to y = 5.5) and the robot goes on.
     World world;
     auto setup = world.fromScratchSetup(3000);
     const double speedOfPerson = 1.6, xStop = 3.0, arrive = (5.0 - xStop) / speedOfPerson, leave = arrive + 2.0;
@@ -76,13 +76,13 @@ TEST(ManagerMovingWorld, StopsForAPersonWalkingUpAt1600mmPerSecondBeforeTheSepar
     {
         if (t < arrive)
             return {5.0 - speedOfPerson * t, 2.0, 2.0};
-        return {xStop, std::min(3.5, 2.0 + speedOfPerson * std::max(0.0, t - leave)), 2.0};
+        return {xStop, std::min(5.5, 2.0 + speedOfPerson * std::max(0.0, t - leave)), 2.0};
     };
     auto personVelocity = [&](double t) -> Eigen::Vector3d
     {
         if (t < arrive)
             return {-speedOfPerson, 0.0, 0.0};
-        return {0.0, t > leave && personAt(t).y() < 3.5 ? speedOfPerson : 0.0, 0.0};
+        return {0.0, t > leave && personAt(t).y() < 5.5 ? speedOfPerson : 0.0, 0.0};
     };
     collision::Obstacle person{"person", robot::Shape::sphere(0.25), at(5.0, 2.0, 2.0), personVelocity(0.0)};
     person.human = true;

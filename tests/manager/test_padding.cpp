@@ -105,8 +105,8 @@ TEST(ManagerPadding, ReplannerSeesInflatedObstaclesHalvedNearTheRobot)
     for (const Seen &seen : calls)
     {
         // The largest of padding / 2^k (k <= 6) that keeps the configuration and the goal free, else none.
-        const double free = std::min(checker->clearance(seen.configuration, *snapshot),
-                                     checker->clearance(world.goal, *snapshot));
+        const double free =
+            std::min(checker->clearance(seen.configuration, *snapshot), checker->clearance(world.goal, *snapshot));
         double expected = 0.0;
         for (double p = padding; p >= padding / 64.0 - 1e-15; p *= 0.5)
             if (p < free)

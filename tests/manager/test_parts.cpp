@@ -37,7 +37,6 @@ struct Parts
     manager::detail::Reporter reporter;
     manager::detail::RunControl run;
     manager::detail::RobotStateChannel robotState;
-    manager::detail::SafetyLimit safety;
 
     Parts()
     {
@@ -107,7 +106,7 @@ TEST(ManagerParts, PlanExchangeDecidesBetweenSwitchAndWithdrawal)
 TEST(ManagerParts, PathCheckFindsTheBlockedAbscissaOnAHandMadePlan)
 {
     Parts parts;
-    manager::detail::PathCheck check(parts.settings, *parts.validation, parts.plans, parts.reporter, parts.safety);
+    manager::detail::PathCheck check(parts.settings, *parts.validation, parts.plans, parts.reporter);
     const auto plan = parts.straightPlan();
     const manager::detail::ExecutionState atStart = parts.robotState.copy();
 
@@ -128,7 +127,7 @@ TEST(ManagerParts, PathCheckFindsTheBlockedAbscissaOnAHandMadePlan)
 TEST(ManagerParts, PathCheckBrakesOnlyWhenBrakingLaterWouldNotStopInTime)
 {
     Parts parts;
-    manager::detail::PathCheck check(parts.settings, *parts.validation, parts.plans, parts.reporter, parts.safety);
+    manager::detail::PathCheck check(parts.settings, *parts.validation, parts.plans, parts.reporter);
     const auto plan = parts.straightPlan();
     // Cruising at 1 m/s, the robot brakes (with the whole 2 m/s^2) in 0.25 m, plus what it travels until the next
     // check. Take it at t = 1.5 s of the plan's time law, 1.15 m along the path.
@@ -148,7 +147,7 @@ TEST(ManagerParts, PathCheckBrakesOnlyWhenBrakingLaterWouldNotStopInTime)
 TEST(ManagerParts, PathCheckFindsAMovingObstacleWhereTheRobotWillMeetIt)
 {
     Parts parts;
-    manager::detail::PathCheck check(parts.settings, *parts.validation, parts.plans, parts.reporter, parts.safety);
+    manager::detail::PathCheck check(parts.settings, *parts.validation, parts.plans, parts.reporter);
     const auto plan = parts.straightPlan();
     // At t = tau = 1 the robot cruises at 1 m/s (it accelerates at 2 x (1 - reserve) = 1.4 m/s^2, up to x = 0.857):
     // x = 1.143, at x = 2 at t = 1.857. A ball (radius 0.1) beside the path at x = 2 comes toward it at 0.8 m/s
@@ -174,7 +173,7 @@ TEST(ManagerParts, ExecutionStepSwitchesOnTimeAndReportsALateSwitchMissed)
 {
     Parts parts;
     manager::detail::ExecutionStep execution(parts.settings, parts.world.goal, parts.plans, parts.robotState,
-                                             parts.safety, parts.reporter, parts.run);
+                                             parts.reporter, parts.run);
     const auto first = parts.straightPlan(1);
     parts.plans.begin(first);
     execution.begin(first);
@@ -212,7 +211,7 @@ TEST(ManagerParts, ExecutionStepDoesNotAllocate)
 #else
     Parts parts;
     manager::detail::ExecutionStep execution(parts.settings, parts.world.goal, parts.plans, parts.robotState,
-                                             parts.safety, parts.reporter, parts.run);
+                                             parts.reporter, parts.run);
     Eigen::VectorXd last(3);
     execution.setSink(
         [&last](double, const Eigen::VectorXd &q, const Eigen::VectorXd &, const Eigen::VectorXd &)
