@@ -62,14 +62,7 @@ void FromScratch::setInnerPlanner(const std::string &plannerName)
     lastGraphSize_ = 0;
 
     // What this planner can do is what the inner planner can do.
-    const ob::PlannerSpecs &specs = inner_->getSpecs();
-    specs_.recognizedGoal = specs.recognizedGoal;
-    specs_.multithreaded = specs.multithreaded;
-    specs_.approximateSolutions = specs.approximateSolutions;
-    specs_.optimizingPaths = specs.optimizingPaths;
-    specs_.directed = specs.directed;
-    specs_.provingSolutionNonExistence = specs.provingSolutionNonExistence;
-    specs_.canReportIntermediateSolutions = specs.canReportIntermediateSolutions;
+    specs_ = inner_->getSpecs();
 
     // The inner planner's progress properties (read while solve() runs, as OMPL's own are), plus ours.
     plannerProgressProperties_ = inner_->getPlannerProgressProperties();
@@ -225,14 +218,8 @@ ReplanResult FromScratch::replan(const ReplanRequest &request, const ob::Planner
         simplifyPath(*path, ptc, problem->hasOptimizationObjective() ? problem->getOptimizationObjective() : nullptr);
     }
 
-    // The path must start exactly at the configuration: planners copy the start state, but make it exact
-    // whatever the inner planner or the simplification did to it.
-    ob::State *first = path->getState(0);
-    if (si_->getStateSpace()->equalStates(first, configuration))
-        si_->copyState(first, configuration);
-    else if (si_->checkMotion(configuration, first))
-        path->prepend(configuration);
-    else
+    // The path must start exactly at the configuration (see startAtConfiguration()).
+    if (!startAtConfiguration(*path, configuration))
         return withStatus(result, ReplanStatus::FAILED);
 
     if (!obstructed && !(path->length() < currentCost))

@@ -189,13 +189,6 @@ void MARS::setMinImprovement(double fraction)
     minImprovement_ = fraction;
 }
 
-void MARS::setSimplify(bool simplify)
-{
-    simplify_ = simplify;
-    if (search_)
-        search_->setSimplify(simplify_);
-}
-
 void MARS::setup()
 {
     Replanner::setup();
@@ -204,7 +197,6 @@ void MARS::setup()
     if (!search_)
         search_ = std::make_unique<mars::ConnectionSearch>(si_);
     search_->setRange(range_);
-    search_->setSimplify(simplify_);
 }
 
 void MARS::freeGraph()
@@ -348,6 +340,7 @@ bool MARS::connect(Call &call, Id from, Id to, double allowed, unsigned int iter
     ++subSearches_;
     og::PathGeometric path(si_);
     std::size_t used = 0;
+    search_->setSimplify(simplify_);  // the replanner's simplify as it is now
     const bool found = search_->connect(a, b, allowed, iterations, ptc, path, used);
     call.iterations += used;
     if (!found)
@@ -550,12 +543,13 @@ ReplanResult MARS::replan(const ReplanRequest &request, const ob::PlannerTermina
         {
             watch.finish();
             if (watch.longestGap() > MAX_CHECK_GAP)
-                OMPL_WARN("%s: replan() went %.1f ms without a termination check (from phase '%s' to '%s'); the call "
-                          "took %.1f ms, its thread %.1f ms of user and %.1f ms of system CPU time, %ld page faults, "
-                          "preempted %ld times",
-                          name.c_str(), 1e3 * watch.longestGap(), watch.gapBegan(), watch.gapEnded(),
-                          1e3 * watch.wallTime(), 1e3 * watch.usage().user, 1e3 * watch.usage().system,
-                          watch.usage().pageFaults, watch.usage().preemptions);
+                OMPL_WARN(
+                    "%s: replan() went %.1f ms without a termination check (from phase '%s' to '%s'); the call "
+                    "took %.1f ms, its thread %.1f ms of user and %.1f ms of system CPU time, %ld page faults, "
+                    "preempted %ld times",
+                    name.c_str(), 1e3 * watch.longestGap(), watch.gapBegan(), watch.gapEnded(), 1e3 * watch.wallTime(),
+                    1e3 * watch.usage().user, 1e3 * watch.usage().system, watch.usage().pageFaults,
+                    watch.usage().preemptions);
         }
     } report{watch, getName()};
 

@@ -352,14 +352,9 @@ void MPRRT::setInnerPlanner(const std::string &plannerName)
     const ob::PlannerPtr planner = allocateGeometricPlanner(plannerName, si_);  // throws for unknown names
     innerName_ = plannerName;
 
-    // What this planner can do is what the inner planner can do, in parallel.
-    const ob::PlannerSpecs &specs = planner->getSpecs();
-    specs_.recognizedGoal = specs.recognizedGoal;
+    // What this planner can do is what the inner planner can do, in parallel (and without intermediate solutions).
+    specs_ = planner->getSpecs();
     specs_.multithreaded = true;
-    specs_.approximateSolutions = specs.approximateSolutions;
-    specs_.optimizingPaths = specs.optimizingPaths;
-    specs_.directed = specs.directed;
-    specs_.provingSolutionNonExistence = specs.provingSolutionNonExistence;
     specs_.canReportIntermediateSolutions = false;
 }
 
@@ -593,15 +588,9 @@ ReplanResult MPRRT::replan(const ReplanRequest &request, const ob::PlannerTermin
                           found.error != ob::PlannerStatus::UNKNOWN ? ReplanStatus::FAILED : ReplanStatus::TIMEOUT);
     }
 
-    // The path must start exactly at the configuration: planners copy the start state, but make it exact
-    // whatever the inner planner or the shortcutting did to it.
+    // The path must start exactly at the configuration (see startAtConfiguration()).
     auto path = std::make_shared<og::PathGeometric>(*found.path);
-    ob::State *first = path->getState(0);
-    if (si_->getStateSpace()->equalStates(first, configuration))
-        si_->copyState(first, configuration);
-    else if (si_->checkMotion(configuration, first))
-        path->prepend(configuration);
-    else
+    if (!startAtConfiguration(*path, configuration))
         return withStatus(result, ReplanStatus::FAILED);
 
     if (!obstructed && !(path->length() < currentCost))

@@ -46,8 +46,19 @@ bool Replanner::pathValid(const ompl::geometric::PathGeometric &path,
     return true;
 }
 
-bool Replanner::simplifyPath(ompl::geometric::PathGeometric &path,
-                             const ompl::base::PlannerTerminationCondition &ptc,
+bool Replanner::startAtConfiguration(ompl::geometric::PathGeometric &path, const ompl::base::State *configuration) const
+{
+    ompl::base::State *first = path.getState(0);
+    if (si_->getStateSpace()->equalStates(first, configuration))
+        si_->copyState(first, configuration);
+    else if (si_->checkMotion(configuration, first))
+        path.prepend(configuration);
+    else
+        return false;
+    return true;
+}
+
+bool Replanner::simplifyPath(ompl::geometric::PathGeometric &path, const ompl::base::PlannerTerminationCondition &ptc,
                              const ompl::base::OptimizationObjectivePtr &objective) const
 {
     if (path.getStateCount() < 3 || ptc)
@@ -56,8 +67,8 @@ bool Replanner::simplifyPath(ompl::geometric::PathGeometric &path,
     ompl::geometric::PathSimplifier simplifier(si_, ompl::base::GoalPtr(), objective);
     if (!shortcutInRounds(simplifier, shortcut, ptc))
         return false;
-    const bool better = objective ? objective->isCostBetterThan(shortcut.cost(objective), path.cost(objective)) :
-                                    shortcut.length() < path.length();
+    const bool better = objective ? objective->isCostBetterThan(shortcut.cost(objective), path.cost(objective))
+                                  : shortcut.length() < path.length();
     if (!better || !pathValid(shortcut, ptc))
         return false;
     path = shortcut;
@@ -74,7 +85,8 @@ bool shortcutInRounds(ompl::geometric::PathSimplifier &simplifier, ompl::geometr
     {
         bool changed = simplifier.reduceVertices(path, SIMPLIFY_ATTEMPTS_PER_ROUND, SIMPLIFY_ATTEMPTS_PER_ROUND);
         if (!ptc)
-            changed = simplifier.shortcutPath(path, SIMPLIFY_ATTEMPTS_PER_ROUND, SIMPLIFY_ATTEMPTS_PER_ROUND) || changed;
+            changed =
+                simplifier.shortcutPath(path, SIMPLIFY_ATTEMPTS_PER_ROUND, SIMPLIFY_ATTEMPTS_PER_ROUND) || changed;
         idle = changed ? 0 : idle + 1;
         changedAny = changedAny || changed;
     }

@@ -187,16 +187,6 @@ public:
         return keepDetached_;
     }
 
-    /** \brief Whether the replanner runs under ReplanTrigger::CONTINUOUS (improving free paths). */
-    void setContinuous(bool continuous)
-    {
-        trigger_ = continuous ? ReplanTrigger::CONTINUOUS : ReplanTrigger::ON_OBSTRUCTION;
-    }
-    bool getContinuous() const
-    {
-        return trigger_ == ReplanTrigger::CONTINUOUS;
-    }
-
     /** \brief Cost of the last path found (+infinity before the first). */
     double getBestCost() const
     {

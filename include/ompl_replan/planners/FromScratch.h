@@ -100,29 +100,9 @@ public:
         return inner_;
     }
 
-    /** \brief Whether found paths are shortcut. */
-    void setSimplify(bool simplify)
-    {
-        simplify_ = simplify;
-    }
-    bool getSimplify() const
-    {
-        return simplify_;
-    }
-
     /** \brief The inner planner's "range", when it has one (0 keeps the inner planner's own value). */
     void setRange(double range);
     double getRange() const;
-
-    /** \brief CONTINUOUS trigger when true, ON_OBSTRUCTION when false. */
-    void setContinuous(bool continuous)
-    {
-        setTrigger(continuous ? ReplanTrigger::CONTINUOUS : ReplanTrigger::ON_OBSTRUCTION);
-    }
-    bool getContinuous() const
-    {
-        return getTrigger() == ReplanTrigger::CONTINUOUS;
-    }
 
     /** \brief replan() calls since construction or the last clear(). */
     std::size_t numReplans() const
@@ -143,9 +123,6 @@ protected:
 
     /** \brief The name inner_ was allocated by. */
     std::string innerName_;
-
-    /** \brief Shortcut the paths found. */
-    bool simplify_{true};
 
     /** \brief The range to forward to the inner planner (0: its own). */
     double range_{0.0};

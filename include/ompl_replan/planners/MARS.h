@@ -201,21 +201,6 @@ public:
         return minImprovement_;
     }
 
-    void setSimplify(bool simplify);
-    bool getSimplify() const
-    {
-        return simplify_;
-    }
-
-    void setContinuous(bool continuous)
-    {
-        setTrigger(continuous ? ReplanTrigger::CONTINUOUS : ReplanTrigger::ON_OBSTRUCTION);
-    }
-    bool getContinuous() const
-    {
-        return getTrigger() == ReplanTrigger::CONTINUOUS;
-    }
-
     /** \brief The initial path as stored in the graph (empty before solve()). */
     std::shared_ptr<ompl::geometric::PathGeometric> getInitialPath() const;
     /** \brief The alternative paths as stored in the graph. */
@@ -293,7 +278,6 @@ protected:
     double separation_{0.0};
     double alternativeTime_{1.0};
     double minImprovement_{0.0};
-    bool simplify_{true};
 
     std::unique_ptr<mars::Graph> graph_;
     std::unique_ptr<mars::ConnectionSearch> search_;

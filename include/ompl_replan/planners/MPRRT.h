@@ -161,16 +161,6 @@ public:
         return range_;
     }
 
-    /** \brief Whether each worker shortcuts the paths it finds. */
-    void setSimplify(bool simplify)
-    {
-        simplify_ = simplify;
-    }
-    bool getSimplify() const
-    {
-        return simplify_;
-    }
-
     /** \brief Whether each worker plans again from scratch after a path, until the termination condition. */
     void setRestart(bool restart)
     {
@@ -179,16 +169,6 @@ public:
     bool getRestart() const
     {
         return restart_;
-    }
-
-    /** \brief CONTINUOUS trigger when true, ON_OBSTRUCTION when false. */
-    void setContinuous(bool continuous)
-    {
-        setTrigger(continuous ? ReplanTrigger::CONTINUOUS : ReplanTrigger::ON_OBSTRUCTION);
-    }
-    bool getContinuous() const
-    {
-        return getTrigger() == ReplanTrigger::CONTINUOUS;
     }
 
     /** \brief What each worker did in the last solve() or replan() (empty before the first call). */
@@ -259,9 +239,6 @@ protected:
 
     /** \brief The range to forward to the inner planners (0: their own). */
     double range_{0.0};
-
-    /** \brief Shortcut the paths found. */
-    bool simplify_{true};
 
     /** \brief Plan again after each path until the termination condition. */
     bool restart_{true};

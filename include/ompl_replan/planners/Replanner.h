@@ -153,13 +153,42 @@ public:
         trigger_ = trigger;
     }
 
+    /** \brief The trigger as a bool (CONTINUOUS when true, ON_OBSTRUCTION when false): what the replanners that
+        let their users choose declare as the parameter \e continuous. */
+    void setContinuous(bool continuous)
+    {
+        trigger_ = continuous ? ReplanTrigger::CONTINUOUS : ReplanTrigger::ON_OBSTRUCTION;
+    }
+    bool getContinuous() const
+    {
+        return trigger_ == ReplanTrigger::CONTINUOUS;
+    }
+
+    /** \brief Whether the replanner shortcuts the paths it finds: the parameter \e simplify of the replanners
+        that declare it. */
+    void setSimplify(bool simplify)
+    {
+        simplify_ = simplify;
+    }
+    bool getSimplify() const
+    {
+        return simplify_;
+    }
+
 protected:
     /** \brief Throws ompl_replan::Exception naming this replanner when replan() cannot run: no problem definition
         or goal, a request without a path, or edge costs that do not match its path. */
     void checkRequest(const ReplanRequest &request) const;
 
     /** \brief Whether every state and segment of \e path is valid (false when \e ptc cuts the check short). */
-    bool pathValid(const ompl::geometric::PathGeometric &path, const ompl::base::PlannerTerminationCondition &ptc) const;
+    bool pathValid(const ompl::geometric::PathGeometric &path,
+                   const ompl::base::PlannerTerminationCondition &ptc) const;
+
+    /** \brief Makes \e path (not empty) start exactly at \e configuration: inner planners copy the start state, but
+        the inner planner or the shortcutting may have moved it. A first state equal to \e configuration is
+        overwritten with it, else \e configuration is prepended when the motion from it to the first state is
+        valid; false (path unchanged) when it is not. */
+    bool startAtConfiguration(ompl::geometric::PathGeometric &path, const ompl::base::State *configuration) const;
 
     /** \brief Shortcuts \e path with ompl::geometric::PathSimplifier (shortcutInRounds(), with \e objective when
         given) while \e ptc allows, and keeps the result only if it is better (cheaper under \e objective, else
@@ -169,6 +198,9 @@ protected:
                       const ompl::base::OptimizationObjectivePtr &objective = nullptr) const;
 
     ReplanTrigger trigger_{ReplanTrigger::ON_OBSTRUCTION};
+
+    /** \brief Shortcut the paths found (read by the replanners that declare \e simplify). */
+    bool simplify_{true};
 };
 
 /** \brief The shortcutting rounds of Replanner::simplifyPath() without its checks, for code that runs outside a

@@ -59,16 +59,6 @@ public:
         return goalBias_;
     }
 
-    /** \brief Whether returned paths are shortcut. */
-    void setSimplify(bool simplify)
-    {
-        simplify_ = simplify;
-    }
-    bool getSimplify() const
-    {
-        return simplify_;
-    }
-
     /** \brief Nodes in the tree. */
     std::size_t treeSize() const
     {
@@ -236,7 +226,6 @@ protected:
 
     double maxDistance_{0.0};
     double goalBias_{0.05};
-    bool simplify_{true};
 
     /** \brief Longest edge in the tree (an upper bound). */
     double maxEdgeLength_{0.0};

@@ -44,19 +44,11 @@ public:
     {
         range_ = range;
     }
-    double getRange() const
-    {
-        return range_;
-    }
 
     /** \brief Whether found paths are shortcut before their cost is compared with the bound. */
     void setSimplify(bool simplify)
     {
         simplify_ = simplify;
-    }
-    bool getSimplify() const
-    {
-        return simplify_;
     }
 
     /** \brief Whether the space is sampled directly (PathLengthDirectInfSampler) rather than by rejection. */
