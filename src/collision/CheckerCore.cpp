@@ -55,6 +55,21 @@ bool traverse(const SnapshotData &scene, Context &c, Prune prune, Leaf leaf)
     return false;
 }
 
+/** Visits the obstacles of \e scene that may lie closer to \e box than \e best: through the broadphase tree, pruning
+    the nodes whose boxes are not closer, or else every obstacle in order. \e best is read at each node, so a leaf
+    that lowers it prunes the rest; \e leaf returns true to stop. */
+template <typename Leaf>
+void visitCloser(const SnapshotData &scene, Context &c, const Box &box, const double &best, Leaf leaf)
+{
+    if (scene.useTree)
+        traverse(
+            scene, c, [&](const fcl::AABBd &bv) { return boxDistance(box, bv) >= best; }, leaf);
+    else
+        for (const auto &entry : scene.entries)
+            if (leaf(*entry))
+                break;
+}
+
 /** Squared distance between segments [p1, q1] and [p2, q2] (Ericson, Real-Time Collision Detection, 5.1.9). */
 double segmentDistanceSquared(const Eigen::Vector3d &p1, const Eigen::Vector3d &q1, const Eigen::Vector3d &p2,
                               const Eigen::Vector3d &q2)
@@ -93,8 +108,7 @@ double segmentDistanceSquared(const Eigen::Vector3d &p1, const Eigen::Vector3d &
 }
 
 /** Capsule against capsule in closed form: FCL 0.7 runs its generic GJK for this pair, which allocates. */
-bool capsulesOverlap(const Eigen::Isometry3d &a, double ra, double ha, const Eigen::Isometry3d &b, double rb,
-                     double hb)
+bool capsulesOverlap(const Eigen::Isometry3d &a, double ra, double ha, const Eigen::Isometry3d &b, double rb, double hb)
 {
     const Eigen::Vector3d za = a.linear().col(2) * ha, zb = b.linear().col(2) * hb;
     const Eigen::Vector3d ca = a.translation(), cb = b.translation();
@@ -465,11 +479,11 @@ bool CheckerCore::elementHitsObstacle(int e, const ObstacleEntry &o, Context &c)
         return sphereHitsMesh(*el.mesh, 0, centre, shape.radius);
     }
     if (el.capsuleRadius > 0.0 && shape.type == robot::ShapeType::CAPSULE)
-        return capsulesOverlap(c.elementPoses[e], el.capsuleRadius, el.capsuleHalfLength, o.obstacle.pose,
-                               shape.radius, 0.5 * shape.length);
+        return capsulesOverlap(c.elementPoses[e], el.capsuleRadius, el.capsuleHalfLength, o.obstacle.pose, shape.radius,
+                               0.5 * shape.length);
     c.collision.clear();
-    fcl::collide(elements_[e].geometry.get(), c.elementPoses[e], o.geometry.get(), o.obstacle.pose,
-                 collisionRequest_, c.collision);
+    fcl::collide(elements_[e].geometry.get(), c.elementPoses[e], o.geometry.get(), o.obstacle.pose, collisionRequest_,
+                 c.collision);
     return c.collision.isCollision();
 }
 
@@ -506,8 +520,7 @@ bool CheckerCore::selfCollision(Context &c) const
     return false;
 }
 
-double CheckerCore::elementObstacleDistance(int e, const ObstacleEntry &o, Context &c, double best,
-                                            double relErr) const
+double CheckerCore::elementObstacleDistance(int e, const ObstacleEntry &o, Context &c, double best, double relErr) const
 {
     const Element &el = elements_[e];
     if (el.mesh != nullptr && o.obstacle.shape.type == robot::ShapeType::SPHERE)
@@ -530,20 +543,13 @@ double CheckerCore::elementObstacleDistance(int e, const ObstacleEntry &o, Conte
 double CheckerCore::elementSceneDistance(int e, Context &c, const SnapshotData &scene, double cap) const
 {
     double best = cap;
-    const Box &box = c.boxes[e];
     auto leaf = [&](const ObstacleEntry &o)
     {
         if (obstacleLowerBound(e, o, c) < best)
             best = elementObstacleDistance(e, o, c, best, 0.0);
         return best <= 0.0;
     };
-    if (scene.useTree)
-        traverse(
-            scene, c, [&](const fcl::AABBd &bv) { return boxDistance(box, bv) >= best; }, leaf);
-    else
-        for (const auto &entry : scene.entries)
-            if (leaf(*entry))
-                break;
+    visitCloser(scene, c, c.boxes[e], best, leaf);
     return best;
 }
 
@@ -568,19 +574,12 @@ double CheckerCore::elementSceneLowerBound(int e, Context &c, const SnapshotData
     // The larger of two lower bounds: world box to world box, and the element's oriented box to the obstacle's
     // bounding sphere (much tighter for links lying diagonally).
     double best = cap;
-    const Box &box = c.boxes[e];
     auto leaf = [&](const ObstacleEntry &o)
     {
         best = std::min(best, obstacleLowerBound(e, o, c));
         return best <= 0.0;
     };
-    if (scene.useTree)
-        traverse(
-            scene, c, [&](const fcl::AABBd &bv) { return boxDistance(box, bv) >= best; }, leaf);
-    else
-        for (const auto &entry : scene.entries)
-            if (leaf(*entry))
-                break;
+    visitCloser(scene, c, c.boxes[e], best, leaf);
     return best;
 }
 
@@ -603,20 +602,13 @@ double CheckerCore::sceneDistance(Context &c, const SnapshotData &scene) const
     double best = std::numeric_limits<double>::infinity();
     for (std::size_t e = 0; e < elements_.size() && best > 0.0; ++e)
     {
-        const Box &box = c.boxes[e];
         auto leaf = [&](const ObstacleEntry &o)
         {
             if (obstacleLowerBound(static_cast<int>(e), o, c) < best)
                 best = elementObstacleDistance(static_cast<int>(e), o, c, best, relErr);
             return best <= 0.0;
         };
-        if (scene.useTree)
-            traverse(
-                scene, c, [&](const fcl::AABBd &bv) { return boxDistance(box, bv) >= best; }, leaf);
-        else
-            for (const auto &entry : scene.entries)
-                if (leaf(*entry))
-                    break;
+        visitCloser(scene, c, c.boxes[e], best, leaf);
     }
     return std::max(best, 0.0);
 }
