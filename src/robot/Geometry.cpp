@@ -21,6 +21,16 @@ bool positiveFinite(double v)
 {
     return std::isfinite(v) && v > 0.0;
 }
+
+/** A shape given by a radius and a length (a cylinder or a capsule). */
+Shape radiusLengthShape(ShapeType type, double radius, double length)
+{
+    Shape s;
+    s.type = type;
+    s.radius = radius;
+    s.length = length;
+    return s;
+}
 }  // namespace
 
 Shape Shape::sphere(double radius)
@@ -41,20 +51,12 @@ Shape Shape::box(double x, double y, double z)
 
 Shape Shape::cylinder(double radius, double length)
 {
-    Shape s;
-    s.type = ShapeType::CYLINDER;
-    s.radius = radius;
-    s.length = length;
-    return s;
+    return radiusLengthShape(ShapeType::CYLINDER, radius, length);
 }
 
 Shape Shape::capsule(double radius, double length)
 {
-    Shape s;
-    s.type = ShapeType::CAPSULE;
-    s.radius = radius;
-    s.length = length;
-    return s;
+    return radiusLengthShape(ShapeType::CAPSULE, radius, length);
 }
 
 Shape Shape::fromMesh(std::shared_ptr<const TriangleMesh> mesh)
@@ -67,9 +69,8 @@ Shape Shape::fromMesh(std::shared_ptr<const TriangleMesh> mesh)
 
 void Shape::validate(const std::string &context) const
 {
-    auto fail = [&](const std::string &what) {
-        throw Exception(context + ": invalid " + toString(type) + ": " + what);
-    };
+    auto fail = [&](const std::string &what)
+    { throw Exception(context + ": invalid " + toString(type) + ": " + what); };
     switch (type)
     {
         case ShapeType::SPHERE:
@@ -185,16 +186,16 @@ std::shared_ptr<const TriangleMesh> loadMesh(const std::string &filename, const 
 
     Assimp::Importer importer;
     // Keep the mesh as written (no vertex welding that could move geometry), but triangulate polygons.
-    const aiScene *scene = importer.ReadFile(filename, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                                                           aiProcess_SortByPType);
+    const aiScene *scene =
+        importer.ReadFile(filename, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
     if (!scene || !scene->mRootNode)
         throw Exception("mesh file '" + filename + "' is not a readable mesh: " + importer.GetErrorString());
 
     auto mesh = std::make_shared<TriangleMesh>();
     mesh->source = filename;
     // Walk the node hierarchy so sub-mesh transforms (used by DAE/OBJ exporters) are applied.
-    std::function<void(const aiNode *, const aiMatrix4x4 &)> visit = [&](const aiNode *node,
-                                                                         const aiMatrix4x4 &parent) {
+    std::function<void(const aiNode *, const aiMatrix4x4 &)> visit = [&](const aiNode *node, const aiMatrix4x4 &parent)
+    {
         const aiMatrix4x4 transform = parent * node->mTransformation;
         for (unsigned int m = 0; m < node->mNumMeshes; ++m)
         {

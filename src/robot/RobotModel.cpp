@@ -16,6 +16,15 @@ bool movable(JointType t)
 {
     return t != JointType::FIXED;
 }
+
+/** The \e field of each variable joint of \e model, in variable order. */
+Eigen::VectorXd variableJointValues(const RobotModel &model, double Joint::*field)
+{
+    Eigen::VectorXd v(model.getDimension());
+    for (unsigned int i = 0; i < model.getDimension(); ++i)
+        v[i] = model.getVariableJoint(i).*field;
+    return v;
+}
 }  // namespace
 
 std::vector<std::string> RobotModel::getVariableNames() const
@@ -45,34 +54,22 @@ int RobotModel::getLinkIndex(const std::string &name) const
 
 Eigen::VectorXd RobotModel::getLowerLimits() const
 {
-    Eigen::VectorXd v(getDimension());
-    for (unsigned int i = 0; i < getDimension(); ++i)
-        v[i] = getVariableJoint(i).lower;
-    return v;
+    return variableJointValues(*this, &Joint::lower);
 }
 
 Eigen::VectorXd RobotModel::getUpperLimits() const
 {
-    Eigen::VectorXd v(getDimension());
-    for (unsigned int i = 0; i < getDimension(); ++i)
-        v[i] = getVariableJoint(i).upper;
-    return v;
+    return variableJointValues(*this, &Joint::upper);
 }
 
 Eigen::VectorXd RobotModel::getVelocityLimits() const
 {
-    Eigen::VectorXd v(getDimension());
-    for (unsigned int i = 0; i < getDimension(); ++i)
-        v[i] = getVariableJoint(i).maxVelocity;
-    return v;
+    return variableJointValues(*this, &Joint::maxVelocity);
 }
 
 Eigen::VectorXd RobotModel::getAccelerationLimits() const
 {
-    Eigen::VectorXd v(getDimension());
-    for (unsigned int i = 0; i < getDimension(); ++i)
-        v[i] = getVariableJoint(i).maxAcceleration;
-    return v;
+    return variableJointValues(*this, &Joint::maxAcceleration);
 }
 
 bool RobotModel::satisfiesBounds(const Eigen::Ref<const Eigen::VectorXd> &q) const
@@ -181,8 +178,8 @@ void RobotModel::finalize(const RobotModelOptions &options)
         if (!(std::isfinite(j.maxVelocity) && j.maxVelocity > 0.0))
             throw Exception(where + ": joint '" + j.name + "' has no positive velocity limit");
         if (!(j.lower <= j.upper) || !std::isfinite(j.lower) || !std::isfinite(j.upper))
-            throw Exception(where + ": joint '" + j.name + "' has invalid position limits [" +
-                            std::to_string(j.lower) + ", " + std::to_string(j.upper) + "]");
+            throw Exception(where + ": joint '" + j.name + "' has invalid position limits [" + std::to_string(j.lower) +
+                            ", " + std::to_string(j.upper) + "]");
     }
     // Movable joints that are not planned hold a position inside their limits.
     for (Joint &j : joints_)
@@ -198,9 +195,8 @@ void RobotModel::finalize(const RobotModelOptions &options)
     }
     else
     {
-        referenceConfiguration_ =
-            Eigen::Map<const Eigen::VectorXd>(options.referenceConfiguration.data(),
-                                              static_cast<Eigen::Index>(options.referenceConfiguration.size()));
+        referenceConfiguration_ = Eigen::Map<const Eigen::VectorXd>(
+            options.referenceConfiguration.data(), static_cast<Eigen::Index>(options.referenceConfiguration.size()));
         checkConfiguration(referenceConfiguration_, where + ": reference configuration");
         for (unsigned int i = 0; i < getDimension(); ++i)
         {
@@ -218,7 +214,8 @@ void RobotModel::finalize(const RobotModelOptions &options)
 
     // Rigid bodies: a link joined to its parent by a fixed joint (or by a movable joint that is neither
     // planned nor mimicking a planned one) moves with it.
-    auto rigid = [&](const Joint &j) {
+    auto rigid = [&](const Joint &j)
+    {
         if (!movable(j.type))
             return true;
         if (j.variable >= 0)
