@@ -13,9 +13,31 @@ namespace ompl_replan::planners::mars
 namespace
 {
 constexpr double INF = std::numeric_limits<double>::infinity();
+
+/** A slot of \e items for a new element: the last one freed (taken from \e freed), else a new one at the end;
+    its element is reset. */
+template <typename T>
+Graph::Id takeSlot(std::vector<T> &items, std::vector<Graph::Id> &freed)
+{
+    Graph::Id id;
+    if (!freed.empty())
+    {
+        id = freed.back();
+        freed.pop_back();
+    }
+    else
+    {
+        id = items.size();
+        items.emplace_back();
+    }
+    items[id] = T();
+    return id;
+}
 }  // namespace
 
-Graph::Graph(ob::SpaceInformationPtr si) : si_(std::move(si)) {}
+Graph::Graph(ob::SpaceInformationPtr si) : si_(std::move(si))
+{
+}
 
 Graph::~Graph()
 {
@@ -45,19 +67,8 @@ void Graph::beginCall(std::uint64_t call, const CheckKey &key)
 
 Graph::Id Graph::addNode(const ob::State *state)
 {
-    Id id;
-    if (!freeNodes_.empty())
-    {
-        id = freeNodes_.back();
-        freeNodes_.pop_back();
-    }
-    else
-    {
-        id = nodes_.size();
-        nodes_.emplace_back();
-    }
+    const Id id = takeSlot(nodes_, freeNodes_);
     Node &n = nodes_[id];
-    n = Node();
     n.state = si_->cloneState(state);
     n.created = call_;
     n.used = call_;
@@ -132,19 +143,8 @@ Graph::Id Graph::addEdge(Id a, Id b)
     const Id existing = findEdge(a, b);
     if (existing != NONE)
         return existing;
-    Id id;
-    if (!freeEdges_.empty())
-    {
-        id = freeEdges_.back();
-        freeEdges_.pop_back();
-    }
-    else
-    {
-        id = edges_.size();
-        edges_.emplace_back();
-    }
+    const Id id = takeSlot(edges_, freeEdges_);
     Edge &e = edges_[id];
-    e = Edge();
     e.a = a;
     e.b = b;
     e.length = si_->distance(nodes_[a].state, nodes_[b].state);
