@@ -4,6 +4,8 @@
 
 #include "ompl_replan/Exception.h"
 
+#include "Intervals.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -74,7 +76,8 @@ BlendedPath::BlendedPath(Path path, double tolerance) : path_(std::move(path)), 
     pieces_.reserve(2 * segments);
     bool pendingStop = false;
     double s = 0.0;
-    auto addPiece = [&](BlendedPiece piece) {
+    auto addPiece = [&](BlendedPiece piece)
+    {
         piece.start = s;
         piece.stopAtStart = pendingStop;
         pendingStop = false;
@@ -134,14 +137,8 @@ std::size_t BlendedPath::pieceAt(double s) const
 std::size_t BlendedPath::pieceAt(double s, std::size_t hint) const
 {
     const std::size_t count = pieces_.size();
-    for (std::size_t k = hint; k < std::min(hint + 2, count); ++k)
-    {
-        const bool afterStart = k == 0 || s >= pieceStarts_[k];
-        const bool beforeEnd = k + 1 == count || s < pieceStarts_[k + 1];
-        if (afterStart && beforeEnd)
-            return k;
-    }
-    return pieceAt(s);
+    const std::size_t k = detail::intervalNear(pieceStarts_, count, s, hint);
+    return k < count ? k : pieceAt(s);
 }
 
 void BlendedPath::evaluate(double s, std::size_t piece, Eigen::Ref<Eigen::VectorXd> q, Eigen::Ref<Eigen::VectorXd> dq,

@@ -4,6 +4,8 @@
 
 #include "ompl_replan/Exception.h"
 
+#include "Intervals.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -67,14 +69,8 @@ std::size_t Path::segmentAt(double s, std::size_t hint) const
     const std::size_t segments = segmentCount();
     if (segments == 0)
         return 0;
-    for (std::size_t k = hint; k < std::min(hint + 2, segments); ++k)
-    {
-        const bool afterStart = k == 0 || s >= abscissae_[k];
-        const bool beforeEnd = k + 1 == segments || s < abscissae_[k + 1];
-        if (afterStart && beforeEnd)
-            return k;
-    }
-    return segmentAt(s);
+    const std::size_t k = detail::intervalNear(abscissae_, segments, s, hint);
+    return k < segments ? k : segmentAt(s);
 }
 
 void Path::pointAt(double s, Eigen::Ref<Eigen::VectorXd> out) const
@@ -157,7 +153,8 @@ Projection Path::projectFrom(const Eigen::Ref<const Eigen::VectorXd> &q, const P
     const double sMin = window.segmentsBehind == 0 ? sPrev : 0.0;
 
     double bestD2 = std::numeric_limits<double>::infinity();
-    auto consider = [&](std::size_t k) {
+    auto consider = [&](std::size_t k)
+    {
         double s;
         const double d2 = projectOnSegment(q, k, sMin, s);
         if (d2 < bestD2)
