@@ -55,6 +55,21 @@ bool traverse(const SnapshotData &scene, Context &c, Prune prune, Leaf leaf)
     return false;
 }
 
+/** Visits the obstacles of \e scene that may lie closer to \e box than \e best: through the broadphase tree, pruning
+    the nodes whose boxes are not closer, or else every obstacle in order. \e best is read at each node, so a leaf
+    that lowers it prunes the rest; \e leaf returns true to stop. */
+template <typename Leaf>
+void visitCloser(const SnapshotData &scene, Context &c, const Box &box, const double &best, Leaf leaf)
+{
+    if (scene.useTree)
+        traverse(
+            scene, c, [&](const fcl::AABBd &bv) { return boxDistance(box, bv) >= best; }, leaf);
+    else
+        for (const auto &entry : scene.entries)
+            if (leaf(*entry))
+                break;
+}
+
 /** Squared distance between segments [p1, q1] and [p2, q2] (Ericson, Real-Time Collision Detection, 5.1.9). */
 double segmentDistanceSquared(const Eigen::Vector3d &p1, const Eigen::Vector3d &q1, const Eigen::Vector3d &p2,
                               const Eigen::Vector3d &q2)
@@ -532,20 +547,13 @@ double CheckerCore::elementObstacleDistance(int e, const ObstacleEntry &o, Conte
 double CheckerCore::elementSceneDistance(int e, Context &c, const SnapshotData &scene, double cap) const
 {
     double best = cap;
-    const Box &box = c.boxes[e];
     auto leaf = [&](const ObstacleEntry &o)
     {
         if (obstacleLowerBound(e, o, c) < best)
             best = elementObstacleDistance(e, o, c, best, 0.0);
         return best <= 0.0;
     };
-    if (scene.useTree)
-        traverse(
-            scene, c, [&](const fcl::AABBd &bv) { return boxDistance(box, bv) >= best; }, leaf);
-    else
-        for (const auto &entry : scene.entries)
-            if (leaf(*entry))
-                break;
+    visitCloser(scene, c, c.boxes[e], best, leaf);
     return best;
 }
 
@@ -570,19 +578,12 @@ double CheckerCore::elementSceneLowerBound(int e, Context &c, const SnapshotData
     // The larger of two lower bounds: world box to world box, and the element's oriented box to the obstacle's
     // bounding sphere (much tighter for links lying diagonally).
     double best = cap;
-    const Box &box = c.boxes[e];
     auto leaf = [&](const ObstacleEntry &o)
     {
         best = std::min(best, obstacleLowerBound(e, o, c));
         return best <= 0.0;
     };
-    if (scene.useTree)
-        traverse(
-            scene, c, [&](const fcl::AABBd &bv) { return boxDistance(box, bv) >= best; }, leaf);
-    else
-        for (const auto &entry : scene.entries)
-            if (leaf(*entry))
-                break;
+    visitCloser(scene, c, c.boxes[e], best, leaf);
     return best;
 }
 
@@ -605,20 +606,13 @@ double CheckerCore::sceneDistance(Context &c, const SnapshotData &scene) const
     double best = std::numeric_limits<double>::infinity();
     for (std::size_t e = 0; e < elements_.size() && best > 0.0; ++e)
     {
-        const Box &box = c.boxes[e];
         auto leaf = [&](const ObstacleEntry &o)
         {
             if (obstacleLowerBound(static_cast<int>(e), o, c) < best)
                 best = elementObstacleDistance(static_cast<int>(e), o, c, best, relErr);
             return best <= 0.0;
         };
-        if (scene.useTree)
-            traverse(
-                scene, c, [&](const fcl::AABBd &bv) { return boxDistance(box, bv) >= best; }, leaf);
-        else
-            for (const auto &entry : scene.entries)
-                if (leaf(*entry))
-                    break;
+        visitCloser(scene, c, c.boxes[e], best, leaf);
     }
     return std::max(best, 0.0);
 }
