@@ -172,6 +172,12 @@ void DynamicObstacleSpec::validate(const std::string &context) const
             for (const auto &p : points)
                 if (!p.allFinite())
                     fail("waypoint " + str(p) + " is not finite");
+            if (!pauses.empty() && pauses.size() != points.size())
+                fail("pauses has " + std::to_string(pauses.size()) + " values but there are " +
+                     std::to_string(points.size()) + " waypoints (give one per waypoint, or none)");
+            for (double p : pauses)
+                if (!std::isfinite(p) || p < 0.0)
+                    fail("pause " + str(p) + " must be finite and non-negative");
             break;
         case MotionType::RANDOM_WALK:
             if (count == 0)

@@ -31,33 +31,77 @@ Eigen::Vector3d LinearMotion::positionAt(double t)
     return from_ + (d / length) * (to_ - from_);
 }
 
-WaypointMotion::WaypointMotion(std::vector<Eigen::Vector3d> points, double speed, double startTime, bool loop)
-  : points_(std::move(points)), speed_(speed), startTime_(startTime), loop_(loop)
+Eigen::Vector3d LinearMotion::velocityAt(double t)
 {
-    cumulative_.push_back(0.0);
-    for (std::size_t i = 1; i < points_.size(); ++i)
-        cumulative_.push_back(cumulative_.back() + (points_[i] - points_[i - 1]).norm());
-    if (loop_)
-        cumulative_.push_back(cumulative_.back() + (points_.front() - points_.back()).norm());
+    const double length = (to_ - from_).norm();
+    if (length <= 0.0 || t < startTime_)
+        return Eigen::Vector3d::Zero();
+    const Eigen::Vector3d v = speed_ / length * (to_ - from_);
+    const double d = speed_ * (t - startTime_);
+    if (!bounce_)
+        return d < length ? v : Eigen::Vector3d::Zero();
+    return std::fmod(d, 2.0 * length) < length ? v : Eigen::Vector3d(-v);
+}
+
+WaypointMotion::WaypointMotion(std::vector<Eigen::Vector3d> points, double speed, double startTime, bool loop,
+                               std::vector<double> pauses)
+  : speed_(speed), startTime_(startTime), loop_(loop)
+{
+    // Wait at point i, then run to point i + 1 (a loop runs back to the first point and waits there again next
+    // round). Zero-length phases are kept: phaseAt() skips them.
+    const std::size_t n = points.size();
+    const std::size_t runs = loop_ ? n : n - 1;
+    for (std::size_t i = 0; i < n; ++i)
+    {
+        const double pause = i < pauses.size() ? pauses[i] : 0.0;
+        phases_.push_back({total_, pause, points[i], points[i]});
+        total_ += pause;
+        if (i < runs)
+        {
+            const Eigen::Vector3d &next = points[(i + 1) % n];
+            const double duration = (next - points[i]).norm() / speed_;
+            phases_.push_back({total_, duration, points[i], next});
+            total_ += duration;
+        }
+    }
+}
+
+std::size_t WaypointMotion::phaseAt(double t, double &into) const
+{
+    double tau = std::max(0.0, t - startTime_);
+    if (loop_ && total_ > 0.0)
+        tau = std::fmod(tau, total_);
+    else if (tau >= total_)
+    {
+        into = phases_.back().duration;
+        return phases_.size() - 1;
+    }
+    // The last phase starting at or before tau (zero-length phases before it are passed over).
+    const auto it = std::upper_bound(phases_.begin(), phases_.end(), tau,
+                                     [](double value, const Phase &p) { return value < p.start; });
+    const std::size_t k = it == phases_.begin() ? 0 : static_cast<std::size_t>(it - phases_.begin()) - 1;
+    into = tau - phases_[k].start;
+    return k;
 }
 
 Eigen::Vector3d WaypointMotion::positionAt(double t)
 {
-    const double total = cumulative_.back();
-    if (total <= 0.0)
-        return points_.front();
-    double d = speed_ * std::max(0.0, t - startTime_);
-    d = loop_ ? std::fmod(d, total) : std::min(d, total);
-    // The segment [k, k + 1] holding d (the closing edge of a loop is k = points_.size() - 1).
-    const auto it = std::upper_bound(cumulative_.begin(), cumulative_.end(), d);
-    std::size_t k = it == cumulative_.begin() ? 0 : static_cast<std::size_t>(it - cumulative_.begin()) - 1;
-    k = std::min(k, cumulative_.size() - 2);
-    const Eigen::Vector3d &a = points_[k];
-    const Eigen::Vector3d &b = points_[(k + 1) % points_.size()];
-    const double segment = cumulative_[k + 1] - cumulative_[k];
-    if (segment <= 0.0)
-        return b;
-    return a + ((d - cumulative_[k]) / segment) * (b - a);
+    double into = 0.0;
+    const Phase &p = phases_[phaseAt(t, into)];
+    if (p.duration <= 0.0)
+        return p.to;
+    return p.from + std::min(1.0, into / p.duration) * (p.to - p.from);
+}
+
+Eigen::Vector3d WaypointMotion::velocityAt(double t)
+{
+    if (!loop_ && t - startTime_ >= total_)
+        return Eigen::Vector3d::Zero();  // at its end for good
+    double into = 0.0;
+    const Phase &p = phases_[phaseAt(t, into)];
+    if (p.duration <= 0.0 || into >= p.duration || t < startTime_)
+        return Eigen::Vector3d::Zero();
+    return (p.to - p.from) / p.duration;
 }
 
 WalkMotion::WalkMotion(const Eigen::Vector3d &start, double startTime, double speed, const Eigen::AlignedBox3d &region,
@@ -100,6 +144,16 @@ Eigen::Vector3d WalkMotion::positionAt(double t)
         time_ = t;
     }
     return position_;
+}
+
+Eigen::Vector3d WalkMotion::velocityAt(double t)
+{
+    positionAt(t);
+    Eigen::Vector3d v = speed_ * direction_;
+    for (int a = 0; a < 3; ++a)
+        if (!region_.isEmpty() && region_.max()[a] <= region_.min()[a])
+            v[a] = 0.0;  // a flat region holds that coordinate
+    return v;
 }
 
 void WalkMotion::move(double dt)

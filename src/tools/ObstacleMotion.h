@@ -18,6 +18,9 @@ class Motion
 public:
     virtual ~Motion() = default;
     virtual Eigen::Vector3d positionAt(double t) = 0;
+    /** The velocity of the law at \e t (m/s): its derivative from the right, so at a turn or a start the velocity
+        that follows it. Same non-decreasing times as positionAt(). */
+    virtual Eigen::Vector3d velocityAt(double t) = 0;
 };
 
 /** From \e from to \e to at \e speed from \e startTime on; stops at \e to or bounces. */
@@ -26,6 +29,7 @@ class LinearMotion : public Motion
 public:
     LinearMotion(const Eigen::Vector3d &from, const Eigen::Vector3d &to, double speed, double startTime, bool bounce);
     Eigen::Vector3d positionAt(double t) override;
+    Eigen::Vector3d velocityAt(double t) override;
 
 private:
     Eigen::Vector3d from_, to_;
@@ -33,19 +37,30 @@ private:
     bool bounce_;
 };
 
-/** Along a polyline at \e speed from \e startTime on; stops at its end, or loops (closing edge back to the
-    first point). */
+/** Along a polyline at \e speed from \e startTime on, waiting \e pauses[i] seconds on reaching point i (the
+    first one's wait starts at \e startTime; no pauses: no waits); stops at its end, or loops (closing edge back
+    to the first point). */
 class WaypointMotion : public Motion
 {
 public:
-    WaypointMotion(std::vector<Eigen::Vector3d> points, double speed, double startTime, bool loop);
+    WaypointMotion(std::vector<Eigen::Vector3d> points, double speed, double startTime, bool loop,
+                   std::vector<double> pauses = {});
     Eigen::Vector3d positionAt(double t) override;
+    Eigen::Vector3d velocityAt(double t) override;
 
 private:
-    std::vector<Eigen::Vector3d> points_;
-    /** cumulative_[i]: distance from points_[0] to points_[i] along the polyline (loop: one extra entry for the
-        closing edge). */
-    std::vector<double> cumulative_;
+    /** The phase holding time \e t (a wait at a point, or a run between two) and how far into it \e t is (s);
+        the end of the last phase for a motion that has ended. */
+    std::size_t phaseAt(double t, double &into) const;
+
+    struct Phase
+    {
+        double start;     // s after startTime_
+        double duration;  // s
+        Eigen::Vector3d from, to;
+    };
+    std::vector<Phase> phases_;
+    double total_{0.0};
     double speed_, startTime_;
     bool loop_;
 };
@@ -58,6 +73,7 @@ public:
     WalkMotion(const Eigen::Vector3d &start, double startTime, double speed, const Eigen::AlignedBox3d &region,
                double interval, std::uint64_t seed);
     Eigen::Vector3d positionAt(double t) override;
+    Eigen::Vector3d velocityAt(double t) override;
 
     /** A direction uniform on the unit sphere. */
     static Eigen::Vector3d randomDirection(std::mt19937_64 &rng);

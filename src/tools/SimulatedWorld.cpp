@@ -41,7 +41,22 @@ struct PoseSample
 {
     double time;
     Eigen::Vector3d position;
+    /** The motion law's velocity at \e time. */
+    Eigen::Vector3d velocity;
 };
+
+collision::Obstacle makeObstacle(const std::string &id, const robot::Shape &shape, const Eigen::Isometry3d &pose,
+                                 double stamp, const Eigen::Vector3d &velocity, bool human)
+{
+    collision::Obstacle o;
+    o.id = id;
+    o.shape = shape;
+    o.pose = pose;
+    o.stamp = stamp;
+    o.linearVelocity = velocity;
+    o.human = human;
+    return o;
+}
 
 /** One dynamic obstacle: its motion, its state in both scenes and the history of its true positions. */
 struct Entry
@@ -51,6 +66,7 @@ struct Entry
     /** The shape with the perception padding. */
     robot::Shape perceivedShape;
     Eigen::Matrix3d orientation{Eigen::Matrix3d::Identity()};
+    bool human{false};
     double appearTime{0.0};
     /** Null for a spawn that has not happened. */
     std::unique_ptr<detail::Motion> motion;
@@ -59,11 +75,20 @@ struct Entry
     bool fromStart{false};
     double appearedAt{0.0};
     Eigen::Vector3d truePosition{Eigen::Vector3d::Zero()};
+    Eigen::Vector3d trueVelocity{Eigen::Vector3d::Zero()};
     bool truePublished{false};
     Eigen::Vector3d truePublishedPosition{Eigen::Vector3d::Zero()};
+    Eigen::Vector3d truePublishedVelocity{Eigen::Vector3d::Zero()};
     std::deque<PoseSample> history;
     bool perceivedPresent{false};
     Eigen::Vector3d perceivedPosition{Eigen::Vector3d::Zero()};
+    Eigen::Vector3d perceivedVelocity{Eigen::Vector3d::Zero()};
+    double perceivedStamp{0.0};
+    /** ESTIMATED: the perceived scene's estimate of this obstacle is not zero (so an obstacle that stopped is
+        published until the estimate has come down). */
+    bool perceivedMoving{false};
+    /** Draws the perception noise of this obstacle. */
+    std::mt19937_64 noise;
 };
 
 /** The schedule of a SPAWN_ON_PATH spec. */
@@ -123,7 +148,7 @@ SimulatedWorld::Impl::Impl(robot::RobotModelConstPtr robot, std::vector<collisio
   , specs_(std::move(specs))
   , options_(options)
   , trueScene_(std::make_shared<collision::Scene>())
-  , perceivedScene_(std::make_shared<collision::Scene>())
+  , perceivedScene_(std::make_shared<collision::Scene>(options.perceivedScene))
 {
     if (!robot_)
         throw Exception("SimulatedWorld: no robot model");
@@ -133,6 +158,12 @@ SimulatedWorld::Impl::Impl(robot::RobotModelConstPtr robot, std::vector<collisio
     if (!std::isfinite(options_.perceptionPadding) || options_.perceptionPadding < 0.0)
         throw Exception("SimulatedWorld: the perception padding must be finite and non-negative (got " +
                         std::to_string(options_.perceptionPadding) + ")");
+    if (!std::isfinite(options_.positionNoise) || options_.positionNoise < 0.0)
+        throw Exception("SimulatedWorld: the position noise must be finite and non-negative (got " +
+                        std::to_string(options_.positionNoise) + ")");
+    if (toString(options_.velocities) == std::string("unknown"))
+        throw Exception("SimulatedWorld: unknown velocity source " +
+                        std::to_string(static_cast<int>(options_.velocities)));
     if (options_.maxAttempts == 0)
         throw Exception("SimulatedWorld: maxAttempts must be at least 1");
     for (const auto &q : options_.keepFree)
@@ -163,7 +194,10 @@ SimulatedWorld::Impl::Impl(robot::RobotModelConstPtr robot, std::vector<collisio
             e.shape = spec.shape;
             e.perceivedShape = spec.shape.padded(options_.perceptionPadding);
             e.orientation = spec.orientation;
+            e.human = spec.human;
             e.appearTime = spec.appearTime;
+            // A stream of its own, apart from the motions' (item ~i: no spec index reaches it).
+            e.noise.seed(detail::deriveSeed(options_.seed, ~static_cast<std::uint64_t>(i), entries_.size()));
             entries_.push_back(std::move(e));
             return entries_.back();
         };
@@ -185,8 +219,8 @@ SimulatedWorld::Impl::Impl(robot::RobotModelConstPtr robot, std::vector<collisio
                                                                                spec.startTime, spec.bounce);
                 break;
             case MotionType::WAYPOINTS:
-                addEntry(base).motion =
-                    std::make_unique<detail::WaypointMotion>(spec.points, spec.speed, spec.startTime, spec.loop);
+                addEntry(base).motion = std::make_unique<detail::WaypointMotion>(
+                    spec.points, spec.speed, spec.startTime, spec.loop, spec.pauses);
                 break;
             case MotionType::RANDOM_WALK:
             {
@@ -352,6 +386,7 @@ void SimulatedWorld::Impl::update(double t)
         if (!e.motion || (!e.present && e.appearTime > t + TIME_TOLERANCE))
             continue;
         e.truePosition = e.motion->positionAt(t);
+        e.trueVelocity = e.motion->velocityAt(t);
         if (!e.present)
         {
             e.present = true;
@@ -359,7 +394,7 @@ void SimulatedWorld::Impl::update(double t)
             e.fromStart = t <= 0.0;
             ++present_;
         }
-        e.history.push_back({t, e.truePosition});
+        e.history.push_back({t, e.truePosition, e.trueVelocity});
     }
     time_ = t;
     initialised_ = true;
@@ -369,25 +404,33 @@ void SimulatedWorld::Impl::update(double t)
 void SimulatedWorld::Impl::publish(double t)
 {
     const double seen = t - options_.perceptionDelay;
+    const VelocitySource source = options_.velocities;
+    const Eigen::Vector3d still = Eigen::Vector3d::Zero();
+    std::normal_distribution<double> gauss(0.0, 1.0);
     for (auto &e : entries_)
     {
         if (!e.present)
             continue;
+        // The truth: where it is at t and how it moves then.
         const Eigen::Isometry3d truePose = makePose(e.orientation, e.truePosition);
         if (!e.truePublished)
-            trueScene_->addObstacle(e.id, e.shape, truePose);
-        else if (e.truePosition != e.truePublishedPosition)
-            trueScene_->moveObstacle(e.id, truePose);
+            trueScene_->addObstacle(makeObstacle(e.id, e.shape, truePose, t, e.trueVelocity, e.human));
+        else if (e.truePosition != e.truePublishedPosition || e.trueVelocity != e.truePublishedVelocity || e.human)
+            trueScene_->moveObstacle(e.id, truePose, t, e.trueVelocity, still);
         e.truePublished = true;
         e.truePublishedPosition = e.truePosition;
+        e.truePublishedVelocity = e.trueVelocity;
 
-        // What the perceived scene shows: the true position at t - delay.
+        // What the perceived scene shows: the true position at t - delay, stamped with that time.
         bool visible = true;
-        Eigen::Vector3d position;
+        Eigen::Vector3d position, velocity;
+        double stamp = seen;
         if (seen + TIME_TOLERANCE < e.appearedAt)
         {
             visible = e.fromStart;
             position = e.history.front().position;
+            velocity = e.history.front().velocity;
+            stamp = e.appearedAt;  // the pose of time 0
         }
         else
         {
@@ -395,30 +438,60 @@ void SimulatedWorld::Impl::publish(double t)
             while (e.history.size() >= 2 && e.history[1].time <= seen + TIME_TOLERANCE)
                 e.history.pop_front();
             const PoseSample &a = e.history.front();
+            position = a.position;
+            velocity = a.velocity;
             if (e.history.size() >= 2 && seen > a.time + TIME_TOLERANCE)
             {
                 const PoseSample &b = e.history[1];
                 const double u = std::clamp((seen - a.time) / (b.time - a.time), 0.0, 1.0);
                 position = a.position + u * (b.position - a.position);
             }
-            else
-                position = a.position;
         }
         if (!visible)
             continue;
+        stamp = std::max(stamp, e.perceivedStamp);  // never back in time (seen is within the tolerance of appearance)
+        if (options_.positionNoise > 0.0)
+            position += options_.positionNoise * Eigen::Vector3d(gauss(e.noise), gauss(e.noise), gauss(e.noise));
+        if (source != VelocitySource::GIVEN)
+            velocity = still;
         const Eigen::Isometry3d perceivedPose = makePose(e.orientation, position);
+        const bool changed = position != e.perceivedPosition;
         if (!e.perceivedPresent)
         {
-            perceivedScene_->addObstacle(e.id, e.perceivedShape, perceivedPose);
+            perceivedScene_->addObstacle(makeObstacle(e.id, e.perceivedShape, perceivedPose, stamp, velocity, e.human));
             e.perceivedPresent = true;
         }
-        else if (position != e.perceivedPosition)
-            perceivedScene_->moveObstacle(e.id, perceivedPose);
+        else if (source == VelocitySource::NONE)
+        {
+            if (changed)
+                perceivedScene_->moveObstacle(e.id, perceivedPose);
+        }
+        else if (source == VelocitySource::GIVEN)
+        {
+            if (changed || velocity != e.perceivedVelocity || e.human)
+                perceivedScene_->moveObstacle(e.id, perceivedPose, stamp, velocity, still);
+        }
+        else if (changed || e.perceivedMoving || e.human)
+        {
+            perceivedScene_->moveObstacle(e.id, perceivedPose, stamp);
+            const auto now = perceivedScene_->getObstacle(e.id);
+            e.perceivedMoving = now && now->isMoving();
+        }
         e.perceivedPosition = position;
+        e.perceivedVelocity = velocity;
+        e.perceivedStamp = stamp;
     }
 }
 
 // ---------------------------------------------------------------------------------------------------------------
+VelocitySource velocitySourceFromString(const std::string &name)
+{
+    for (const auto v : {VelocitySource::GIVEN, VelocitySource::ESTIMATED, VelocitySource::NONE})
+        if (name == toString(v))
+            return v;
+    throw Exception("unknown velocity source '" + name + "'; known sources: given, estimated, none");
+}
+
 SimulatedWorld::SimulatedWorld(robot::RobotModelConstPtr robot, std::vector<collision::Obstacle> staticObstacles,
                                std::vector<DynamicObstacleSpec> dynamicObstacles, const SimulatedWorldOptions &options)
   : impl_(std::make_unique<Impl>(std::move(robot), std::move(staticObstacles), std::move(dynamicObstacles), options))

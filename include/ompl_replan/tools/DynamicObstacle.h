@@ -61,6 +61,9 @@ struct DynamicObstacleSpec
     std::string id;
     robot::Shape shape{robot::Shape::sphere(0.05)};
     Eigen::Matrix3d orientation{Eigen::Matrix3d::Identity()};
+    /** A person (collision::Obstacle::human): speed and separation monitoring applies to it. Carried to the
+        obstacles of both scenes (every obstacle of a group). */
+    bool human{false};
     /** m/s. Positive for LINEAR, WAYPOINTS and RANDOM_WALK; zero (static) or positive for SPAWN_ON_PATH. */
     double speed{0.0};
     /** LINEAR, WAYPOINTS, RANDOM_WALK: the obstacle is in the world from this time on (at its position then). */
@@ -97,6 +100,9 @@ struct DynamicObstacleSpec
     std::vector<Eigen::Vector3d> points;
     /** WAYPOINTS: after the last point, go on to the first one and around again. */
     bool loop{false};
+    /** WAYPOINTS: seconds waited on reaching each point (one per point; the first point's wait starts at
+        \e startTime, a loop waits at the first point again each round); empty: no waits. */
+    std::vector<double> pauses;
 
     /** RANDOM_WALK: number of obstacles (at least one). */
     std::size_t count{1};
@@ -122,8 +128,9 @@ struct DynamicObstacleSpec
 
     /** \brief Throws ompl_replan::Exception naming \e context and the field for a bad shape, a negative, zero or
         non-finite speed where a motion needs one, negative or non-finite times, unsorted or non-positive spawn
-        times, path fractions outside [0, 1] or reversed, non-finite spawn distances, fewer than two waypoints, a
-        region whose lower corner exceeds its upper one, a zero count, or a non-rotation orientation. */
+        times, path fractions outside [0, 1] or reversed, non-finite spawn distances, fewer than two waypoints,
+        pauses that are negative or not one per waypoint, a region whose lower corner exceeds its upper one, a zero
+       count, or a non-rotation orientation. */
     void validate(const std::string &context) const;
 };
 }  // namespace ompl_replan::tools

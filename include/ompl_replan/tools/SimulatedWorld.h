@@ -33,6 +33,38 @@ struct SpawnEvent
     Eigen::VectorXd configuration;
 };
 
+/** \brief Where the velocities of the perceived scene's dynamic obstacles come from. */
+enum class VelocitySource
+{
+    /** From a tracker: the true velocity of the motion law at the time of the pose shown
+        (collision::Scene::moveObstacle() with a stamp and velocities). */
+    GIVEN,
+    /** Estimated by the perceived scene from the timestamped poses (collision::Scene::moveObstacle() with a stamp;
+        collision::VelocityEstimation): the first pose of an obstacle comes without a velocity. */
+    ESTIMATED,
+    /** None: untimed pose updates (collision::Scene::moveObstacle() without a stamp), every obstacle seen still;
+        what the world did before obstacles had velocities, for comparison. */
+    NONE
+};
+
+constexpr const char *toString(VelocitySource v)
+{
+    switch (v)
+    {
+        case VelocitySource::GIVEN:
+            return "given";
+        case VelocitySource::ESTIMATED:
+            return "estimated";
+        case VelocitySource::NONE:
+            return "none";
+    }
+    return "unknown";
+}
+
+/** \brief The source named \e name ("given", "estimated", "none", as toString() writes them). Throws
+    ompl_replan::Exception, listing the known names, for any other. */
+VelocitySource velocitySourceFromString(const std::string &name);
+
 /** \brief Options of a SimulatedWorld. */
 struct SimulatedWorldOptions
 {
@@ -44,6 +76,16 @@ struct SimulatedWorldOptions
         checks of the planner and the manager are discrete, so a path may graze an obstacle by a fraction of a
         millimetre; a margin of a centimetre keeps the true scene untouched. */
     double perceptionPadding{0.0};
+    /** Where the perceived velocities come from. Default GIVEN: what a tracking perception system (a Kalman filter
+        over its detections) reports, so that benchmarks measure the manager rather than our own finite-difference
+        estimator; ESTIMATED exercises that estimator (collision::VelocityEstimation), with positionNoise. */
+    VelocitySource velocities{VelocitySource::GIVEN};
+    /** Standard deviation (m, >= 0) of a Gaussian error added to each coordinate of every perceived dynamic
+        obstacle position, drawn anew at every update (each obstacle from its own generator, derived from \e seed).
+        The true scene has none; 0: none. */
+    double positionNoise{0.0};
+    /** Options of the perceived scene (its velocity estimation and the prediction of its snapshots). */
+    collision::SceneOptions perceivedScene;
     /** Seeds every random draw of the world (each obstacle has its own generator derived from it, so that one
         obstacle's draws do not depend on another's). */
     std::uint64_t seed{0};
@@ -63,6 +105,16 @@ struct SimulatedWorldOptions
     it appears in the true one, except those present from time 0, which the perceived scene shows from the start
     (the world is taken to have been there before the episode began). Plug update() into
     manager::ReplanManager::setWorldUpdate().
+
+    Motion, as a perception system reports it: the true scene's dynamic obstacles carry their stamp \e t and the
+    true velocity of their motion law at \e t. The perceived ones carry the stamp of the pose they show
+    (\e t - perceptionDelay; 0 for the time-0 pose shown before then) and, by SimulatedWorldOptions::velocities,
+    the law's velocity at that time (GIVEN; the velocity in effect from the last update at or before it), the
+    perceived scene's estimate (ESTIMATED) or none (NONE: untimed updates). In the timed modes an obstacle is
+    published at every update where it moved, moves or carries a velocity, and a person (DynamicObstacleSpec::human)
+    at every update, so that its stamp stays fresh; a still obstacle is not re-published (its pose is unchanged and
+    its stamp does not matter). Both scenes' obstacles carry the person flag from their first appearance; static
+    obstacles are added as given (no velocity).
 
     Motions are laws of time, evaluated at each update, so the trajectory of an obstacle does not depend on how
     often update() is called (a random walker redraws its direction at fixed multiples of its interval). An
