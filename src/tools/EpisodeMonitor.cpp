@@ -4,6 +4,7 @@
 
 #include "ompl_replan/Exception.h"
 #include "ompl_replan/collision/SpaceInformation.h"
+#include "ompl_replan/safety/SeparationMonitor.h"
 
 #include <algorithm>
 #include <atomic>
@@ -25,18 +26,22 @@ public:
     std::shared_ptr<const collision::Scene> scene_;
     EpisodeMonitorOptions options_;
     collision::FCLStateValidityCheckerPtr checker_;
+    std::unique_ptr<safety::SeparationMonitor> separation_;
+    Eigen::VectorXd accelerationLimits_;
     std::size_t dimension_;
 
     // ---- single-producer single-consumer ring, filled by record() ----
     std::vector<double> times_;
     std::vector<double> speeds_;
-    std::vector<double> positions_;  // bufferSize x dimension_
+    std::vector<double> positions_;   // bufferSize x dimension_
+    std::vector<double> velocities_;  // bufferSize x dimension_
     std::atomic<std::size_t> head_{0};
     std::atomic<std::size_t> tail_{0};
     std::atomic<std::size_t> dropped_{0};
 
     // ---- update()'s own data ----
     std::vector<Eigen::Isometry3d> transforms_;
+    std::vector<Eigen::Isometry3d> ahead_;
     Eigen::VectorXd previousQ_;
     Eigen::Vector3d previousTip_{Eigen::Vector3d::Zero()};
     std::vector<std::string> touching_;  // sorted obstacle ids in contact at the previous command
@@ -45,6 +50,9 @@ public:
     std::size_t collisionsStopped_{0};
     double minimumClearance_{std::numeric_limits<double>::infinity()};
     double nextClearance_{-std::numeric_limits<double>::infinity()};
+    double minimumSeparation_{std::numeric_limits<double>::infinity()};
+    double ssmViolationTime_{0.0};
+    double maxSpeedNearHuman_{0.0};
     double jointLength_{0.0};
     double toolLength_{0.0};
     double firstTime_{0.0};
@@ -56,7 +64,13 @@ public:
 
 private:
     const collision::SceneSnapshot &clearanceSnapshot(const collision::SceneSnapshotPtr &snapshot);
-    void process(double t, const double *q, double speed, const collision::SceneSnapshotPtr &snapshot);
+    void process(double t, const double *q, const double *qd, double speed,
+                 const collision::SceneSnapshotPtr &snapshot);
+    /** Speed and separation measures of one command (people in \e snapshot only). */
+    void assessPeople(double dt, const Eigen::VectorXd &q, const Eigen::VectorXd &qd, double speed,
+                      const collision::SceneSnapshot &snapshot);
+    /** The largest point speed over the links (|v| + |w| r per link) at \e q moving with \e qd. */
+    double maxLinkSpeed(const Eigen::VectorXd &q, const Eigen::VectorXd &qd);
 };
 
 EpisodeMonitor::Impl::Impl(robot::RobotModelConstPtr robot, std::shared_ptr<const collision::Scene> scene,
@@ -73,14 +87,21 @@ EpisodeMonitor::Impl::Impl(robot::RobotModelConstPtr robot, std::shared_ptr<cons
         throw Exception("EpisodeMonitor: clearanceRate must be finite and non-negative (0: no clearance)");
     if (options_.bufferSize < 2)
         throw Exception("EpisodeMonitor: bufferSize must be at least 2");
+    if (!std::isfinite(options_.nearHumanDistance) || options_.nearHumanDistance < 0.0)
+        throw Exception("EpisodeMonitor: nearHumanDistance must be finite and non-negative");
     collision::SpaceInformationOptions siOptions;
     siOptions.checker.selfCollision = false;
     checker_ = collision::makeSpaceInformation(robot_, nullptr, siOptions).checker;
+    separation_ =
+        std::make_unique<safety::SeparationMonitor>(checker_, options_.separation, options_.separationReactionTime);
+    accelerationLimits_ = robot_->getAccelerationLimits();
     dimension_ = robot_->getDimension();
     times_.resize(options_.bufferSize);
     speeds_.resize(options_.bufferSize);
     positions_.resize(options_.bufferSize * dimension_);
+    velocities_.resize(options_.bufferSize * dimension_, 0.0);
     transforms_.resize(robot_->getLinks().size());
+    ahead_.resize(robot_->getLinks().size());
     previousQ_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(dimension_));
 }
 
@@ -94,8 +115,13 @@ void EpisodeMonitor::Impl::record(double t, const Eigen::VectorXd &q, const Eige
         return;
     }
     times_[head] = t;
-    speeds_[head] = qd.size() == q.size() ? qd.norm() : 0.0;
+    const bool withVelocity = qd.size() == q.size();
+    speeds_[head] = withVelocity ? qd.norm() : 0.0;
     std::copy(q.data(), q.data() + dimension_, positions_.data() + head * dimension_);
+    if (withVelocity)
+        std::copy(qd.data(), qd.data() + dimension_, velocities_.data() + head * dimension_);
+    else
+        std::fill_n(velocities_.data() + head * dimension_, dimension_, 0.0);
     head_.store(next, std::memory_order_release);
 }
 
@@ -108,7 +134,8 @@ void EpisodeMonitor::Impl::update()
     const auto snapshot = scene_->snapshot();
     while (tail != head)
     {
-        process(times_[tail], positions_.data() + tail * dimension_, speeds_[tail], snapshot);
+        process(times_[tail], positions_.data() + tail * dimension_, velocities_.data() + tail * dimension_,
+                speeds_[tail], snapshot);
         tail = (tail + 1) % times_.size();
         tail_.store(tail, std::memory_order_release);
     }
@@ -130,11 +157,60 @@ const collision::SceneSnapshot &EpisodeMonitor::Impl::clearanceSnapshot(const co
     return *clearanceSnapshot_;
 }
 
-void EpisodeMonitor::Impl::process(double t, const double *q, double speed,
+double EpisodeMonitor::Impl::maxLinkSpeed(const Eigen::VectorXd &q, const Eigen::VectorXd &qd)
+{
+    // Forward kinematics a short step along the velocity: each link's origin speed and turn rate.
+    constexpr double STEP = 1e-4;
+    const Eigen::VectorXd next = q + STEP * qd;
+    robot_->computeLinkTransforms(q.data(), transforms_.data());
+    robot_->computeLinkTransforms(next.data(), ahead_.data());
+    const std::vector<double> &radii = checker_->getLinkRadii();
+    double fastest = 0.0;
+    for (std::size_t l = 0; l < transforms_.size(); ++l)
+    {
+        const double linear = (ahead_[l].translation() - transforms_[l].translation()).norm() / STEP;
+        const double angular =
+            Eigen::AngleAxisd(ahead_[l].linear() * transforms_[l].linear().transpose()).angle() / STEP;
+        fastest = std::max(fastest, linear + angular * (l < radii.size() ? radii[l] : 0.0));
+    }
+    return fastest;
+}
+
+void EpisodeMonitor::Impl::assessPeople(double dt, const Eigen::VectorXd &q, const Eigen::VectorXd &qd, double speed,
+                                        const collision::SceneSnapshot &snapshot)
+{
+    // The true scene is exact: assess at the people's own stamp (the world's last update), so none is aged.
+    bool people = false;
+    double stamp = -std::numeric_limits<double>::infinity();
+    for (const auto &o : snapshot.getObstacles())
+        if (o.human)
+        {
+            people = true;
+            stamp = std::max(stamp, o.stamp);
+        }
+    if (!people)
+        return;
+    // Braking along the path at the joints' full limits from the commanded velocity.
+    const Eigen::VectorXd &amax = accelerationLimits_;
+    double stoppingTime = 0.0;
+    for (Eigen::Index i = 0; i < qd.size(); ++i)
+        stoppingTime = std::max(stoppingTime, std::abs(qd[i]) / amax[i]);
+    const safety::SeparationAssessment a = separation_->assess(q, qd, 1.0, stoppingTime, snapshot, stamp, false);
+    minimumSeparation_ = std::min(minimumSeparation_, a.separation);
+    if (a.violated && speed >= options_.stillVelocity)
+        ssmViolationTime_ += dt;
+    if (a.separation < options_.nearHumanDistance)
+        maxSpeedNearHuman_ = std::max(maxSpeedNearHuman_, maxLinkSpeed(q, qd));
+}
+
+void EpisodeMonitor::Impl::process(double t, const double *q, const double *qd, double speed,
                                    const collision::SceneSnapshotPtr &snapshotPtr)
 {
     const collision::SceneSnapshot &snapshot = *snapshotPtr;
     const Eigen::Map<const Eigen::VectorXd> qv(q, static_cast<Eigen::Index>(dimension_));
+    if (snapshot.getNumObstacles() > 0)
+        assessPeople(commands_ == 0 ? 0.0 : t - lastTime_, qv,
+                     Eigen::Map<const Eigen::VectorXd>(qd, static_cast<Eigen::Index>(dimension_)), speed, snapshot);
     robot_->computeLinkTransforms(q, transforms_.data());
     const Eigen::Vector3d tip = transforms_[static_cast<std::size_t>(robot_->getTipLink())].translation();
     if (commands_ == 0)
@@ -246,6 +322,21 @@ const std::vector<CollisionRecord> &EpisodeMonitor::getCollisionRecords() const
 double EpisodeMonitor::getMinimumClearance() const
 {
     return impl_->minimumClearance_;
+}
+
+double EpisodeMonitor::getMinimumSeparation() const
+{
+    return impl_->minimumSeparation_;
+}
+
+double EpisodeMonitor::getSsmViolationTime() const
+{
+    return impl_->ssmViolationTime_;
+}
+
+double EpisodeMonitor::getMaxSpeedNearHuman() const
+{
+    return impl_->maxSpeedNearHuman_;
 }
 
 double EpisodeMonitor::getJointLength() const

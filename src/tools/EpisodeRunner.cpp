@@ -37,6 +37,8 @@ void fillMetrics(EpisodeMetrics &m, const manager::ManagerStatistics &stats)
     m.obstructionToPathMax = toPath.max;
     m.pathSwitches = stats.pathSwitches;
     m.stops = stats.stops;
+    m.escapes = stats.escapes;
+    m.separationStops = stats.separationStops;
     m.replannerFaults = stats.replannerFaults;
     m.missedSwitches = stats.missedSwitches;
 }
@@ -58,11 +60,16 @@ EpisodeMetrics runEpisode(const EpisodeConfig &config, const std::vector<Episode
     SimulatedWorldOptions worldOptions;
     worldOptions.perceptionDelay = config.perceptionDelay;
     worldOptions.perceptionPadding = config.perceptionPadding;
+    worldOptions.velocities = config.velocities;
+    worldOptions.positionNoise = config.positionNoise;
     worldOptions.seed = config.seed;
     worldOptions.keepFree = {config.start, config.goal};
     SimulatedWorld world(config.robot, config.staticObstacles, config.dynamicObstacles, worldOptions);
 
-    EpisodeMonitor monitor(config.robot, world.getTrueScene(), config.monitor);
+    EpisodeMonitorOptions monitorOptions = config.monitor;
+    monitorOptions.separation = config.settings.separation;
+    monitorOptions.separationReactionTime = config.settings.separationReactionTime();
+    EpisodeMonitor monitor(config.robot, world.getTrueScene(), monitorOptions);
 
     manager::ManagerSetup setup;
     setup.robot = config.robot;
@@ -91,7 +98,7 @@ EpisodeMetrics runEpisode(const EpisodeConfig &config, const std::vector<Episode
     for (auto *o : observers)
         mgr.addObserver([o](const manager::Event &e) { o->onEvent(e); });
 
-    const EpisodeContext context{config, mgr, world, monitor};
+    const EpisodeContext context{config, mgr, world, monitor, {}};
     for (auto *o : observers)
         o->onStart(context);
 
@@ -132,6 +139,9 @@ EpisodeMetrics runEpisode(const EpisodeConfig &config, const std::vector<Episode
     m.jointLength = monitor.getJointLength();
     m.toolLength = monitor.getToolLength();
     m.minimumClearance = monitor.getMinimumClearance();
+    m.minSeparation = monitor.getMinimumSeparation();
+    m.ssmViolationTime = monitor.getSsmViolationTime();
+    m.maxSpeedNearHuman = monitor.getMaxSpeedNearHuman();
     m.commandsChecked = monitor.getNumCommands();
     m.commandsDropped = monitor.getNumDropped();
     m.success = m.goalReached && m.collisions == 0;

@@ -134,8 +134,8 @@ public:
         for (const auto &v : node)
             values.push_back(number(v, what));
         if (size > 0 && values.size() != size)
-            fail(node, what + " must have " + std::to_string(size) + " values (got " + std::to_string(values.size()) +
-                           ")");
+            fail(node,
+                 what + " must have " + std::to_string(size) + " values (got " + std::to_string(values.size()) + ")");
         return values;
     }
 
@@ -218,6 +218,13 @@ std::set<std::string> withShapeKeys(std::set<std::string> keys)
     return keys;
 }
 
+/** The keys of a dynamic obstacle of any motion: the shape's and the person flag. */
+std::set<std::string> withDynamicKeys(std::set<std::string> keys)
+{
+    keys.insert("human");
+    return withShapeKeys(std::move(keys));
+}
+
 robot::RobotModelConstPtr readRobot(const Reader &r, const YAML::Node &node, const std::string &dir,
                                     const std::string &robotsDir)
 {
@@ -250,9 +257,10 @@ robot::RobotModelConstPtr readRobot(const Reader &r, const YAML::Node &node, con
             r.fail(node["builtin"], "unknown built-in robot '" + which + "' (expected arm)");
         robot::RobotModelOptions options;
         if (node["max_acceleration"])
-            options.maxAcceleration = node["max_acceleration"].IsSequence()
-                                          ? r.numbers(node["max_acceleration"], "'max_acceleration'")
-                                          : std::vector<double>{r.number(node["max_acceleration"], "'max_acceleration'")};
+            options.maxAcceleration =
+                node["max_acceleration"].IsSequence()
+                    ? r.numbers(node["max_acceleration"], "'max_acceleration'")
+                    : std::vector<double>{r.number(node["max_acceleration"], "'max_acceleration'")};
         try
         {
             return robot::RobotModel::makeDefaultArm(options);
@@ -346,8 +354,9 @@ DynamicObstacleSpec readDynamic(const Reader &r, const YAML::Node &node, std::si
     DynamicObstacleSpec spec;
     if (motion == "spawn_on_path")
     {
-        r.keys(node, withShapeKeys({"motion", "times", "speed", "path_fraction", "min_distance", "region",
-                                    "direction_change_interval"}),
+        r.keys(node,
+               withDynamicKeys({"motion", "times", "speed", "path_fraction", "min_distance", "region",
+                                "direction_change_interval"}),
                context);
         spec = DynamicObstacleSpec::spawnOnPath(shape, r.numbers(r.required(node, "times", context), "'times'"),
                                                 r.number(node, "speed", 0.0), id);
@@ -361,17 +370,18 @@ DynamicObstacleSpec readDynamic(const Reader &r, const YAML::Node &node, std::si
     }
     else if (motion == "linear")
     {
-        r.keys(node, withShapeKeys({"motion", "from", "to", "speed", "start_time", "appear_time", "bounce"}), context);
-        spec = DynamicObstacleSpec::linear(shape, r.vector3(r.required(node, "from", context), "'from'"),
-                                           r.vector3(r.required(node, "to", context), "'to'"),
-                                           r.number(r.required(node, "speed", context), "'speed'"),
-                                           r.number(node, "start_time", 0.0),
-                                           node["bounce"] ? r.boolean(node["bounce"], "'bounce'") : false, id);
+        r.keys(node, withDynamicKeys({"motion", "from", "to", "speed", "start_time", "appear_time", "bounce"}),
+               context);
+        spec = DynamicObstacleSpec::linear(
+            shape, r.vector3(r.required(node, "from", context), "'from'"),
+            r.vector3(r.required(node, "to", context), "'to'"), r.number(r.required(node, "speed", context), "'speed'"),
+            r.number(node, "start_time", 0.0), node["bounce"] ? r.boolean(node["bounce"], "'bounce'") : false, id);
         spec.appearTime = r.number(node, "appear_time", 0.0);
     }
     else if (motion == "waypoints")
     {
-        r.keys(node, withShapeKeys({"motion", "points", "speed", "loop", "start_time", "appear_time"}), context);
+        r.keys(node, withDynamicKeys({"motion", "points", "speed", "loop", "start_time", "appear_time", "pauses"}),
+               context);
         const YAML::Node points = r.required(node, "points", context);
         if (!points.IsSequence())
             r.fail(points, "'points' must be a list of [x, y, z]");
@@ -382,24 +392,28 @@ DynamicObstacleSpec readDynamic(const Reader &r, const YAML::Node &node, std::si
                                               node["loop"] ? r.boolean(node["loop"], "'loop'") : false,
                                               r.number(node, "start_time", 0.0), id);
         spec.appearTime = r.number(node, "appear_time", 0.0);
+        if (node["pauses"])  // one number for every waypoint, or one per waypoint
+            spec.pauses = node["pauses"].IsSequence()
+                              ? r.numbers(node["pauses"], "'pauses'", list.size())
+                              : std::vector<double>(list.size(), r.number(node["pauses"], "'pauses'"));
     }
     else if (motion == "random_walk")
     {
-        r.keys(node, withShapeKeys({"motion", "count", "region", "speed", "direction_change_interval", "appear_time"}),
+        r.keys(node,
+               withDynamicKeys({"motion", "count", "region", "speed", "direction_change_interval", "appear_time"}),
                context);
         const YAML::Node region = r.required(node, "region", context);
         r.keys(region, {"lower", "upper"}, context + " region");
         const Eigen::AlignedBox3d box(r.vector3(r.required(region, "lower", "region"), "region 'lower'"),
                                       r.vector3(r.required(region, "upper", "region"), "region 'upper'"));
-        spec = DynamicObstacleSpec::randomWalk(
-            shape, node["count"] ? r.count(node["count"], "'count'") : 1, box,
-            r.number(r.required(node, "speed", context), "'speed'"), r.number(node, "direction_change_interval", 0.75),
-            id);
+        spec = DynamicObstacleSpec::randomWalk(shape, node["count"] ? r.count(node["count"], "'count'") : 1, box,
+                                               r.number(r.required(node, "speed", context), "'speed'"),
+                                               r.number(node, "direction_change_interval", 0.75), id);
         spec.appearTime = r.number(node, "appear_time", 0.0);
     }
     else
-        r.fail(node["motion"], "unknown motion '" + motion +
-                                   "' (expected spawn_on_path, linear, waypoints or random_walk)");
+        r.fail(node["motion"],
+               "unknown motion '" + motion + "' (expected spawn_on_path, linear, waypoints or random_walk)");
     if (motion == "spawn_on_path" && node["region"])
     {
         const YAML::Node region = node["region"];
@@ -408,6 +422,7 @@ DynamicObstacleSpec readDynamic(const Reader &r, const YAML::Node &node, std::si
                                           r.vector3(r.required(region, "upper", "region"), "region 'upper'"));
     }
     spec.orientation = readOrientation(r, node);
+    spec.human = node["human"] ? r.boolean(node["human"], "'human'") : false;
     try
     {
         spec.validate(r.file() + ", " + context);
@@ -421,13 +436,14 @@ DynamicObstacleSpec readDynamic(const Reader &r, const YAML::Node &node, std::si
 
 void readManager(const Reader &r, const YAML::Node &node, Scenario &scenario)
 {
+    // clang-format off
     r.keys(node,
            {"execution_rate", "check_rate", "replan_period", "replan_budget", "lookahead", "clock", "budget",
             "work_budget", "time_limit", "goal_tolerance", "stop_margin", "planning_padding", "speed_scaling_rate",
-            "speed_scaling_reserve",
-            "blend_tolerance",
-            "initial_planning_time", "perception_delay", "resolution", "max_step"},
+            "speed_scaling_reserve", "blend_tolerance", "initial_planning_time", "perception_delay",
+            "perception_padding", "velocities", "position_noise", "resolution", "max_step"},
            "manager");
+    // clang-format on
     auto &s = scenario.settings;
     s.executionRate = r.number(node, "execution_rate", s.executionRate);
     s.checkRate = r.number(node, "check_rate", s.checkRate);
@@ -461,6 +477,29 @@ void readManager(const Reader &r, const YAML::Node &node, Scenario &scenario)
     s.blendTolerance = r.number(node, "blend_tolerance", s.blendTolerance);
     scenario.initialPlanningTime = r.number(node, "initial_planning_time", scenario.initialPlanningTime);
     scenario.perceptionDelay = r.number(node, "perception_delay", scenario.perceptionDelay);
+    scenario.perceptionPadding = r.number(node, "perception_padding", scenario.perceptionPadding);
+    if (scenario.perceptionDelay < 0.0)
+        r.fail(node["perception_delay"],
+               "'perception_delay' must be >= 0 s (got " + std::to_string(scenario.perceptionDelay) + ")");
+    if (scenario.perceptionPadding < 0.0)
+        r.fail(node["perception_padding"],
+               "'perception_padding' must be >= 0 m (got " + std::to_string(scenario.perceptionPadding) + ")");
+    if (node["velocities"])
+    {
+        const std::string source = r.text(node["velocities"], "'velocities'");
+        try
+        {
+            scenario.velocities = velocitySourceFromString(source);
+        }
+        catch (const Exception &)
+        {
+            r.fail(node["velocities"], "'velocities' must be given, estimated or none (got '" + source + "')");
+        }
+    }
+    scenario.positionNoise = r.number(node, "position_noise", scenario.positionNoise);
+    if (scenario.positionNoise < 0.0)
+        r.fail(node["position_noise"], "'position_noise' must be >= 0 m (a standard deviation; got " +
+                                           std::to_string(scenario.positionNoise) + ")");
     scenario.spaceOptions.resolution = r.number(node, "resolution", scenario.spaceOptions.resolution);
     scenario.spaceOptions.maxStep = r.number(node, "max_step", scenario.spaceOptions.maxStep);
     try
@@ -696,6 +735,9 @@ EpisodeConfig Scenario::episodeConfig(std::size_t episode, const ReplannerEntry 
     config.replannerParameters = entry.parameters;
     config.spaceOptions = spaceOptions;
     config.perceptionDelay = perceptionDelay;
+    config.perceptionPadding = perceptionPadding;
+    config.velocities = velocities;
+    config.positionNoise = positionNoise;
     config.seed = seed + episode;
     config.episode = episode;
     return config;

@@ -90,6 +90,17 @@ struct EpisodeMetrics
 
     /** FCL distance from the robot to the true scene (+infinity without obstacles, 0 after a contact). */
     double minimumClearance{std::numeric_limits<double>::infinity()};
+    /** People (obstacles marked human) in the true scene, EpisodeMonitor: the smallest distance between a robot link
+        and a person (m; +infinity when no person was there), the time the robot moved while a person was closer
+        than the protective separation distance S_p (s), and the largest speed of a robot point while a person was
+        within EpisodeMonitorOptions::nearHumanDistance (m/s; 0 when none came that close). */
+    double minSeparation{std::numeric_limits<double>::infinity()};
+    double ssmViolationTime{0.0};
+    double maxSpeedNearHuman{0.0};
+    /** Escape paths taken (manager::ManagerStatistics::escapes) and protective stops for people
+        (ManagerStatistics::separationStops). */
+    std::size_t escapes{0};
+    std::size_t separationStops{0};
     std::size_t pathSwitches{0};
     std::size_t stops{0};
     std::size_t replannerFaults{0};

@@ -6,6 +6,7 @@
 #include "ompl_replan/collision/Scene.h"
 #include "ompl_replan/manager/ReplanManager.h"
 #include "ompl_replan/robot/RobotModel.h"
+#include "ompl_replan/safety/SeparationMonitoring.h"
 
 #include <Eigen/Core>
 
@@ -30,6 +31,15 @@ struct EpisodeMonitorOptions
     /** Commands the buffer between the sink and update() holds (older ones are never overwritten: when it is
         full, new commands are dropped and counted in EpisodeMonitor::getNumDropped()). */
     std::size_t bufferSize{8192};
+    /** Speed and separation monitoring of the people of the true scene (collision::Obstacle::human): the
+        parameters (runEpisode() passes manager::ManagerSettings::separation) ... */
+    safety::SeparationParameters separation;
+    /** ... and T_r (s) where separation.reactionTime is negative (manager::ManagerSettings::separationReactionTime(),
+        which runEpisode() passes; the default is that of default settings). */
+    double separationReactionTime{manager::ManagerSettings{}.separationReactionTime()};
+    /** A person is near the robot when closer than this (m, >= 0) to some link: getMaxSpeedNearHuman() counts
+        those commands. Default 0.5 m, where ISO 13855's approach speed changes (2 m/s below, 1.6 m/s above). */
+    double nearHumanDistance{0.5};
 };
 
 /** \brief One collision onset: a robot link starts touching an obstacle of the true scene. */
@@ -60,6 +70,20 @@ struct CollisionRecord
     EpisodeMonitorOptions::clearanceRate and at every contact (0). Lengths are summed over consecutive commands:
     joint space and the tool tip's Cartesian position.
 
+    People (obstacles of the true scene marked human) are assessed at every command with safety::SeparationMonitor
+    (EpisodeMonitorOptions::separation and separationReactionTime), with the commanded joint velocity as the
+    velocity at scaling 1 (so S_p is that of the speed the robot really has) and, as its stopping time, the time
+    to brake that velocity along the path at the joints' full acceleration limits (max_i |qd_i| / a_max,i; the
+    manager brakes at its whole limits). The true scene is exact: its people are not aged (the assessment's time
+    is their stamp, the world's last update). From that:
+    - getMinimumSeparation(): the smallest distance between a robot link and a person (+inf without people);
+    - getSsmViolationTime(): the time (the command intervals ending at the command) the robot moved (commanded
+      joint speed at or above EpisodeMonitorOptions::stillVelocity) while some link was closer to some person
+      than S_p;
+    - getMaxSpeedNearHuman(): the largest speed of any point of any link (the bound |v| + |w| r of the link's
+      origin speed v, turn rate w and radius r) at commands where a person is closer to the robot than
+      EpisodeMonitorOptions::nearHumanDistance; 0 when none is.
+
     record() (the sink) may run in one thread while update() runs in another; update() and the getters must be
     called from one thread at a time. */
 class EpisodeMonitor
@@ -89,6 +113,13 @@ public:
     const std::vector<CollisionRecord> &getCollisionRecords() const;
     /** \brief Minimum clearance seen; +infinity when no obstacle was ever there; 0 after a contact. */
     double getMinimumClearance() const;
+    /** \brief Smallest distance between a robot link and a person of the true scene (m); +infinity when no person
+        was ever there. */
+    double getMinimumSeparation() const;
+    /** \brief Seconds during which the robot moved while a person was closer than S_p (see the class). */
+    double getSsmViolationTime() const;
+    /** \brief Largest robot point speed (m/s) while a person was within nearHumanDistance; 0 if never. */
+    double getMaxSpeedNearHuman() const;
     /** \brief Sum of the joint-space distances between consecutive commands. */
     double getJointLength() const;
     /** \brief Sum of the tool tip's Cartesian displacements between consecutive commands (m). */

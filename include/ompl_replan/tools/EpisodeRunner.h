@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -40,11 +41,16 @@ struct EpisodeConfig
     double perceptionDelay{0.0};
     /** Safety margin (m) around the perceived dynamic obstacles (SimulatedWorldOptions::perceptionPadding). */
     double perceptionPadding{0.0};
+    /** Where the perceived velocities come from (SimulatedWorldOptions::velocities). */
+    VelocitySource velocities{VelocitySource::GIVEN};
+    /** Perception position noise (m, standard deviation; SimulatedWorldOptions::positionNoise). */
+    double positionNoise{0.0};
     /** Seeds the simulated world (obstacles). OMPL's own generator is process-wide and is not touched: set it with
         ompl::RNG::setSeed() once per process, before any OMPL object exists. */
     std::uint64_t seed{0};
     /** Copied into the metrics. */
     std::size_t episode{0};
+    /** Its separation and separationReactionTime are replaced by those of \e settings. */
     EpisodeMonitorOptions monitor;
     /** Real-time clock only: wall seconds waited beyond settings.timeLimit before the episode is stopped. */
     double completionMargin{10.0};
@@ -58,6 +64,9 @@ struct EpisodeContext
     manager::ReplanManager &manager;
     SimulatedWorld &world;
     const EpisodeMonitor &monitor;
+    /** The manager's applied speed scaling now, where the runner can read it; empty: unknown (the manager has no
+        public reading of it yet), and replays write nan. */
+    std::function<double()> speedScaling;
 };
 
 /** \brief Hooks into runEpisode(), to print events or record a replay. onStart() and onFinish() run in the caller's

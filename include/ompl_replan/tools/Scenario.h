@@ -44,7 +44,12 @@ struct Scenario
     std::vector<DynamicObstacleSpec> dynamicObstacles;
     manager::ManagerSettings settings;
     double initialPlanningTime{5.0};
+    /** manager.perception_delay (s), perception_padding (m), velocities, position_noise (m): the simulated
+        perception (SimulatedWorldOptions). */
     double perceptionDelay{0.0};
+    double perceptionPadding{0.0};
+    VelocitySource velocities{VelocitySource::GIVEN};
+    double positionNoise{0.0};
     collision::SpaceInformationOptions spaceOptions;
     /** The plugin files of 'plugins' (relative ones resolved against the scenario file's folder), loaded by
         loadScenario() before the replanners were read. */
