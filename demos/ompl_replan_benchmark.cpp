@@ -123,6 +123,11 @@ const std::vector<std::pair<std::string, std::string>> COLUMNS = {
     {"stops", "INTEGER"},
     {"replanner_faults", "INTEGER"},
     {"missed_switches", "INTEGER"},
+    {"min_separation", "REAL"},
+    {"ssm_violation_time", "REAL"},
+    {"max_speed_near_human", "REAL"},
+    {"escapes", "INTEGER"},
+    {"separation_stops", "INTEGER"},
     {"wall_time", "REAL"},
     {"replan_wall_share", "REAL"},
     {"error", "VARCHAR(512)"},
@@ -176,6 +181,11 @@ Record toRecord(const std::string &scenario, const std::string &replanner, const
             {"stops", std::to_string(m.stops)},
             {"replanner_faults", std::to_string(m.replannerFaults)},
             {"missed_switches", std::to_string(m.missedSwitches)},
+            {"min_separation", number(m.minSeparation)},
+            {"ssm_violation_time", number(m.ssmViolationTime)},
+            {"max_speed_near_human", number(m.maxSpeedNearHuman)},
+            {"escapes", std::to_string(m.escapes)},
+            {"separation_stops", std::to_string(m.separationStops)},
             {"wall_time", number(wall)},
             {"replan_wall_share", number(wall > 0 ? replanTotal / wall : std::nan(""))},
             {"error", error}};
@@ -443,14 +453,23 @@ double p95(std::vector<double> v)
 void printSummary(const std::string &scenario, const std::vector<Record> &records)
 {
     std::vector<std::string> planners;
+    bool people = false;  // a person was in some episode: the separation columns
     for (const auto &r : records)
+    {
         if (std::find(planners.begin(), planners.end(), field(r, "replanner")) == planners.end())
             planners.push_back(field(r, "replanner"));
-    std::printf("\n%s\n%-32s %9s %8s %12s %12s %12s %12s %10s %9s\n", scenario.c_str(), "replanner", "episodes",
-                "success", "replan p50", "replan p95", "obstr. p95", "length p50", "rel. len", "exec p50");
+        people = people || std::isfinite(numberField(r, "min_separation"));
+    }
+    std::printf("\n%s\n%-32s %9s %8s %10s %8s %12s %12s %12s %12s %10s %9s", scenario.c_str(), "replanner", "episodes",
+                "success", "coll. mov.", "escapes", "replan p50", "replan p95", "obstr. p95", "length p50", "rel. len",
+                "exec p50");
+    if (people)
+        std::printf(" %10s %10s %12s", "min sep.", "SSM max", "v near pers.");
+    std::printf("\n");
     for (const auto &planner : planners)
     {
         std::vector<double> successes, replanMean, replanP95, obstructedP95, length, relative, exec;
+        double collisions = 0.0, escapes = 0.0, separation = INFINITY, violation = 0.0, nearSpeed = 0.0;
         for (const auto &r : records)
             if (field(r, "replanner") == planner)
             {
@@ -462,14 +481,23 @@ void printSummary(const std::string &scenario, const std::vector<Record> &record
                 length.push_back(numberField(r, "traversed_length"));
                 relative.push_back(numberField(r, "relative_length"));
                 exec.push_back(numberField(r, "execution_time"));
+                // Sums and worst episodes (fmax/fmin skip the NaN of an errored episode).
+                collisions += std::isnan(numberField(r, "collisions")) ? 0.0 : numberField(r, "collisions");
+                escapes += std::isnan(numberField(r, "escapes")) ? 0.0 : numberField(r, "escapes");
+                separation = std::fmin(separation, numberField(r, "min_separation"));
+                violation = std::fmax(violation, numberField(r, "ssm_violation_time"));
+                nearSpeed = std::fmax(nearSpeed, numberField(r, "max_speed_near_human"));
             }
         double rate = 0.0;
         for (double s : successes)
             rate += s;
         rate = successes.empty() ? 0.0 : 100.0 * rate / static_cast<double>(successes.size());
-        std::printf("%-32s %9zu %7.1f%% %9.2f ms %9.2f ms %9.2f ms %12.3f %10.3f %7.2f s\n", planner.c_str(),
-                    successes.size(), rate, 1e3 * median(replanMean), 1e3 * p95(replanP95),
+        std::printf("%-32s %9zu %7.1f%% %10.0f %8.0f %9.2f ms %9.2f ms %9.2f ms %12.3f %10.3f %7.2f s", planner.c_str(),
+                    successes.size(), rate, collisions, escapes, 1e3 * median(replanMean), 1e3 * p95(replanP95),
                     1e3 * median(obstructedP95), median(length), median(relative), median(exec));
+        if (people)
+            std::printf(" %8.3f m %8.2f s %8.2f m/s", separation, violation, nearSpeed);
+        std::printf("\n");
     }
 }
 

@@ -46,11 +46,14 @@ void EpisodeRecorder::onWorldUpdate(double t)
     Frame frame;
     frame.time = command.time;
     frame.q = command.position;
+    frame.speed = command.velocity.size() == command.position.size() ? command.velocity.norm() : 0.0;
+    if (context_->speedScaling)
+        frame.speedScaling = context_->speedScaling();
     for (const bool perceived : {false, true})
     {
         const auto &scene = perceived ? context_->world.getPerceivedScene() : context_->world.getTrueScene();
         for (const auto &o : scene->snapshot()->getObstacles())
-            frame.obstacles.push_back({o.id, perceived, o.pose});
+            frame.obstacles.push_back({o.id, perceived, o.pose, o.linearVelocity, o.angularVelocity, o.stamp, o.human});
     }
     frames_.push_back(std::move(frame));
 }
@@ -83,7 +86,8 @@ void EpisodeRecorder::write(std::ostream &out) const
             out << ',' << v[j];
     };
     out.precision(9);
-    out << "# ompl_replan episode replay: q,t,q...; obstacle,t,scene,id,x,y,z,qw,qx,qy,qz; path,t,k,q...; "
+    out << "# ompl_replan episode replay: q,t,q...; speed,t,joint_speed,scaling; "
+           "obstacle,t,scene,id,x,y,z,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,stamp,human; path,t,k,q...; "
            "event,t,type,value; spawn,t,id,x,y,z; collision,t,obstacle,speed,stopped,link;link...; "
            "metrics,name,value\n";
     for (const auto &f : frames_)
@@ -91,13 +95,16 @@ void EpisodeRecorder::write(std::ostream &out) const
         out << "q," << f.time;
         vector(f.q);
         out << '\n';
+        out << "speed," << f.time << ',' << f.speed << ',' << f.speedScaling << '\n';  // NaN prints "nan"
         for (const auto &o : f.obstacles)
         {
             const Eigen::Quaterniond r(o.pose.linear());
             const Eigen::Vector3d p = o.pose.translation();
-            out << "obstacle," << f.time << ',' << (o.perceived ? "perceived" : "true") << ',' << o.id << ','
-                << p.x() << ',' << p.y() << ',' << p.z() << ',' << r.w() << ',' << r.x() << ',' << r.y() << ','
-                << r.z() << '\n';
+            const Eigen::Vector3d &v = o.linearVelocity, &w = o.angularVelocity;
+            out << "obstacle," << f.time << ',' << (o.perceived ? "perceived" : "true") << ',' << o.id << ',' << p.x()
+                << ',' << p.y() << ',' << p.z() << ',' << r.w() << ',' << r.x() << ',' << r.y() << ',' << r.z() << ','
+                << v.x() << ',' << v.y() << ',' << v.z() << ',' << w.x() << ',' << w.y() << ',' << w.z() << ','
+                << o.stamp << ',' << (o.human ? 1 : 0) << '\n';
         }
     }
     for (const auto &path : paths_)
@@ -139,6 +146,11 @@ void EpisodeRecorder::write(std::ostream &out) const
     row("replan_time_max", m.replanTimeMax);
     row("replan_time_max_cpu", m.replanTimeMaxCpu);
     row("minimum_clearance", m.minimumClearance);
+    row("min_separation", m.minSeparation);
+    row("ssm_violation_time", m.ssmViolationTime);
+    row("max_speed_near_human", m.maxSpeedNearHuman);
+    row("escapes", m.escapes);
+    row("separation_stops", m.separationStops);
     row("path_switches", m.pathSwitches);
     row("stops", m.stops);
 }

@@ -13,7 +13,12 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 "$tool" "$scenario" --replanners FromScratch --episodes 4 --jobs 1 --out "$work/a" --quiet >/dev/null
 for f in results.json results.csv point3d_simple.log; do [ -s "$work/a/$f" ] || fail "missing $f"; done
 [ "$(tail -n +2 "$work/a/results.csv" | wc -l)" = 4 ] || fail "results.csv should have 4 rows"
-grep -q '"obstruction_to_path_time_max"' "$work/a/results.json" || fail "results.json lacks a column"
+for column in obstruction_to_path_time_max min_separation ssm_violation_time max_speed_near_human escapes; do
+    grep -q "\"$column\"" "$work/a/results.json" || fail "results.json lacks $column"
+    head -1 "$work/a/results.csv" | grep -q "$column" || fail "results.csv lacks $column"
+done
+# No person in point3d_simple: no separation (JSON null, CSV inf), no violation.
+grep -q '"min_separation": null' "$work/a/results.json" || fail "min_separation without people should be null"
 
 # OMPL's tool builds its database from our log; the runs table holds our metrics.
 ompl_benchmark_statistics "$work/a/point3d_simple.log" -d "$work/a.db" >/dev/null
@@ -28,7 +33,7 @@ sqlite3 "$work/a.db" "SELECT replan_calls, execution_time, traversed_length FROM
     fail "metric columns missing from the runs table"
 
 # Same episodes with --jobs 2, and as two shards merged (wall-clock columns left out of the comparison).
-strip() { cut -d, -f1-16,26-32 "$1"; }  # replanning times are wall-clock: left out
+strip() { cut -d, -f1-16,26-37 "$1"; }  # replanning times and wall time are wall-clock: left out
 "$tool" "$scenario" --replanners FromScratch --episodes 4 --jobs 2 --out "$work/b" --quiet >/dev/null
 diff <(strip "$work/a/results.csv") <(strip "$work/b/results.csv") || fail "--jobs 2 differs from --jobs 1"
 "$tool" "$scenario" --replanners FromScratch --episodes 4 --shard 1/2 --out "$work/s1" --quiet >/dev/null

@@ -8,17 +8,23 @@
 #include <Eigen/Geometry>
 
 #include <iosfwd>
+#include <limits>
 #include <string>
 #include <vector>
 
 namespace ompl_replan::tools
 {
-/** \brief Records a replay of an episode run by runEpisode(): the commanded configuration and the obstacle poses
-    (true and perceived scenes) at a fixed rate, the path at the start and at every switch, the events and the
-    spawns. write() saves it as CSV rows tagged by their first field:
+/** \brief Records a replay of an episode run by runEpisode(): the commanded configuration, its speed and the speed
+    scaling, and the obstacle poses and velocities (true and perceived scenes) at a fixed rate, the path at the
+    start and at every switch, the events and the spawns. write() saves it as CSV rows tagged by their first field
+    (docs/benchmarks.md, "Replays"):
 
     - `q,t,q1,...,qn`: the latest command at t;
-    - `obstacle,t,scene,id,x,y,z,qw,qx,qy,qz`: a pose (scene is `true` or `perceived`);
+    - `speed,t,joint_speed,scaling`: the joint-space norm of its velocity, and the manager's applied speed scaling
+      (EpisodeContext::speedScaling; nan where it is not known);
+    - `obstacle,t,scene,id,x,y,z,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,stamp,human`: a pose (scene is `true` or
+      `perceived`), the linear and angular velocity the scene gives it, the time of the pose and the person flag
+      (0 or 1);
     - `path,t,k,q1,...,qn`: waypoint k of the path taken at t (at the start and after each switch);
     - `event,t,type,value`, `spawn,t,id,x,y,z`;
     - `metrics,name,value` rows at the end. */
@@ -30,12 +36,20 @@ public:
         std::string id;
         bool perceived{false};
         Eigen::Isometry3d pose{Eigen::Isometry3d::Identity()};
+        Eigen::Vector3d linearVelocity{Eigen::Vector3d::Zero()};
+        Eigen::Vector3d angularVelocity{Eigen::Vector3d::Zero()};
+        double stamp{0.0};
+        bool human{false};
     };
     struct Frame
     {
         /** Time of the command. */
         double time{0.0};
         Eigen::VectorXd q;
+        /** Joint-space norm of the commanded velocity. */
+        double speed{0.0};
+        /** The applied speed scaling (NaN: unknown). */
+        double speedScaling{std::numeric_limits<double>::quiet_NaN()};
         std::vector<ObstaclePose> obstacles;
     };
     struct PathRecord
