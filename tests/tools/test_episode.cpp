@@ -186,6 +186,20 @@ TEST(Episode, TheReplayListsTheCollisionOnsets)
     ASSERT_EQ(records.size(), m.collisions + m.collisionsStopped);
     std::ostringstream out;
     recorder.write(out);
+    // The replay carries the obstacle's velocity in both scenes (given by the law: -3 m/s along x once it moves)
+    // and the commanded speed.
+    std::size_t moving = 0;
+    for (const auto &f : recorder.getFrames())
+        for (const auto &o : f.obstacles)
+            if (o.id == "ram" && f.time > 0.55 && f.time < 1.5)
+            {
+                EXPECT_NEAR((o.linearVelocity - Eigen::Vector3d(-3.0, 0, 0)).norm(), 0.0, 1e-9) << f.time;
+                EXPECT_NEAR(o.stamp, f.time, 0.03);
+                ++moving;
+            }
+    EXPECT_GT(moving, 20u);
+    EXPECT_NE(out.str().find(",-3,0,0,0,0,0,"), std::string::npos);
+    EXPECT_NE(out.str().find("\nspeed,"), std::string::npos);
     for (const auto &r : records)
     {
         EXPECT_EQ(r.obstacle, "ram");

@@ -1,0 +1,193 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Author: the ompl_replan developers
+// Scenario files: every file shipped in scenarios/ loads; the perception keys (velocities, position_noise,
+// perception_padding) and the obstacle keys human and pauses parse, and bad values are errors naming the file,
+// the line and the key.
+#include "TestUtils.h"
+
+#include <ompl_replan/Exception.h>
+#include <ompl_replan/tools/Scenario.h>
+
+#include <gtest/gtest.h>
+
+#include <dirent.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+#include <vector>
+
+using namespace ompl_replan;
+
+namespace
+{
+std::vector<std::string> shippedScenarios()
+{
+    const std::string dir = std::string(OMPL_REPLAN_SOURCE_DIR) + "/scenarios";
+    std::vector<std::string> files;
+    if (DIR *d = opendir(dir.c_str()))
+    {
+        while (const dirent *e = readdir(d))
+        {
+            const std::string name = e->d_name;
+            if (name.size() > 5 && name.substr(name.size() - 5) == ".yaml")
+                files.push_back(dir + "/" + name);
+        }
+        closedir(d);
+    }
+    std::sort(files.begin(), files.end());
+    return files;
+}
+
+/** A point-robot scenario with \e manager as its manager map and \e obstacle as its one dynamic obstacle. */
+std::string writeScenario(const std::string &name, const std::string &manager, const std::string &obstacle)
+{
+    const std::string file = testing::TempDir() + "/" + name + ".yaml";
+    std::ofstream out(file);
+    out << "name: " << name << "\n"
+        << "robot: {point: {dimension: 3, radius: 0.05, lower: [0, 0, 0], upper: [2, 2, 2]}}\n"
+        << "start: [0.1, 0.1, 0.1]\n"
+        << "goal: [1.9, 1.9, 1.9]\n"
+        << "dynamic_obstacles:\n"
+        << "  - " << obstacle << "\n"
+        << "manager: " << manager << "\n"
+        << "replanners: [FromScratch]\n";
+    return file;
+}
+
+const std::string PERSON =
+    "{id: p, motion: waypoints, shape: capsule, radius: 0.2, length: 1.0, human: true, "
+    "speed: 1.0, points: [[1, 0.5, 1], [1, 1.5, 1]], pauses: [0.5, 2.0]}";
+
+/** The message of the exception loading \e file throws, or "" when it loads. */
+std::string loadError(const std::string &file)
+{
+    try
+    {
+        tools::loadScenario(file, test::robotsDir());
+    }
+    catch (const Exception &e)
+    {
+        return e.what();
+    }
+    return "";
+}
+}  // namespace
+
+TEST(Scenarios, EveryShippedScenarioLoads)
+{
+    const auto files = shippedScenarios();
+    ASSERT_GE(files.size(), 10u);
+    for (const auto &name : {"point3d_crossing.yaml", "panda_person_visit.yaml", "arm_person_walkthrough.yaml"})
+        EXPECT_TRUE(std::any_of(files.begin(), files.end(),
+                                [&](const std::string &f) {
+                                    return f.size() >= std::string(name).size() &&
+                                           f.substr(f.size() - std::string(name).size()) == name;
+                                }))
+            << name;
+    for (const auto &file : files)
+    {
+        if (file.find("panda") != std::string::npos || file.find("ur5e") != std::string::npos ||
+            file.find("iiwa") != std::string::npos)
+        {
+            if (!test::haveRealRobots())
+                continue;
+        }
+        const std::string error = loadError(file);
+        EXPECT_EQ(error, "") << file;
+    }
+}
+
+TEST(Scenarios, PeopleAreMarkedInTheShippedPersonScenes)
+{
+    const std::string dir = std::string(OMPL_REPLAN_SOURCE_DIR) + "/scenarios/";
+    const auto walk = tools::loadScenario(dir + "arm_person_walkthrough.yaml", test::robotsDir());
+    ASSERT_FALSE(walk.dynamicObstacles.empty());
+    for (const auto &o : walk.dynamicObstacles)
+        EXPECT_TRUE(o.human) << o.id;
+    const auto crossing = tools::loadScenario(dir + "point3d_crossing.yaml", test::robotsDir());
+    for (const auto &o : crossing.dynamicObstacles)
+    {
+        EXPECT_FALSE(o.human) << o.id;
+        EXPECT_GE(o.speed, 0.5) << o.id;
+        EXPECT_LE(o.speed, 0.8) << o.id;
+    }
+    if (!test::haveRealRobots())
+        GTEST_SKIP() << "no Panda model";
+    const auto visit = tools::loadScenario(dir + "panda_person_visit.yaml", test::robotsDir());
+    ASSERT_FALSE(visit.dynamicObstacles.empty());
+    for (const auto &o : visit.dynamicObstacles)
+    {
+        EXPECT_TRUE(o.human) << o.id;
+        ASSERT_EQ(o.pauses.size(), o.points.size());
+        EXPECT_GT(*std::max_element(o.pauses.begin(), o.pauses.end()), 2.0);  // it stands for a while
+    }
+}
+
+TEST(Scenarios, PerceptionAndPersonKeysParse)
+{
+    const auto s =
+        tools::loadScenario(writeScenario("keys",
+                                          "{velocities: estimated, position_noise: 0.01, perception_delay: 0.05, "
+                                          "perception_padding: 0.02}",
+                                          PERSON));
+    EXPECT_EQ(s.velocities, tools::VelocitySource::ESTIMATED);
+    EXPECT_DOUBLE_EQ(s.positionNoise, 0.01);
+    EXPECT_DOUBLE_EQ(s.perceptionPadding, 0.02);
+    ASSERT_EQ(s.dynamicObstacles.size(), 1u);
+    EXPECT_TRUE(s.dynamicObstacles[0].human);
+    EXPECT_EQ(s.dynamicObstacles[0].pauses, (std::vector<double>{0.5, 2.0}));
+    const auto config = s.episodeConfig(0, s.replanners.front());
+    EXPECT_EQ(config.velocities, tools::VelocitySource::ESTIMATED);
+    EXPECT_DOUBLE_EQ(config.positionNoise, 0.01);
+    EXPECT_DOUBLE_EQ(config.perceptionPadding, 0.02);
+    EXPECT_TRUE(config.dynamicObstacles[0].human);
+
+    // Defaults: given velocities, no noise, not a person; one pause for every waypoint.
+    const auto d = tools::loadScenario(
+        writeScenario("defaults", "{clock: simulated}",
+                      "{motion: waypoints, shape: sphere, radius: 0.1, speed: 1, points: [[1, 1, 1], [1, 1.5, 1]], "
+                      "pauses: 1.5}"));
+    EXPECT_EQ(d.velocities, tools::VelocitySource::GIVEN);
+    EXPECT_EQ(d.positionNoise, 0.0);
+    EXPECT_FALSE(d.dynamicObstacles[0].human);
+    EXPECT_EQ(d.dynamicObstacles[0].pauses, (std::vector<double>{1.5, 1.5}));
+    EXPECT_EQ(tools::loadScenario(writeScenario("none", "{velocities: none}", PERSON)).velocities,
+              tools::VelocitySource::NONE);
+}
+
+TEST(Scenarios, BadPerceptionAndPersonValuesNameTheKey)
+{
+    struct Case
+    {
+        std::string name, manager, obstacle, expected;
+    };
+    const std::vector<Case> cases = {
+        {"bad_source", "{velocities: sometimes}", PERSON, "'velocities' must be given, estimated or none"},
+        {"bad_noise", "{position_noise: -0.1}", PERSON, "'position_noise' must be >= 0"},
+        {"bad_noise_type", "{position_noise: [1]}", PERSON, "'position_noise' must be a number"},
+        {"bad_padding", "{perception_padding: -1}", PERSON, "'perception_padding' must be >= 0"},
+        {"bad_human", "{}",
+         "{motion: linear, shape: sphere, radius: 0.1, from: [1, 1, 1], to: [1, 1.5, 1], speed: 1, human: maybe}",
+         "'human' must be true or false"},
+        {"bad_pauses", "{}",
+         "{motion: waypoints, shape: sphere, radius: 0.1, speed: 1, points: [[1, 1, 1], [1, 1.5, 1]], pauses: [1]}",
+         "'pauses' must have 2 values"},
+        {"negative_pause", "{}",
+         "{motion: waypoints, shape: sphere, radius: 0.1, speed: 1, points: [[1, 1, 1], [1, 1.5, 1]], "
+         "pauses: [1, -1]}",
+         "pause"},
+        {"pauses_on_linear", "{}",
+         "{motion: linear, shape: sphere, radius: 0.1, from: [1, 1, 1], to: [1, 1.5, 1], speed: 1, pauses: [1]}",
+         "unknown key 'pauses'"},
+    };
+    for (const auto &c : cases)
+    {
+        const std::string file = writeScenario(c.name, c.manager, c.obstacle);
+        const std::string error = loadError(file);
+        EXPECT_NE(error.find(c.expected), std::string::npos) << c.name << ": " << error;
+        EXPECT_NE(error.find(file + ":"), std::string::npos) << c.name << ": " << error;  // FILE:LINE
+    }
+}
