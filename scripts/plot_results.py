@@ -122,16 +122,22 @@ def table(path):
         records = json.load(f)
     if not records:
         return ""
-    lines = [f"**{records[0]['scenario']}**", "",
-             "| replanner | episodes | success | collisions | obstructed replan p50 | obstructed replan p95 "
-             "| longest call (its CPU time) | all calls mean | obstruction to new path, max p50 | traversed / initial | "
-             "execution p50 | replanner share of wall time |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    # Results of versions without the separation columns read as "no person".
+    people = any(r.get("min_separation") is not None for r in records)
+    header = ("| replanner | episodes | success | collisions | collisions stopped | escapes | obstructed replan p50 "
+              "| obstructed replan p95 | longest call (its CPU time) | all calls mean | obstruction to new path, max p50 "
+              "| traversed / initial | execution p50 | replanner share of wall time |")
+    columns = 14
+    if people:
+        header += " min separation | SSM violation, worst episode (episodes) | max speed near a person |"
+        columns += 3
+    lines = [f"**{records[0]['scenario']}**", "", header, "|" + "---|" * columns]
     for name, group in by_replanner(records).items():
         obstructed = [r for r in group if r["obstructed_replan_calls"] > 0]
         success = 100.0 * sum(r["success"] for r in group) / len(group)
         cells = [
             name, str(len(group)), f"{success:.0f} %", str(sum(r["collisions"] for r in group)),
+            str(sum(r.get("collisions_stopped") or 0 for r in group)), str(sum(r.get("escapes") or 0 for r in group)),
             f"{1e3 * percentile([r['obstructed_replan_time_p50'] for r in obstructed], 0.5):.1f} ms",
             f"{1e3 * percentile([r['obstructed_replan_time_p95'] for r in obstructed], 0.95):.1f} ms",
             longest_call(group),
@@ -141,12 +147,21 @@ def table(path):
             f"{percentile([r['execution_time'] for r in group if r['success']], 0.5):.2f} s",
             f"{100.0 * percentile([r['replan_wall_share'] for r in group], 0.5):.0f} %",
         ]
+        if people:
+            separations = finite(r.get("min_separation") for r in group)
+            violations = finite(r.get("ssm_violation_time") for r in group)
+            speeds = finite(r.get("max_speed_near_human") for r in group)
+            cells += [
+                f"{min(separations):.3f} m" if separations else "no person",
+                f"{max(violations, default=0.0):.2f} s ({sum(v > 0 for v in violations)})",
+                f"{max(speeds, default=0.0):.2f} m/s",
+            ]
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
 
 def plot_replay(path, out):
-    executed, paths, obstacles = [], [], {}
+    executed, paths, obstacles, people = [], [], {}, set()
     with open(path) as f:
         for line in f:
             if line.startswith("#"):
@@ -161,7 +176,11 @@ def plot_replay(path, out):
                     paths.append((t, []))
                 paths[-1][1].append([float(c) for c in cells[3:]])
             elif kind == "obstacle" and cells[2] == "true":
+                # x, y, z at 4..6; replays since the velocities were added go on with the quaternion, the linear and
+                # angular velocity, the stamp and the person flag (cells[18]).
                 obstacles.setdefault(cells[3], []).append([float(c) for c in cells[4:7]])
+                if len(cells) > 18 and cells[18] == "1":
+                    people.add(cells[3])
     if not executed or len(executed[0]) not in (2, 3):
         print(f"{path}: not a 2-D or 3-D point-robot replay", file=sys.stderr)
         return []
@@ -180,8 +199,9 @@ def plot_replay(path, out):
         cols = list(zip(*track))
         if not three:
             cols = cols[:2]
-        ax.plot(*cols, color="0.4", linewidth=0.8)
-        ax.scatter(*[[c[-1]] for c in cols], color="0.3", s=60, marker="s")
+        colour = ("tab:orange", "tab:orange") if name in people else ("0.4", "0.3")
+        ax.plot(*cols, color=colour[0], linewidth=0.8)
+        ax.scatter(*[[c[-1]] for c in cols], color=colour[1], s=60, marker="s")
     ax.scatter(*[[c] for c in executed[0]], color="tab:green", s=40, label="start")
     ax.scatter(*[[c] for c in executed[-1]], color="black", s=40, marker="*", label="end")
     ax.set_xlabel("x")
@@ -189,7 +209,7 @@ def plot_replay(path, out):
     if three:
         ax.set_zlabel("z")
     ax.legend(loc="upper left", fontsize=8)
-    ax.set_title(os.path.basename(path) + " (grey: obstacle tracks, squares: final positions)", fontsize=9)
+    ax.set_title(os.path.basename(path) + " (grey: obstacle tracks, orange: people, squares: final positions)", fontsize=9)
     fig.tight_layout()
     name = os.path.splitext(os.path.basename(path))[0]
     target = os.path.join(out, f"replay_{name}.png")

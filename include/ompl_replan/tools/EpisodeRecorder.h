@@ -17,7 +17,7 @@ namespace ompl_replan::tools
 /** \brief Records a replay of an episode run by runEpisode(): the commanded configuration, its speed and the speed
     scaling, and the obstacle poses and velocities (true and perceived scenes) at a fixed rate, the path at the
     start and at every switch, the events and the spawns. write() saves it as CSV rows tagged by their first field
-    (docs/benchmarks.md, "Replays"):
+    (scripts/plot_results.py reads them):
 
     - `q,t,q1,...,qn`: the latest command at t;
     - `speed,t,joint_speed,scaling`: the joint-space norm of its velocity, and the manager's applied speed scaling
