@@ -125,8 +125,8 @@ def table(path):
     # Results of versions without the separation columns read as "no person".
     people = any(r.get("min_separation") is not None for r in records)
     header = ("| replanner | episodes | success | collisions | collisions stopped | escapes | obstructed replan p50 "
-              "| obstructed replan p95 | longest call (its CPU time) | all calls mean | obstruction to new path, max p50 "
-              "| traversed / initial | execution p50 | replanner share of wall time |")
+              "| obstructed replan p95 | longest call (its CPU time) | all calls mean "
+              "| obstruction to new path, max p50 | traversed / initial | execution p50 | replanner share of wall time |")
     columns = 14
     if people:
         header += " min separation | SSM violation, worst episode (episodes) | max speed near a person |"
@@ -209,7 +209,8 @@ def plot_replay(path, out):
     if three:
         ax.set_zlabel("z")
     ax.legend(loc="upper left", fontsize=8)
-    ax.set_title(os.path.basename(path) + " (grey: obstacle tracks, orange: people, squares: final positions)", fontsize=9)
+    ax.set_title(os.path.basename(path) + " (grey: obstacle tracks, orange: people, squares: final positions)",
+                 fontsize=9)
     fig.tight_layout()
     name = os.path.splitext(os.path.basename(path))[0]
     target = os.path.join(out, f"replay_{name}.png")
