@@ -90,11 +90,8 @@ struct ManagerSettings
     /** The slab of time each predicted snapshot of the in-time check covers (s): a moving obstacle is grown by
         what it sweeps in a slab, so shorter slabs are tighter and cost more snapshots. */
     double predictionSlab{0.05};
-    /** Ask the replanner for an escape (a path to a nearby configuration clear of a moving obstacle's predicted
-        sweep) when an obstacle is predicted to reach the robot where it stands or brakes. */
-    bool escape{true};
-    /** Speed and separation monitoring for obstacles marked human (docs/safety.md); the reaction time T_r, when
-        negative, is separationReactionTime(). */
+    /** Speed and separation monitoring for obstacles marked human (docs/safety.md): protective stops; the reaction
+        time T_r, when negative, is separationReactionTime(). */
     safety::SeparationParameters separation;
 
     /** \brief How far ahead of the robot (s of the time law) a trajectory made now is spliced in: three execution
