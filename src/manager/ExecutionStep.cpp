@@ -8,8 +8,15 @@
 namespace ompl_replan::manager::detail
 {
 ExecutionStep::ExecutionStep(const ManagerSettings &settings, Eigen::VectorXd goal, PlanExchange &plans,
-                             RobotStateChannel &robotState, Reporter &reporter, RunControl &run)
-  : settings_(settings), goal_(std::move(goal)), plans_(plans), robotState_(robotState), reporter_(reporter), run_(run)
+                             RobotStateChannel &robotState, const SafetyLimit &safety, Reporter &reporter,
+                             RunControl &run)
+  : settings_(settings)
+  , goal_(std::move(goal))
+  , plans_(plans)
+  , robotState_(robotState)
+  , safety_(safety)
+  , reporter_(reporter)
+  , run_(run)
 {
     const Eigen::Index n = goal_.size();
     q_ = Eigen::VectorXd::Zero(n);
@@ -22,7 +29,7 @@ void ExecutionStep::begin(PlanPtr plan)
     plan_ = std::move(plan);
     // The robot is at rest at the start: the applied scaling may start at the requested one without a jump in
     // the commanded velocity (a request made before start() then applies from the first cycle).
-    scaling_ = requestedScaling_.load();
+    scaling_ = targetScaling();
     robotState_.setPlan(plan_->version, scaling_);
 }
 
@@ -43,13 +50,17 @@ void ExecutionStep::step(double time, double dt)
     const auto cycleStart = Clock::now();
     now_.store(time, std::memory_order_relaxed);
 
-    // Speed scaling follows the request smoothly, within what the trajectory's reserve allows.
+    // Speed scaling follows the request smoothly, within what the trajectory's reserve allows; a brake runs at
+    // scaling 1 (it was built from the scaled motion, Plan::brakeScaling).
     const double maxRate = std::min(settings_.speedScalingRate, plan_->trajectory->maxScalingRate());
-    const double target = requestedScaling_.load(std::memory_order_relaxed);
+    const double target = targetScaling();
     // At the end of its trajectory (a brake that has stopped) the robot is at rest whatever the scaling: it takes the
-    // requested one at once, so that it resumes at that speed.
+    // target at once, so that it resumes at the speed it is allowed.
     const bool atRest = tau_ - plan_->switchTime >= plan_->trajectory->duration();
-    const double change = atRest ? target - scaling_ : std::clamp(target - scaling_, -maxRate * dt, maxRate * dt);
+    const bool braking = plan_->kind == Plan::Kind::BRAKE && !atRest;
+    const double change = atRest    ? target - scaling_
+                          : braking ? 0.0
+                                    : std::clamp(target - scaling_, -maxRate * dt, maxRate * dt);
     scaling_ += change;
     const double scalingRate = atRest ? 0.0 : change / dt;
     tau_ += scaling_ * dt;
@@ -67,6 +78,15 @@ void ExecutionStep::step(double time, double dt)
     const double cycle = std::chrono::duration<double>(Clock::now() - cycleStart).count();
     if (settings_.clock == ClockMode::REAL_TIME && cycle > 1.0 / settings_.executionRate)
         reporter_.emitFromExecution({EventType::CYCLE_OVERRUN, time, cycle});
+}
+
+double ExecutionStep::targetScaling() const
+{
+    // A brake about to be switched to was built from the scaling it found: hold that one until the switch.
+    const PlanPtr pending = plans_.pending();
+    if (pending && pending->kind == Plan::Kind::BRAKE && plan_ && pending->follows(*plan_) && pending->open())
+        return pending->brakeScaling;
+    return std::min(requestedScaling_.load(std::memory_order_relaxed), safety_.scaling.load(std::memory_order_relaxed));
 }
 
 void ExecutionStep::claimPending(double time, double dt)
@@ -87,6 +107,8 @@ void ExecutionStep::claimPending(double time, double dt)
     const bool wasBraking = plan_->kind == Plan::Kind::BRAKE;
     plan_ = pending;  // the exchange still holds the old one: not freed here
     plans_.switchTo(plan_);
+    if (plan_->kind == Plan::Kind::BRAKE)
+        scaling_ = 1.0;
     hint_ = {};
     reportedStopped_ = false;
     if (newPath)

@@ -22,7 +22,7 @@ class ExecutionStep
 {
 public:
     ExecutionStep(const ManagerSettings &settings, Eigen::VectorXd goal, PlanExchange &plans,
-                  RobotStateChannel &robotState, Reporter &reporter, RunControl &run);
+                  RobotStateChannel &robotState, const SafetyLimit &safety, Reporter &reporter, RunControl &run);
 
     /** Before the first step: the plan to follow from τ = 0 (also the exchange's active plan). */
     void begin(PlanPtr plan);
@@ -41,6 +41,8 @@ public:
     }
 
 private:
+    /** The scaling the applied one moves toward this cycle. */
+    double targetScaling() const;
     /** Switches to a pending plan whose instant has come, or reports it missed. */
     void claimPending(double time, double dt);
     /** Reports the stop of a brake, the goal, or the time limit (the last two end the run); false when it ended. */
@@ -50,6 +52,7 @@ private:
     const Eigen::VectorXd goal_;
     PlanExchange &plans_;
     RobotStateChannel &robotState_;
+    const SafetyLimit &safety_;
     Reporter &reporter_;
     RunControl &run_;
     CommandSink sink_;

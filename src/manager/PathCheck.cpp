@@ -9,8 +9,8 @@
 namespace ompl_replan::manager::detail
 {
 PathCheck::PathCheck(const ManagerSettings &settings, const Validation &validation, PlanExchange &plans,
-                     Reporter &reporter)
-  : settings_(settings), validation_(validation), plans_(plans), reporter_(reporter)
+                     Reporter &reporter, SafetyLimit &safety)
+  : settings_(settings), validation_(validation), plans_(plans), reporter_(reporter), safety_(safety)
 {
 }
 
@@ -139,13 +139,13 @@ bool PathCheck::mustBrake(const Plan &plan, const CheckResult &check, double tau
 {
     const double limit = check.blockedAbscissa - settings_.stopMargin;
     const double latestLocal = tauSwitch + scaling / settings_.checkRate - plan.switchTime;
-    if (plan.trajectory->stoppingAbscissa(latestLocal) >= limit)
+    if (plan.trajectory->stoppingAbscissa(latestLocal, scaling) >= limit)
         return true;
     // Abscissae alone can mislead: a transition onto a new path (from a robot moving elsewhere) runs off the path,
     // where the abscissa it is given is only interpolated; and a moving obstacle may come to where the robot stops.
     // So the states that braking later would command are checked too, each at the time the robot is there.
-    return validation_.firstCollision(*plan.trajectory->stoppingTrajectory(latestLocal), 0.0, *check.predicted,
-                                      check.timing.startingAt(plan.switchTime + latestLocal)) < INF;
+    return validation_.firstCollision(*plan.trajectory->stoppingTrajectory(latestLocal, scaling), 0.0, *check.predicted,
+                                      check.timing.unscaled().startingAt(plan.switchTime + latestLocal)) < INF;
 }
 
 bool PathCheck::monitorSeparation(const PlanPtr &plan, const CheckResult &check, const ExecutionState &state)
@@ -173,10 +173,8 @@ bool PathCheck::monitorSeparation(const PlanPtr &plan, const CheckResult &check,
     }
     const safety::SeparationAssessment assessment = monitor_->assess(
         state.q, unitVelocity, state.scaling, unitStoppingTime, *check.snapshot, state.time, heldForPeople_);
-    // Protective stops only, for now: a brake is followed at the applied speed scaling, so under a scaling s < 1 it
-    // decelerates with s^2 times the limits and stops later than S_p assumes. So the robot keeps its speed, stops
-    // when the next check would be too late, and resumes only when full speed keeps S_p.
-    heldForPeople_ = assessment.peoplePresent && assessment.speedScaling < 1.0;
+    safety_.scaling.store(assessment.speedScaling, std::memory_order_relaxed);
+    heldForPeople_ = assessment.peoplePresent && assessment.speedScaling <= 0.0;
     const bool moving = state.qd.norm() > 1e-9 && plan->kind != Plan::Kind::BRAKE;
     lastSeparation_ = assessment.separation;
     return assessment.mustStop && moving;
@@ -214,7 +212,8 @@ void PathCheck::brake(double time, const PlanPtr &plan, const CheckResult &check
     brake->baseVersion = plan->version;
     brake->kind = Plan::Kind::BRAKE;
     brake->switchTime = tauSwitch;
-    brake->trajectory = plan->trajectory->stoppingTrajectory(tauSwitch - plan->switchTime);
+    brake->brakeScaling = check.timing.scaling;
+    brake->trajectory = plan->trajectory->stoppingTrajectory(tauSwitch - plan->switchTime, brake->brakeScaling);
     brake->path = plan->path;
     plans_.publish(brake);
     reporter_.emit({EventType::STOPPING, time, check.blockedAbscissa, check.revision, plan->pathVersion});

@@ -22,11 +22,13 @@ namespace ompl_replan::manager::detail
 class PathCheck
 {
 public:
-    PathCheck(const ManagerSettings &settings, const Validation &validation, PlanExchange &plans, Reporter &reporter);
+    PathCheck(const ManagerSettings &settings, const Validation &validation, PlanExchange &plans, Reporter &reporter,
+              SafetyLimit &safety);
 
     /** Speed and separation monitoring from now on, with the robot's link geometry from \e checker: each check
-        brakes to a protective stop when a person would be closer than the protective separation distance before
-        the next check could stop the robot, and a robot stopped for people resumes when full speed keeps it. */
+        limits the speed scaling so that every link keeps the protective separation distance from every person,
+        and brakes to a protective stop when one would be closer than that before the next check could stop the
+        robot; a robot stopped for people resumes when some speed keeps it. */
     void enableSeparationMonitoring(collision::FCLStateValidityCheckerConstPtr checker);
 
     /** One check of the active plan (or of the pending one, if the robot switches to it meanwhile) on the latest
@@ -67,6 +69,7 @@ private:
     const Validation &validation_;
     PlanExchange &plans_;
     Reporter &reporter_;
+    SafetyLimit &safety_;
     std::optional<safety::SeparationMonitor> monitor_;
     /** The joint velocity limits, and the time to brake from them. */
     Eigen::VectorXd fullSpeed_;

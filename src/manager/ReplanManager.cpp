@@ -132,6 +132,7 @@ public:
     detail::Reporter reporter_;
     detail::PlanExchange plans_;
     detail::RobotStateChannel robotState_;
+    detail::SafetyLimit safetyLimit_;
     std::unique_ptr<detail::Validation> validation_;
     std::unique_ptr<detail::ExecutionStep> execution_;
     std::unique_ptr<detail::PathCheck> pathCheck_;
@@ -174,8 +175,9 @@ ReplanManager::Impl::Impl(ManagerSetup setup)
         robot_, space_, makeTimeLaw(setup.timeLaw, robot, settings_, settings_.blendTolerance),
         makeTimeLaw(setup.timeLaw, robot, settings_, 0.0), settings_, goal_);
     robotState_.reset(start_);
-    execution_ = std::make_unique<detail::ExecutionStep>(settings_, goal_, plans_, robotState_, reporter_, run_);
-    pathCheck_ = std::make_unique<detail::PathCheck>(settings_, *validation_, plans_, reporter_);
+    execution_ =
+        std::make_unique<detail::ExecutionStep>(settings_, goal_, plans_, robotState_, safetyLimit_, reporter_, run_);
+    pathCheck_ = std::make_unique<detail::PathCheck>(settings_, *validation_, plans_, reporter_, safetyLimit_);
     pathCheck_->enableSeparationMonitoring(space_.checker);
     replanStep_ = std::make_unique<detail::ReplanStep>(settings_, *validation_, *replanner_, plans_, robotState_,
                                                        reporter_, run_);

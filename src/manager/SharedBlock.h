@@ -46,6 +46,10 @@ struct Plan
     std::shared_ptr<const trajectory::Path> path;
     /** Revision of the snapshot the trajectory was checked on when it was built. */
     std::uint64_t checkedRevision{0};
+    /** A brake: the speed scaling its trajectory was built from (Trajectory::stoppingTrajectory(t, scaling)). It is
+        followed at scaling 1, so that it decelerates with the whole limits; until it is switched to, the execution
+        step holds the scaling at this value, so that the switch is continuous. */
+    double brakeScaling{1.0};
 
     /** What became of a published plan: the execution step switches to it or finds it too late, or the scene
         check withdraws it (blocked on a newer snapshot than it was timed on). One compare-exchange decides, so a
@@ -83,10 +87,17 @@ struct ExecutionState
     double time{0.0};
     double tau{0.0};
     double scaling{1.0};
-    /** The scaling the applied one moves toward (the user's request). */
+    /** The scaling the applied one moves toward (the user's request within the safety limit). */
     double targetScaling{1.0};
     std::uint64_t planVersion{0};
     Eigen::VectorXd q, qd, qdd;
+};
+
+/** The speed scaling that speed and separation monitoring allows: written by the path check, read by the execution
+    step, which moves the applied scaling toward the smaller of it and the user's request. */
+struct SafetyLimit
+{
+    std::atomic<double> scaling{1.0};
 };
 
 /** When the robot will be at the instants of a trajectory that starts at time-law instant \e start: the robot is at
@@ -105,6 +116,13 @@ struct Timing
     static Timing of(const ExecutionState &state, double start)
     {
         return {state.time, state.tau, state.scaling, state.targetScaling, start};
+    }
+    /** The same robot on a brake, which is followed at scaling 1 (Plan::brakeScaling). */
+    Timing unscaled() const
+    {
+        Timing timing = *this;
+        timing.scaling = timing.targetScaling = 1.0;
+        return timing;
     }
     /** The same robot, for a trajectory that starts at instant \e begin. */
     Timing startingAt(double begin) const

@@ -287,7 +287,8 @@ PathFollowingTrajectoryPtr PathFollowingParameterization::computePathFollowing(c
     const double fallbackT = 4.0 * (v0.array().abs() / amax.array()).maxCoeff();
     const auto dim = static_cast<Eigen::Index>(n);
     Eigen::VectorXd q1(dim), dq1(dim), ddq1(dim), v1(dim);
-    auto tryCandidate = [&](double T, double mergeSpeed, double rate) {
+    auto tryCandidate = [&](double T, double mergeSpeed, double rate)
+    {
         const double sMerge = std::min(geometry.length(), rate * T);
         const std::size_t piece = geometry.pieceAt(sMerge);
         const double sdMerge = std::min(mergeSpeed, model->speedCap(sMerge, piece));
@@ -572,7 +573,7 @@ double PathFollowingTrajectory::pathAbscissa(double t) const
     return model_->geometry.toPathAbscissa(s);
 }
 
-double PathFollowingTrajectory::stoppingAbscissa(double t) const
+double PathFollowingTrajectory::stoppingAbscissa(double t, double scaling) const
 {
     if (!(t < duration_))
         return endPathAbscissa_;
@@ -583,6 +584,7 @@ double PathFollowingTrajectory::stoppingAbscissa(double t) const
         const auto n = static_cast<Eigen::Index>(dimension());
         Eigen::VectorXd q(n), qd(n), qdd(n);
         evaluateTransition(t, q, qd, qdd);
+        qd *= scaling;
         const double brakeTime = (qd.array().abs() / model_->limits.maxAcceleration.array()).maxCoeff();
         return std::max(pathAbscissa(t), path().project(q + 0.5 * brakeTime * qd).abscissa);
     }
@@ -590,10 +592,10 @@ double PathFollowingTrajectory::stoppingAbscissa(double t) const
     std::size_t piece;
     pathState(t, s, sd, sdd, piece, nullptr);
     double tStop = 0.0;
-    return model_->geometry.toPathAbscissa(model_->brake(s, sd, tStop, nullptr));
+    return model_->geometry.toPathAbscissa(model_->brake(s, scaling * sd, tStop, nullptr));
 }
 
-TrajectoryPtr PathFollowingTrajectory::stoppingTrajectory(double t) const
+TrajectoryPtr PathFollowingTrajectory::stoppingTrajectory(double t, double scaling) const
 {
     auto stop = std::make_shared<PathFollowingTrajectory>(model_);
     stop->braking_ = true;
@@ -614,6 +616,7 @@ TrajectoryPtr PathFollowingTrajectory::stoppingTrajectory(double t) const
         // along the velocity, all joints together, as hard as the most loaded joint allows (|qdd_j| <= amax_j).
         Eigen::VectorXd q(n), qd(n), qdd(n);
         evaluateTransition(t, q, qd, qdd);
+        qd *= scaling;
         const double brakeTime = (qd.array().abs() / model_->limits.maxAcceleration.array()).maxCoeff();
         const Eigen::VectorXd qStop = q + 0.5 * brakeTime * qd;
         stop->setTransition(q, qd, qStop, Eigen::VectorXd::Zero(n), brakeTime);
@@ -628,7 +631,7 @@ TrajectoryPtr PathFollowingTrajectory::stoppingTrajectory(double t) const
     double s, sd, sdd;
     std::size_t piece;
     pathState(t, s, sd, sdd, piece, nullptr);
-    stop->buildBraking(s, sd);
+    stop->buildBraking(s, scaling * sd);
     stop->transitionPathStart_ = model_->geometry.toPathAbscissa(s);
     stop->finish();
     return stop;

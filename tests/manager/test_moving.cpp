@@ -104,7 +104,6 @@ TEST(ManagerMovingWorld, StopsForAPersonWalkingUpAt1600mmPerSecondBeforeTheSepar
     // the robot may only move while the separation is at least S_p at its speed, braking at its limits.
     const manager::ManagerSettings &settings = setup.settings;
     safety::SeparationMonitor monitor(world.space.checker, settings.separation, settings.separationReactionTime());
-    const double brakeTime = VMAX / AMAX;  // a brake decelerates with the whole acceleration limit
     double closest = 1e9;
     for (const Sample &s : recorder.samples)
     {
@@ -115,8 +114,9 @@ TEST(ManagerMovingWorld, StopsForAPersonWalkingUpAt1600mmPerSecondBeforeTheSepar
         truth.human = true;
         truth.stamp = s.t;
         const auto snapshot = collision::SceneSnapshot::create({truth});
-        // Speed s.qd at scaling 1 and its braking time at these limits: v / a.
-        const double stopTime = brakeTime * speed(s) / VMAX;
+        // Velocity s.qd at scaling 1, and its braking time: a brake stops every joint together, as fast as the most
+        // loaded one can (max_i |qd_i| / a_max).
+        const double stopTime = s.qd.cwiseAbs().maxCoeff() / AMAX;
         const safety::SeparationAssessment a = monitor.assess(s.q, s.qd, 1.0, stopTime, *snapshot, s.t, false);
         closest = std::min(closest, a.separation);
         ASSERT_FALSE(a.violated) << "t = " << s.t << ": moving at " << speed(s) << " m/s " << a.separation

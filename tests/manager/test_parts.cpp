@@ -37,6 +37,7 @@ struct Parts
     manager::detail::Reporter reporter;
     manager::detail::RunControl run;
     manager::detail::RobotStateChannel robotState;
+    manager::detail::SafetyLimit safety;
 
     Parts()
     {
@@ -106,7 +107,7 @@ TEST(ManagerParts, PlanExchangeDecidesBetweenSwitchAndWithdrawal)
 TEST(ManagerParts, PathCheckFindsTheBlockedAbscissaOnAHandMadePlan)
 {
     Parts parts;
-    manager::detail::PathCheck check(parts.settings, *parts.validation, parts.plans, parts.reporter);
+    manager::detail::PathCheck check(parts.settings, *parts.validation, parts.plans, parts.reporter, parts.safety);
     const auto plan = parts.straightPlan();
     const manager::detail::ExecutionState atStart = parts.robotState.copy();
 
@@ -127,7 +128,7 @@ TEST(ManagerParts, PathCheckFindsTheBlockedAbscissaOnAHandMadePlan)
 TEST(ManagerParts, PathCheckBrakesOnlyWhenBrakingLaterWouldNotStopInTime)
 {
     Parts parts;
-    manager::detail::PathCheck check(parts.settings, *parts.validation, parts.plans, parts.reporter);
+    manager::detail::PathCheck check(parts.settings, *parts.validation, parts.plans, parts.reporter, parts.safety);
     const auto plan = parts.straightPlan();
     // Cruising at 1 m/s, the robot brakes (with the whole 2 m/s^2) in 0.25 m, plus what it travels until the next
     // check. Take it at t = 1.5 s of the plan's time law, 1.15 m along the path.
@@ -147,7 +148,7 @@ TEST(ManagerParts, PathCheckBrakesOnlyWhenBrakingLaterWouldNotStopInTime)
 TEST(ManagerParts, PathCheckFindsAMovingObstacleWhereTheRobotWillMeetIt)
 {
     Parts parts;
-    manager::detail::PathCheck check(parts.settings, *parts.validation, parts.plans, parts.reporter);
+    manager::detail::PathCheck check(parts.settings, *parts.validation, parts.plans, parts.reporter, parts.safety);
     const auto plan = parts.straightPlan();
     // At t = tau = 1 the robot cruises at 1 m/s (it accelerates at 2 x (1 - reserve) = 1.4 m/s^2, up to x = 0.857):
     // x = 1.143, at x = 2 at t = 1.857. A ball (radius 0.1) beside the path at x = 2 comes toward it at 0.8 m/s
@@ -169,11 +170,46 @@ TEST(ManagerParts, PathCheckFindsAMovingObstacleWhereTheRobotWillMeetIt)
     EXPECT_GT(moving->blockedAbscissa, state.q.x() - 0.5);
 }
 
+TEST(ManagerParts, PathCheckLimitsTheSpeedForAPersonAndStopsForOneTooClose)
+{
+    Parts parts;
+    manager::detail::PathCheck check(parts.settings, *parts.validation, parts.plans, parts.reporter, parts.safety);
+    check.enableSeparationMonitoring(parts.world.space.checker);
+    const auto plan = parts.straightPlan();
+    parts.plans.begin(plan);
+    // Cruising at 1 m/s at t = tau = 1.5 (x = 1.64). S_p at full speed (braking in 0.5 s): 1.6 (T_r + 0.5) + T_r +
+    // 0.25 + C + Z_d + Z_r = 1.27 m; at rest 1.6 T_r + 0.16 = 0.195 m (T_r = 0.022 s).
+    const double tau = 1.5;
+    const trajectory::JointState at15 = plan->trajectory->stateAt(tau);
+    parts.robotState.write(tau, tau, 1.0, 1.0, plan->version, at15.position, at15.velocity, at15.acceleration);
+    auto personAt = [&](double gap)
+    {
+        collision::Scene scene;
+        collision::Obstacle person{"person", robot::Shape::sphere(0.2),
+                                   at(at15.position.x() + RADIUS + 0.2 + gap, 2.0, 2.0)};
+        person.human = true;
+        person.stamp = tau;
+        scene.addObstacle(person);
+        check.step(tau, scene, parts.robotState);
+        return parts.safety.scaling.load();
+    };
+    EXPECT_EQ(personAt(3.0), 1.0) << "far away: full speed";
+    EXPECT_EQ(parts.plans.pending(), nullptr);
+    const double limited = personAt(0.9);
+    EXPECT_GT(limited, 0.0);
+    EXPECT_LT(limited, 1.0) << "between S_p at rest and at full speed: slower";
+    // At full speed the robot is already inside S_p: a protective stop, built from the motion at scaling 1.
+    ASSERT_NE(parts.plans.pending(), nullptr);
+    EXPECT_EQ(parts.plans.pending()->kind, Plan::Kind::BRAKE);
+    EXPECT_EQ(parts.plans.pending()->brakeScaling, 1.0);
+    EXPECT_EQ(personAt(0.15), 0.0) << "closer than S_p at rest: no speed at all";
+}
+
 TEST(ManagerParts, ExecutionStepSwitchesOnTimeAndReportsALateSwitchMissed)
 {
     Parts parts;
     manager::detail::ExecutionStep execution(parts.settings, parts.world.goal, parts.plans, parts.robotState,
-                                             parts.reporter, parts.run);
+                                             parts.safety, parts.reporter, parts.run);
     const auto first = parts.straightPlan(1);
     parts.plans.begin(first);
     execution.begin(first);
@@ -211,7 +247,7 @@ TEST(ManagerParts, ExecutionStepDoesNotAllocate)
 #else
     Parts parts;
     manager::detail::ExecutionStep execution(parts.settings, parts.world.goal, parts.plans, parts.robotState,
-                                             parts.reporter, parts.run);
+                                             parts.safety, parts.reporter, parts.run);
     Eigen::VectorXd last(3);
     execution.setSink(
         [&last](double, const Eigen::VectorXd &q, const Eigen::VectorXd &, const Eigen::VectorXd &)

@@ -91,8 +91,10 @@ public:
     double maxScalingRate() const override;
     const Path &path() const override;
     double pathAbscissa(double t) const override;
-    double stoppingAbscissa(double t) const override;
-    TrajectoryPtr stoppingTrajectory(double t) const override;
+    using Trajectory::stoppingAbscissa;
+    using Trajectory::stoppingTrajectory;
+    double stoppingAbscissa(double t, double scaling) const override;
+    TrajectoryPtr stoppingTrajectory(double t, double scaling) const override;
 
     /** \brief The C1 path followed after the transition. */
     const BlendedPath &blendedPath() const;

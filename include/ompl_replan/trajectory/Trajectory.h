@@ -100,15 +100,26 @@ public:
     virtual double pathAbscissa(double t) const = 0;
 
     /** \brief Abscissa on path() where the motion comes to rest if it brakes as hard as the limits allow from the
-        state at time \e t (the end of stoppingTrajectory(t)). */
-    virtual double stoppingAbscissa(double t) const = 0;
+        state at time \e t as commanded under the speed scaling \e scaling (velocity scaling x qd(t); the end of
+        stoppingTrajectory(t, scaling)). */
+    virtual double stoppingAbscissa(double t, double scaling) const = 0;
+    double stoppingAbscissa(double t) const
+    {
+        return stoppingAbscissa(t, 1.0);
+    }
 
     /** \brief stoppingAbscissa(t) - pathAbscissa(t): how much of the path braking at \e t still covers. */
     double stoppingDistance(double t) const;
 
-    /** \brief A trajectory that starts from the state at time \e t (same position and velocity) and decelerates
-        along the path within the limits until it stops. Allocates: build it outside the control cycle. */
-    virtual TrajectoryPtr stoppingTrajectory(double t) const = 0;
+    /** \brief A trajectory that starts from the state at time \e t as commanded under the speed scaling \e scaling
+        (same position, velocity scaling x qd(t)) and decelerates along the path with the whole limits until it
+        stops. It is meant to be followed at scaling 1: under a scaling s it would decelerate with s^2 times the
+        limits only. Allocates: build it outside the control cycle. */
+    virtual TrajectoryPtr stoppingTrajectory(double t, double scaling) const = 0;
+    TrajectoryPtr stoppingTrajectory(double t) const
+    {
+        return stoppingTrajectory(t, 1.0);
+    }
 };
 }  // namespace ompl_replan::trajectory
 
