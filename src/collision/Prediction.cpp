@@ -75,7 +75,8 @@ std::size_t PredictedScene::slabAt(double t) const
 {
     if (numSlabs_ == 1 || !(t > start_))
         return 0;
-    return std::min(numSlabs_ - 1, static_cast<std::size_t>((t - start_) / slab_));
+    const double k = (t - start_) / slab_;  // may be +inf: the robot stays there for good
+    return k >= static_cast<double>(numSlabs_ - 1) ? numSlabs_ - 1 : static_cast<std::size_t>(k);
 }
 
 const SceneSnapshot &PredictedScene::slab(std::size_t k) const

@@ -117,6 +117,13 @@ std::shared_ptr<CheckResult> PathCheck::inspect(const Plan &plan, const collisio
             result->edgeCosts[std::min(path.segmentAt(result->blockedAbscissa), path.segmentCount() - 1)] = INF;
         }
     }
+    // Braking or standing, the robot is threatened when a moving obstacle comes to where its brake takes it.
+    if (braking && scene.isTimed())
+    {
+        const double local = std::max(0.0, state.tau - plan.switchTime);
+        result->threatened = validation_.firstCollision(*plan.trajectory, local, scene,
+                                                        result->timing.unscaled().startingAt(plan.switchTime)) < INF;
+    }
     for (std::size_t k = result->robot.segment; braking && k < path.segmentCount(); ++k)
     {
         const double s0 = k == result->robot.segment ? result->robot.abscissa : path.abscissa(k);

@@ -4,6 +4,10 @@
 
 #include "PathCheck.h"
 
+#include "ompl_replan/robot/StateSpace.h"
+
+#include <ompl/base/ScopedState.h>
+#include <ompl/base/goals/GoalState.h>
 #include <ompl/util/Console.h>
 
 #include <algorithm>
@@ -58,11 +62,38 @@ double ReplanStep::replanAbscissa(const CheckResult &check, const Plan &plan, do
     return s;
 }
 
+std::optional<PreparedReplan> ReplanStep::prepareEscape(const CheckResultPtr &check, const Plan &plan) const
+{
+    const ExecutionState state = robotState_.copy();
+    // From where the brake takes the robot after the look-ahead (a brake runs at scaling 1).
+    const double tauAhead = state.tau + settings_.effectiveLookahead();
+    const Eigen::VectorXd from = plan.trajectory->stateAt(tauAhead - plan.switchTime).position;
+    if (!validation_.isValid(from, *check->snapshot))
+        return std::nullopt;
+    std::optional<Eigen::VectorXd> goal =
+        validation_.escapeConfiguration(from, check->snapshot, check->timing.time, escapeRng_);
+    if (!goal)
+        return std::nullopt;  // nowhere clear within reach: the robot stays stopped
+    PreparedReplan prepared;
+    prepared.check = check;
+    prepared.abscissa = -INF;  // joined straight to the robot's own trajectory
+    prepared.configuration = from;
+    prepared.escapeGoal = goal;
+    prepared.request.path = validation_.toPath({from, *goal});
+    prepared.request.edgeCosts = {INF};
+    prepared.request.snapshotRevision = check->revision;
+    return prepared;
+}
+
 std::optional<PreparedReplan> ReplanStep::prepare(const CheckResultPtr &check, const Plan &plan) const
 {
     if (!check || check->pathVersion != plan.pathVersion)
         return std::nullopt;  // the replanner reads only what was checked on the current path
-    if (replanner_.getTrigger() == planners::ReplanTrigger::ON_OBSTRUCTION && !check->blocked())
+    if (settings_.escape && check->threatened && plan.kind == Plan::Kind::BRAKE)
+        return prepareEscape(check, plan);
+    // An escape's path ends where the robot escaped to: from there the way to the goal is still to be found.
+    const bool toGoal = (check->path->back() - validation_.goal()).norm() <= settings_.goalTolerance;
+    if (replanner_.getTrigger() == planners::ReplanTrigger::ON_OBSTRUCTION && !check->blocked() && toGoal)
         return std::nullopt;
 
     const ExecutionState state = robotState_.copy();
@@ -118,6 +149,11 @@ std::optional<PreparedReplan> ReplanStep::prepare(const CheckResultPtr &check, c
         const bool blocked = check->edgeCosts[k] == INF || k == blockedSegment;
         costs.push_back(blocked ? INF : path.abscissa(k + 1) - std::max(along, path.abscissa(k)));
     }
+    if (!toGoal)
+    {
+        costs.push_back(INF);
+        waypoints.push_back(validation_.goal());
+    }
     if (waypoints.size() < 2)
         return std::nullopt;  // at the goal already
     prepared.request.path = validation_.toPath(waypoints);
@@ -151,12 +187,27 @@ PendingReplan ReplanStep::call(PreparedReplan prepared, double time)
     pending.startTime = time;
     pending.prepared = std::move(prepared);
     const CheckResult &check = *pending.prepared.check;
+    const std::optional<Eigen::VectorXd> &escape = pending.prepared.escapeGoal;
+    const Eigen::VectorXd &goal = escape ? *escape : validation_.goal();
     const collision::SceneSnapshotPtr planning =
-        validation_.planningSnapshot(check.snapshot, pending.prepared.configuration, check.timing.time);
+        validation_.planningSnapshot(check.snapshot, pending.prepared.configuration, goal, check.timing.time);
     validation_.space().checker->setSnapshot(planning);
     // With the goal in collision there is no path: the replanner is not called (OMPL's planners would spend the
     // whole budget waiting for a valid goal sample, 10 ms per termination check).
-    const bool goalBlocked = !validation_.isValid(validation_.goal(), *planning);
+    const bool goalBlocked = !validation_.isValid(goal, *planning);
+    // An escape plans to a temporary goal of the problem definition (a replanner that keeps a tree rooted at the
+    // goal starts a new one); the goal is given back after the call.
+    const ob::ProblemDefinitionPtr &problem = replanner_.getProblemDefinition();
+    const ob::GoalPtr goalBefore = problem->getGoal();
+    if (escape)
+    {
+        auto temporary = std::make_shared<ob::GoalState>(problem->getSpaceInformation());
+        ob::ScopedState<> state(problem->getSpaceInformation());
+        robot::fromEigen(*problem->getSpaceInformation()->getStateSpace(), *escape, state.get());
+        temporary->setState(state);
+        temporary->setThreshold(settings_.goalTolerance);
+        problem->setGoal(temporary);
+    }
 
     reporter_.emit({EventType::REPLAN_STARTED, time, 0.0, check.revision, check.pathVersion});
     const auto wallStart = Clock::now();
@@ -173,6 +224,8 @@ PendingReplan ReplanStep::call(PreparedReplan prepared, double time)
     run_.setRunningCondition(&ptc);
     const bool fault = !goalBlocked && !runReplanner(pending.prepared.request, ptc, pending.result);
     run_.setRunningCondition(nullptr);  // with the goal blocked the result stays FAILED, its default
+    if (escape)
+        problem->setGoal(goalBefore);
     const double wall = std::chrono::duration<double>(Clock::now() - wallStart).count();
     const double cpu = threadCpuTime() - cpuStart;
     pending.duration = settings_.clock == ClockMode::SIMULATED && settings_.budget == BudgetMode::WORK
@@ -244,7 +297,9 @@ void ReplanStep::deliver(const PendingReplan &pending, double time, const collis
     if (status != planners::ReplanStatus::NEW_PATH || !pending.result.path || !run_.running())
         return;
     std::string why;
-    if (!validation_.validateReplannedPath(*pending.result.path, pending.prepared.configuration, *check.snapshot, why))
+    const std::optional<Eigen::VectorXd> &escape = pending.prepared.escapeGoal;
+    if (!validation_.validateReplannedPath(*pending.result.path, pending.prepared.configuration,
+                                           escape ? *escape : validation_.goal(), *check.snapshot, why))
     {
         OMPL_WARN("ReplanManager: dropped the path of %s: %s", replanner_.getName().c_str(), why.c_str());
         reporter_.update([](ManagerStatistics &stats) { ++stats.replannerFaults; });
@@ -291,5 +346,7 @@ void ReplanStep::deliver(const PendingReplan &pending, double time, const collis
     }
     plan->path = std::make_shared<trajectory::Path>(plan->trajectory->path());
     plans_.publish(plan);
+    if (escape)
+        reporter_.emit({EventType::ESCAPE_STARTED, time, 0.0, check.revision, plan->pathVersion});
 }
 }  // namespace ompl_replan::manager::detail

@@ -14,6 +14,7 @@
 #include "ompl_replan/planners/Replanner.h"
 
 #include <optional>
+#include <random>
 
 namespace ompl_replan::manager::detail
 {
@@ -27,6 +28,8 @@ struct PreparedReplan
         own future state). */
     Eigen::VectorXd configuration;
     double abscissa{0.0};
+    /** An escape (ManagerSettings::escape): the temporary goal the request plans to. */
+    std::optional<Eigen::VectorXd> escapeGoal;
 };
 
 /** A replan() outcome waiting to be joined to the robot's trajectory. */
@@ -61,6 +64,9 @@ public:
     void deliver(const PendingReplan &pending, double time, const collision::Scene &scene);
 
 private:
+    /** The request for an escape from \e check's threat (the robot on the brake \e plan), or nothing when there is
+        nowhere to go. */
+    std::optional<PreparedReplan> prepareEscape(const CheckResultPtr &check, const Plan &plan) const;
     /** The abscissa of the replanning configuration on the checked path, and whether the polyline up to it is
         blocked (then where). */
     double replanAbscissa(const CheckResult &check, const Plan &plan, double tauAhead, double &polylineBlocked) const;
@@ -79,6 +85,8 @@ private:
     const RobotStateChannel &robotState_;
     Reporter &reporter_;
     RunControl &run_;
+    /** Draws escape configurations; seeded once, so that a seeded episode stays reproducible. */
+    mutable std::mt19937_64 escapeRng_{0x5eed};
 };
 }  // namespace ompl_replan::manager::detail
 

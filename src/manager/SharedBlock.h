@@ -164,6 +164,8 @@ struct CheckResult
     std::vector<double> edgeCosts;
     /** Abscissa of the first obstructed point ahead of the robot, +inf when the path is free. */
     double blockedAbscissa{INF};
+    /** The robot brakes or stands, and a moving obstacle is predicted to reach it there. */
+    bool threatened{false};
     bool blocked() const
     {
         return blockedAbscissa < INF;

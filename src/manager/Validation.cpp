@@ -105,7 +105,8 @@ trajectory::TrajectoryConstPtr Validation::retime(const trajectory::Path &path, 
 }
 
 bool Validation::validateReplannedPath(const ompl::geometric::PathGeometric &path, const Eigen::VectorXd &start,
-                                       const collision::SceneSnapshot &snapshot, std::string &why) const
+                                       const Eigen::VectorXd &goal, const collision::SceneSnapshot &snapshot,
+                                       std::string &why) const
 {
     const auto &space = *space_.si->getStateSpace();
     if (path.getStateCount() < 1)
@@ -114,7 +115,7 @@ bool Validation::validateReplannedPath(const ompl::geometric::PathGeometric &pat
     if ((first - start).norm() > 1e-9)
         return why = "it does not start at the replanning configuration", false;
     const Eigen::VectorXd last = robot::toEigen(space, path.getState(path.getStateCount() - 1));
-    if ((last - goal_).norm() > goalTolerance_)
+    if ((last - goal).norm() > goalTolerance_)
         return why = "it does not end at the goal", false;
     Eigen::VectorXd previous = first;
     for (std::size_t i = 0; i < path.getStateCount(); ++i)
@@ -132,12 +133,43 @@ bool Validation::validateReplannedPath(const ompl::geometric::PathGeometric &pat
 }
 
 collision::SceneSnapshotPtr Validation::planningSnapshot(const collision::SceneSnapshotPtr &snapshot,
-                                                         const Eigen::VectorXd &q, double time) const
+                                                         const Eigen::VectorXd &q, const Eigen::VectorXd &goal,
+                                                         double time) const
 {
-    const std::vector<Eigen::VectorXd> keepFree{q, goal_};
+    const std::vector<Eigen::VectorXd> keepFree{q, goal};
     const collision::SceneSnapshotPtr swept =
         collision::sweptSnapshot(snapshot, time, time + checkHorizon_, *space_.checker, keepFree);
     return collision::inflatedSnapshot(swept, planningPadding_, *space_.checker, keepFree);
+}
+
+std::optional<Eigen::VectorXd> Validation::escapeConfiguration(const Eigen::VectorXd &q,
+                                                               const collision::SceneSnapshotPtr &snapshot, double time,
+                                                               std::mt19937_64 &rng) const
+{
+    constexpr int DRAWS = 48;
+    // Clear of the sweep over two check horizons, so that the robot can stay there a while; within what the joints
+    // travel in one (half of it at full speed, the rest to accelerate and brake).
+    const collision::SceneSnapshotPtr sweep =
+        collision::sweptSnapshot(snapshot, time, time + 2.0 * checkHorizon_, *space_.checker, {});
+    const Eigen::VectorXd reach = checkHorizon_ * robot_->getVelocityLimits();
+    const Eigen::VectorXd lo = (q - reach).cwiseMax(robot_->getLowerLimits());
+    const Eigen::VectorXd hi = (q + reach).cwiseMin(robot_->getUpperLimits());
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    std::optional<Eigen::VectorXd> best;
+    double bestDistance = INF;
+    for (int i = 0; i < DRAWS; ++i)
+    {
+        Eigen::VectorXd candidate(q.size());
+        for (Eigen::Index j = 0; j < q.size(); ++j)
+            candidate[j] = lo[j] + unit(rng) * (hi[j] - lo[j]);
+        const double distance = (candidate - q).norm();
+        if (distance < bestDistance && isValid(candidate, *sweep))
+        {
+            best = candidate;
+            bestDistance = distance;
+        }
+    }
+    return best;
 }
 
 std::vector<Eigen::VectorXd> Validation::toWaypoints(const ompl::geometric::PathGeometric &path) const

@@ -19,6 +19,8 @@
 
 #include <algorithm>
 #include <memory>
+#include <optional>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -77,14 +79,28 @@ public:
     /** Whether a path a replanner returned can be used: it starts at \e start, ends at the goal, and every state
         (in bounds) and segment is valid on \e snapshot. Else \e why says what is wrong. */
     bool validateReplannedPath(const ompl::geometric::PathGeometric &path, const Eigen::VectorXd &start,
-                               const collision::SceneSnapshot &snapshot, std::string &why) const;
+                               const Eigen::VectorXd &goal, const collision::SceneSnapshot &snapshot,
+                               std::string &why) const;
+
+    /** A configuration near \e q to escape to: free of where every moving obstacle of \e snapshot is predicted to
+        be over two check horizons from \e time (its sweep), within what the joints travel at full speed in one, the
+        nearest of a few dozen draws of \e rng; nothing when no draw is free. */
+    std::optional<Eigen::VectorXd> escapeConfiguration(const Eigen::VectorXd &q,
+                                                       const collision::SceneSnapshotPtr &snapshot, double time,
+                                                       std::mt19937_64 &rng) const;
 
     /** \e snapshot as the replanner sees it at manager time \e time: every moving obstacle by what it sweeps while
         the robot passes (the check horizon; collision::sweptSnapshot()), then every obstacle inflated by the
         planning padding, each halved until \e q and the goal stay free of it; \e snapshot itself when nothing
         changes. Same revision. */
     collision::SceneSnapshotPtr planningSnapshot(const collision::SceneSnapshotPtr &snapshot, const Eigen::VectorXd &q,
-                                                 double time) const;
+                                                 double time) const
+    {
+        return planningSnapshot(snapshot, q, goal_, time);
+    }
+    /** The same, planning to \e goal (an escape's temporary goal). */
+    collision::SceneSnapshotPtr planningSnapshot(const collision::SceneSnapshotPtr &snapshot, const Eigen::VectorXd &q,
+                                                 const Eigen::VectorXd &goal, double time) const;
 
     std::vector<Eigen::VectorXd> toWaypoints(const ompl::geometric::PathGeometric &path) const;
     /** A path of the planning space through \e waypoints. */

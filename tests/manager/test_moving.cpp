@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Author: the ompl_replan developers
 // Episodes of the manager among moving obstacles and people, with a 3D point robot: a ball on a collision course is
-// braked for before it reaches the path, and a person walking up to the robot at 1.6 m/s stops it before the
-// separation falls below the protective separation distance (ISO/TS 15066).
+// braked for before it reaches the path, a person walking up to the robot at 1.6 m/s stops it before the separation
+// falls below the protective separation distance (ISO/TS 15066), and a robot standing before a wall steps aside
+// from a ball that comes from behind.
 #include "manager/ManagerTestUtils.h"
 
 #include <ompl_replan/robot/Geometry.h>
@@ -123,4 +124,40 @@ TEST(ManagerMovingWorld, StopsForAPersonWalkingUpAt1600mmPerSecondBeforeTheSepar
                                  << " m from the person, S_p = " << a.required << " m";
     }
     EXPECT_LT(closest, 1.5) << "the robot never came near the person: the test shows nothing";
+}
+
+TEST(ManagerMovingWorld, EscapesFromABallThatApproachesFromBehind)
+{
+    // A wall across the whole box at x = 2.5, from t = 0.2, stops the robot before it; then a ball (radius 0.2) rolls
+    // along the robot's way from behind at 0.5 m/s and on through the wall. Standing still, the robot would be hit at
+    // about t = 4.5; it must step aside, and nothing may touch it at any time.
+    World world;
+    auto setup = world.fromScratchSetup(3000);
+    setup.settings.timeLimit = 12.0;
+    const double v = 0.5, x0 = -1.0;
+    bool wall = false;
+    auto ballX = [&](double t) { return x0 + v * t; };
+    world.scene->addObstacle({"ball", robot::Shape::sphere(0.2), at(x0, 2.0, 2.0), Eigen::Vector3d(v, 0, 0)});
+    manager::ReplanManager mgr(setup);
+    Recorder recorder;
+    recorder.attach(mgr);
+    mgr.setWorldUpdate(
+        [&](double t)
+        {
+            if (!wall && t >= 0.2)
+                world.scene->addObstacle("wall", robot::Shape::box(0.1, 4.4, 4.4), at(2.5, 2.0, 2.0));
+            wall = wall || t >= 0.2;
+            world.scene->moveObstacle("ball", at(ballX(t), 2.0, 2.0), t, Eigen::Vector3d(v, 0, 0),
+                                      Eigen::Vector3d::Zero());
+        });
+    mgr.run();
+    EXPECT_GE(recorder.count(EventType::ESCAPE_STARTED), 1u);
+    EXPECT_GE(mgr.getStatistics().escapes, 1u);
+    for (const Sample &s : recorder.samples)
+    {
+        const double gap = (s.q - Eigen::Vector3d(ballX(s.t), 2.0, 2.0)).norm() - 0.2 - RADIUS;
+        ASSERT_GT(gap, 0.0) << "the ball touches the robot at t = " << s.t << " (speed " << speed(s) << ")";
+        ASSERT_LT(s.q.x(), 2.45 - RADIUS + 1e-9) << "through the wall at t = " << s.t;
+    }
+    EXPECT_GT(ballX(recorder.samples.back().t), 3.0) << "the ball has not passed the robot: the test shows nothing";
 }

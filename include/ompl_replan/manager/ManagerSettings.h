@@ -90,6 +90,10 @@ struct ManagerSettings
     /** The slab of time each predicted snapshot of the in-time check covers (s): a moving obstacle is grown by
         what it sweeps in a slab, so shorter slabs are tighter and cost more snapshots. */
     double predictionSlab{0.05};
+    /** When a moving obstacle is predicted to reach the robot where it stands or brakes, ask the replanner for a
+        path to a nearby configuration clear of the obstacle's predicted sweep (a temporary goal), then on to the
+        goal. */
+    bool escape{true};
     /** Speed and separation monitoring for obstacles marked human (docs/safety.md): protective stops; the reaction
         time T_r, when negative, is separationReactionTime(). */
     safety::SeparationParameters separation;
