@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <vector>
 
 using namespace ompl_replan;
@@ -106,6 +107,37 @@ void BM_CheckStep(benchmark::State &state)
     state.counters["path_states"] = static_cast<double>(m->getCurrentPath().size());
 }
 BENCHMARK(BM_CheckStep)->Unit(benchmark::kMicrosecond);
+
+// The check among moving obstacles: the same ten spheres, five of which move at 0.5 m/s and are updated before every
+// check (a new snapshot each cycle, as with a perception system). Arg 0: the moving spheres come without velocity
+// (the check sees each snapshot as frozen, the check of the first version); 1: with their velocity (the in-time
+// check over the check horizon).
+void BM_CheckStepMoving(benchmark::State &state)
+{
+    ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
+    const bool timed = state.range(0) != 0;
+    std::shared_ptr<collision::Scene> scene;
+    auto m = makePandaManager(scene);
+    m->executionStep(0.0, 0.002);
+    const Eigen::Vector3d velocity(0.0, -0.5, 0.0);
+    double t = 0.0;
+    for (auto _ : state)
+    {
+        t += 0.01;
+        for (int i = 0; i < 10; i += 2)
+        {
+            const Eigen::Isometry3d pose(
+                Eigen::Translation3d(-0.6 + 0.02 * i, 0.6 + velocity.y() * std::fmod(t, 0.4), 0.1 * i));
+            if (timed)
+                scene->moveObstacle("sphere_" + std::to_string(i), pose, 0.002, velocity, Eigen::Vector3d::Zero());
+            else
+                scene->moveObstacle("sphere_" + std::to_string(i), pose);
+        }
+        m->checkStep(0.0);
+    }
+    state.counters["path_states"] = static_cast<double>(m->getCurrentPath().size());
+}
+BENCHMARK(BM_CheckStepMoving)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 // Real time: a point robot on a free 4 m path; the sink time-stamps every cycle.
 void BM_RealTimeJitter(benchmark::State &state)

@@ -42,12 +42,15 @@ Obstacle sweptObstacle(const Obstacle &obstacle, double from, double to, const P
     cover.linearVelocity.setZero();
     cover.angularVelocity.setZero();
     cover.stamp = from;
-    if (obstacle.shape.type == robot::ShapeType::SPHERE || displacement > radius)
+    if (displacement > radius)
     {
         cover.shape = capsuleBetween(first.translation(), last.translation(), radius + margin, cover.pose);
         return cover;
     }
-    const double turn = Eigen::AngleAxisd(last.linear() * first.linear().transpose()).angle();
+    // A short sweep keeps the shape (a sphere stays a sphere, which the checker tests against meshes in closed form;
+    // FCL fits a bounding volume around a capsule for every mesh test).
+    const bool round = obstacle.shape.type == robot::ShapeType::SPHERE;
+    const double turn = round ? 0.0 : Eigen::AngleAxisd(last.linear() * first.linear().transpose()).angle();
     cover.pose = obstacle.poseAt(0.5 * (from + to), prediction.horizon);
     cover.shape = obstacle.shape.padded(0.5 * displacement + 0.5 * turn * radius + margin);
     return cover;

@@ -13,10 +13,10 @@ namespace ompl_replan::collision
 /** \brief A static obstacle that contains every pose \e obstacle is predicted at (SceneSnapshot::predictedPose())
     over the times [\e from, \e to], grown by its prediction margin at \e to.
 
-    A sphere becomes a capsule along its displacement. Another shape whose displacement over the window is shorter
-    than its bounding radius R becomes the shape padded (robot::Shape::padded()) by half the displacement plus
-    R x half the turn (in rad) plus the margin, at the pose of the window's middle; a longer sweep becomes a capsule
-    of radius R + margin along the displacement. The result has the obstacle's id, stamp and person flag, the
+    A shape whose displacement over the window is shorter than its bounding radius R becomes the shape padded
+    (robot::Shape::padded()) by half the displacement plus R x half the turn (in rad; none for a sphere) plus the
+    margin, at the pose of the window's middle (a sphere stays a sphere); a longer sweep becomes a capsule of radius
+    R + margin along the displacement. The result has the obstacle's id, stamp and person flag, the
     stamp moved to \e from, and no velocity (it is a cover, not a prediction). An obstacle that does not move is
     returned as it is. */
 Obstacle sweptObstacle(const Obstacle &obstacle, double from, double to, const PredictionOptions &prediction);
