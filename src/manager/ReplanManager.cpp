@@ -362,6 +362,11 @@ Command ReplanManager::getLatestCommand() const
     return Command{state.time, state.q, state.qd, state.qdd};
 }
 
+double ReplanManager::getSpeedScaling() const
+{
+    return impl_->robotState_.scaling();
+}
+
 double ReplanManager::getTime() const
 {
     return impl_->execution_->time();

@@ -204,6 +204,11 @@ public:
         state_.qd = qd;
         state_.qdd = qdd;
     }
+    double scaling() const
+    {
+        std::scoped_lock lock(mutex_);
+        return state_.scaling;
+    }
     ExecutionState copy() const
     {
         std::scoped_lock lock(mutex_);

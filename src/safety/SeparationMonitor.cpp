@@ -33,9 +33,12 @@ void SeparationMonitor::linkSpeeds(const Eigen::VectorXd &q, const Eigen::Vector
     const robot::RobotModel &model = *checker_->getRobotModel();
     const std::size_t n = model.getLinks().size();
     const double h = 1e-4;
-    std::vector<Eigen::Isometry3d> now(n), next(n);
+    thread_local std::vector<Eigen::Isometry3d> now, next;
+    thread_local Eigen::VectorXd ahead;
+    now.resize(n);
+    next.resize(n);
     model.computeLinkTransforms(q.data(), now.data());
-    const Eigen::VectorXd ahead = q + h * velocity;
+    ahead = q + h * velocity;
     model.computeLinkTransforms(ahead.data(), next.data());
     const std::vector<double> &radii = checker_->getLinkRadii();
     out.resize(n);

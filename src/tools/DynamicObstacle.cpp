@@ -41,8 +41,8 @@ MotionType motionTypeFromString(const std::string &name)
     throw Exception("unknown obstacle motion '" + name + "'; known motions: " + known);
 }
 
-DynamicObstacleSpec DynamicObstacleSpec::spawnOnPath(const robot::Shape &shape, std::vector<double> times,
-                                                     double speed, const std::string &id)
+DynamicObstacleSpec DynamicObstacleSpec::spawnOnPath(const robot::Shape &shape, std::vector<double> times, double speed,
+                                                     const std::string &id)
 {
     DynamicObstacleSpec s;
     s.motion = MotionType::SPAWN_ON_PATH;
@@ -54,8 +54,8 @@ DynamicObstacleSpec DynamicObstacleSpec::spawnOnPath(const robot::Shape &shape, 
 }
 
 DynamicObstacleSpec DynamicObstacleSpec::linear(const robot::Shape &shape, const Eigen::Vector3d &from,
-                                                const Eigen::Vector3d &to, double speed, double startTime,
-                                                bool bounce, const std::string &id)
+                                                const Eigen::Vector3d &to, double speed, double startTime, bool bounce,
+                                                const std::string &id)
 {
     DynamicObstacleSpec s;
     s.motion = MotionType::LINEAR;
@@ -118,7 +118,8 @@ void DynamicObstacleSpec::validate(const std::string &context) const
         fail("appear time " + str(appearTime) + " must be finite and non-negative");
     if (!std::isfinite(startTime) || startTime < 0.0)
         fail("start time " + str(startTime) + " must be finite and non-negative");
-    auto checkRegion = [&](bool required) {
+    auto checkRegion = [&](bool required)
+    {
         if (region.isEmpty())
         {
             if (required)
@@ -128,7 +129,8 @@ void DynamicObstacleSpec::validate(const std::string &context) const
         if (!region.min().allFinite() || !region.max().allFinite())
             fail("the region is not finite");
     };
-    auto checkInterval = [&](bool allowZero) {
+    auto checkInterval = [&](bool allowZero)
+    {
         if (!std::isfinite(directionChangeInterval) || directionChangeInterval < 0.0 ||
             (!allowZero && directionChangeInterval == 0.0))
             fail("direction change interval " + str(directionChangeInterval) + " must be " +

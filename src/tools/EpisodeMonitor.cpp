@@ -41,7 +41,7 @@ public:
 
     // ---- update()'s own data ----
     std::vector<Eigen::Isometry3d> transforms_;
-    std::vector<Eigen::Isometry3d> ahead_;
+    std::vector<double> linkSpeeds_;
     Eigen::VectorXd previousQ_;
     Eigen::Vector3d previousTip_{Eigen::Vector3d::Zero()};
     std::vector<std::string> touching_;  // sorted obstacle ids in contact at the previous command
@@ -101,7 +101,6 @@ EpisodeMonitor::Impl::Impl(robot::RobotModelConstPtr robot, std::shared_ptr<cons
     positions_.resize(options_.bufferSize * dimension_);
     velocities_.resize(options_.bufferSize * dimension_, 0.0);
     transforms_.resize(robot_->getLinks().size());
-    ahead_.resize(robot_->getLinks().size());
     previousQ_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(dimension_));
 }
 
@@ -159,21 +158,8 @@ const collision::SceneSnapshot &EpisodeMonitor::Impl::clearanceSnapshot(const co
 
 double EpisodeMonitor::Impl::maxLinkSpeed(const Eigen::VectorXd &q, const Eigen::VectorXd &qd)
 {
-    // Forward kinematics a short step along the velocity: each link's origin speed and turn rate.
-    constexpr double STEP = 1e-4;
-    const Eigen::VectorXd next = q + STEP * qd;
-    robot_->computeLinkTransforms(q.data(), transforms_.data());
-    robot_->computeLinkTransforms(next.data(), ahead_.data());
-    const std::vector<double> &radii = checker_->getLinkRadii();
-    double fastest = 0.0;
-    for (std::size_t l = 0; l < transforms_.size(); ++l)
-    {
-        const double linear = (ahead_[l].translation() - transforms_[l].translation()).norm() / STEP;
-        const double angular =
-            Eigen::AngleAxisd(ahead_[l].linear() * transforms_[l].linear().transpose()).angle() / STEP;
-        fastest = std::max(fastest, linear + angular * (l < radii.size() ? radii[l] : 0.0));
-    }
-    return fastest;
+    separation_->linkSpeeds(q, qd, linkSpeeds_);
+    return linkSpeeds_.empty() ? 0.0 : *std::max_element(linkSpeeds_.begin(), linkSpeeds_.end());
 }
 
 void EpisodeMonitor::Impl::assessPeople(double dt, const Eigen::VectorXd &q, const Eigen::VectorXd &qd, double speed,
@@ -294,9 +280,8 @@ void EpisodeMonitor::record(double t, const Eigen::VectorXd &q, const Eigen::Vec
 manager::CommandSink EpisodeMonitor::sink()
 {
     Impl *impl = impl_.get();
-    return [impl](double t, const Eigen::VectorXd &q, const Eigen::VectorXd &qd, const Eigen::VectorXd &) {
-        impl->record(t, q, qd);
-    };
+    return [impl](double t, const Eigen::VectorXd &q, const Eigen::VectorXd &qd, const Eigen::VectorXd &)
+    { impl->record(t, q, qd); };
 }
 
 void EpisodeMonitor::update()

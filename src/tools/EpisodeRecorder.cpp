@@ -47,8 +47,7 @@ void EpisodeRecorder::onWorldUpdate(double t)
     frame.time = command.time;
     frame.q = command.position;
     frame.speed = command.velocity.size() == command.position.size() ? command.velocity.norm() : 0.0;
-    if (context_->speedScaling)
-        frame.speedScaling = context_->speedScaling();
+    frame.speedScaling = context_->manager.getSpeedScaling();
     for (const bool perceived : {false, true})
     {
         const auto &scene = perceived ? context_->world.getPerceivedScene() : context_->world.getTrueScene();
@@ -81,7 +80,8 @@ void EpisodeRecorder::onFinish(const EpisodeMetrics &metrics)
 
 void EpisodeRecorder::write(std::ostream &out) const
 {
-    auto vector = [&out](const Eigen::VectorXd &v) {
+    auto vector = [&out](const Eigen::VectorXd &v)
+    {
         for (Eigen::Index j = 0; j < v.size(); ++j)
             out << ',' << v[j];
     };
@@ -95,7 +95,7 @@ void EpisodeRecorder::write(std::ostream &out) const
         out << "q," << f.time;
         vector(f.q);
         out << '\n';
-        out << "speed," << f.time << ',' << f.speed << ',' << f.speedScaling << '\n';  // NaN prints "nan"
+        out << "speed," << f.time << ',' << f.speed << ',' << f.speedScaling << '\n';
         for (const auto &o : f.obstacles)
         {
             const Eigen::Quaterniond r(o.pose.linear());

@@ -83,22 +83,26 @@ EpisodeMetrics runEpisode(const EpisodeConfig &config, const std::vector<Episode
     manager::ReplanManager mgr(setup);
 
     world.attach(mgr);
-    world.setSpawnCallback([&observers](const SpawnEvent &e) {
-        for (auto *o : observers)
-            o->onSpawn(e);
-    });
+    world.setSpawnCallback(
+        [&observers](const SpawnEvent &e)
+        {
+            for (auto *o : observers)
+                o->onSpawn(e);
+        });
     mgr.setCommandSink(monitor.sink());
-    mgr.setWorldUpdate([&](double t) {
-        // The commands since the last update ran in the world as it is now: check them before it moves.
-        monitor.update();
-        world.update(t);
-        for (auto *o : observers)
-            o->onWorldUpdate(t);
-    });
+    mgr.setWorldUpdate(
+        [&](double t)
+        {
+            // The commands since the last update ran in the world as it is now: check them before it moves.
+            monitor.update();
+            world.update(t);
+            for (auto *o : observers)
+                o->onWorldUpdate(t);
+        });
     for (auto *o : observers)
         mgr.addObserver([o](const manager::Event &e) { o->onEvent(e); });
 
-    const EpisodeContext context{config, mgr, world, monitor, {}};
+    const EpisodeContext context{config, mgr, world, monitor};
     for (auto *o : observers)
         o->onStart(context);
 
@@ -120,9 +124,9 @@ EpisodeMetrics runEpisode(const EpisodeConfig &config, const std::vector<Episode
     }
     if (m.initialPathFound)
     {
-        const double timeout = config.settings.clock == manager::ClockMode::REAL_TIME ?
-                                   config.settings.timeLimit + config.completionMargin :
-                                   -1.0;
+        const double timeout = config.settings.clock == manager::ClockMode::REAL_TIME
+                                   ? config.settings.timeLimit + config.completionMargin
+                                   : -1.0;
         mgr.waitForCompletion(timeout);
         mgr.stop();
         monitor.finish();

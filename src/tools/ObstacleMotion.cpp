@@ -192,7 +192,8 @@ void WalkMotion::move(double dt)
 
 std::uint64_t deriveSeed(std::uint64_t seed, std::uint64_t a, std::uint64_t b)
 {
-    auto mix = [](std::uint64_t z) {
+    auto mix = [](std::uint64_t z)
+    {
         z += 0x9e3779b97f4a7c15ull;
         z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
         z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;

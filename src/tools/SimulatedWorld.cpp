@@ -185,7 +185,8 @@ SimulatedWorld::Impl::Impl(robot::RobotModelConstPtr robot, std::vector<collisio
         const DynamicObstacleSpec &spec = specs_[i];
         spec.validate("SimulatedWorld: dynamic obstacle " + std::to_string(i));
         const std::string base = spec.id.empty() ? std::string(toString(spec.motion)) + std::to_string(i) : spec.id;
-        auto addEntry = [&](const std::string &id) -> Entry & {
+        auto addEntry = [&](const std::string &id) -> Entry &
+        {
             if (!ids.insert(id).second)
                 throw Exception("SimulatedWorld: dynamic obstacle " + std::to_string(i) + ": the id '" + id +
                                 "' is already used");
@@ -215,8 +216,8 @@ SimulatedWorld::Impl::Impl(robot::RobotModelConstPtr robot, std::vector<collisio
                 break;
             }
             case MotionType::LINEAR:
-                addEntry(base).motion = std::make_unique<detail::LinearMotion>(spec.from, spec.to, spec.speed,
-                                                                               spec.startTime, spec.bounce);
+                addEntry(base).motion =
+                    std::make_unique<detail::LinearMotion>(spec.from, spec.to, spec.speed, spec.startTime, spec.bounce);
                 break;
             case MotionType::WAYPOINTS:
                 addEntry(base).motion = std::make_unique<detail::WaypointMotion>(
@@ -322,8 +323,8 @@ void SimulatedWorld::Impl::spawn(SpawnSchedule &schedule, double t)
     {
         constexpr double BRAKING_STEP = 0.01;  // joint-space units: 1 cm for a point robot, 0.01 rad for an arm
         constexpr int MAX_BRAKING_STATES = 200;
-        const int steps = std::clamp(static_cast<int>(std::ceil((brakingEnd - s0) / BRAKING_STEP)), 1,
-                                     MAX_BRAKING_STATES);
+        const int steps =
+            std::clamp(static_cast<int>(std::ceil((brakingEnd - s0) / BRAKING_STEP)), 1, MAX_BRAKING_STATES);
         for (int k = 1; k <= steps; ++k)
             braking.push_back(path.pointAt(s0 + (brakingEnd - s0) * k / steps));
     }
@@ -351,9 +352,9 @@ void SimulatedWorld::Impl::spawn(SpawnSchedule &schedule, double t)
             touchesRobot(entry.perceivedShape, pose, braking))
             continue;
         if (moving)
-            entry.motion = std::make_unique<detail::WalkMotion>(
-                p, t, spec.speed, spec.region, spec.directionChangeInterval,
-                detail::deriveSeed(options_.seed, schedule.spec, schedule.next));
+            entry.motion =
+                std::make_unique<detail::WalkMotion>(p, t, spec.speed, spec.region, spec.directionChangeInterval,
+                                                     detail::deriveSeed(options_.seed, schedule.spec, schedule.next));
         else
             entry.motion = std::make_unique<detail::LinearMotion>(p, p, 1.0, 0.0, false);
         entry.appearTime = t;

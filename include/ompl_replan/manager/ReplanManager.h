@@ -142,6 +142,9 @@ public:
     /** \brief Requested speed scaling in [0, 1] (NaN or outside: clamped and reported). Any thread. The applied
         scaling follows it at ManagerSettings::speedScalingRate. */
     void setSpeedScaling(double scaling);
+    /** \brief The speed scaling applied in the latest command (the request, within the limit speed and separation
+        monitoring sets, reached at the allowed rate; 1 while a brake runs). Any thread. */
+    double getSpeedScaling() const;
     /** \brief The latest command (copied under a short lock). */
     Command getLatestCommand() const;
     /** \brief Manager time (s) since start. */

@@ -78,10 +78,13 @@ public:
         return reactionTime_;
     }
 
-private:
-    /** Per link, a bound on the speed of its points when the joints move with \e velocity. */
+    /** \brief Per link of the model, a bound on the speed of its points at \e q when the joints move with
+        \e velocity: |v| + |w| r (v, w: the link frame's velocities, r: RobotModel link radius as
+        collision::FCLStateValidityChecker::getLinkRadii() gives it). \e out is resized to the number of links;
+        after the first call in a thread nothing is allocated. */
     void linkSpeeds(const Eigen::VectorXd &q, const Eigen::VectorXd &velocity, std::vector<double> &out) const;
 
+private:
     collision::FCLStateValidityCheckerConstPtr checker_;
     SeparationParameters parameters_;
     double reactionTime_;

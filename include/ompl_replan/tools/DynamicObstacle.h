@@ -116,12 +116,11 @@ struct DynamicObstacleSpec
     /** \brief Obstacles appearing on the remaining path at \e times; \e speed > 0 makes them drift. */
     static DynamicObstacleSpec spawnOnPath(const robot::Shape &shape, std::vector<double> times, double speed = 0.0,
                                            const std::string &id = "");
-    static DynamicObstacleSpec linear(const robot::Shape &shape, const Eigen::Vector3d &from,
-                                      const Eigen::Vector3d &to, double speed, double startTime = 0.0,
-                                      bool bounce = false, const std::string &id = "");
-    static DynamicObstacleSpec waypoints(const robot::Shape &shape, std::vector<Eigen::Vector3d> points,
-                                         double speed, bool loop = false, double startTime = 0.0,
-                                         const std::string &id = "");
+    static DynamicObstacleSpec linear(const robot::Shape &shape, const Eigen::Vector3d &from, const Eigen::Vector3d &to,
+                                      double speed, double startTime = 0.0, bool bounce = false,
+                                      const std::string &id = "");
+    static DynamicObstacleSpec waypoints(const robot::Shape &shape, std::vector<Eigen::Vector3d> points, double speed,
+                                         bool loop = false, double startTime = 0.0, const std::string &id = "");
     static DynamicObstacleSpec randomWalk(const robot::Shape &shape, std::size_t count,
                                           const Eigen::AlignedBox3d &region, double speed,
                                           double directionChangeInterval = 0.75, const std::string &id = "");

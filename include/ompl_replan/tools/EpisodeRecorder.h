@@ -21,7 +21,7 @@ namespace ompl_replan::tools
 
     - `q,t,q1,...,qn`: the latest command at t;
     - `speed,t,joint_speed,scaling`: the joint-space norm of its velocity, and the manager's applied speed scaling
-      (EpisodeContext::speedScaling; nan where it is not known);
+      (manager::ReplanManager::getSpeedScaling());
     - `obstacle,t,scene,id,x,y,z,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,stamp,human`: a pose (scene is `true` or
       `perceived`), the linear and angular velocity the scene gives it, the time of the pose and the person flag
       (0 or 1);
@@ -49,7 +49,7 @@ public:
         /** Joint-space norm of the commanded velocity. */
         double speed{0.0};
         /** The applied speed scaling (NaN: unknown). */
-        double speedScaling{std::numeric_limits<double>::quiet_NaN()};
+        double speedScaling{1.0};
         std::vector<ObstaclePose> obstacles;
     };
     struct PathRecord

@@ -64,9 +64,6 @@ struct EpisodeContext
     manager::ReplanManager &manager;
     SimulatedWorld &world;
     const EpisodeMonitor &monitor;
-    /** The manager's applied speed scaling now, where the runner can read it; empty: unknown (the manager has no
-        public reading of it yet), and replays write nan. */
-    std::function<double()> speedScaling;
 };
 
 /** \brief Hooks into runEpisode(), to print events or record a replay. onStart() and onFinish() run in the caller's

@@ -72,8 +72,8 @@ struct SimulatedWorldOptions
     double perceptionDelay{0.0};
     /** Safety margin (m, >= 0) for what perception reports: the perceived scene shows every dynamic obstacle grown
         by this much (robot::Shape::padded()), so that what the planner avoids contains what is really there. Static
-        obstacles are shown as they are (they are known exactly, and the robot often stands on or next to one). The motion
-        checks of the planner and the manager are discrete, so a path may graze an obstacle by a fraction of a
+        obstacles are shown as they are (they are known exactly, and the robot often stands on or next to one). The
+       motion checks of the planner and the manager are discrete, so a path may graze an obstacle by a fraction of a
         millimetre; a margin of a centimetre keeps the true scene untouched. */
     double perceptionPadding{0.0};
     /** Where the perceived velocities come from. Default GIVEN: what a tracking perception system (a Kalman filter
