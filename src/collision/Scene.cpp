@@ -50,6 +50,15 @@ detail::VelocityEstimate estimate(const VelocityEstimation &options, const detai
     return next;
 }
 
+/** \e obstacle at \e pose, seen at \e stamp. */
+Obstacle movedTo(const Obstacle &obstacle, const Eigen::Isometry3d &pose, double stamp)
+{
+    Obstacle moved = obstacle;
+    moved.pose = pose;
+    moved.stamp = stamp;
+    return moved;
+}
+
 /** \e v, or zero when its norm is below \e floor. */
 Eigen::Vector3d deadband(const Eigen::Vector3d &v, double floor)
 {
@@ -122,8 +131,7 @@ void Scene::moveObstacle(const std::string &id, const Eigen::Isometry3d &pose)
     replace(id,
             [&](const detail::ObstacleEntry &old)
             {
-                Obstacle moved = old.obstacle;
-                moved.pose = pose;
+                Obstacle moved = movedTo(old.obstacle, pose, old.obstacle.stamp);
                 moved.linearVelocity.setZero();
                 moved.angularVelocity.setZero();
                 return std::make_pair(moved, detail::VelocityEstimate{});
@@ -136,9 +144,7 @@ void Scene::moveObstacle(const std::string &id, const Eigen::Isometry3d &pose, d
         id,
         [&](const detail::ObstacleEntry &old)
         {
-            Obstacle moved = old.obstacle;
-            moved.pose = pose;
-            moved.stamp = stamp;
+            Obstacle moved = movedTo(old.obstacle, pose, stamp);
             const double dt = stamp - old.obstacle.stamp;
             // The same stamp again: a corrected pose, no new information on the motion.
             const detail::VelocityEstimate next =
@@ -158,9 +164,7 @@ void Scene::moveObstacle(const std::string &id, const Eigen::Isometry3d &pose, d
         id,
         [&](const detail::ObstacleEntry &old)
         {
-            Obstacle moved = old.obstacle;
-            moved.pose = pose;
-            moved.stamp = stamp;
+            Obstacle moved = movedTo(old.obstacle, pose, stamp);
             moved.linearVelocity = linearVelocity;
             moved.angularVelocity = angularVelocity;
             return std::make_pair(moved, detail::VelocityEstimate{linearVelocity, angularVelocity, true});

@@ -4,10 +4,10 @@
 
 #include "PathCheck.h"
 
+#include "ompl_replan/planners/FromScratch.h"
 #include "ompl_replan/robot/StateSpace.h"
 
 #include <ompl/base/ScopedState.h>
-#include <ompl/base/goals/GoalState.h>
 #include <ompl/util/Console.h>
 
 #include <algorithm>
@@ -161,17 +161,17 @@ std::optional<PreparedReplan> ReplanStep::prepare(const CheckResultPtr &check, c
     return prepared;
 }
 
-bool ReplanStep::runReplanner(const planners::ReplanRequest &request, const ob::PlannerTerminationCondition &ptc,
-                              planners::ReplanResult &result)
+bool ReplanStep::runReplanner(planners::Replanner &planner, const planners::ReplanRequest &request,
+                              const ob::PlannerTerminationCondition &ptc, planners::ReplanResult &result)
 {
     try
     {
-        result = replanner_.replan(request, ptc);
+        result = planner.replan(request, ptc);
         return true;
     }
     catch (const std::exception &e)
     {
-        OMPL_WARN("ReplanManager: replanner %s threw: %s", replanner_.getName().c_str(), e.what());
+        OMPL_WARN("ReplanManager: replanner %s threw: %s", planner.getName().c_str(), e.what());
     }
     catch (...)
     {
@@ -179,6 +179,23 @@ bool ReplanStep::runReplanner(const planners::ReplanRequest &request, const ob::
     result = {};
     result.status = planners::ReplanStatus::FAILED;
     return false;
+}
+
+planners::Replanner &ReplanStep::escapePlanner(const Eigen::VectorXd &goal)
+{
+    const ob::SpaceInformationPtr &si = validation_.space().si;
+    if (!escapePlanner_)
+    {
+        escapePlanner_ = std::make_shared<planners::FromScratch>(si);
+        escapePlanner_->setName("escape");
+    }
+    auto problem = std::make_shared<ob::ProblemDefinition>(si);
+    ob::ScopedState<> start(si), target(si);
+    robot::fromEigen(*si->getStateSpace(), validation_.goal(), start.get());  // replaced by each request
+    robot::fromEigen(*si->getStateSpace(), goal, target.get());
+    problem->setStartAndGoalStates(start, target, settings_.goalTolerance);
+    escapePlanner_->setProblemDefinition(problem);
+    return *escapePlanner_;
 }
 
 PendingReplan ReplanStep::call(PreparedReplan prepared, double time)
@@ -195,20 +212,9 @@ PendingReplan ReplanStep::call(PreparedReplan prepared, double time)
     // With the goal in collision there is no path: the replanner is not called (OMPL's planners would spend the
     // whole budget waiting for a valid goal sample, 10 ms per termination check).
     const bool goalBlocked = !validation_.isValid(goal, *planning);
-    // An escape plans to a temporary goal of the problem definition (a replanner that keeps a tree rooted at the
-    // goal starts a new one); the goal is given back after the call.
-    const ob::ProblemDefinitionPtr &problem = replanner_.getProblemDefinition();
-    const ob::GoalPtr goalBefore = problem->getGoal();
-    if (escape)
-    {
-        auto temporary = std::make_shared<ob::GoalState>(problem->getSpaceInformation());
-        ob::ScopedState<> state(problem->getSpaceInformation());
-        robot::fromEigen(*problem->getSpaceInformation()->getStateSpace(), *escape, state.get());
-        temporary->setState(state);
-        temporary->setThreshold(settings_.goalTolerance);
-        problem->setGoal(temporary);
-    }
-
+    // An escape plans to its temporary goal with a planner of its own (FromScratch over RRTConnect, on the same space,
+    // made at the first escape): the replanner's goal, tree or graph stay as they are.
+    planners::Replanner &planner = escape ? escapePlanner(goal) : replanner_;
     reporter_.emit({EventType::REPLAN_STARTED, time, 0.0, check.revision, check.pathVersion});
     const auto wallStart = Clock::now();
     const double cpuStart = threadCpuTime();
@@ -222,10 +228,8 @@ PendingReplan ReplanStep::call(PreparedReplan prepared, double time)
     else
         ptc = ob::timedPlannerTerminationCondition(settings_.effectiveReplanBudget());
     run_.setRunningCondition(&ptc);
-    const bool fault = !goalBlocked && !runReplanner(pending.prepared.request, ptc, pending.result);
+    const bool fault = !goalBlocked && !runReplanner(planner, pending.prepared.request, ptc, pending.result);
     run_.setRunningCondition(nullptr);  // with the goal blocked the result stays FAILED, its default
-    if (escape)
-        problem->setGoal(goalBefore);
     const double wall = std::chrono::duration<double>(Clock::now() - wallStart).count();
     const double cpu = threadCpuTime() - cpuStart;
     pending.duration = settings_.clock == ClockMode::SIMULATED && settings_.budget == BudgetMode::WORK

@@ -70,9 +70,11 @@ private:
     /** The abscissa of the replanning configuration on the checked path, and whether the polyline up to it is
         blocked (then where). */
     double replanAbscissa(const CheckResult &check, const Plan &plan, double tauAhead, double &polylineBlocked) const;
-    /** Runs replan() under \e ptc; false when it threw (then \e result is FAILED). */
-    bool runReplanner(const planners::ReplanRequest &request, const ompl::base::PlannerTerminationCondition &ptc,
-                      planners::ReplanResult &result);
+    /** Runs \e planner's replan() under \e ptc; false when it threw (then \e result is FAILED). */
+    bool runReplanner(planners::Replanner &planner, const planners::ReplanRequest &request,
+                      const ompl::base::PlannerTerminationCondition &ptc, planners::ReplanResult &result);
+    /** The planner of escapes, set to plan to \e goal. */
+    planners::Replanner &escapePlanner(const Eigen::VectorXd &goal);
     void countCall(const PendingReplan &pending, double wall, double cpu, bool fault, double time);
     /** The new path joined to the robot at its state \e from (on plan \e base): the rest of the checked path up to
         the replanning configuration when the robot is still before it, then the new path. */
@@ -85,6 +87,9 @@ private:
     const RobotStateChannel &robotState_;
     Reporter &reporter_;
     RunControl &run_;
+    /** Plans escapes (made at the first one: making it earlier would draw from OMPL's seeds and change the episodes
+        of scenes that never need one). */
+    planners::ReplannerPtr escapePlanner_;
     /** Draws escape configurations; seeded once, so that a seeded episode stays reproducible. */
     mutable std::mt19937_64 escapeRng_{0x5eed};
 };
