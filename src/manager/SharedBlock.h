@@ -133,7 +133,9 @@ struct Timing
     }
     double earliest(double local) const
     {
-        return time + ahead(local) / std::max(scaling, targetScaling);
+        const double fastest = std::max(scaling, targetScaling);
+        const double a = ahead(local);
+        return a <= 0.0 ? time : fastest > 1e-3 ? time + a / fastest : INF;  // held at scaling 0: never gets there
     }
     double latest(double local) const
     {
