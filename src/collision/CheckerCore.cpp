@@ -549,12 +549,16 @@ double CheckerCore::elementSceneDistance(int e, Context &c, const SnapshotData &
     double best = cap;
     auto leaf = [&](const ObstacleEntry &o)
     {
-        if (obstacleLowerBound(e, o, c) < best)
-            best = elementObstacleDistance(e, o, c, best, 0.0);
+        best = elementEntryDistance(e, o, c, best);
         return best <= 0.0;
     };
     visitCloser(scene, c, c.boxes[e], best, leaf);
     return best;
+}
+
+double CheckerCore::elementEntryDistance(int e, const ObstacleEntry &o, Context &c, double cap) const
+{
+    return obstacleLowerBound(e, o, c) < cap ? elementObstacleDistance(e, o, c, cap, 0.0) : cap;
 }
 
 double CheckerCore::boxPointDistance(int e, const Context &c, const Eigen::Vector3d &point) const

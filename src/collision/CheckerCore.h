@@ -156,6 +156,9 @@ public:
     /** After computePoses(): distance from element \e e to the nearest obstacle; values >= \e cap are reported as
         \e cap (the search skips anything farther). Negative on overlap. */
     double elementSceneDistance(int e, Context &c, const SnapshotData &scene, double cap) const;
+    /** After computePoses(): distance from element \e e to obstacle \e o, reported as \e cap when it is farther.
+        Negative on overlap. */
+    double elementEntryDistance(int e, const ObstacleEntry &o, Context &c, double cap) const;
     /** After computePoses(): a cheap lower bound on elementSceneDistance() (the distance between world boxes),
         capped likewise. */
     double elementSceneLowerBound(int e, Context &c, const SnapshotData &scene, double cap) const;

@@ -160,16 +160,20 @@ const std::vector<std::pair<int, int>> &FCLStateValidityChecker::getReferenceCon
 }
 
 void FCLStateValidityChecker::linkClearances(const Eigen::Ref<const Eigen::VectorXd> &q, const SceneSnapshot &snapshot,
-                                             double cap, std::vector<double> &out) const
+                                             std::size_t obstacle, double cap, std::vector<double> &out) const
 {
     checkSize(q, *core_, "linkClearances");
+    const auto &entries = snapshot.getData().entries;
+    if (obstacle >= entries.size())
+        throw Exception("FCLStateValidityChecker::linkClearances: obstacle index " + std::to_string(obstacle) +
+                        " out of range (the snapshot has " + std::to_string(entries.size()) + " obstacles)");
     out.assign(core_->linkRadii().size(), cap);
     detail::CheckerCore::Lease c(*core_);
     core_->computePoses(q.data(), *c);
     for (std::size_t e = 0; e < core_->elements().size(); ++e)
     {
         const int link = core_->elements()[e].link;
-        const double d = core_->elementSceneDistance(static_cast<int>(e), *c, snapshot.getData(), out[link]);
+        const double d = core_->elementEntryDistance(static_cast<int>(e), *entries[obstacle], *c, out[link]);
         out[link] = std::max(0.0, std::min(out[link], d));
     }
 }

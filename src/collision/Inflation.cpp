@@ -23,6 +23,8 @@ constexpr int HALVINGS = 6;
 bool keepsFree(const Obstacle &candidate, const FCLStateValidityChecker &checker,
                const std::vector<Eigen::VectorXd> &keepFree)
 {
+    if (keepFree.empty())
+        return true;
     const SceneSnapshotPtr alone = SceneSnapshot::create({candidate});
     return std::all_of(keepFree.begin(), keepFree.end(),
                        [&](const Eigen::VectorXd &q) { return checker.isValid(q, *alone); });

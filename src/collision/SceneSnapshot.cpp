@@ -258,6 +258,7 @@ SceneSnapshot::SceneSnapshot(std::uint64_t revision, Clock::time_point timestamp
     {
         obstacles_.push_back(e->obstacle);
         numMoving_ += e->obstacle.isMoving() ? 1 : 0;
+        numPeople_ += e->obstacle.human ? 1 : 0;
     }
     data_ = std::move(data);
 }

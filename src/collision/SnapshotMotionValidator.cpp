@@ -68,8 +68,7 @@ bool SnapshotMotionValidator::checkMotion(const ob::State *s1, const ob::State *
     return checkMotion(s1, s2, lastValid, *snapshot);
 }
 
-bool SnapshotMotionValidator::checkMotion(const ob::State *s1, const ob::State *s2,
-                                          const SceneSnapshot &snapshot) const
+bool SnapshotMotionValidator::checkMotion(const ob::State *s1, const ob::State *s2, const SceneSnapshot &snapshot) const
 {
     return count(checkSegment(values(s1), values(s2), snapshot, nullptr));
 }

@@ -29,7 +29,7 @@ void ExecutionStep::begin(PlanPtr plan)
     plan_ = std::move(plan);
     // The robot is at rest at the start: the applied scaling may start at the requested one without a jump in
     // the commanded velocity (a request made before start() then applies from the first cycle).
-    scaling_ = targetScaling();
+    scaling_ = targetScaling(plans_.pending());
     robotState_.setPlan(plan_->version, scaling_);
 }
 
@@ -53,7 +53,10 @@ void ExecutionStep::step(double time, double dt)
     // Speed scaling follows the request smoothly, within what the trajectory's reserve allows; a brake runs at
     // scaling 1 (it was built from the scaled motion, Plan::brakeScaling).
     const double maxRate = std::min(settings_.speedScalingRate, plan_->trajectory->maxScalingRate());
-    const double target = targetScaling();
+    // The pending plan, loaded once per cycle: it sets the scaling (a brake holds the one it was built at) and may be
+    // switched to.
+    const PlanPtr pending = plans_.pending();
+    const double target = targetScaling(pending);
     // At the end of its trajectory (a brake that has stopped) the robot is at rest whatever the scaling: it takes the
     // target at once, so that it resumes at the speed it is allowed.
     const bool atRest = tau_ - plan_->switchTime >= plan_->trajectory->duration();
@@ -64,7 +67,7 @@ void ExecutionStep::step(double time, double dt)
     scaling_ += change;
     const double scalingRate = atRest ? 0.0 : change / dt;
     tau_ += scaling_ * dt;
-    claimPending(time, dt);
+    claimPending(pending, time, dt);
 
     const auto &trajectory = *plan_->trajectory;
     const double local = tau_ - plan_->switchTime;
@@ -80,18 +83,16 @@ void ExecutionStep::step(double time, double dt)
         reporter_.emitFromExecution({EventType::CYCLE_OVERRUN, time, cycle});
 }
 
-double ExecutionStep::targetScaling() const
+double ExecutionStep::targetScaling(const PlanPtr &pending) const
 {
     // A brake about to be switched to was built from the scaling it found: hold that one until the switch.
-    const PlanPtr pending = plans_.pending();
     if (pending && pending->kind == Plan::Kind::BRAKE && plan_ && pending->follows(*plan_) && pending->open())
         return pending->brakeScaling;
     return std::min(requestedScaling_.load(std::memory_order_relaxed), safety_.scaling.load(std::memory_order_relaxed));
 }
 
-void ExecutionStep::claimPending(double time, double dt)
+void ExecutionStep::claimPending(const PlanPtr &pending, double time, double dt)
 {
-    const PlanPtr pending = plans_.pending();
     if (!pending || pending->version <= plan_->version || !pending->open() || tau_ < pending->switchTime)
         return;
     Plan::Claim seen;

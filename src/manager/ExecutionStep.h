@@ -41,10 +41,10 @@ public:
     }
 
 private:
-    /** The scaling the applied one moves toward this cycle. */
-    double targetScaling() const;
+    /** The scaling the applied one moves toward this cycle, with \e pending the exchange's pending plan. */
+    double targetScaling(const PlanPtr &pending) const;
     /** Switches to a pending plan whose instant has come, or reports it missed. */
-    void claimPending(double time, double dt);
+    void claimPending(const PlanPtr &pending, double time, double dt);
     /** Reports the stop of a brake, the goal, or the time limit (the last two end the run); false when it ended. */
     bool reportProgress(double time, bool atEnd);
 

@@ -37,7 +37,7 @@ void PathCheck::step(double time, const collision::Scene &scene, const RobotStat
     if (!result->blocked() && wasBlocked_)
         reporter_.emit({EventType::PATH_CLEARED, time, 0.0, result->revision, plan->pathVersion});
     wasBlocked_ = result->blocked();
-    const bool separationStop = monitorSeparation(plan, *result, state);
+    const std::optional<double> separationStop = monitorSeparation(plan, *result, state);
     actOn(time, plan, *result, state, separationStop);
 }
 
@@ -155,40 +155,56 @@ bool PathCheck::mustBrake(const Plan &plan, const CheckResult &check, double tau
                                       check.timing.unscaled().startingAt(plan.switchTime + latestLocal)) < INF;
 }
 
-bool PathCheck::monitorSeparation(const PlanPtr &plan, const CheckResult &check, const ExecutionState &state)
+void PathCheck::fastestAhead(const Plan &plan, const ExecutionState &state, Eigen::VectorXd &velocity,
+                             double &stoppingTime) const
 {
-    if (!monitor_)
-        return false;
-    // The motion at speed scaling 1 from the robot's instant of its trajectory: the fastest velocity it reaches
-    // before a stop decided now or at the next checks could take effect (it may be accelerating), and its
-    // braking time.
     // A brake says nothing of the motion that will follow it: the limit for resuming is that of full speed.
-    const bool braking = plan->kind == Plan::Kind::BRAKE;
-    const double local = std::max(0.0, state.tau - plan->switchTime);
-    Eigen::VectorXd unitVelocity = braking ? fullSpeed_ : plan->trajectory->stateAt(local).velocity;
-    double unitStoppingTime =
-        braking ? fullSpeedStoppingTime_ : plan->trajectory->stoppingTrajectory(local)->duration();
+    if (plan.kind == Plan::Kind::BRAKE)
+    {
+        velocity = fullSpeed_;
+        stoppingTime = fullSpeedStoppingTime_;
+        return;
+    }
+    const double local = std::max(0.0, state.tau - plan.switchTime);
+    velocity = plan.trajectory->stateAt(local).velocity;
+    stoppingTime = plan.trajectory->stoppingTrajectory(local)->duration();
     for (const double ahead : {monitor_->getReactionTime() + 1.0 / settings_.checkRate, 0.25, 0.5})
     {
-        if (braking)
-            break;
         const double at = local + ahead * state.scaling;
-        const Eigen::VectorXd later = plan->trajectory->stateAt(at).velocity;
-        if (later.norm() > unitVelocity.norm())
-            unitVelocity = later;
-        unitStoppingTime = std::max(unitStoppingTime, plan->trajectory->stoppingTrajectory(at)->duration());
+        const Eigen::VectorXd later = plan.trajectory->stateAt(at).velocity;
+        if (later.norm() > velocity.norm())
+            velocity = later;
+        stoppingTime = std::max(stoppingTime, plan.trajectory->stoppingTrajectory(at)->duration());
     }
+}
+
+std::optional<double> PathCheck::monitorSeparation(const PlanPtr &plan, const CheckResult &check,
+                                                   const ExecutionState &state)
+{
+    if (!monitor_ || !check.snapshot->hasPeople())
+    {
+        safety_.scaling.store(1.0, std::memory_order_relaxed);
+        heldForPeople_ = false;
+        return std::nullopt;
+    }
+    // The motion at speed scaling 1 from the robot's instant of its trajectory: the fastest velocity it reaches
+    // before a stop decided now or at the next checks could take effect (it may be accelerating), and its braking
+    // time.
+    Eigen::VectorXd unitVelocity;
+    double unitStoppingTime = 0.0;
+    fastestAhead(*plan, state, unitVelocity, unitStoppingTime);
     const safety::SeparationAssessment assessment = monitor_->assess(
         state.q, unitVelocity, state.scaling, unitStoppingTime, *check.snapshot, state.time, heldForPeople_);
     safety_.scaling.store(assessment.speedScaling, std::memory_order_relaxed);
-    heldForPeople_ = assessment.peoplePresent && assessment.speedScaling <= 0.0;
+    heldForPeople_ = assessment.speedScaling <= 0.0;
     const bool moving = state.qd.norm() > 1e-9 && plan->kind != Plan::Kind::BRAKE;
-    lastSeparation_ = assessment.separation;
-    return assessment.mustStop && moving;
+    if (assessment.mustStop && moving)
+        return assessment.separation;
+    return std::nullopt;
 }
 
 void PathCheck::actOn(double time, const PlanPtr &plan, const CheckResult &check, const ExecutionState &state,
-                      bool separationStop)
+                      std::optional<double> separationStop)
 {
     // Braking is prepared here, spliced in by the execution step a little ahead of the robot.
     const double tauSwitch = state.tau + settings_.spliceLead() * state.scaling;
@@ -198,7 +214,7 @@ void PathCheck::actOn(double time, const PlanPtr &plan, const CheckResult &check
         plan->kind == Plan::Kind::BRAKE || (pendingFromActive && pending->kind == Plan::Kind::BRAKE);
     if (separationStop && !brakingAlready)
     {
-        reporter_.emit({EventType::SEPARATION_STOP, time, lastSeparation_, check.revision, plan->pathVersion});
+        reporter_.emit({EventType::SEPARATION_STOP, time, *separationStop, check.revision, plan->pathVersion});
         brake(time, plan, check, tauSwitch);
     }
     else if (check.blocked())

@@ -57,11 +57,15 @@ private:
         to check (the pending one if the execution step switched to it meanwhile). */
     PlanPtr withdrawBlockedPending(PlanPtr plan, const collision::PredictedScene &scene, const Timing &now,
                                    double time);
-    /** Limits the speed for the people in \e check's snapshot; true when the robot must stop for one. */
-    bool monitorSeparation(const PlanPtr &plan, const CheckResult &check, const ExecutionState &state);
+    /** The fastest unit-scaling velocity \e plan reaches within half a second of the robot's instant in \e state,
+        and the longest braking time from there (for a brake: full speed). */
+    void fastestAhead(const Plan &plan, const ExecutionState &state, Eigen::VectorXd &velocity,
+                      double &stoppingTime) const;
+    /** Limits the speed for the people in \e check's snapshot; the separation when the robot must stop for one. */
+    std::optional<double> monitorSeparation(const PlanPtr &plan, const CheckResult &check, const ExecutionState &state);
     /** Brakes or resumes as \e check and the separation monitoring require. */
     void actOn(double time, const PlanPtr &plan, const CheckResult &check, const ExecutionState &state,
-               bool separationStop);
+               std::optional<double> separationStop);
     void brake(double time, const PlanPtr &plan, const CheckResult &check, double tauSwitch);
     void resume(const PlanPtr &plan, const CheckResult &check, double tauSwitch);
 
@@ -81,7 +85,6 @@ private:
     trajectory::Projection lastProjection_;
     bool wasBlocked_{false};
     bool heldForPeople_{false};
-    double lastSeparation_{INF};
     std::shared_ptr<const collision::PredictedScene> prediction_;
 };
 }  // namespace ompl_replan::manager::detail

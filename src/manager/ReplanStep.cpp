@@ -181,7 +181,7 @@ bool ReplanStep::runReplanner(planners::Replanner &planner, const planners::Repl
     return false;
 }
 
-planners::Replanner &ReplanStep::escapePlanner(const Eigen::VectorXd &goal)
+planners::Replanner &ReplanStep::escapePlanner(const Eigen::VectorXd &from, const Eigen::VectorXd &goal)
 {
     const ob::SpaceInformationPtr &si = validation_.space().si;
     if (!escapePlanner_)
@@ -191,7 +191,7 @@ planners::Replanner &ReplanStep::escapePlanner(const Eigen::VectorXd &goal)
     }
     auto problem = std::make_shared<ob::ProblemDefinition>(si);
     ob::ScopedState<> start(si), target(si);
-    robot::fromEigen(*si->getStateSpace(), validation_.goal(), start.get());  // replaced by each request
+    robot::fromEigen(*si->getStateSpace(), from, start.get());
     robot::fromEigen(*si->getStateSpace(), goal, target.get());
     problem->setStartAndGoalStates(start, target, settings_.goalTolerance);
     escapePlanner_->setProblemDefinition(problem);
@@ -214,7 +214,7 @@ PendingReplan ReplanStep::call(PreparedReplan prepared, double time)
     const bool goalBlocked = !validation_.isValid(goal, *planning);
     // An escape plans to its temporary goal with a planner of its own (FromScratch over RRTConnect, on the same space,
     // made at the first escape): the replanner's goal, tree or graph stay as they are.
-    planners::Replanner &planner = escape ? escapePlanner(goal) : replanner_;
+    planners::Replanner &planner = escape ? escapePlanner(pending.prepared.configuration, goal) : replanner_;
     reporter_.emit({EventType::REPLAN_STARTED, time, 0.0, check.revision, check.pathVersion});
     const auto wallStart = Clock::now();
     const double cpuStart = threadCpuTime();

@@ -73,8 +73,8 @@ private:
     /** Runs \e planner's replan() under \e ptc; false when it threw (then \e result is FAILED). */
     bool runReplanner(planners::Replanner &planner, const planners::ReplanRequest &request,
                       const ompl::base::PlannerTerminationCondition &ptc, planners::ReplanResult &result);
-    /** The planner of escapes, set to plan to \e goal. */
-    planners::Replanner &escapePlanner(const Eigen::VectorXd &goal);
+    /** The planner of escapes, set to plan from \e from to \e goal. */
+    planners::Replanner &escapePlanner(const Eigen::VectorXd &from, const Eigen::VectorXd &goal);
     void countCall(const PendingReplan &pending, double wall, double cpu, bool fault, double time);
     /** The new path joined to the robot at its state \e from (on plan \e base): the rest of the checked path up to
         the replanning configuration when the robot is still before it, then the new path. */

@@ -58,17 +58,16 @@ SeparationAssessment SeparationMonitor::assess(const Eigen::VectorXd &q, const E
     SeparationAssessment result;
     const double cap = 1e3;
     std::vector<double> speeds, distances;
-    for (const collision::Obstacle &obstacle : snapshot.getObstacles())
+    const std::vector<collision::Obstacle> &obstacles = snapshot.getObstacles();
+    for (std::size_t k = 0; k < obstacles.size(); ++k)
     {
+        const collision::Obstacle &obstacle = obstacles[k];
         if (!obstacle.human)
             continue;
         if (!result.peoplePresent)
             linkSpeeds(q, unitVelocity, speeds);
         result.peoplePresent = true;
-        collision::Obstacle person = obstacle;
-        person.linearVelocity.setZero();
-        person.angularVelocity.setZero();
-        checker_->linkClearances(q, *collision::SceneSnapshot::create({person}), cap, distances);
+        checker_->linkClearances(q, snapshot, k, cap, distances);
         const double measured = obstacle.linearVelocity.norm();
         const double humanSpeed =
             parameters_.effectiveHumanSpeed(obstacle.isMoving() ? std::optional<double>(measured) : std::nullopt);

@@ -48,14 +48,7 @@ struct PoseSample
 collision::Obstacle makeObstacle(const std::string &id, const robot::Shape &shape, const Eigen::Isometry3d &pose,
                                  double stamp, const Eigen::Vector3d &velocity, bool human)
 {
-    collision::Obstacle o;
-    o.id = id;
-    o.shape = shape;
-    o.pose = pose;
-    o.stamp = stamp;
-    o.linearVelocity = velocity;
-    o.human = human;
-    return o;
+    return {id, shape, pose, velocity, Eigen::Vector3d::Zero(), stamp, human};
 }
 
 /** One dynamic obstacle: its motion, its state in both scenes and the history of its true positions. */

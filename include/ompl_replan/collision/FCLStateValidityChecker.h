@@ -113,12 +113,13 @@ public:
     double clearance(const Eigen::Ref<const Eigen::VectorXd> &q) const;
     double clearance(const Eigen::Ref<const Eigen::VectorXd> &q, const SceneSnapshot &snapshot) const;
 
-    /** \brief Per link of the model (RobotModel::getLinks() order): the distance from its collision geometry to the
-        nearest obstacle of \e snapshot at \e q (0 on overlap), \e cap when that is farther or the link has no
-        geometry. \e out is resized to the number of links (it allocates only when it grows). Throws
-        ompl_replan::Exception when \e q has the wrong size. */
-    void linkClearances(const Eigen::Ref<const Eigen::VectorXd> &q, const SceneSnapshot &snapshot, double cap,
-                        std::vector<double> &out) const;
+    /** \brief Per link of the model (RobotModel::getLinks() order): the distance from its collision geometry to
+        obstacle \e obstacle of \e snapshot (an index into SceneSnapshot::getObstacles()) at \e q (0 on overlap),
+        \e cap when that is farther or the link has no geometry. \e out is resized to the number of links (it
+        allocates only when it grows). Throws ompl_replan::Exception when \e q has the wrong size or the index is
+        out of range. */
+    void linkClearances(const Eigen::Ref<const Eigen::VectorXd> &q, const SceneSnapshot &snapshot, std::size_t obstacle,
+                        double cap, std::vector<double> &out) const;
     /** \brief Per link: the largest distance from its frame origin to a point of its collision geometry (0 for a
         link without geometry), so that no point of the link moves faster than |v| + |w| x radius. */
     const std::vector<double> &getLinkRadii() const;

@@ -10,7 +10,7 @@
 
 namespace ompl_replan::collision
 {
-/** \brief A static obstacle that contains every pose \e obstacle is predicted at (SceneSnapshot::predictedPose())
+/** \brief A static obstacle that contains every pose \e obstacle is predicted at (Obstacle::poseAt())
     over the times [\e from, \e to], grown by its prediction margin at \e to.
 
     A shape whose displacement over the window is shorter than its bounding radius R becomes the shape padded

@@ -128,22 +128,18 @@ public:
     {
         return numMoving_ > 0;
     }
-    /** \brief How obstacle motion is extrapolated (the scene's options when the snapshot was taken). */
+    /** \brief Whether any obstacle is a person (Obstacle::human). */
+    bool hasPeople() const
+    {
+        return numPeople_ > 0;
+    }
+    /** \brief How obstacle motion is extrapolated (the scene's options when the snapshot was taken): obstacle k
+        is predicted at time t at getObstacles()[k].poseAt(t, getPrediction().horizon), within
+        getPrediction().marginAt(t - stamp) when it moves. */
     const PredictionOptions &getPrediction() const
     {
         return prediction_;
     }
-    /** \brief Where \e obstacle (one of this snapshot's) is predicted at time \e t. */
-    Eigen::Isometry3d predictedPose(const Obstacle &obstacle, double t) const
-    {
-        return obstacle.poseAt(t, prediction_.horizon);
-    }
-    /** \brief How much \e obstacle is grown for a prediction to time \e t (0 for one that does not move). */
-    double predictionMargin(const Obstacle &obstacle, double t) const
-    {
-        return obstacle.isMoving() ? prediction_.marginAt(t - obstacle.stamp) : 0.0;
-    }
-
     /** \brief The FCL data, for the collision layer's own use (an incomplete type outside the library). */
     const detail::SnapshotData &getData() const
     {
@@ -161,6 +157,7 @@ private:
     PredictionOptions prediction_;
     std::vector<Obstacle> obstacles_;
     std::size_t numMoving_{0};
+    std::size_t numPeople_{0};
     std::unique_ptr<const detail::SnapshotData> data_;
 };
 }  // namespace ompl_replan::collision
