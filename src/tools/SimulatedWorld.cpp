@@ -298,14 +298,16 @@ void SimulatedWorld::Impl::spawn(SpawnSchedule &schedule, double t)
     }
     const double minDistance = spec.minDistance < 0.0 ? 2.0 * boundingRadius(spec.shape) : spec.minDistance;
     const double minClearance = spec.minClearance < 0.0 ? boundingRadius(spec.shape) : spec.minClearance;
-    // Stopping distance along the path when braking at the joints' acceleration limits.
+    // Stopping time and distance along the path when braking at the joints' acceleration limits.
     double stopping = 0.0;
+    double stoppingTime = 0.0;
     if (velocitySource_)
     {
         const Eigen::VectorXd qd = velocitySource_();
         robot_->checkConfiguration(qd, "SimulatedWorld: the robot's velocity");
         const Eigen::VectorXd amax = robot_->getAccelerationLimits();
-        stopping = 0.5 * qd.norm() * (qd.cwiseAbs().array() / amax.array()).maxCoeff();
+        stoppingTime = (qd.cwiseAbs().array() / amax.array()).maxCoeff();
+        stopping = 0.5 * qd.norm() * stoppingTime;
     }
     const double sMin = s0 + spec.stoppingDistanceFactor * stopping;
     // The states the robot passes through while it brakes: the obstacle must touch none of them, however far along
@@ -325,6 +327,11 @@ void SimulatedWorld::Impl::spawn(SpawnSchedule &schedule, double t)
     const Eigen::Vector3d atGoal = toolTip(path.back());
     const std::vector<Eigen::VectorXd> keepFree{q, path.back()};
     const bool moving = spec.speed > 0.0;
+    // A moving obstacle may head for the robot as soon as it appears: while the robot sees it (the perception delay)
+    // and brakes, it covers speed x that time. It must appear beyond that reach, or no robot could have stopped.
+    const robot::Shape reach =
+        moving ? entry.perceivedShape.padded(spec.speed * (options_.perceptionDelay + stoppingTime))
+               : entry.perceivedShape;
     std::uniform_real_distribution<double> fraction(spec.pathFractionMin, spec.pathFractionMax);
     for (unsigned int attempt = 0; attempt < options_.maxAttempts; ++attempt)
     {
@@ -340,9 +347,8 @@ void SimulatedWorld::Impl::spawn(SpawnSchedule &schedule, double t)
         // Not within reach of any link now or while the robot brakes (it could not avoid it), not on the goal
         // configuration.
         const Eigen::Isometry3d pose = makePose(spec.orientation, p);
-        if (touchesRobot(entry.perceivedShape, pose, keepFree) ||
-            clearance(entry.perceivedShape, pose, {q}) < minClearance ||
-            touchesRobot(entry.perceivedShape, pose, braking))
+        if (touchesRobot(entry.perceivedShape, pose, keepFree) || clearance(reach, pose, {q}) < minClearance ||
+            touchesRobot(reach, pose, braking))
             continue;
         if (moving)
             entry.motion =

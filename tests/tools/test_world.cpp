@@ -269,3 +269,23 @@ TEST(SpawnOnPath, NothingTouchesTheStatesTheRobotBrakesThrough)
         }
     }
 }
+
+TEST(SpawnOnPath, AMovingSpawnAppearsBeyondItsReachWhileTheRobotBrakes)
+{
+    // Straight ahead at 1 m/s with 1 m/s^2: the robot brakes in 1 s, through x in [0.5, 1.5] (twice the stopping
+    // distance). A sphere (radius 0.1) drawn at x = 2 clears that stretch by 0.35 m when it stands still, but a
+    // 0.5 m/s one can cover 0.5 m toward the robot while it brakes: it must not appear there.
+    auto robot = robot::RobotModel::makePointRobot(3, 0.05, {0.0}, {4.0}, 1.0, 1.0);
+    const std::vector<Eigen::VectorXd> path{Eigen::Vector3d(0.5, 2, 2), Eigen::Vector3d(3.5, 2, 2)};
+    for (const double speed : {0.5, 0.2, 0.0})
+    {
+        auto spec = DynamicObstacleSpec::spawnOnPath(robot::Shape::sphere(0.1), {0.5}, speed);
+        spec.pathFractionMin = spec.pathFractionMax = 0.5;  // (2, 2, 2)
+        spec.directionChangeInterval = 0.0;
+        SimulatedWorld world(robot, {}, {spec});
+        world.setRobotSource([&] { return path; }, [&] { return path.front(); });
+        world.setVelocitySource([] { return Eigen::Vector3d(1.0, 0, 0); });
+        world.update(0.5);
+        EXPECT_EQ(world.getNumSpawned(), speed > 0.35 ? 0u : 1u) << "speed " << speed;
+    }
+}

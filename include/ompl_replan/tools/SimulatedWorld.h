@@ -125,8 +125,11 @@ struct SimulatedWorldOptions
     the remaining path, at least \e minDistance from the tool tip now and at the goal (the path's last waypoint),
     at least \e minClearance from every link of the robot now, not touching the robot at the goal, and further along
     the path than \e stoppingDistanceFactor times the robot's stopping distance (estimated from its velocity and
-    acceleration limits: |qd| max_i(|qd_i| / amax_i) / 2, braking along the path); after
-    SimulatedWorldOptions::maxAttempts failed draws the spawn is skipped and counted in getNumSkippedSpawns().
+    acceleration limits: |qd| max_i(|qd_i| / amax_i) / 2, braking along the path). A spawn that moves keeps these
+    clearances grown by its reach (its speed times the perception delay plus the robot's braking time
+    max_i(|qd_i| / amax_i)), so that a robot braking as soon as it sees it can stop before it arrives, whichever way
+    it heads. After SimulatedWorldOptions::maxAttempts failed draws the spawn is skipped and counted in
+    getNumSkippedSpawns().
 
     update() must be called from one thread at a time with non-decreasing times; the scenes themselves may be read
     from any thread. Bad specs, duplicate ids and a negative delay throw ompl_replan::Exception in the constructor. */
