@@ -19,4 +19,7 @@ manager:
   work_budget: 20000
   time_limit: 40
   resolution: 0.003          # 1 cm steps in this 3.5 m-wide space
+  # The boxes random-walk and reflect off the room's walls, which no constant-velocity prediction foresees: keep
+  # the protective separation from them (docs/safety.md).
+  separation_from_moving_obstacles: true
 replanners: [MARS, DRRT, AnytimeDRRT, DRRTstar, MPRRT, {name: FromScratch, planner: RRTConnect}]

@@ -110,6 +110,8 @@ void ExecutionStep::claimPending(const PlanPtr &pending, double time, double dt)
     plans_.switchTo(plan_);
     if (plan_->kind == Plan::Kind::BRAKE)
         scaling_ = 1.0;
+    else if (plan_->kind == Plan::Kind::RESUME)
+        scaling_ = plan_->resumeScaling;
     hint_ = {};
     reportedStopped_ = false;
     if (newPath)

@@ -10,17 +10,22 @@ namespace ompl_replan::manager::detail
 {
 PathCheck::PathCheck(const ManagerSettings &settings, const Validation &validation, PlanExchange &plans,
                      Reporter &reporter, SafetyLimit &safety)
-  : settings_(settings), validation_(validation), plans_(plans), reporter_(reporter), safety_(safety)
+  : settings_(settings)
+  , validation_(validation)
+  , plans_(plans)
+  , reporter_(reporter)
+  , safety_(safety)
+  , fullSpeed_(validation.getRobot().getVelocityLimits())
+  , fullSpeedStoppingTime_((fullSpeed_.array() / validation.getRobot().getAccelerationLimits().array()).maxCoeff())
 {
 }
 
 void PathCheck::enableSeparationMonitoring(collision::FCLStateValidityCheckerConstPtr checker)
 {
-    const robot::RobotModel &robot = *checker->getRobotModel();
-    fullSpeed_ = robot.getVelocityLimits();
-    fullSpeedStoppingTime_ = (fullSpeed_.array() / robot.getAccelerationLimits().array()).maxCoeff();
     const double reactionTime = settings_.separationReactionTime();
-    monitor_.emplace(std::move(checker), settings_.separation, reactionTime, 1.0 / settings_.checkRate);
+    monitor_.emplace(std::move(checker), settings_.separation, reactionTime, 1.0 / settings_.checkRate,
+                     settings_.separationFromMovingObstacles ? safety::SeparationScope::PEOPLE_AND_MOVING_OBSTACLES
+                                                             : safety::SeparationScope::PEOPLE);
 }
 
 void PathCheck::step(double time, const collision::Scene &scene, const RobotStateChannel &robotState)
@@ -181,10 +186,10 @@ void PathCheck::fastestAhead(const Plan &plan, const ExecutionState &state, Eige
 std::optional<double> PathCheck::monitorSeparation(const PlanPtr &plan, const CheckResult &check,
                                                    const ExecutionState &state)
 {
-    if (!monitor_ || !check.snapshot->hasPeople())
+    if (!monitor_ || !monitor_->monitors(*check.snapshot))
     {
         safety_.scaling.store(1.0, std::memory_order_relaxed);
-        heldForPeople_ = false;
+        separationLimit_ = 1.0;
         return std::nullopt;
     }
     // The motion at speed scaling 1 from the robot's instant of its trajectory: the fastest velocity it reaches
@@ -194,9 +199,9 @@ std::optional<double> PathCheck::monitorSeparation(const PlanPtr &plan, const Ch
     double unitStoppingTime = 0.0;
     fastestAhead(*plan, state, unitVelocity, unitStoppingTime);
     const safety::SeparationAssessment assessment = monitor_->assess(
-        state.q, unitVelocity, state.scaling, unitStoppingTime, *check.snapshot, state.time, heldForPeople_);
+        state.q, unitVelocity, state.scaling, unitStoppingTime, *check.snapshot, state.time, separationLimit_ <= 0.0);
     safety_.scaling.store(assessment.speedScaling, std::memory_order_relaxed);
-    heldForPeople_ = assessment.speedScaling <= 0.0;
+    separationLimit_ = assessment.speedScaling;
     const bool moving = state.qd.norm() > 1e-9 && plan->kind != Plan::Kind::BRAKE;
     if (assessment.mustStop && moving)
         return assessment.separation;
@@ -223,8 +228,8 @@ void PathCheck::actOn(double time, const PlanPtr &plan, const CheckResult &check
         if (!brakingAlready && mustBrake(*plan, check, tauSwitch, state.scaling))
             brake(time, plan, check, tauSwitch);
     }
-    else if (plan->kind == Plan::Kind::BRAKE && !pendingFromActive && !heldForPeople_)
-        resume(plan, check, tauSwitch);
+    else if (plan->kind == Plan::Kind::BRAKE && !pendingFromActive)
+        resume(plan, check, state, tauSwitch);
 }
 
 void PathCheck::brake(double time, const PlanPtr &plan, const CheckResult &check, double tauSwitch)
@@ -242,10 +247,20 @@ void PathCheck::brake(double time, const PlanPtr &plan, const CheckResult &check
     reporter_.emit({EventType::STOPPING, time, check.blockedAbscissa, check.revision, plan->pathVersion});
 }
 
-void PathCheck::resume(const PlanPtr &plan, const CheckResult &check, double tauSwitch)
+void PathCheck::resume(const PlanPtr &plan, const CheckResult &check, const ExecutionState &state, double tauSwitch)
 {
-    // The path is free again: resume on it from the braking trajectory's state.
-    const trajectory::JointState resumeFrom = plan->trajectory->stateAt(tauSwitch - plan->switchTime);
+    // The path is free again: resume on it from the braking trajectory's state, at the scaling the robot may have.
+    // A brake runs at scaling 1; resuming at 1 and letting the scaling come down to a separation limit at its
+    // bounded rate would take the robot inside S_p and stop it again at once (a stop-and-go every check). So the
+    // resume runs at the limit from its switch, its trajectory starting at the braking velocity divided by it, which
+    // the limits allow once the brake has slowed the robot that far.
+    const double scaling = std::min(state.targetScaling, separationLimit_);
+    trajectory::JointState resumeFrom = plan->trajectory->stateAt(tauSwitch - plan->switchTime);
+    if (scaling <= 0.0 ||
+        (resumeFrom.velocity.cwiseAbs().array() > scaling * fullSpeed_.array() * (1.0 + 1e-9)).any())
+        return;
+    resumeFrom.velocity /= scaling;
+    resumeFrom.acceleration /= scaling * scaling;
     const trajectory::Path &path = *plan->path;
     auto resume = std::make_shared<Plan>();
     resume->version = plans_.nextPlanVersion();
@@ -255,7 +270,11 @@ void PathCheck::resume(const PlanPtr &plan, const CheckResult &check, double tau
     resume->switchTime = tauSwitch;
     const trajectory::Path rest =
         path.startFrom(resumeFrom.position, path.projectFrom(resumeFrom.position, check.robot));
-    resume->trajectory = validation_.retime(rest, resumeFrom, *check.predicted, check.timing.startingAt(tauSwitch));
+    resume->resumeScaling = scaling;
+    // Until the switch the robot brakes at scaling 1, then runs at the resume's: the window covers both.
+    Timing timing = check.timing.startingAt(tauSwitch);
+    timing.targetScaling = std::min(timing.targetScaling, scaling);
+    resume->trajectory = validation_.retime(rest, resumeFrom, *check.predicted, timing);
     resume->checkedRevision = check.revision;
     resume->path = plan->path;
     if (resume->trajectory)

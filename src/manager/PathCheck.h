@@ -61,13 +61,14 @@ private:
         and the longest braking time from there (for a brake: full speed). */
     void fastestAhead(const Plan &plan, const ExecutionState &state, Eigen::VectorXd &velocity,
                       double &stoppingTime) const;
-    /** Limits the speed for the people in \e check's snapshot; the separation when the robot must stop for one. */
+    /** Limits the speed for the people (and moving obstacles, ManagerSettings::separationFromMovingObstacles) in
+        \e check's snapshot; the separation when the robot must stop for one. */
     std::optional<double> monitorSeparation(const PlanPtr &plan, const CheckResult &check, const ExecutionState &state);
     /** Brakes or resumes as \e check and the separation monitoring require. */
     void actOn(double time, const PlanPtr &plan, const CheckResult &check, const ExecutionState &state,
                std::optional<double> separationStop);
     void brake(double time, const PlanPtr &plan, const CheckResult &check, double tauSwitch);
-    void resume(const PlanPtr &plan, const CheckResult &check, double tauSwitch);
+    void resume(const PlanPtr &plan, const CheckResult &check, const ExecutionState &state, double tauSwitch);
 
     const ManagerSettings &settings_;
     const Validation &validation_;
@@ -84,7 +85,8 @@ private:
     std::uint64_t checkedPathVersion_{0};
     trajectory::Projection lastProjection_;
     bool wasBlocked_{false};
-    bool heldForPeople_{false};
+    /** The separation monitoring's last speed limit (1 without people or moving obstacles to keep apart from). */
+    double separationLimit_{1.0};
     std::shared_ptr<const collision::PredictedScene> prediction_;
 };
 }  // namespace ompl_replan::manager::detail

@@ -38,6 +38,10 @@ public:
                trajectory::TimeParameterizationPtr timeLaw, trajectory::TimeParameterizationPtr exactTimeLaw,
                const ManagerSettings &settings, Eigen::VectorXd goal);
 
+    const robot::RobotModel &getRobot() const
+    {
+        return *robot_;
+    }
     bool isValid(const Eigen::VectorXd &q, const collision::SceneSnapshot &snapshot) const
     {
         return space_.checker->isValid(q, snapshot);

@@ -10,11 +10,13 @@
 namespace ompl_replan::safety
 {
 SeparationMonitor::SeparationMonitor(collision::FCLStateValidityCheckerConstPtr checker,
-                                     const SeparationParameters &parameters, double reactionTime, double period)
+                                     const SeparationParameters &parameters, double reactionTime, double period,
+                                     SeparationScope scope)
   : checker_(std::move(checker))
   , parameters_(parameters)
   , reactionTime_(parameters.effectiveReactionTime(reactionTime))
   , period_(period)
+  , scope_(scope)
 {
     if (!std::isfinite(period) || period < 0.0)
         throw Exception("SeparationMonitor: the period must be finite and >= 0 s (got " + std::to_string(period) + ")");
@@ -58,35 +60,46 @@ SeparationAssessment SeparationMonitor::assess(const Eigen::VectorXd &q, const E
     SeparationAssessment result;
     const double cap = 1e3;
     std::vector<double> speeds, distances;
+    // A moving obstacle that is not a person: the same formula with an object's terms (SeparationScope).
+    const collision::PredictionOptions &prediction = snapshot.getPrediction();
+    SeparationParameters object = parameters_;
+    object.intrusionDistance = 0.0;
+    object.humanPositionUncertainty = prediction.margin;
     const std::vector<collision::Obstacle> &obstacles = snapshot.getObstacles();
     for (std::size_t k = 0; k < obstacles.size(); ++k)
     {
         const collision::Obstacle &obstacle = obstacles[k];
-        if (!obstacle.human)
+        const bool asObject =
+            !obstacle.human && scope_ == SeparationScope::PEOPLE_AND_MOVING_OBSTACLES && obstacle.isMoving();
+        if (!obstacle.human && !asObject)
             continue;
-        if (!result.peoplePresent)
+        if (!result.monitored)
             linkSpeeds(q, unitVelocity, speeds);
-        result.peoplePresent = true;
+        result.monitored = true;
+        result.peoplePresent = result.peoplePresent || obstacle.human;
+        const SeparationParameters &p = asObject ? object : parameters_;
         checker_->linkClearances(q, snapshot, k, cap, distances);
         const double measured = obstacle.linearVelocity.norm();
-        const double humanSpeed =
-            parameters_.effectiveHumanSpeed(obstacle.isMoving() ? std::optional<double>(measured) : std::nullopt);
+        const double obstacleSpeed =
+            asObject ? measured + obstacle.angularVelocity.norm() * obstacle.boundingRadius() + prediction.marginRate
+                     : parameters_.effectiveHumanSpeed(obstacle.isMoving() ? std::optional<double>(measured)
+                                                                           : std::nullopt);
         const double age = std::max(0.0, time - obstacle.stamp);
         for (std::size_t l = 0; l < distances.size(); ++l)
         {
             if (distances[l] >= cap)
                 continue;  // a link without geometry
-            const double separation = std::max(0.0, distances[l] - humanSpeed * age);
+            const double separation = std::max(0.0, distances[l] - obstacleSpeed * age);
             // The stop must begin before S_p is reached: the next assessment and the reaction come first. The limit
             // keeps that margin at full speed, so that a robot moving at the limit never has to stop.
             const double reaction = period_ + reactionTime_;
             const double limit =
-                maxSpeedScaling(parameters_, std::max(0.0, separation - (humanSpeed + speeds[l]) * reaction),
-                                humanSpeed, speeds[l], reactionTime_, unitStoppingTime, stopped);
+                maxSpeedScaling(p, std::max(0.0, separation - (obstacleSpeed + speeds[l]) * reaction), obstacleSpeed,
+                                speeds[l], reactionTime_, unitStoppingTime, stopped);
             const double required = protectiveSeparationDistance(
-                parameters_, humanSpeed, scaling * speeds[l], reactionTime_, scaling * unitStoppingTime,
+                p, obstacleSpeed, scaling * speeds[l], reactionTime_, scaling * unitStoppingTime,
                 0.5 * scaling * speeds[l] * scaling * unitStoppingTime);
-            const double closing = (humanSpeed + scaling * speeds[l]) * reaction;
+            const double closing = (obstacleSpeed + scaling * speeds[l]) * reaction;
             result.separation = std::min(result.separation, separation);
             result.violated = result.violated || separation < required;
             result.mustStop = result.mustStop || separation < required + closing;
@@ -94,7 +107,7 @@ SeparationAssessment SeparationMonitor::assess(const Eigen::VectorXd &q, const E
             {
                 result.speedScaling = limit;
                 result.required = required;
-                result.person = obstacle.id;
+                result.obstacle = obstacle.id;
                 result.link = static_cast<int>(l);
             }
         }

@@ -434,6 +434,23 @@ DynamicObstacleSpec readDynamic(const Reader &r, const YAML::Node &node, std::si
     return spec;
 }
 
+// ISO/TS 15066's quantities under the names of safety::SeparationParameters (docs/safety.md).
+void readSeparation(const Reader &r, const YAML::Node &node, safety::SeparationParameters &p)
+{
+    r.keys(node,
+           {"human_speed", "use_measured_human_speed", "reaction_time", "intrusion_distance",
+            "human_position_uncertainty", "robot_position_uncertainty", "resume_hysteresis"},
+           "manager: separation");
+    p.humanSpeed = r.number(node, "human_speed", p.humanSpeed);
+    if (node["use_measured_human_speed"])
+        p.useMeasuredHumanSpeed = r.boolean(node["use_measured_human_speed"], "'use_measured_human_speed'");
+    p.reactionTime = r.number(node, "reaction_time", p.reactionTime);
+    p.intrusionDistance = r.number(node, "intrusion_distance", p.intrusionDistance);
+    p.humanPositionUncertainty = r.number(node, "human_position_uncertainty", p.humanPositionUncertainty);
+    p.robotPositionUncertainty = r.number(node, "robot_position_uncertainty", p.robotPositionUncertainty);
+    p.resumeHysteresis = r.number(node, "resume_hysteresis", p.resumeHysteresis);
+}
+
 void readManager(const Reader &r, const YAML::Node &node, Scenario &scenario)
 {
     // clang-format off
@@ -441,7 +458,8 @@ void readManager(const Reader &r, const YAML::Node &node, Scenario &scenario)
            {"execution_rate", "check_rate", "replan_period", "replan_budget", "lookahead", "clock", "budget",
             "work_budget", "time_limit", "goal_tolerance", "stop_margin", "planning_padding", "speed_scaling_rate",
             "speed_scaling_reserve", "blend_tolerance", "initial_planning_time", "perception_delay",
-            "perception_padding", "velocities", "position_noise", "resolution", "max_step"},
+            "perception_padding", "velocities", "position_noise", "resolution", "max_step", "check_horizon",
+            "prediction_slab", "escape", "separation", "separation_from_moving_obstacles"},
            "manager");
     // clang-format on
     auto &s = scenario.settings;
@@ -500,6 +518,15 @@ void readManager(const Reader &r, const YAML::Node &node, Scenario &scenario)
     if (scenario.positionNoise < 0.0)
         r.fail(node["position_noise"], "'position_noise' must be >= 0 m (a standard deviation; got " +
                                            std::to_string(scenario.positionNoise) + ")");
+    s.checkHorizon = r.number(node, "check_horizon", s.checkHorizon);
+    s.predictionSlab = r.number(node, "prediction_slab", s.predictionSlab);
+    if (node["escape"])
+        s.escape = r.boolean(node["escape"], "'escape'");
+    if (node["separation_from_moving_obstacles"])
+        s.separationFromMovingObstacles =
+            r.boolean(node["separation_from_moving_obstacles"], "'separation_from_moving_obstacles'");
+    if (node["separation"])
+        readSeparation(r, node["separation"], s.separation);
     scenario.spaceOptions.resolution = r.number(node, "resolution", scenario.spaceOptions.resolution);
     scenario.spaceOptions.maxStep = r.number(node, "max_step", scenario.spaceOptions.maxStep);
     try

@@ -205,6 +205,95 @@ TEST(ManagerParts, PathCheckLimitsTheSpeedForAPersonAndStopsForOneTooClose)
     EXPECT_EQ(personAt(0.15), 0.0) << "closer than S_p at rest: no speed at all";
 }
 
+TEST(ManagerParts, PathCheckKeepsTheSeparationFromAMovingObstacleThatMayTurn)
+{
+    // A ball beside the path moving away from it at 0.5 m/s: the constant-velocity prediction never meets the robot,
+    // but the ball could turn (or bounce off a wall) and come back. Kept apart as an object: v = 0.5 + the margin
+    // rate 0.2 = 0.7 m/s, C = 0, Z_d = the prediction margin 0, Z_r = 0.01. S_p at full speed (1 m/s, braking in
+    // 0.5 s): 0.7 (T_r + 0.5) + T_r + 0.25 + 0.01 = 0.647 m; at rest 0.7 T_r + 0.01 = 0.025 m (T_r = 0.022 s).
+    const double tau = 1.5;
+    auto scalingFor = [&](double gap, double speed, bool separationFromMovingObstacles, bool *blocked = nullptr,
+                          double *required = nullptr)
+    {
+        Parts parts;
+        parts.settings.separationFromMovingObstacles = separationFromMovingObstacles;
+        manager::detail::PathCheck check(parts.settings, *parts.validation, parts.plans, parts.reporter,
+                                         parts.safety);
+        check.enableSeparationMonitoring(parts.world.space.checker);
+        const auto plan = parts.straightPlan();
+        parts.plans.begin(plan);
+        const trajectory::JointState now = plan->trajectory->stateAt(tau);
+        parts.robotState.write(tau, tau, 1.0, 1.0, plan->version, now.position, now.velocity, now.acceleration);
+        collision::Scene scene;
+        collision::Obstacle ball{"ball", robot::Shape::sphere(0.1),
+                                 at(now.position.x(), 2.0 + RADIUS + 0.1 + gap, 2.0)};
+        ball.stamp = tau;
+        ball.linearVelocity = Eigen::Vector3d(0.0, speed, 0.0);
+        scene.addObstacle(ball);
+        check.step(tau, scene, parts.robotState);
+        if (blocked)
+            *blocked = check.latest()->blocked();
+        if (required)
+        {
+            const safety::SeparationMonitor monitor(parts.world.space.checker, parts.settings.separation,
+                                                    parts.settings.separationReactionTime(), 0.0,
+                                                    safety::SeparationScope::PEOPLE_AND_MOVING_OBSTACLES);
+            *required = monitor.assess(now.position, now.velocity, 1.0, 0.5, *scene.snapshot(), tau, false).required;
+        }
+        return parts.safety.scaling.load();
+    };
+    bool blocked = true;
+    double required = 0.0;
+    EXPECT_EQ(scalingFor(0.4, 0.5, false, &blocked, &required), 1.0) << "people only: the ball does not count";
+    EXPECT_FALSE(blocked) << "the prediction has the ball leave the robot's way";
+    const double reaction = manager::ManagerSettings().separationReactionTime();
+    EXPECT_NEAR(required, 0.7 * (reaction + 0.5) + reaction + 0.25 + 0.01, 1e-9);
+    const double limited = scalingFor(0.4, 0.5, true);
+    EXPECT_GT(limited, 0.0);
+    EXPECT_LT(limited, 1.0) << "inside S_p at full speed: slower";
+    EXPECT_EQ(scalingFor(3.0, 0.5, true), 1.0) << "far away: full speed";
+    EXPECT_EQ(scalingFor(0.4, 0.0, true), 1.0) << "a ball that stands still is the path check's business";
+    EXPECT_EQ(scalingFor(0.01, 0.5, true), 0.0) << "closer than S_p at rest: no speed at all";
+}
+
+TEST(ManagerParts, PathCheckResumesABrakeAtTheAllowedScalingWithoutAJump)
+{
+    // Braking from 1 m/s at 2 m/s^2 (the brake runs at scaling 1) while the user asks for scaling 0.5: the resume
+    // must run at 0.5 from its switch, its trajectory starting at the braking velocity / 0.5 so that the commanded
+    // velocity is continuous; at 0.8 m/s the robot is too fast for that and keeps braking.
+    auto resumeAt = [](double brakeLocal)
+    {
+        Parts parts;
+        manager::detail::PathCheck check(parts.settings, *parts.validation, parts.plans, parts.reporter,
+                                         parts.safety);
+        const auto cruise = parts.straightPlan();
+        auto brake = std::make_shared<Plan>();
+        brake->version = 2;
+        brake->pathVersion = cruise->pathVersion;
+        brake->kind = Plan::Kind::BRAKE;
+        brake->switchTime = 1.5;
+        brake->trajectory = cruise->trajectory->stoppingTrajectory(1.5, 1.0);
+        brake->path = cruise->path;
+        parts.plans.begin(brake);
+        const double tau = brake->switchTime + brakeLocal;
+        const trajectory::JointState now = brake->trajectory->stateAt(brakeLocal);
+        parts.robotState.write(tau, tau, 1.0, 0.5, brake->version, now.position, now.velocity, now.acceleration);
+        collision::Scene empty;
+        check.step(tau, empty, parts.robotState);
+        return std::make_pair(parts.plans.pending(), brake);
+    };
+    const auto [tooFast, brake1] = resumeAt(0.1);
+    EXPECT_NEAR(brake1->trajectory->stateAt(0.1).velocity.norm(), 0.8, 1e-6);
+    EXPECT_EQ(tooFast, nullptr) << "0.8 m/s is above what scaling 0.5 allows: no resume yet";
+    const auto [resume, brake2] = resumeAt(0.35);
+    ASSERT_NE(resume, nullptr);
+    EXPECT_EQ(resume->kind, Plan::Kind::RESUME);
+    EXPECT_EQ(resume->resumeScaling, 0.5);
+    const Eigen::VectorXd atSwitch = brake2->trajectory->stateAt(resume->switchTime - brake2->switchTime).velocity;
+    EXPECT_NEAR((0.5 * resume->trajectory->stateAt(0.0).velocity - atSwitch).norm(), 0.0, 1e-9)
+        << "the commanded velocity at the switch is the brake's";
+}
+
 TEST(ManagerParts, ExecutionStepSwitchesOnTimeAndReportsALateSwitchMissed)
 {
     Parts parts;

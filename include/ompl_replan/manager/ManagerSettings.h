@@ -97,6 +97,13 @@ struct ManagerSettings
     /** Speed and separation monitoring for obstacles marked human (docs/safety.md): protective stops; the reaction
         time T_r, when negative, is separationReactionTime(). */
     safety::SeparationParameters separation;
+    /** Keep the protective separation from every moving obstacle too, not only from people, with an object's
+        terms (safety::SeparationScope::PEOPLE_AND_MOVING_OBSTACLES: its measured speed plus the prediction's
+        margin rate, no intrusion distance). The in-time check assumes constant velocities; this keeps the robot
+        able to stop before an obstacle that turns or bounces reaches it, at the price of slowing near moving
+        obstacles and of escapes (a robot held for an obstacle does not step aside from it). Default false: for
+        scenes whose moving obstacles change course unpredictably (docs/safety.md). */
+    bool separationFromMovingObstacles{false};
 
     /** \brief How far ahead of the robot (s of the time law) a trajectory made now is spliced in: three execution
         cycles, at least 10 ms. */

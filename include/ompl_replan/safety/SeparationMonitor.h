@@ -18,28 +18,49 @@ namespace ompl_replan::safety
 /** \brief What SeparationMonitor::assess() found for one robot state. */
 struct SeparationAssessment
 {
-    /** Whether the snapshot holds a person (Obstacle::human). Without one every other field keeps its default. */
+    /** Whether the snapshot holds a person (Obstacle::human). */
     bool peoplePresent{false};
-    /** Smallest distance between a robot link and a person (m), less how far the person may have walked since
-        the pose was taken; +inf without people. */
+    /** Whether any obstacle was monitored (a person, or a moving obstacle when the monitor's scope takes them).
+        Without one every field below keeps its default. */
+    bool monitored{false};
+    /** Smallest distance between a robot link and a monitored obstacle (m), less how far it may have moved since
+        its pose was taken; +inf without one. */
     double separation{std::numeric_limits<double>::infinity()};
-    /** The protective separation distance S_p of the link and person that limit the speed most, at the current
+    /** The protective separation distance S_p of the link and obstacle that limit the speed most, at the current
         speed (m). */
     double required{0.0};
-    /** The largest speed scaling in [0, 1] at which every link keeps S_p from every person (maxSpeedScaling()). */
+    /** The largest speed scaling in [0, 1] at which every link keeps S_p from every monitored obstacle
+        (maxSpeedScaling()). */
     double speedScaling{1.0};
-    /** Whether some link is closer to some person than S_p at the current speed. */
+    /** Whether some link is closer to some monitored obstacle than S_p at the current speed. */
     bool violated{false};
     /** Whether some link would be closer than S_p before a stop decided at the next assessment could begin (the
-        person and the link closing in at their speeds for one period and the reaction time): the robot must start
-        its protective stop now. */
+        obstacle and the link closing in at their speeds for one period and the reaction time): the robot must
+        start its protective stop now. */
     bool mustStop{false};
-    /** The person and the link that limit the speed most (empty and -1 without people). */
-    std::string person;
+    /** The obstacle (a person or a moving obstacle) and the link that limit the speed most (empty and -1 without
+        one). */
+    std::string obstacle;
     int link{-1};
 };
 
-/** \brief Speed and separation monitoring for a robot among people (ISO/TS 15066, 5.5.4; docs/safety.md).
+/** \brief Which obstacles a SeparationMonitor keeps the protective separation from. */
+enum class SeparationScope
+{
+    /** Obstacles marked human, with the parameters of ISO/TS 15066 (SeparationParameters). */
+    PEOPLE,
+    /** People as above, and every other moving obstacle (collision::Obstacle::isMoving()) with the same formula
+        for a machine or object: v_h is the obstacle's measured speed (|v| + |w| r, r its bounding radius) plus the
+        snapshot's prediction margin rate (collision::PredictionOptions::marginRate), without the walking-speed
+        floor; C = 0 (an object has no arm to reach past its sensed shape); Z_d is the prediction margin
+        (collision::PredictionOptions::margin). The robot can then always stop before such an obstacle reaches it
+        if it keeps to that speed, whichever way it turns or bounces, which a constant-velocity prediction alone
+        cannot promise. */
+    PEOPLE_AND_MOVING_OBSTACLES
+};
+
+/** \brief Speed and separation monitoring for a robot among people (ISO/TS 15066, 5.5.4; docs/safety.md), and
+    optionally among every moving obstacle (SeparationScope).
 
     For every link and every person of a snapshot it takes the distance between the link's collision geometry and
     the person's shape (FCL), the speed of the link's fastest point (|v| + |w| r, a bound on its speed toward the
@@ -48,22 +69,22 @@ struct SeparationAssessment
     maxSpeedScaling() to them. The distance is shortened by v_h times the age of the person's pose (the time since
     its stamp), since the person may have come closer meanwhile.
 
-    Thread-safe (const); each call allocates a little (one snapshot per person): for check cycles, not for the
+    Thread-safe (const); each call may allocate a little (per-link buffers): for check cycles, not for the
     execution step. */
 class SeparationMonitor
 {
 public:
     /** \brief \e checker gives the robot's link geometry; \e reactionTime is T_r (s), with the parameters' own
         value taking precedence (SeparationParameters::effectiveReactionTime()); \e period is the time between two
-        assessments (s, >= 0), for SeparationAssessment::mustStop. Throws ompl_replan::Exception for
-        bad parameters or a negative or non-finite reaction time. */
+        assessments (s, >= 0), for SeparationAssessment::mustStop; \e scope says which obstacles are monitored.
+        Throws ompl_replan::Exception for bad parameters or a negative or non-finite reaction time. */
     SeparationMonitor(collision::FCLStateValidityCheckerConstPtr checker, const SeparationParameters &parameters,
-                      double reactionTime, double period = 0.0);
+                      double reactionTime, double period = 0.0, SeparationScope scope = SeparationScope::PEOPLE);
 
     /** \brief The robot at \e q moves with joint velocity \e unitVelocity times \e scaling (\e unitVelocity: the
         velocity of its trajectory at speed scaling 1) and, braking from scaling 1, stops in \e unitStoppingTime
-        (s). The people are the obstacles of \e snapshot marked human, at their pose there, aged by
-        \e time - their stamp. \e stopped: the robot is held stopped for people (the resume hysteresis applies). */
+        (s). The monitored obstacles (getScope()) are those of \e snapshot, at their pose there, aged by
+        \e time - their stamp. \e stopped: the robot is held stopped for them (the resume hysteresis applies). */
     SeparationAssessment assess(const Eigen::VectorXd &q, const Eigen::VectorXd &unitVelocity, double scaling,
                                 double unitStoppingTime, const collision::SceneSnapshot &snapshot, double time,
                                 bool stopped) const;
@@ -77,6 +98,16 @@ public:
     {
         return reactionTime_;
     }
+    SeparationScope getScope() const
+    {
+        return scope_;
+    }
+    /** \brief Whether assess() has anything to monitor in \e snapshot. */
+    bool monitors(const collision::SceneSnapshot &snapshot) const
+    {
+        return snapshot.hasPeople() || (scope_ == SeparationScope::PEOPLE_AND_MOVING_OBSTACLES &&
+                                        snapshot.hasMovingObstacles());
+    }
 
     /** \brief Per link of the model, a bound on the speed of its points at \e q when the joints move with
         \e velocity: |v| + |w| r (v, w: the link frame's velocities, r: RobotModel link radius as
@@ -89,6 +120,7 @@ private:
     SeparationParameters parameters_;
     double reactionTime_;
     double period_;
+    SeparationScope scope_;
 };
 }  // namespace ompl_replan::safety
 
