@@ -3,6 +3,7 @@
 #ifndef OMPL_REPLAN_MANAGER_EVENTS_
 #define OMPL_REPLAN_MANAGER_EVENTS_
 
+#include "ompl_replan/detail/EnumNames.h"
 #include "ompl_replan/planners/Replanner.h"
 
 #include <cstdint>
@@ -56,44 +57,12 @@ enum class EventType
 
 constexpr const char *toString(EventType t)
 {
-    switch (t)
-    {
-        case EventType::OBSTRUCTION:
-            return "obstruction";
-        case EventType::PATH_CLEARED:
-            return "path cleared";
-        case EventType::REPLAN_STARTED:
-            return "replan started";
-        case EventType::REPLAN_FINISHED:
-            return "replan finished";
-        case EventType::PATH_SWITCHED:
-            return "path switched";
-        case EventType::STOPPING:
-            return "stopping";
-        case EventType::STOPPED:
-            return "stopped";
-        case EventType::RESUMED:
-            return "resumed";
-        case EventType::GOAL_REACHED:
-            return "goal reached";
-        case EventType::FAILED:
-            return "failed";
-        case EventType::REPLANNER_FAULT:
-            return "replanner fault";
-        case EventType::REPLAN_OVERRUN:
-            return "replan overrun";
-        case EventType::CYCLE_OVERRUN:
-            return "cycle overrun";
-        case EventType::SPEED_SCALING_CLAMPED:
-            return "speed scaling clamped";
-        case EventType::ESCAPE_STARTED:
-            return "escape started";
-        case EventType::SEPARATION_STOP:
-            return "separation stop";
-        case EventType::SWITCH_MISSED:
-            return "switch missed";
-    }
-    return "unknown";
+    constexpr const char *names[] = {
+        "obstruction",     "path cleared",   "replan started", "replan finished",       "path switched",
+        "stopping",        "stopped",        "resumed",        "goal reached",          "failed",
+        "replanner fault", "replan overrun", "cycle overrun",  "speed scaling clamped", "switch missed",
+        "escape started",  "separation stop"};
+    return ompl_replan::detail::enumName<EventType::SEPARATION_STOP>(t, names);
 }
 
 /** \brief One event, a small value type (events are queued without allocation). Each carries only its own

@@ -3,6 +3,7 @@
 #ifndef OMPL_REPLAN_MANAGER_MANAGER_SETTINGS_
 #define OMPL_REPLAN_MANAGER_MANAGER_SETTINGS_
 
+#include "ompl_replan/detail/EnumNames.h"
 #include "ompl_replan/safety/SeparationMonitoring.h"
 
 #include <algorithm>
@@ -37,7 +38,8 @@ enum class BudgetMode
 
 constexpr const char *toString(ClockMode c)
 {
-    return c == ClockMode::REAL_TIME ? "real" : c == ClockMode::SIMULATED ? "simulated" : "manual";
+    constexpr const char *names[] = {"real", "simulated", "manual"};
+    return ompl_replan::detail::enumName<ClockMode::MANUAL>(c, names);
 }
 
 /** \brief Every rate, budget and tolerance of a ReplanManager. validate() says what is wrong. */

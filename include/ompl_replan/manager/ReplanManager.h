@@ -3,6 +3,7 @@
 #ifndef OMPL_REPLAN_MANAGER_REPLAN_MANAGER_
 #define OMPL_REPLAN_MANAGER_REPLAN_MANAGER_
 
+#include "ompl_replan/detail/EnumNames.h"
 #include "ompl_replan/manager/Events.h"
 #include "ompl_replan/manager/ManagerSettings.h"
 #include "ompl_replan/manager/ManagerSetup.h"
@@ -35,31 +36,25 @@ using CommandSink =
     obstacles in step with the simulated clock). */
 using WorldUpdate = std::function<void(double t)>;
 
+/** \brief Where a run of a ReplanManager stands (ReplanManager::getState()). */
 enum class ManagerState
 {
+    /** start() has not been called yet. */
     IDLE,
+    /** start() found the first path; the loops run. */
     RUNNING,
+    /** The robot reached the goal; the loops stop. */
     GOAL_REACHED,
+    /** The run failed (EventType::FAILED: time limit, or no way to the goal); the loops stop. */
     FAILED,
+    /** stop() ended the run before the goal. */
     STOPPED
 };
 
 constexpr const char *toString(ManagerState s)
 {
-    switch (s)
-    {
-        case ManagerState::IDLE:
-            return "idle";
-        case ManagerState::RUNNING:
-            return "running";
-        case ManagerState::GOAL_REACHED:
-            return "goal reached";
-        case ManagerState::FAILED:
-            return "failed";
-        case ManagerState::STOPPED:
-            return "stopped";
-    }
-    return "unknown";
+    constexpr const char *names[] = {"idle", "running", "goal reached", "failed", "stopped"};
+    return ompl_replan::detail::enumName<ManagerState::STOPPED>(s, names);
 }
 
 /** \brief Counters of a run (read after it ends, or at any time as an approximate view). */

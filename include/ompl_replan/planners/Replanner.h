@@ -3,6 +3,8 @@
 #ifndef OMPL_REPLAN_PLANNERS_REPLANNER_
 #define OMPL_REPLAN_PLANNERS_REPLANNER_
 
+#include "ompl_replan/detail/EnumNames.h"
+
 #include <ompl/base/Planner.h>
 #include <ompl/geometric/PathGeometric.h>
 
@@ -41,23 +43,14 @@ enum class ReplanStatus
 
 constexpr const char *toString(ReplanStatus s)
 {
-    switch (s)
-    {
-        case ReplanStatus::NEW_PATH:
-            return "NEW_PATH";
-        case ReplanStatus::KEPT_PATH:
-            return "KEPT_PATH";
-        case ReplanStatus::FAILED:
-            return "FAILED";
-        case ReplanStatus::TIMEOUT:
-            return "TIMEOUT";
-    }
-    return "UNKNOWN";
+    constexpr const char *names[] = {"NEW_PATH", "KEPT_PATH", "FAILED", "TIMEOUT"};
+    return ompl_replan::detail::enumName<ReplanStatus::TIMEOUT>(s, names, "UNKNOWN");
 }
 
 constexpr const char *toString(ReplanTrigger t)
 {
-    return t == ReplanTrigger::ON_OBSTRUCTION ? "ON_OBSTRUCTION" : "CONTINUOUS";
+    constexpr const char *names[] = {"ON_OBSTRUCTION", "CONTINUOUS"};
+    return ompl_replan::detail::enumName<ReplanTrigger::CONTINUOUS>(t, names, "UNKNOWN");
 }
 
 /** \brief What the manager knows when it asks for a new path.

@@ -3,6 +3,8 @@
 #ifndef OMPL_REPLAN_ROBOT_GEOMETRY_
 #define OMPL_REPLAN_ROBOT_GEOMETRY_
 
+#include "ompl_replan/detail/EnumNames.h"
+
 #include <Eigen/Geometry>
 
 #include <array>
@@ -32,20 +34,8 @@ enum class ShapeType
 
 constexpr const char *toString(ShapeType t)
 {
-    switch (t)
-    {
-        case ShapeType::SPHERE:
-            return "sphere";
-        case ShapeType::BOX:
-            return "box";
-        case ShapeType::CYLINDER:
-            return "cylinder";
-        case ShapeType::CAPSULE:
-            return "capsule";
-        case ShapeType::MESH:
-            return "mesh";
-    }
-    return "unknown";
+    constexpr const char *names[] = {"sphere", "box", "cylinder", "capsule", "mesh"};
+    return ompl_replan::detail::enumName<ShapeType::MESH>(t, names);
 }
 
 /** \brief A collision shape, centred on its frame, with FCL's conventions: box sizes are full side

@@ -3,6 +3,7 @@
 #ifndef OMPL_REPLAN_TOOLS_DYNAMIC_OBSTACLE_
 #define OMPL_REPLAN_TOOLS_DYNAMIC_OBSTACLE_
 
+#include "ompl_replan/detail/EnumNames.h"
 #include "ompl_replan/robot/Geometry.h"
 
 #include <Eigen/Geometry>
@@ -30,18 +31,8 @@ enum class MotionType
 
 constexpr const char *toString(MotionType m)
 {
-    switch (m)
-    {
-        case MotionType::SPAWN_ON_PATH:
-            return "spawn_on_path";
-        case MotionType::LINEAR:
-            return "linear";
-        case MotionType::WAYPOINTS:
-            return "waypoints";
-        case MotionType::RANDOM_WALK:
-            return "random_walk";
-    }
-    return "unknown";
+    constexpr const char *names[] = {"spawn_on_path", "linear", "waypoints", "random_walk"};
+    return ompl_replan::detail::enumName<MotionType::RANDOM_WALK>(m, names);
 }
 
 /** \brief The motion named \e name ("spawn_on_path", "linear", "waypoints", "random_walk", as toString()

@@ -3,6 +3,7 @@
 #ifndef OMPL_REPLAN_TOOLS_SIMULATED_WORLD_
 #define OMPL_REPLAN_TOOLS_SIMULATED_WORLD_
 
+#include "ompl_replan/detail/EnumNames.h"
 #include "ompl_replan/collision/Scene.h"
 #include "ompl_replan/robot/RobotModel.h"
 #include "ompl_replan/tools/DynamicObstacle.h"
@@ -49,16 +50,8 @@ enum class VelocitySource
 
 constexpr const char *toString(VelocitySource v)
 {
-    switch (v)
-    {
-        case VelocitySource::GIVEN:
-            return "given";
-        case VelocitySource::ESTIMATED:
-            return "estimated";
-        case VelocitySource::NONE:
-            return "none";
-    }
-    return "unknown";
+    constexpr const char *names[] = {"given", "estimated", "none"};
+    return ompl_replan::detail::enumName<VelocitySource::NONE>(v, names);
 }
 
 /** \brief The source named \e name ("given", "estimated", "none", as toString() writes them). Throws

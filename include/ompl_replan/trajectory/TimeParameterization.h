@@ -3,6 +3,7 @@
 #ifndef OMPL_REPLAN_TRAJECTORY_TIME_PARAMETERIZATION_
 #define OMPL_REPLAN_TRAJECTORY_TIME_PARAMETERIZATION_
 
+#include "ompl_replan/detail/EnumNames.h"
 #include "ompl_replan/trajectory/Path.h"
 #include "ompl_replan/trajectory/Trajectory.h"
 
@@ -80,12 +81,8 @@ enum class TimeParameterizationType
 
 constexpr const char *toString(TimeParameterizationType type)
 {
-    switch (type)
-    {
-        case TimeParameterizationType::PATH_FOLLOWING:
-            return "path_following";
-    }
-    return "unknown";
+    constexpr const char *names[] = {"path_following"};
+    return ompl_replan::detail::enumName<TimeParameterizationType::PATH_FOLLOWING>(type, names);
 }
 
 /** \brief The factory: a time parameterization of the given type. Throws ompl_replan::Exception on bad limits or
