@@ -27,6 +27,17 @@ std::string str(const Eigen::Vector3d &v)
     s << '(' << v.x() << ", " << v.y() << ", " << v.z() << ')';
     return s.str();
 }
+
+/** The fields every factory sets: the motion, the shape, the speed and the name. */
+DynamicObstacleSpec withMotion(MotionType motion, const robot::Shape &shape, double speed, const std::string &id)
+{
+    DynamicObstacleSpec s;
+    s.motion = motion;
+    s.id = id;
+    s.shape = shape;
+    s.speed = speed;
+    return s;
+}
 }  // namespace
 
 MotionType motionTypeFromString(const std::string &name)
@@ -44,12 +55,8 @@ MotionType motionTypeFromString(const std::string &name)
 DynamicObstacleSpec DynamicObstacleSpec::spawnOnPath(const robot::Shape &shape, std::vector<double> times, double speed,
                                                      const std::string &id)
 {
-    DynamicObstacleSpec s;
-    s.motion = MotionType::SPAWN_ON_PATH;
-    s.id = id;
-    s.shape = shape;
+    DynamicObstacleSpec s = withMotion(MotionType::SPAWN_ON_PATH, shape, speed, id);
     s.spawnTimes = std::move(times);
-    s.speed = speed;
     return s;
 }
 
@@ -57,13 +64,9 @@ DynamicObstacleSpec DynamicObstacleSpec::linear(const robot::Shape &shape, const
                                                 const Eigen::Vector3d &to, double speed, double startTime, bool bounce,
                                                 const std::string &id)
 {
-    DynamicObstacleSpec s;
-    s.motion = MotionType::LINEAR;
-    s.id = id;
-    s.shape = shape;
+    DynamicObstacleSpec s = withMotion(MotionType::LINEAR, shape, speed, id);
     s.from = from;
     s.to = to;
-    s.speed = speed;
     s.startTime = startTime;
     s.bounce = bounce;
     return s;
@@ -72,12 +75,8 @@ DynamicObstacleSpec DynamicObstacleSpec::linear(const robot::Shape &shape, const
 DynamicObstacleSpec DynamicObstacleSpec::waypoints(const robot::Shape &shape, std::vector<Eigen::Vector3d> points,
                                                    double speed, bool loop, double startTime, const std::string &id)
 {
-    DynamicObstacleSpec s;
-    s.motion = MotionType::WAYPOINTS;
-    s.id = id;
-    s.shape = shape;
+    DynamicObstacleSpec s = withMotion(MotionType::WAYPOINTS, shape, speed, id);
     s.points = std::move(points);
-    s.speed = speed;
     s.loop = loop;
     s.startTime = startTime;
     return s;
@@ -87,13 +86,9 @@ DynamicObstacleSpec DynamicObstacleSpec::randomWalk(const robot::Shape &shape, s
                                                     const Eigen::AlignedBox3d &region, double speed,
                                                     double directionChangeInterval, const std::string &id)
 {
-    DynamicObstacleSpec s;
-    s.motion = MotionType::RANDOM_WALK;
-    s.id = id;
-    s.shape = shape;
+    DynamicObstacleSpec s = withMotion(MotionType::RANDOM_WALK, shape, speed, id);
     s.count = count;
     s.region = region;
-    s.speed = speed;
     s.directionChangeInterval = directionChangeInterval;
     return s;
 }
