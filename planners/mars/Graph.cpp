@@ -33,6 +33,35 @@ Graph::Id takeSlot(std::vector<T> &items, std::vector<Graph::Id> &freed)
     items[id] = T();
     return id;
 }
+
+// Nodes and edges keep the same record of what is known of their validity: validity, found on the scene checkedOn
+// by the call checkedIn.
+
+/** Known invalid on the scene \e key. */
+template <typename Element>
+bool blockedOn(const Element &element, const CheckKey &key)
+{
+    return element.validity == Validity::INVALID && element.checkedOn == key;
+}
+
+/** Checked valid by the call \e call on the scene \e key. */
+template <typename Element>
+bool verifiedIn(const Element &element, const CheckKey &key, std::uint64_t call)
+{
+    return element.validity == Validity::VALID && element.checkedIn == call && element.checkedOn == key;
+}
+
+/** Records \e validity, found by the call \e call on the scene \e key; true when that changes whether \e element
+    is blocked there. */
+template <typename Element>
+bool record(Element &element, Validity validity, const CheckKey &key, std::uint64_t call)
+{
+    const bool wasBlocked = blockedOn(element, key);
+    element.validity = validity;
+    element.checkedOn = key;
+    element.checkedIn = call;
+    return wasBlocked != blockedOn(element, key);
+}
 }  // namespace
 
 Graph::Graph(ob::SpaceInformationPtr si) : si_(std::move(si))
@@ -167,23 +196,13 @@ void Graph::markGoal(Id id)
 
 void Graph::setEdgeValidity(Id id, Validity validity)
 {
-    Edge &e = edges_[id];
-    const bool wasBlocked = edgeBlocked(id);
-    e.validity = validity;
-    e.checkedOn = key_;
-    e.checkedIn = call_;
-    if (wasBlocked != edgeBlocked(id))
+    if (record(edges_[id], validity, key_, call_))
         ++version_;
 }
 
 void Graph::setNodeValidity(Id id, Validity validity)
 {
-    Node &n = nodes_[id];
-    const bool wasBlocked = nodeBlocked(id);
-    n.validity = validity;
-    n.checkedOn = key_;
-    n.checkedIn = call_;
-    if (wasBlocked != nodeBlocked(id))
+    if (record(nodes_[id], validity, key_, call_))
         ++version_;
 }
 
@@ -197,26 +216,22 @@ void Graph::resetEdgeValidity(Id id)
 
 bool Graph::edgeVerified(Id id) const
 {
-    const Edge &e = edges_[id];
-    return e.validity == Validity::VALID && e.checkedIn == call_ && e.checkedOn == key_;
+    return verifiedIn(edges_[id], key_, call_);
 }
 
 bool Graph::nodeVerified(Id id) const
 {
-    const Node &n = nodes_[id];
-    return n.validity == Validity::VALID && n.checkedIn == call_ && n.checkedOn == key_;
+    return verifiedIn(nodes_[id], key_, call_);
 }
 
 bool Graph::edgeBlocked(Id id) const
 {
-    const Edge &e = edges_[id];
-    return e.validity == Validity::INVALID && e.checkedOn == key_;
+    return blockedOn(edges_[id], key_);
 }
 
 bool Graph::nodeBlocked(Id id) const
 {
-    const Node &n = nodes_[id];
-    return n.validity == Validity::INVALID && n.checkedOn == key_;
+    return blockedOn(nodes_[id], key_);
 }
 
 double Graph::optimisticCost(Id id) const
