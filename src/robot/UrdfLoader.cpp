@@ -43,6 +43,24 @@ std::string join(const std::vector<std::string> &parts)
     return all;
 }
 
+/** Our type of the URDF joint \e joint; throws, naming \e where, for a type we do not model (floating, planar). */
+JointType jointType(const urdf::Joint &joint, const std::string &where)
+{
+    switch (joint.type)
+    {
+        case urdf::Joint::FIXED:
+            return JointType::FIXED;
+        case urdf::Joint::REVOLUTE:
+            return JointType::REVOLUTE;
+        case urdf::Joint::CONTINUOUS:
+            return JointType::CONTINUOUS;
+        case urdf::Joint::PRISMATIC:
+            return JointType::PRISMATIC;
+        default:
+            throw Exception(where + ": only fixed, revolute, continuous and prismatic joints are supported");
+    }
+}
+
 /** When urdfdom cannot read an <inertial>, <visual> or <collision> element of a link (unknown geometry type such
     as <capsule>, a size that is not a number, a missing attribute), it logs "Could not parse ELEMENT element for
     Link [NAME]", stops reading that link, and still returns the model: the link has lost all its collision
@@ -215,23 +233,7 @@ RobotModelPtr RobotModelBuilder::fromUrdf(const std::string &xml, const RobotMod
             joint.name = uj.name;
             joint.origin = toIsometry(uj.parent_to_joint_origin_transform);
             const std::string jwhere = where + ", joint '" + uj.name + "'";
-            switch (uj.type)
-            {
-                case urdf::Joint::FIXED:
-                    joint.type = JointType::FIXED;
-                    break;
-                case urdf::Joint::REVOLUTE:
-                    joint.type = JointType::REVOLUTE;
-                    break;
-                case urdf::Joint::CONTINUOUS:
-                    joint.type = JointType::CONTINUOUS;
-                    break;
-                case urdf::Joint::PRISMATIC:
-                    joint.type = JointType::PRISMATIC;
-                    break;
-                default:
-                    throw Exception(jwhere + ": only fixed, revolute, continuous and prismatic joints are supported");
-            }
+            joint.type = jointType(uj, jwhere);
             if (joint.type != JointType::FIXED)
             {
                 joint.axis = Eigen::Vector3d(uj.axis.x, uj.axis.y, uj.axis.z);
