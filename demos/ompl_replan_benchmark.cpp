@@ -89,50 +89,6 @@ struct Options
 /** One result row: the columns in order, as text. */
 using Record = std::vector<std::pair<std::string, std::string>>;
 
-const std::vector<std::pair<std::string, std::string>> COLUMNS = {
-    // name, OMPL log type
-    {"scenario", "VARCHAR(128)"},
-    {"replanner", "VARCHAR(128)"},
-    {"episode", "INTEGER"},
-    {"seed", "INTEGER"},
-    {"success", "BOOLEAN"},
-    {"goal_reached", "BOOLEAN"},
-    {"final_state", "VARCHAR(32)"},
-    {"collisions", "INTEGER"},
-    {"collisions_stopped", "INTEGER"},
-    {"obstacles", "INTEGER"},
-    {"execution_time", "REAL"},
-    {"traversed_length", "REAL"},
-    {"tool_path_length", "REAL"},
-    {"initial_path_length", "REAL"},
-    {"relative_length", "REAL"},
-    {"replan_calls", "INTEGER"},
-    {"replan_time_mean", "REAL"},
-    {"replan_time_std", "REAL"},
-    {"replan_time_p95", "REAL"},
-    {"replan_time_max", "REAL"},
-    {"replan_time_max_cpu", "REAL"},
-    {"obstructed_replan_calls", "INTEGER"},
-    {"obstructed_replan_time_p50", "REAL"},
-    {"obstructed_replan_time_p95", "REAL"},
-    {"obstructed_replan_time_max", "REAL"},
-    {"obstruction_to_path_time_mean", "REAL"},
-    {"obstruction_to_path_time_max", "REAL"},
-    {"min_clearance", "REAL"},
-    {"path_switches", "INTEGER"},
-    {"stops", "INTEGER"},
-    {"replanner_faults", "INTEGER"},
-    {"missed_switches", "INTEGER"},
-    {"min_separation", "REAL"},
-    {"ssm_violation_time", "REAL"},
-    {"max_speed_near_human", "REAL"},
-    {"escapes", "INTEGER"},
-    {"separation_stops", "INTEGER"},
-    {"wall_time", "REAL"},
-    {"replan_wall_share", "REAL"},
-    {"error", "VARCHAR(512)"},
-};
-
 std::string number(double v)
 {
     if (std::isnan(v))
@@ -144,51 +100,89 @@ std::string number(double v)
     return os.str();
 }
 
-Record toRecord(const std::string &scenario, const std::string &replanner, const tools::EpisodeMetrics &m,
-                double wall, const std::string &error)
+/** What a result row is made from: an episode's metrics, its wall time, and the error that ended it (or ""). */
+struct Episode
 {
-    const double relative = m.initialPathLength > 0 ? m.jointLength / m.initialPathLength : std::nan("");
-    const double replanTotal = m.replanTimeMean * static_cast<double>(m.replanCalls);
-    return {{"scenario", scenario},
-            {"replanner", replanner},
-            {"episode", std::to_string(m.episode)},
-            {"seed", std::to_string(m.seed)},
-            {"success", m.success ? "1" : "0"},
-            {"goal_reached", m.goalReached ? "1" : "0"},
-            {"final_state", m.finalState},
-            {"collisions", std::to_string(m.collisions)},
-            {"collisions_stopped", std::to_string(m.collisionsStopped)},
-            {"obstacles", std::to_string(m.obstaclesSpawned)},
-            {"execution_time", number(m.executionTime)},
-            {"traversed_length", number(m.jointLength)},
-            {"tool_path_length", number(m.toolLength)},
-            {"initial_path_length", number(m.initialPathLength)},
-            {"relative_length", number(relative)},
-            {"replan_calls", std::to_string(m.replanCalls)},
-            {"replan_time_mean", number(m.replanTimeMean)},
-            {"replan_time_std", number(m.replanTimeStd)},
-            {"replan_time_p95", number(m.replanTimeP95)},
-            {"replan_time_max", number(m.replanTimeMax)},
-            {"replan_time_max_cpu", number(m.replanTimeMaxCpu)},
-            {"obstructed_replan_calls", std::to_string(m.obstructedReplanCalls)},
-            {"obstructed_replan_time_p50", number(m.obstructedReplanTimeP50)},
-            {"obstructed_replan_time_p95", number(m.obstructedReplanTimeP95)},
-            {"obstructed_replan_time_max", number(m.obstructedReplanTimeMax)},
-            {"obstruction_to_path_time_mean", number(m.obstructionToPathMean)},
-            {"obstruction_to_path_time_max", number(m.obstructionToPathMax)},
-            {"min_clearance", number(m.minimumClearance)},
-            {"path_switches", std::to_string(m.pathSwitches)},
-            {"stops", std::to_string(m.stops)},
-            {"replanner_faults", std::to_string(m.replannerFaults)},
-            {"missed_switches", std::to_string(m.missedSwitches)},
-            {"min_separation", number(m.minSeparation)},
-            {"ssm_violation_time", number(m.ssmViolationTime)},
-            {"max_speed_near_human", number(m.maxSpeedNearHuman)},
-            {"escapes", std::to_string(m.escapes)},
-            {"separation_stops", std::to_string(m.separationStops)},
-            {"wall_time", number(wall)},
-            {"replan_wall_share", number(wall > 0 ? replanTotal / wall : std::nan(""))},
-            {"error", error}};
+    const std::string &scenario;
+    const std::string &replanner;
+    const tools::EpisodeMetrics &m;
+    double wall;
+    const std::string &error;
+};
+
+/** The length travelled relative to the first path (NaN without one). */
+double relativeLength(const tools::EpisodeMetrics &m)
+{
+    return m.initialPathLength > 0 ? m.jointLength / m.initialPathLength : std::nan("");
+}
+
+/** The share of the episode's wall time spent in replan() calls (NaN without a wall time). */
+double replanWallShare(const Episode &e)
+{
+    const double replanTotal = e.m.replanTimeMean * static_cast<double>(e.m.replanCalls);
+    return e.wall > 0 ? replanTotal / e.wall : std::nan("");
+}
+
+/** A column of the results: its name, its type in the OMPL log, and its text for an episode. */
+struct Column
+{
+    std::string name;
+    std::string type;
+    std::string (*value)(const Episode &);
+};
+
+/** The columns, in order. */
+const std::vector<Column> COLUMNS = {
+    {"scenario", "VARCHAR(128)", [](const Episode &e) { return e.scenario; }},
+    {"replanner", "VARCHAR(128)", [](const Episode &e) { return e.replanner; }},
+    {"episode", "INTEGER", [](const Episode &e) { return std::to_string(e.m.episode); }},
+    {"seed", "INTEGER", [](const Episode &e) { return std::to_string(e.m.seed); }},
+    {"success", "BOOLEAN", [](const Episode &e) { return std::string(e.m.success ? "1" : "0"); }},
+    {"goal_reached", "BOOLEAN", [](const Episode &e) { return std::string(e.m.goalReached ? "1" : "0"); }},
+    {"final_state", "VARCHAR(32)", [](const Episode &e) { return e.m.finalState; }},
+    {"collisions", "INTEGER", [](const Episode &e) { return std::to_string(e.m.collisions); }},
+    {"collisions_stopped", "INTEGER", [](const Episode &e) { return std::to_string(e.m.collisionsStopped); }},
+    {"obstacles", "INTEGER", [](const Episode &e) { return std::to_string(e.m.obstaclesSpawned); }},
+    {"execution_time", "REAL", [](const Episode &e) { return number(e.m.executionTime); }},
+    {"traversed_length", "REAL", [](const Episode &e) { return number(e.m.jointLength); }},
+    {"tool_path_length", "REAL", [](const Episode &e) { return number(e.m.toolLength); }},
+    {"initial_path_length", "REAL", [](const Episode &e) { return number(e.m.initialPathLength); }},
+    {"relative_length", "REAL", [](const Episode &e) { return number(relativeLength(e.m)); }},
+    {"replan_calls", "INTEGER", [](const Episode &e) { return std::to_string(e.m.replanCalls); }},
+    {"replan_time_mean", "REAL", [](const Episode &e) { return number(e.m.replanTimeMean); }},
+    {"replan_time_std", "REAL", [](const Episode &e) { return number(e.m.replanTimeStd); }},
+    {"replan_time_p95", "REAL", [](const Episode &e) { return number(e.m.replanTimeP95); }},
+    {"replan_time_max", "REAL", [](const Episode &e) { return number(e.m.replanTimeMax); }},
+    {"replan_time_max_cpu", "REAL", [](const Episode &e) { return number(e.m.replanTimeMaxCpu); }},
+    {"obstructed_replan_calls", "INTEGER", [](const Episode &e) { return std::to_string(e.m.obstructedReplanCalls); }},
+    {"obstructed_replan_time_p50", "REAL", [](const Episode &e) { return number(e.m.obstructedReplanTimeP50); }},
+    {"obstructed_replan_time_p95", "REAL", [](const Episode &e) { return number(e.m.obstructedReplanTimeP95); }},
+    {"obstructed_replan_time_max", "REAL", [](const Episode &e) { return number(e.m.obstructedReplanTimeMax); }},
+    {"obstruction_to_path_time_mean", "REAL", [](const Episode &e) { return number(e.m.obstructionToPathMean); }},
+    {"obstruction_to_path_time_max", "REAL", [](const Episode &e) { return number(e.m.obstructionToPathMax); }},
+    {"min_clearance", "REAL", [](const Episode &e) { return number(e.m.minimumClearance); }},
+    {"path_switches", "INTEGER", [](const Episode &e) { return std::to_string(e.m.pathSwitches); }},
+    {"stops", "INTEGER", [](const Episode &e) { return std::to_string(e.m.stops); }},
+    {"replanner_faults", "INTEGER", [](const Episode &e) { return std::to_string(e.m.replannerFaults); }},
+    {"missed_switches", "INTEGER", [](const Episode &e) { return std::to_string(e.m.missedSwitches); }},
+    {"min_separation", "REAL", [](const Episode &e) { return number(e.m.minSeparation); }},
+    {"ssm_violation_time", "REAL", [](const Episode &e) { return number(e.m.ssmViolationTime); }},
+    {"max_speed_near_human", "REAL", [](const Episode &e) { return number(e.m.maxSpeedNearHuman); }},
+    {"escapes", "INTEGER", [](const Episode &e) { return std::to_string(e.m.escapes); }},
+    {"separation_stops", "INTEGER", [](const Episode &e) { return std::to_string(e.m.separationStops); }},
+    {"wall_time", "REAL", [](const Episode &e) { return number(e.wall); }},
+    {"replan_wall_share", "REAL", [](const Episode &e) { return number(replanWallShare(e)); }},
+    {"error", "VARCHAR(512)", [](const Episode &e) { return e.error; }},
+};
+
+Record toRecord(const std::string &scenario, const std::string &replanner, const tools::EpisodeMetrics &m, double wall,
+                const std::string &error)
+{
+    const Episode episode{scenario, replanner, m, wall, error};
+    Record record;
+    for (const Column &c : COLUMNS)
+        record.emplace_back(c.name, c.value(episode));
+    return record;
 }
 
 std::string field(const Record &r, const std::string &name)
@@ -273,12 +267,12 @@ void writeCsv(const std::string &file, const std::vector<Record> &records)
 {
     std::ofstream out(file);
     for (std::size_t i = 0; i < COLUMNS.size(); ++i)
-        out << (i ? "," : "") << COLUMNS[i].first;
+        out << (i ? "," : "") << COLUMNS[i].name;
     out << "\n";
     for (const auto &r : records)
     {
         for (std::size_t i = 0; i < COLUMNS.size(); ++i)
-            out << (i ? "," : "") << csvEscape(field(r, COLUMNS[i].first));
+            out << (i ? "," : "") << csvEscape(field(r, COLUMNS[i].name));
         out << "\n";
     }
     if (!out)
@@ -335,12 +329,12 @@ void writeJson(const std::string &file, const std::vector<Record> &records)
         out << "  {";
         for (std::size_t i = 0; i < COLUMNS.size(); ++i)
         {
-            const auto &[name, type] = COLUMNS[i];
-            const std::string v = field(records[n], name);
-            out << (i ? ", " : "") << jsonString(name) << ": ";
-            if (type.rfind("VARCHAR", 0) == 0)
+            const Column &c = COLUMNS[i];
+            const std::string v = field(records[n], c.name);
+            out << (i ? ", " : "") << jsonString(c.name) << ": ";
+            if (c.type.rfind("VARCHAR", 0) == 0)
                 out << jsonString(v);
-            else if (type == "BOOLEAN")
+            else if (c.type == "BOOLEAN")
                 out << (v == "1" ? "true" : "false");
             else if (v.empty() || v == "nan" || v == "inf" || v == "-inf")
                 out << "null";  // JSON has no infinity: an infinite clearance (no obstacle) is null
@@ -393,9 +387,9 @@ void writeOmplLog(const std::string &file, const std::string &scenario, const st
     // Properties written per run: every numeric column except the identifying text ones, plus OMPL's own "time"
     // and "solved" so that Planner Arena's default plots work.
     std::vector<std::pair<std::string, std::string>> properties = {{"time", "REAL"}, {"solved", "BOOLEAN"}};
-    for (const auto &c : COLUMNS)
-        if (c.second.rfind("VARCHAR", 0) != 0)
-            properties.push_back(c);
+    for (const Column &c : COLUMNS)
+        if (c.type.rfind("VARCHAR", 0) != 0)
+            properties.emplace_back(c.name, c.type);
     for (const auto &planner : planners)
     {
         out << planner << "\n0 common properties\n";
