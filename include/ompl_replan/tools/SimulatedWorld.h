@@ -3,8 +3,8 @@
 #ifndef OMPL_REPLAN_TOOLS_SIMULATED_WORLD_
 #define OMPL_REPLAN_TOOLS_SIMULATED_WORLD_
 
-#include "ompl_replan/detail/EnumNames.h"
 #include "ompl_replan/collision/Scene.h"
+#include "ompl_replan/detail/EnumNames.h"
 #include "ompl_replan/robot/RobotModel.h"
 #include "ompl_replan/tools/DynamicObstacle.h"
 
