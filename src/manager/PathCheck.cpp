@@ -232,17 +232,23 @@ void PathCheck::actOn(double time, const PlanPtr &plan, const CheckResult &check
         resume(plan, check, state, tauSwitch);
 }
 
+std::shared_ptr<Plan> PathCheck::followUp(const Plan &plan, Plan::Kind kind, double tauSwitch)
+{
+    auto next = std::make_shared<Plan>();
+    next->version = plans_.nextPlanVersion();
+    next->pathVersion = plan.pathVersion;
+    next->baseVersion = plan.version;
+    next->kind = kind;
+    next->switchTime = tauSwitch;
+    next->path = plan.path;
+    return next;
+}
+
 void PathCheck::brake(double time, const PlanPtr &plan, const CheckResult &check, double tauSwitch)
 {
-    auto brake = std::make_shared<Plan>();
-    brake->version = plans_.nextPlanVersion();
-    brake->pathVersion = plan->pathVersion;
-    brake->baseVersion = plan->version;
-    brake->kind = Plan::Kind::BRAKE;
-    brake->switchTime = tauSwitch;
+    const std::shared_ptr<Plan> brake = followUp(*plan, Plan::Kind::BRAKE, tauSwitch);
     brake->brakeScaling = check.timing.scaling;
     brake->trajectory = plan->trajectory->stoppingTrajectory(tauSwitch - plan->switchTime, brake->brakeScaling);
-    brake->path = plan->path;
     plans_.publish(brake);
     reporter_.emit({EventType::STOPPING, time, check.blockedAbscissa, check.revision, plan->pathVersion});
 }
@@ -262,12 +268,7 @@ void PathCheck::resume(const PlanPtr &plan, const CheckResult &check, const Exec
     resumeFrom.velocity /= scaling;
     resumeFrom.acceleration /= scaling * scaling;
     const trajectory::Path &path = *plan->path;
-    auto resume = std::make_shared<Plan>();
-    resume->version = plans_.nextPlanVersion();
-    resume->pathVersion = plan->pathVersion;
-    resume->baseVersion = plan->version;
-    resume->kind = Plan::Kind::RESUME;
-    resume->switchTime = tauSwitch;
+    const std::shared_ptr<Plan> resume = followUp(*plan, Plan::Kind::RESUME, tauSwitch);
     const trajectory::Path rest =
         path.startFrom(resumeFrom.position, path.projectFrom(resumeFrom.position, check.robot));
     resume->resumeScaling = scaling;
@@ -276,7 +277,6 @@ void PathCheck::resume(const PlanPtr &plan, const CheckResult &check, const Exec
     timing.targetScaling = std::min(timing.targetScaling, scaling);
     resume->trajectory = validation_.retime(rest, resumeFrom, *check.predicted, timing);
     resume->checkedRevision = check.revision;
-    resume->path = plan->path;
     if (resume->trajectory)
         plans_.publish(resume);
 }

@@ -67,6 +67,8 @@ private:
     /** Brakes or resumes as \e check and the separation monitoring require. */
     void actOn(double time, const PlanPtr &plan, const CheckResult &check, const ExecutionState &state,
                std::optional<double> separationStop);
+    /** A plan of \e kind on \e plan's path that starts from its state at \e tauSwitch (trajectory still to set). */
+    std::shared_ptr<Plan> followUp(const Plan &plan, Plan::Kind kind, double tauSwitch);
     void brake(double time, const PlanPtr &plan, const CheckResult &check, double tauSwitch);
     void resume(const PlanPtr &plan, const CheckResult &check, const ExecutionState &state, double tauSwitch);
 

@@ -3,6 +3,7 @@
 #include "Reporter.h"
 
 #include <algorithm>
+#include <utility>
 
 namespace ompl_replan::manager::detail
 {
@@ -54,38 +55,26 @@ void Reporter::deliver(const std::vector<EventObserver> &observers)
 
 void Reporter::count(const Event &event)
 {
+    // Events that only count.
+    static constexpr std::pair<EventType, std::size_t ManagerStatistics::*> COUNTERS[] = {
+        {EventType::STOPPING, &ManagerStatistics::stops},
+        {EventType::CYCLE_OVERRUN, &ManagerStatistics::cycleOverruns},
+        {EventType::SWITCH_MISSED, &ManagerStatistics::missedSwitches},
+        {EventType::ESCAPE_STARTED, &ManagerStatistics::escapes},
+        {EventType::SEPARATION_STOP, &ManagerStatistics::separationStops}};
     std::scoped_lock lock(statsMutex_);
-    switch (event.type)
+    for (const auto &[type, counter] : COUNTERS)
+        if (event.type == type)
+            ++(stats_.*counter);
+    if (event.type == EventType::OBSTRUCTION && obstructionStart_ < 0.0)
+        obstructionStart_ = event.time;
+    if (event.type == EventType::PATH_SWITCHED || event.type == EventType::PATH_CLEARED)
     {
-        case EventType::OBSTRUCTION:
-            if (obstructionStart_ < 0.0)
-                obstructionStart_ = event.time;
-            break;
-        case EventType::PATH_SWITCHED:
-        case EventType::PATH_CLEARED:
-            if (obstructionStart_ >= 0.0)
-                stats_.obstructionToPathTimes.push_back(event.time - obstructionStart_);
-            obstructionStart_ = -1.0;
-            if (event.type == EventType::PATH_SWITCHED)
-                ++stats_.pathSwitches;
-            break;
-        case EventType::STOPPING:
-            ++stats_.stops;
-            break;
-        case EventType::CYCLE_OVERRUN:
-            ++stats_.cycleOverruns;
-            break;
-        case EventType::SWITCH_MISSED:
-            ++stats_.missedSwitches;
-            break;
-        case EventType::ESCAPE_STARTED:
-            ++stats_.escapes;
-            break;
-        case EventType::SEPARATION_STOP:
-            ++stats_.separationStops;
-            break;
-        default:
-            break;
+        if (obstructionStart_ >= 0.0)
+            stats_.obstructionToPathTimes.push_back(event.time - obstructionStart_);
+        obstructionStart_ = -1.0;
+        if (event.type == EventType::PATH_SWITCHED)
+            ++stats_.pathSwitches;
     }
 }
 }  // namespace ompl_replan::manager::detail

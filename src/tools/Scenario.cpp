@@ -437,18 +437,21 @@ DynamicObstacleSpec readDynamic(const Reader &r, const YAML::Node &node, std::si
 // ISO/TS 15066's quantities under the names of safety::SeparationParameters (docs/safety.md).
 void readSeparation(const Reader &r, const YAML::Node &node, safety::SeparationParameters &p)
 {
-    r.keys(node,
-           {"human_speed", "use_measured_human_speed", "reaction_time", "intrusion_distance",
-            "human_position_uncertainty", "robot_position_uncertainty", "resume_hysteresis"},
-           "manager: separation");
-    p.humanSpeed = r.number(node, "human_speed", p.humanSpeed);
+    const std::pair<const char *, double *> quantities[] = {
+        {"human_speed", &p.humanSpeed},
+        {"reaction_time", &p.reactionTime},
+        {"intrusion_distance", &p.intrusionDistance},
+        {"human_position_uncertainty", &p.humanPositionUncertainty},
+        {"robot_position_uncertainty", &p.robotPositionUncertainty},
+        {"resume_hysteresis", &p.resumeHysteresis}};
+    std::set<std::string> allowed{"use_measured_human_speed"};
+    for (const auto &[key, value] : quantities)
+        allowed.insert(key);
+    r.keys(node, allowed, "manager: separation");
+    for (const auto &[key, value] : quantities)
+        *value = r.number(node, key, *value);
     if (node["use_measured_human_speed"])
         p.useMeasuredHumanSpeed = r.boolean(node["use_measured_human_speed"], "'use_measured_human_speed'");
-    p.reactionTime = r.number(node, "reaction_time", p.reactionTime);
-    p.intrusionDistance = r.number(node, "intrusion_distance", p.intrusionDistance);
-    p.humanPositionUncertainty = r.number(node, "human_position_uncertainty", p.humanPositionUncertainty);
-    p.robotPositionUncertainty = r.number(node, "robot_position_uncertainty", p.robotPositionUncertainty);
-    p.resumeHysteresis = r.number(node, "resume_hysteresis", p.resumeHysteresis);
 }
 
 void readManager(const Reader &r, const YAML::Node &node, Scenario &scenario)

@@ -83,7 +83,7 @@ public:
 
     /** \brief The robot at \e q moves with joint velocity \e unitVelocity times \e scaling (\e unitVelocity: the
         velocity of its trajectory at speed scaling 1) and, braking from scaling 1, stops in \e unitStoppingTime
-        (s). The monitored obstacles (getScope()) are those of \e snapshot, at their pose there, aged by
+        (s). The monitored obstacles (the scope's) are those of \e snapshot, at their pose there, aged by
         \e time - their stamp. \e stopped: the robot is held stopped for them (the resume hysteresis applies). */
     SeparationAssessment assess(const Eigen::VectorXd &q, const Eigen::VectorXd &unitVelocity, double scaling,
                                 double unitStoppingTime, const collision::SceneSnapshot &snapshot, double time,
@@ -97,10 +97,6 @@ public:
     double getReactionTime() const
     {
         return reactionTime_;
-    }
-    SeparationScope getScope() const
-    {
-        return scope_;
     }
     /** \brief Whether assess() has anything to monitor in \e snapshot. */
     bool monitors(const collision::SceneSnapshot &snapshot) const
