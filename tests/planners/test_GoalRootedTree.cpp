@@ -233,6 +233,61 @@ void solveAndReplan(const ob::SpaceInformationPtr &si, const ob::ProblemDefiniti
     Traits::checkOtherSpace(*planner, result, label);
 }
 
+/** A step of the obstacle fuzz: a seeded insertion (half of them across \e current, clear of the configuration,
+    the point \e step ahead, the start and the goal) or removal among \e moving, the scene set to \e fixed and
+    \e moving, and the path ahead: \e current from \e step on if the configuration can get there, else from the
+    configuration (from the start again at the goal). */
+std::shared_ptr<og::PathGeometric> fuzzStep(PointScene &scene, const ObstacleSet &fixed, ObstacleSet &moving,
+                                            const og::PathGeometric &current, double step, std::mt19937 &gen)
+{
+    const unsigned int dim = scene.getDimension();
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    const std::vector<double> here = scene.values(current.getState(0));
+    const std::vector<double> ahead = pointAlong(scene, current, step);
+    const unsigned int op = gen() % 4;
+    if (op < 3 && moving.size() < 5)
+    {
+        for (int attempt = 0; attempt < 30; ++attempt)
+        {
+            // Half of the insertions go across the current path.
+            std::vector<double> c(3, 0.0);
+            if (op == 0 && current.length() > 0.3)
+                c = pointAlong(scene, current, (0.3 + 0.5 * unit(gen)) * current.length());
+            else
+                for (unsigned int i = 0; i < dim; ++i)
+                    c[i] = 0.1 + 0.8 * unit(gen);
+            c.resize(3, 0.0);
+            const Obstacle o =
+                gen() % 3 == 0 ?
+                    Obstacle::box({c[0], c[1], dim == 3 ? c[2] : 0.0},
+                                  {0.02 + 0.06 * unit(gen), 0.02 + 0.06 * unit(gen), 0.02 + 0.06 * unit(gen)}) :
+                    Obstacle::sphere({c[0], c[1], dim == 3 ? c[2] : 0.0}, 0.03 + 0.07 * unit(gen));
+            bool clear = true;
+            for (const auto &point : {here, ahead, standardStart(dim), standardGoal(dim)})
+                clear = clear && o.distance(point.data(), dim) > PointScene::MARGIN + 0.03;
+            if (clear)
+            {
+                moving.push_back(o);
+                break;
+            }
+        }
+    }
+    else if (!moving.empty())
+        moving.erase(moving.begin() + static_cast<long>(gen() % moving.size()));
+    ObstacleSet all = fixed;
+    all.insert(all.end(), moving.begin(), moving.end());
+    scene.setObstacles(all);
+
+    if (current.length() < 2.0 * step)
+        return makePath(scene, {standardStart(dim), standardGoal(dim)});  // at the goal: start over
+    ob::State *a = scene.allocState(here);
+    ob::State *b = scene.allocState(ahead);
+    const bool canMove = scene.getSpaceInformation()->checkMotion(a, b);
+    scene.getSpaceInformation()->freeState(a);
+    scene.getSpaceInformation()->freeState(b);
+    return cutPath(scene, current, canMove ? step : 0.0);
+}
+
 struct TreeNames
 {
     template <typename T>
@@ -334,60 +389,11 @@ TYPED_TEST(GoalRootedTree, FuzzInsertionsAndRemovals)
             const ObstacleSet fixed = p.scene->getObstacles();
             ObstacleSet moving;
             std::mt19937 gen(TypeParam::FUZZ_SEED + dim + 100 * variant);
-            std::uniform_real_distribution<double> unit(0.0, 1.0);
             int newPaths = 0;
             int obstructed = 0;
             for (int step = 0; step < TypeParam::FUZZ_STEPS; ++step)
             {
-                const std::vector<double> here = p.scene->values(current->getState(0));
-                const std::vector<double> ahead = pointAlong(*p.scene, *current, STEP);
-                const unsigned int op = gen() % 4;
-                if (op < 3 && moving.size() < 5)
-                {
-                    for (int attempt = 0; attempt < 30; ++attempt)
-                    {
-                        // Half of the insertions go across the current path.
-                        std::vector<double> c(3, 0.0);
-                        if (op == 0 && current->length() > 0.3)
-                            c = pointAlong(*p.scene, *current, (0.3 + 0.5 * unit(gen)) * current->length());
-                        else
-                            for (unsigned int i = 0; i < dim; ++i)
-                                c[i] = 0.1 + 0.8 * unit(gen);
-                        c.resize(3, 0.0);
-                        const Obstacle o =
-                            gen() % 3 == 0 ?
-                                Obstacle::box(
-                                    {c[0], c[1], dim == 3 ? c[2] : 0.0},
-                                    {0.02 + 0.06 * unit(gen), 0.02 + 0.06 * unit(gen), 0.02 + 0.06 * unit(gen)}) :
-                                Obstacle::sphere({c[0], c[1], dim == 3 ? c[2] : 0.0}, 0.03 + 0.07 * unit(gen));
-                        bool clear = true;
-                        for (const auto &point : {here, ahead, standardStart(dim), standardGoal(dim)})
-                            clear = clear && o.distance(point.data(), dim) > PointScene::MARGIN + 0.03;
-                        if (clear)
-                        {
-                            moving.push_back(o);
-                            break;
-                        }
-                    }
-                }
-                else if (!moving.empty())
-                    moving.erase(moving.begin() + static_cast<long>(gen() % moving.size()));
-                ObstacleSet all = fixed;
-                all.insert(all.end(), moving.begin(), moving.end());
-                p.scene->setObstacles(all);
-
-                std::shared_ptr<og::PathGeometric> cut;
-                if (current->length() < 2.0 * STEP)
-                    cut = makePath(*p.scene, {standardStart(dim), standardGoal(dim)});  // at the goal: start over
-                else
-                {
-                    ob::State *a = p.scene->allocState(here);
-                    ob::State *b = p.scene->allocState(ahead);
-                    const bool canMove = p.scene->getSpaceInformation()->checkMotion(a, b);
-                    p.scene->getSpaceInformation()->freeState(a);
-                    p.scene->getSpaceInformation()->freeState(b);
-                    cut = cutPath(*p.scene, *current, canMove ? STEP : 0.0);
-                }
+                const auto cut = fuzzStep(*p.scene, fixed, moving, *current, STEP, gen);
                 const ReplanRequest request = makeRequest(*p.scene, cut);
                 if (request.obstructed())
                     ++obstructed;
