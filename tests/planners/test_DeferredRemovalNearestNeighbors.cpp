@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <memory>
 #include <set>
 #include <vector>
@@ -22,6 +23,7 @@ using ompl_replan::planners::DeferredRemovalNearestNeighbors;
 struct Point
 {
     std::array<double, 3> x{};
+    std::uint64_t id{0};  // the order of creation
     bool released{false};  // the structure let go of it
     bool removed{false};
 };
@@ -46,6 +48,7 @@ protected:
                 ASSERT_FALSE(p->released);
                 p->released = true;
                 ++releases_;
+                releasedIds_.push_back(p->id);
             })
     {
         nn_.setDistanceFunction(
@@ -59,6 +62,7 @@ protected:
     Point *make()
     {
         points_.push_back(std::make_unique<Point>());
+        points_.back()->id = points_.size();
         for (double &c : points_.back()->x)
             c = rng_.uniform01();
         return points_.back().get();
@@ -120,6 +124,7 @@ protected:
     std::vector<std::unique_ptr<Point>> points_;
     std::set<Point *> live_;
     std::size_t releases_{0};
+    std::vector<std::uint64_t> releasedIds_;
     DeferredRemovalNearestNeighbors<Point *> nn_;
 };
 
@@ -150,6 +155,27 @@ TEST_F(DeferredRemovalTest, QueriesSkipRemovedElementsThroughRebuilds)
     const auto removed = static_cast<std::size_t>(
         std::count_if(points_.begin(), points_.end(), [](const auto &p) { return p->removed; }));
     EXPECT_EQ(releases_ + nn_.removedCount(), removed);
+}
+
+// Removed elements are released in the order of removal, not in that of a hash of their addresses.
+TEST_F(DeferredRemovalTest, ClearReleasesInTheOrderOfRemoval)
+{
+    std::vector<Point *> added;
+    for (int i = 0; i < 300; ++i)
+    {
+        added.push_back(make());
+        add(added.back());
+    }
+    std::vector<std::uint64_t> removedIds;
+    for (std::size_t i = 0; i < 60; ++i)
+    {
+        Point *p = added[(i * 37) % added.size()];
+        remove(p);
+        removedIds.push_back(p->id);
+    }
+    ASSERT_FALSE(nn_.rebuilding());
+    nn_.clear();
+    EXPECT_EQ(releasedIds_, removedIds);
 }
 
 TEST_F(DeferredRemovalTest, RemovalAloneNeverRebuilds)

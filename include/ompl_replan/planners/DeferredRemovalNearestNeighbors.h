@@ -25,7 +25,9 @@ namespace ompl_replan::planners
  *
  * A removed element stays in use by the structure (its distance can still be computed) until it is handed to the
  * release function, which is where its owner frees it; clear() and the destructor release every removed element.
- * remove() must be given an element that is in the structure and not removed yet.
+ * Releases come in an order set by the calls alone (the order of removal, or of the rebuild), never by addresses:
+ * the order of the frees decides where later elements land. remove() must be given an element that is in the
+ * structure.
  */
 template <typename T>
 class DeferredRemovalNearestNeighbors : public ompl::NearestNeighbors<T>
@@ -91,8 +93,10 @@ public:
 
     bool remove(const T &data) override
     {
-        if (!removed_.insert(data).second)
+        if (isRemoved(data))
             return false;
+        removed_.insert(data);
+        removedOrder_.push_back(data);
         if (!next_ && removed_.size() >= MIN_REBUILD &&
             static_cast<double>(removed_.size()) >= REBUILD_FRACTION * static_cast<double>(active_->size()))
             startRebuild();
@@ -184,7 +188,9 @@ private:
         pendingNext_ = 0;
         // What is removed now is not copied: it goes when the new structure replaces the old one.
         carried_.swap(removed_);
+        carriedOrder_.swap(removedOrder_);
         removed_.clear();
+        removedOrder_.clear();
     }
 
     void advance()
@@ -199,8 +205,10 @@ private:
             auto dead = removed_.find(data);
             if (dead != removed_.end())
             {
-                // Removed during the rebuild before it was copied: it goes with the old structure.
+                // Removed during the rebuild before it was copied: it goes with the old structure (its entry in
+                // removedOrder_ goes when the rebuild is complete).
                 carried_.insert(data);
+                carriedOrder_.push_back(data);
                 removed_.erase(dead);
                 continue;
             }
@@ -213,19 +221,33 @@ private:
         pending_.clear();
         pending_.shrink_to_fit();
         pendingNext_ = 0;
-        for (const T &data : carried_)
+        dropCarriedFromRemovedOrder();
+        for (const T &data : carriedOrder_)
             release_(data);
         carried_.clear();
+        carriedOrder_.clear();
     }
 
+    /** Drops from removedOrder_ the elements that advance() moved on to carried_. */
+    void dropCarriedFromRemovedOrder()
+    {
+        removedOrder_.erase(std::remove_if(removedOrder_.begin(), removedOrder_.end(),
+                                           [this](const T &d) { return removed_.count(d) == 0; }),
+                            removedOrder_.end());
+    }
+
+    // In the order of the vectors: the sets, hashed by address, are for lookups only.
     void releaseRemoved()
     {
-        for (const T &data : removed_)
+        dropCarriedFromRemovedOrder();
+        for (const T &data : carriedOrder_)
             release_(data);
-        for (const T &data : carried_)
+        for (const T &data : removedOrder_)
             release_(data);
         removed_.clear();
+        removedOrder_.clear();
         carried_.clear();
+        carriedOrder_.clear();
     }
 
     Allocator allocate_;
@@ -238,9 +260,12 @@ private:
     /** The elements of active_ when the rebuild began, copied into next_ from pendingNext_ on. */
     std::vector<T> pending_;
     std::size_t pendingNext_{0};
-    /** Removed elements that next_ (or active_, when no rebuild runs) may hold. */
+    /** Removed elements that next_ (or active_, when no rebuild runs) may hold; removedOrder_ has them in the order
+        of removal (and, while a rebuild runs, those that advance() has moved on to carried_). */
     std::unordered_set<T> removed_;
-    /** Removed elements that only active_ holds: released when next_ replaces it. */
+    std::vector<T> removedOrder_;
+    /** Removed elements that only active_ holds: released when next_ replaces it, in the order of carriedOrder_. */
     std::unordered_set<T> carried_;
+    std::vector<T> carriedOrder_;
 };
 }  // namespace ompl_replan::planners
