@@ -86,9 +86,10 @@ void GoalRootedTree::setup()
     if (!nn_)
     {
         // Deleted nodes are handed over to the structure, which frees them once it no longer refers to them.
+        // Equidistant neighbours come by creation, not by address.
         nn_ = std::make_shared<DeferredRemovalNearestNeighbors<Motion *>>(
             [this] { return ompl::tools::SelfConfig::getDefaultNearestNeighbors<Motion *>(this); },
-            [](Motion *const &motion) { delete motion; });
+            [](Motion *const &motion) { delete motion; }, [](Motion *const &motion) { return motion->id; });
         for (const auto &motion : motions_)
             nn_->add(motion.get());
     }
@@ -254,6 +255,7 @@ GoalRootedTree::Motion *GoalRootedTree::newMotion(const ob::State *state)
     si_->copyState(motion->state, state);
     motion->created = epoch_;
     motion->index = motions_.size();
+    motion->id = nextId_++;
     motions_.push_back(std::move(owned));
     nn_->add(motion);
     ++callAdded_;

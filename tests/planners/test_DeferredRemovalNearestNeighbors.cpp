@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// DeferredRemovalNearestNeighbors against a brute-force oracle: the same live elements and neighbours whatever the
-// removals and rebuilds in between, every removed element released exactly once, and only when no structure holds
-// it any more.
+// DeferredRemovalNearestNeighbors against a brute-force oracle: the same live elements and neighbours (equidistant ones
+// by key) whatever the removals and rebuilds in between, every removed element released exactly once, and only when
+// no structure holds it any more.
 #include "ompl_replan/planners/DeferredRemovalNearestNeighbors.h"
 
 #include <gtest/gtest.h>
@@ -23,7 +23,7 @@ using ompl_replan::planners::DeferredRemovalNearestNeighbors;
 struct Point
 {
     std::array<double, 3> x{};
-    std::uint64_t id{0};  // the order of creation
+    std::uint64_t id{0};  // the key: the order of creation
     bool released{false};  // the structure let go of it
     bool removed{false};
 };
@@ -49,7 +49,8 @@ protected:
                 p->released = true;
                 ++releases_;
                 releasedIds_.push_back(p->id);
-            })
+            },
+            [](Point *const &p) { return p->id; })
     {
         nn_.setDistanceFunction(
             [](Point *const &a, Point *const &b)
@@ -68,6 +69,15 @@ protected:
         return points_.back().get();
     }
 
+    /** A point at one of \e sites random places: many elements at the same distance from any query. */
+    Point *makeOnSite(std::size_t sites)
+    {
+        Point *p = make();
+        const auto site = static_cast<double>(rng_.uniformInt(0, static_cast<int>(sites) - 1));
+        p->x = {site / static_cast<double>(sites), 0.5, 0.25};
+        return p;
+    }
+
     void add(Point *p)
     {
         nn_.add(p);
@@ -81,12 +91,13 @@ protected:
         live_.erase(p);
     }
 
-    /** The k nearest live elements, by brute force. */
+    /** The k nearest live elements, by brute force; equidistant ones by key. */
     std::vector<Point *> bruteK(const Point *q, std::size_t k) const
     {
         std::vector<Point *> all(live_.begin(), live_.end());
         std::sort(all.begin(), all.end(),
-                  [q](const Point *a, const Point *b) { return distance(q, a) < distance(q, b); });
+                  [q](const Point *a, const Point *b)
+                  { return distance(q, a) < distance(q, b) || (distance(q, a) == distance(q, b) && a->id < b->id); });
         all.resize(std::min(k, all.size()));
         return all;
     }
@@ -105,7 +116,7 @@ protected:
             const auto expected = bruteK(q, k);
             ASSERT_EQ(found.size(), expected.size()) << "k = " << k;
             for (std::size_t i = 0; i < found.size(); ++i)
-                EXPECT_DOUBLE_EQ(distance(q, found[i]), distance(q, expected[i])) << "k = " << k << ", i = " << i;
+                EXPECT_EQ(found[i]->id, expected[i]->id) << "k = " << k << ", i = " << i;
         }
         if (!live_.empty())
         {
@@ -113,11 +124,11 @@ protected:
         }
         std::vector<Point *> within;
         nn_.nearestR(q, 0.3, within);
-        std::set<Point *> expectedWithin;
-        for (Point *p : live_)
-            if (distance(q, p) <= 0.3)
-                expectedWithin.insert(p);
-        EXPECT_EQ(std::set<Point *>(within.begin(), within.end()), expectedWithin);
+        std::vector<Point *> expectedWithin = bruteK(q, live_.size());
+        expectedWithin.erase(std::remove_if(expectedWithin.begin(), expectedWithin.end(),
+                                            [q](const Point *p) { return distance(q, p) > 0.3; }),
+                             expectedWithin.end());
+        EXPECT_EQ(within, expectedWithin);
     }
 
     ompl::RNG rng_{42};
@@ -155,6 +166,38 @@ TEST_F(DeferredRemovalTest, QueriesSkipRemovedElementsThroughRebuilds)
     const auto removed = static_cast<std::size_t>(
         std::count_if(points_.begin(), points_.end(), [](const auto &p) { return p->removed; }));
     EXPECT_EQ(releases_ + nn_.removedCount(), removed);
+}
+
+// Many elements share a place, so that queries meet many at the same distance: those come by key (GNAT orders them
+// by the addresses of its storage), and nearestK() keeps the ones of lowest key at the k-th distance.
+TEST_F(DeferredRemovalTest, EquidistantElementsComeByKey)
+{
+    std::vector<Point *> order;
+    for (int round = 0; round < 30; ++round)
+    {
+        for (int i = 0; i < 100; ++i)
+        {
+            Point *p = makeOnSite(12);
+            add(p);
+            order.push_back(p);
+        }
+        std::size_t removed = 0;
+        for (Point *p : order)
+            if (!p->removed && rng_.uniform01() < 0.4 && removed++ < 80)
+                remove(p);
+        expectSameAsBruteForce();
+        for (int i = 0; i < 3 && !HasFatalFailure(); ++i)
+        {
+            // A query on a site: the equidistant elements are its own.
+            Point *q = makeOnSite(12);
+            std::vector<Point *> found;
+            nn_.nearestK(q, 5, found);
+            EXPECT_EQ(found, bruteK(q, 5));
+        }
+        if (HasFatalFailure())
+            return;
+    }
+    EXPECT_GT(releases_, 0u) << "no rebuild completed";
 }
 
 // Removed elements are released in the order of removal, not in that of a hash of their addresses.

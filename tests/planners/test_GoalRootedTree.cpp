@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Author: the ompl_replan developers
 // The goal-rooted tree replanners (DRRT, Anytime DRRT, DRRT*) on the same tests: shared parameters, tree reuse,
-// seeded obstacle fuzzing, success rates, queries and goals, requests and dead ends, termination from another
-// thread. What only one of them does is tested in test_DRRT.cpp and test_DRRTstar.cpp.
+// seeded obstacle fuzzing, results independent of heap addresses, success rates, queries and goals, requests and dead
+// ends, termination from another thread. What only one of them does is tested in test_DRRT.cpp and test_DRRTstar.cpp.
 #include "GoalRootedTreeChecks.h"
 #include "ompl_replan/testing/ReplannerConformance.h"
 
@@ -14,9 +14,16 @@
 #include <ompl/base/spaces/SE2StateSpace.h>
 #include <ompl/base/spaces/SO2StateSpace.h>
 
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <random>
@@ -60,6 +67,8 @@ struct DRRTTree
     static constexpr int FUZZ_MIN_OBSTRUCTED = 5;
     static constexpr unsigned int FUZZ_SEED = 7;
     static constexpr int FUZZ_VARIANTS = 1;
+    /** Seeded sequences of the heap test (per variant). */
+    static constexpr unsigned int HEAP_SEQUENCES = 3;
     static constexpr unsigned int SPACES_SOLVE_BUDGET = 5000;
     static constexpr unsigned int SPACES_REPLAN_BUDGET = 8000;
 
@@ -120,6 +129,7 @@ struct DRRTstarTree
     static constexpr unsigned int FUZZ_SEED = 17;
     /** With the detached forest kept between calls, and without. */
     static constexpr int FUZZ_VARIANTS = 2;
+    static constexpr unsigned int HEAP_SEQUENCES = 1;  // slower
     static constexpr unsigned int SPACES_SOLVE_BUDGET = 3000;
     static constexpr unsigned int SPACES_REPLAN_BUDGET = 5000;
 
@@ -288,6 +298,137 @@ std::shared_ptr<og::PathGeometric> fuzzStep(PointScene &scene, const ObstacleSet
     return cutPath(scene, current, canMove ? step : 0.0);
 }
 
+/** Runs \e run in a forked child, a copy of this process (the same OMPL seeds, the same heap), and returns what it
+    returned, or nothing when the child failed. With a \e perturbation above 0 the child first allocates a few
+    thousand blocks of varied sizes (a pattern per perturbation) and frees every other one, so that what it allocates
+    afterwards lands elsewhere and in another address order. */
+std::vector<double> runInChild(const std::function<std::vector<double>()> &run, unsigned int perturbation)
+{
+    int fds[2];
+    if (pipe(fds) != 0)
+        return {};
+    const pid_t pid = fork();
+    if (pid == 0)
+    {
+        close(fds[0]);
+        int code = 1;
+        try
+        {
+            if (perturbation > 0)
+            {
+                auto *kept = new std::vector<volatile char *>();  // never freed: the holes must stay
+                for (std::size_t i = 0; i < 6000; ++i)
+                {
+                    const std::size_t size = 8 + (i * 7919 + perturbation * 104729) % (400 + 400 * perturbation);
+                    auto *block = static_cast<volatile char *>(std::malloc(size));
+                    block[0] = static_cast<char>(i);
+                    kept->push_back(block);
+                }
+                for (std::size_t i = perturbation % 2; i < kept->size(); i += 2)
+                    std::free(const_cast<char *>((*kept)[i]));
+            }
+            const std::vector<double> out = run();
+            const auto *bytes = reinterpret_cast<const char *>(out.data());
+            std::size_t left = out.size() * sizeof(double);
+            while (left > 0)
+            {
+                const ssize_t n = write(fds[1], bytes, left);
+                if (n <= 0)
+                    break;
+                bytes += n;
+                left -= static_cast<std::size_t>(n);
+            }
+            code = left == 0 ? 0 : 1;
+        }
+        catch (...)
+        {
+        }
+        close(fds[1]);
+        _exit(code);
+    }
+    close(fds[1]);
+    std::vector<char> bytes;
+    char buffer[65536];
+    ssize_t n = 0;
+    while (pid > 0 && (n = read(fds[0], buffer, sizeof buffer)) > 0)
+        bytes.insert(bytes.end(), buffer, buffer + n);
+    close(fds[0]);
+    int status = 0;
+    if (pid > 0)
+        waitpid(pid, &status, 0);
+    if (pid <= 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0 || bytes.size() % sizeof(double) != 0)
+        return {};
+    std::vector<double> out(bytes.size() / sizeof(double));
+    std::copy(bytes.begin(), bytes.end(), reinterpret_cast<char *>(out.data()));
+    return out;
+}
+
+/** A seeded sequence of calls in 3D as in the fuzz test, the robot standing still as the manager holds it at an
+    obstruction: solve(), then at every step an obstacle inserted or removed, and replan() from the same
+    configuration whenever the path is obstructed (at every step for a continuous replanner), which prunes the tree
+    and reuses it. Its record, per call: the record's length, then the status, the nodes added, removed and reused,
+    the iterations, the tree size, and the path's states (coordinates). */
+template <typename Traits>
+std::vector<double> seededReplans(int variant, unsigned int seed)
+{
+    constexpr unsigned int DIM = 3;
+    auto p = makeProblem<Traits>(DIM, standardObstacles(DIM));
+    Traits::configure(*p.planner, variant);
+    std::vector<double> record;
+    const auto add = [&](double status, const ReplanResult &result, const og::PathGeometric *path)
+    {
+        const std::size_t begin = record.size();
+        record.push_back(0.0);
+        record.insert(record.end(), {status, static_cast<double>(result.statistics.nodesAdded),
+                                     static_cast<double>(result.statistics.nodesRemoved),
+                                     static_cast<double>(result.statistics.nodesReused),
+                                     static_cast<double>(result.statistics.iterations),
+                                     static_cast<double>(p.planner->treeSize())});
+        for (std::size_t i = 0; path != nullptr && i < path->getStateCount(); ++i)
+        {
+            const std::vector<double> values = p.scene->values(path->getState(i));
+            record.insert(record.end(), values.begin(), values.end());
+        }
+        record[begin] = static_cast<double>(record.size() - begin - 1);
+    };
+    const ob::PlannerStatus solved = p.planner->solve(workBudget(Traits::FUZZ_SOLVE_BUDGET));
+    auto current = solutionPath(p.pdef);
+    add(static_cast<double>(ob::PlannerStatus::StatusType(solved)), ReplanResult(), current.get());
+    if (!current)
+        return record;
+    const ObstacleSet fixed = p.scene->getObstacles();
+    ObstacleSet moving;
+    std::mt19937 gen(Traits::FUZZ_SEED + 1000 + 100 * variant + seed);
+    for (int step = 0; step < Traits::FUZZ_STEPS; ++step)
+    {
+        const auto cut = fuzzStep(*p.scene, fixed, moving, *current, 0.0, gen);
+        const ReplanRequest request = makeRequest(*p.scene, cut);
+        if (!Traits::CONTINUOUS && !request.obstructed())
+        {
+            current = cut;
+            continue;
+        }
+        const ReplanResult result = p.planner->replan(request, workBudget(Traits::FUZZ_REPLAN_BUDGET));
+        add(static_cast<double>(result.status), result, result.path.get());
+        current = result.status == ReplanStatus::NEW_PATH ? result.path : cut;
+    }
+    return record;
+}
+
+/** Splits the record of seededReplans() into its calls. */
+std::vector<std::vector<double>> calls(const std::vector<double> &record)
+{
+    std::vector<std::vector<double>> out;
+    for (std::size_t i = 0; i + 1 < record.size();)
+    {
+        const auto length = static_cast<std::size_t>(record[i]);
+        out.emplace_back(record.begin() + static_cast<long>(i + 1),
+                         record.begin() + static_cast<long>(std::min(record.size(), i + 1 + length)));
+        i += 1 + length;
+    }
+    return out;
+}
+
 struct TreeNames
 {
     template <typename T>
@@ -426,6 +567,43 @@ TYPED_TEST(GoalRootedTree, FuzzInsertionsAndRemovals)
             }
             EXPECT_GE(obstructed, TypeParam::FUZZ_MIN_OBSTRUCTED) << label << ": the fuzz obstructs the path";
             EXPECT_GE(newPaths, obstructed * 8 / 10) << label << ": " << newPaths << " of " << obstructed;
+        }
+}
+
+// The replanner's results do not depend on where its nodes lie in memory: seeded sequences of calls (the tree pruned
+// and reused) give exactly the same paths, state by state, and the same node counts when the heap was perturbed
+// first. Each run is a child forked from this process, so that both start from the same OMPL seeds.
+TYPED_TEST(GoalRootedTree, ResultsIndependentOfHeapAddresses)
+{
+    constexpr unsigned int HEAP_PERTURBATIONS = 3;
+    for (int variant = 0; variant < TypeParam::FUZZ_VARIANTS; ++variant)
+        for (unsigned int seed = 0; seed < TypeParam::HEAP_SEQUENCES; ++seed)
+        {
+            const std::string label = "variant " + std::to_string(variant) + " seed " + std::to_string(seed);
+            const auto run = [variant, seed] { return seededReplans<TypeParam>(variant, seed); };
+            const std::vector<std::vector<double>> plain = calls(runInChild(run, 0));
+            ASSERT_FALSE(plain.empty()) << label << ": the child failed";
+            ASSERT_EQ(plain.front()[0], static_cast<double>(ob::PlannerStatus::EXACT_SOLUTION)) << label;
+            std::size_t newPaths = 0;
+            std::size_t removed = 0;
+            std::size_t reused = 0;
+            for (std::size_t i = 1; i < plain.size(); ++i)
+            {
+                newPaths += plain[i][0] == static_cast<double>(ReplanStatus::NEW_PATH) ? 1 : 0;
+                removed += static_cast<std::size_t>(plain[i][2]);
+                reused += static_cast<std::size_t>(plain[i][3]);
+            }
+            EXPECT_GE(newPaths, static_cast<std::size_t>(TypeParam::FUZZ_MIN_OBSTRUCTED)) << label;
+            EXPECT_GT(removed, 0u) << label << ": the tree is pruned";
+            EXPECT_GT(reused, 0u) << label << ": the tree is reused";
+            for (unsigned int perturbation = 1; perturbation <= HEAP_PERTURBATIONS; ++perturbation)
+            {
+                const std::vector<std::vector<double>> perturbed = calls(runInChild(run, perturbation));
+                ASSERT_EQ(plain.size(), perturbed.size()) << label << ", perturbation " << perturbation;
+                for (std::size_t i = 0; i < plain.size(); ++i)
+                    ASSERT_EQ(plain[i], perturbed[i])
+                        << label << ", perturbation " << perturbation << ", call " << i << " of " << plain.size();
+            }
         }
 }
 

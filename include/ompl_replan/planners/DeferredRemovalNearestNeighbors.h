@@ -5,6 +5,7 @@
 #include <ompl/util/Exception.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <unordered_set>
@@ -28,6 +29,10 @@ namespace ompl_replan::planners
  * Releases come in an order set by the calls alone (the order of removal, or of the rebuild), never by addresses:
  * the order of the frees decides where later elements land. remove() must be given an element that is in the
  * structure.
+ *
+ * Given a key (a number per element, unique among the elements held), queries return equidistant elements by
+ * increasing key, and nearestK() keeps those of lowest key at the k-th distance: GNAT orders them by the addresses of
+ * its own storage, so that otherwise the answers, and the choices of a planner, change with the heap layout.
  */
 template <typename T>
 class DeferredRemovalNearestNeighbors : public ompl::NearestNeighbors<T>
@@ -38,10 +43,13 @@ public:
     using Allocator = std::function<ompl::NearestNeighbors<T> *()>;
     /** Called once for every removed element that no structure refers to any more. */
     using Release = std::function<void(const T &)>;
+    /** The order of equidistant elements (see above). */
+    using Key = std::function<std::uint64_t(const T &)>;
 
-    DeferredRemovalNearestNeighbors(Allocator allocate, Release release, std::size_t step = DEFAULT_STEP)
-      : allocate_(std::move(allocate)), release_(std::move(release)), step_(std::max<std::size_t>(step, 1)),
-        active_(allocate_())
+    DeferredRemovalNearestNeighbors(Allocator allocate, Release release, Key key = Key(),
+                                    std::size_t step = DEFAULT_STEP)
+      : allocate_(std::move(allocate)), release_(std::move(release)), key_(std::move(key)),
+        step_(std::max<std::size_t>(step, 1)), active_(allocate_())
     {
     }
 
@@ -103,6 +111,8 @@ public:
         return true;
     }
 
+    // GNAT's nearest element is the first of the equidistant ones in its traversal (strict comparisons), which
+    // depends on the order of insertion, not on addresses.
     T nearest(const T &data) const override
     {
         if (size() == 0)
@@ -117,14 +127,20 @@ public:
 
     void nearestK(const T &data, std::size_t k, std::vector<T> &nbh) const override
     {
-        // Asks for more neighbours until k of them are live (or there are no more).
-        std::size_t request = k;
+        nbh.clear();
+        if (k == 0)
+            return;
+        // Asks for more neighbours until k of them are live (or there are no more); with a key, until one more is
+        // and it is farther than the k-th, so that every element at the k-th distance is there to choose from by key.
+        const std::size_t wanted = key_ ? k + 1 : k;
+        std::size_t request = wanted;
         while (true)
         {
             active_->nearestK(data, request, nbh);
             const std::size_t found = nbh.size();
             dropRemoved(nbh);
-            if (nbh.size() >= k || found < request)
+            orderTies(data, nbh);
+            if (found < request || (nbh.size() >= wanted && (!key_ || distances_[k] > distances_[k - 1])))
                 break;
             request = std::max(request * 2, request + (found - nbh.size()));
         }
@@ -136,6 +152,7 @@ public:
     {
         active_->nearestR(data, radius, nbh);
         dropRemoved(nbh);
+        orderTies(data, nbh);
     }
 
     std::size_t size() const override
@@ -177,6 +194,33 @@ private:
         if (removed_.empty() && carried_.empty())
             return;
         data.erase(std::remove_if(data.begin(), data.end(), [this](const T &d) { return isRemoved(d); }), data.end());
+    }
+
+    /** With a key: sorts \e nbh, the live answer to a query at \e data, by distance and then key, and leaves the
+        distances in distances_. Only equidistant elements (or an unsorted answer) cost more than the distances. */
+    void orderTies(const T &data, std::vector<T> &nbh) const
+    {
+        if (!key_)
+            return;
+        distances_.resize(nbh.size());
+        bool ordered = true;
+        for (std::size_t i = 0; i < nbh.size(); ++i)
+        {
+            distances_[i] = this->distFun_(data, nbh[i]);
+            ordered = ordered && (i == 0 || distances_[i - 1] < distances_[i]);
+        }
+        if (ordered)
+            return;
+        entries_.clear();
+        for (std::size_t i = 0; i < nbh.size(); ++i)
+            entries_.push_back({distances_[i], key_(nbh[i]), nbh[i]});
+        std::sort(entries_.begin(), entries_.end(), [](const Entry &a, const Entry &b)
+                  { return a.distance < b.distance || (a.distance == b.distance && a.key < b.key); });
+        for (std::size_t i = 0; i < nbh.size(); ++i)
+        {
+            distances_[i] = entries_[i].distance;
+            nbh[i] = entries_[i].data;
+        }
     }
 
     void startRebuild()
@@ -250,8 +294,17 @@ private:
         carriedOrder_.clear();
     }
 
+    /** An element of an answer with its distance and key, while orderTies() sorts it. */
+    struct Entry
+    {
+        double distance;
+        std::uint64_t key;
+        T data;
+    };
+
     Allocator allocate_;
     Release release_;
+    Key key_;
     std::size_t step_;
     /** The structure queries use: every live element, and the removed ones not released yet. */
     std::unique_ptr<ompl::NearestNeighbors<T>> active_;
@@ -267,5 +320,8 @@ private:
     /** Removed elements that only active_ holds: released when next_ replaces it, in the order of carriedOrder_. */
     std::unordered_set<T> carried_;
     std::vector<T> carriedOrder_;
+    /** Scratch of orderTies(): the distances of the last answer it ordered, and its entries. */
+    mutable std::vector<double> distances_;
+    mutable std::vector<Entry> entries_;
 };
 }  // namespace ompl_replan::planners

@@ -97,6 +97,9 @@ protected:
         bool goalRoot{false};
         /** Position in motions_. */
         std::size_t index{0};
+        /** Creation number (nextId_): orders the equidistant neighbours nn_ returns, which would otherwise come in
+            the order of their addresses. */
+        std::uint64_t id{0};
         /** The call (epoch_) that added the node. */
         std::uint64_t created{0};
         /** The call in which the edge to the parent (for a root: the state) was last found valid. */
@@ -235,6 +238,9 @@ protected:
 
     /** \brief Mark of the current traversal (Motion::visited, Motion::used). */
     std::uint64_t stamp_{0};
+
+    /** \brief Motion::id of the next node. */
+    std::uint64_t nextId_{0};
 
     /** \brief Counters of the current call. */
     std::size_t callAdded_{0};
