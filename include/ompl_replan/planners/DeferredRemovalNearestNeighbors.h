@@ -5,6 +5,7 @@
 #include <ompl/util/Exception.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <unordered_set>
@@ -25,7 +26,13 @@ namespace ompl_replan::planners
  *
  * A removed element stays in use by the structure (its distance can still be computed) until it is handed to the
  * release function, which is where its owner frees it; clear() and the destructor release every removed element.
- * remove() must be given an element that is in the structure and not removed yet.
+ * Releases come in an order set by the calls alone (the order of removal, or of the rebuild), never by addresses:
+ * the order of the frees decides where later elements land. remove() must be given an element that is in the
+ * structure.
+ *
+ * Given a key (a number per element, unique among the elements held), queries return equidistant elements by
+ * increasing key, and nearestK() keeps those of lowest key at the k-th distance: GNAT orders them by the addresses of
+ * its own storage, so that otherwise the answers, and the choices of a planner, change with the heap layout.
  */
 template <typename T>
 class DeferredRemovalNearestNeighbors : public ompl::NearestNeighbors<T>
@@ -36,10 +43,13 @@ public:
     using Allocator = std::function<ompl::NearestNeighbors<T> *()>;
     /** Called once for every removed element that no structure refers to any more. */
     using Release = std::function<void(const T &)>;
+    /** The order of equidistant elements (see above). */
+    using Key = std::function<std::uint64_t(const T &)>;
 
-    DeferredRemovalNearestNeighbors(Allocator allocate, Release release, std::size_t step = DEFAULT_STEP)
-      : allocate_(std::move(allocate)), release_(std::move(release)), step_(std::max<std::size_t>(step, 1)),
-        active_(allocate_())
+    DeferredRemovalNearestNeighbors(Allocator allocate, Release release, Key key = Key(),
+                                    std::size_t step = DEFAULT_STEP)
+      : allocate_(std::move(allocate)), release_(std::move(release)), key_(std::move(key)),
+        step_(std::max<std::size_t>(step, 1)), active_(allocate_())
     {
     }
 
@@ -91,14 +101,18 @@ public:
 
     bool remove(const T &data) override
     {
-        if (!removed_.insert(data).second)
+        if (isRemoved(data))
             return false;
+        removed_.insert(data);
+        removedOrder_.push_back(data);
         if (!next_ && removed_.size() >= MIN_REBUILD &&
             static_cast<double>(removed_.size()) >= REBUILD_FRACTION * static_cast<double>(active_->size()))
             startRebuild();
         return true;
     }
 
+    // GNAT's nearest element is the first of the equidistant ones in its traversal (strict comparisons), which
+    // depends on the order of insertion, not on addresses.
     T nearest(const T &data) const override
     {
         if (size() == 0)
@@ -113,14 +127,20 @@ public:
 
     void nearestK(const T &data, std::size_t k, std::vector<T> &nbh) const override
     {
-        // Asks for more neighbours until k of them are live (or there are no more).
-        std::size_t request = k;
+        nbh.clear();
+        if (k == 0)
+            return;
+        // Asks for more neighbours until k of them are live (or there are no more); with a key, until one more is
+        // and it is farther than the k-th, so that every element at the k-th distance is there to choose from by key.
+        const std::size_t wanted = key_ ? k + 1 : k;
+        std::size_t request = wanted;
         while (true)
         {
             active_->nearestK(data, request, nbh);
             const std::size_t found = nbh.size();
             dropRemoved(nbh);
-            if (nbh.size() >= k || found < request)
+            orderTies(data, nbh);
+            if (found < request || (nbh.size() >= wanted && (!key_ || distances_[k] > distances_[k - 1])))
                 break;
             request = std::max(request * 2, request + (found - nbh.size()));
         }
@@ -132,6 +152,7 @@ public:
     {
         active_->nearestR(data, radius, nbh);
         dropRemoved(nbh);
+        orderTies(data, nbh);
     }
 
     std::size_t size() const override
@@ -175,6 +196,33 @@ private:
         data.erase(std::remove_if(data.begin(), data.end(), [this](const T &d) { return isRemoved(d); }), data.end());
     }
 
+    /** With a key: sorts \e nbh, the live answer to a query at \e data, by distance and then key, and leaves the
+        distances in distances_. Only equidistant elements (or an unsorted answer) cost more than the distances. */
+    void orderTies(const T &data, std::vector<T> &nbh) const
+    {
+        if (!key_)
+            return;
+        distances_.resize(nbh.size());
+        bool ordered = true;
+        for (std::size_t i = 0; i < nbh.size(); ++i)
+        {
+            distances_[i] = this->distFun_(data, nbh[i]);
+            ordered = ordered && (i == 0 || distances_[i - 1] < distances_[i]);
+        }
+        if (ordered)
+            return;
+        entries_.clear();
+        for (std::size_t i = 0; i < nbh.size(); ++i)
+            entries_.push_back({distances_[i], key_(nbh[i]), nbh[i]});
+        std::sort(entries_.begin(), entries_.end(), [](const Entry &a, const Entry &b)
+                  { return a.distance < b.distance || (a.distance == b.distance && a.key < b.key); });
+        for (std::size_t i = 0; i < nbh.size(); ++i)
+        {
+            distances_[i] = entries_[i].distance;
+            nbh[i] = entries_[i].data;
+        }
+    }
+
     void startRebuild()
     {
         next_.reset(allocate_());
@@ -184,7 +232,9 @@ private:
         pendingNext_ = 0;
         // What is removed now is not copied: it goes when the new structure replaces the old one.
         carried_.swap(removed_);
+        carriedOrder_.swap(removedOrder_);
         removed_.clear();
+        removedOrder_.clear();
     }
 
     void advance()
@@ -199,8 +249,10 @@ private:
             auto dead = removed_.find(data);
             if (dead != removed_.end())
             {
-                // Removed during the rebuild before it was copied: it goes with the old structure.
+                // Removed during the rebuild before it was copied: it goes with the old structure (its entry in
+                // removedOrder_ goes when the rebuild is complete).
                 carried_.insert(data);
+                carriedOrder_.push_back(data);
                 removed_.erase(dead);
                 continue;
             }
@@ -213,23 +265,46 @@ private:
         pending_.clear();
         pending_.shrink_to_fit();
         pendingNext_ = 0;
-        for (const T &data : carried_)
+        dropCarriedFromRemovedOrder();
+        for (const T &data : carriedOrder_)
             release_(data);
         carried_.clear();
+        carriedOrder_.clear();
     }
 
+    /** Drops from removedOrder_ the elements that advance() moved on to carried_. */
+    void dropCarriedFromRemovedOrder()
+    {
+        removedOrder_.erase(std::remove_if(removedOrder_.begin(), removedOrder_.end(),
+                                           [this](const T &d) { return removed_.count(d) == 0; }),
+                            removedOrder_.end());
+    }
+
+    // In the order of the vectors: the sets, hashed by address, are for lookups only.
     void releaseRemoved()
     {
-        for (const T &data : removed_)
+        dropCarriedFromRemovedOrder();
+        for (const T &data : carriedOrder_)
             release_(data);
-        for (const T &data : carried_)
+        for (const T &data : removedOrder_)
             release_(data);
         removed_.clear();
+        removedOrder_.clear();
         carried_.clear();
+        carriedOrder_.clear();
     }
+
+    /** An element of an answer with its distance and key, while orderTies() sorts it. */
+    struct Entry
+    {
+        double distance;
+        std::uint64_t key;
+        T data;
+    };
 
     Allocator allocate_;
     Release release_;
+    Key key_;
     std::size_t step_;
     /** The structure queries use: every live element, and the removed ones not released yet. */
     std::unique_ptr<ompl::NearestNeighbors<T>> active_;
@@ -238,9 +313,15 @@ private:
     /** The elements of active_ when the rebuild began, copied into next_ from pendingNext_ on. */
     std::vector<T> pending_;
     std::size_t pendingNext_{0};
-    /** Removed elements that next_ (or active_, when no rebuild runs) may hold. */
+    /** Removed elements that next_ (or active_, when no rebuild runs) may hold; removedOrder_ has them in the order
+        of removal (and, while a rebuild runs, those that advance() has moved on to carried_). */
     std::unordered_set<T> removed_;
-    /** Removed elements that only active_ holds: released when next_ replaces it. */
+    std::vector<T> removedOrder_;
+    /** Removed elements that only active_ holds: released when next_ replaces it, in the order of carriedOrder_. */
     std::unordered_set<T> carried_;
+    std::vector<T> carriedOrder_;
+    /** Scratch of orderTies(): the distances of the last answer it ordered, and its entries. */
+    mutable std::vector<double> distances_;
+    mutable std::vector<Entry> entries_;
 };
 }  // namespace ompl_replan::planners
