@@ -3,15 +3,12 @@
 // Whole episodes of the manager with a 3D point robot and FromScratch: a free path within the limits, exact
 // reproducibility of a seeded simulated episode (in two forked children), a real-time episode with an obstacle,
 // stopping before an impassable wall and resuming when it goes, and speed scaling.
+#include "ChildProcess.h"
 #include "manager/ManagerTestUtils.h"
 
 #include <ompl_replan/robot/Geometry.h>
 
 #include <gtest/gtest.h>
-
-#include <sys/types.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -163,44 +160,7 @@ Digest seededEpisode()
 
 Digest runInChild()
 {
-    int fds[2];
-    if (pipe(fds) != 0)
-        return {};
-    const pid_t pid = fork();
-    if (pid == 0)
-    {
-        close(fds[0]);
-        Digest d;
-        try
-        {
-            d = seededEpisode();
-        }
-        catch (...)
-        {
-            d.state = -2;
-        }
-        const ssize_t n = write(fds[1], &d, sizeof d);
-        close(fds[1]);
-        _exit(n == static_cast<ssize_t>(sizeof d) ? 0 : 1);
-    }
-    close(fds[1]);
-    Digest d;
-    std::size_t got = 0;
-    auto *bytes = reinterpret_cast<char *>(&d);
-    while (pid > 0 && got < sizeof d)
-    {
-        const ssize_t n = read(fds[0], bytes + got, sizeof d - got);
-        if (n <= 0)
-            break;
-        got += static_cast<std::size_t>(n);
-    }
-    close(fds[0]);
-    int status = 0;
-    if (pid > 0)
-        waitpid(pid, &status, 0);
-    if (got != sizeof d || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
-        return {};
-    return d;
+    return valueFromChild<Digest>(seededEpisode).value_or(Digest{});
 }
 }  // namespace
 

@@ -3,6 +3,7 @@
 // The goal-rooted tree replanners (DRRT, Anytime DRRT, DRRT*) on the same tests: shared parameters, tree reuse,
 // seeded obstacle fuzzing, results independent of heap addresses, success rates, queries and goals, requests and dead
 // ends, termination from another thread. What only one of them does is tested in test_DRRT.cpp and test_DRRTstar.cpp.
+#include "ChildProcess.h"
 #include "GoalRootedTreeChecks.h"
 #include "ompl_replan/testing/ReplannerConformance.h"
 
@@ -13,10 +14,6 @@
 
 #include <ompl/base/spaces/SE2StateSpace.h>
 #include <ompl/base/spaces/SO2StateSpace.h>
-
-#include <sys/types.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
@@ -304,63 +301,26 @@ std::shared_ptr<og::PathGeometric> fuzzStep(PointScene &scene, const ObstacleSet
     afterwards lands elsewhere and in another address order. */
 std::vector<double> runInChild(const std::function<std::vector<double>()> &run, unsigned int perturbation)
 {
-    int fds[2];
-    if (pipe(fds) != 0)
-        return {};
-    const pid_t pid = fork();
-    if (pid == 0)
-    {
-        close(fds[0]);
-        int code = 1;
-        try
-        {
-            if (perturbation > 0)
-            {
-                auto *kept = new std::vector<volatile char *>();  // never freed: the holes must stay
-                for (std::size_t i = 0; i < 6000; ++i)
-                {
-                    const std::size_t size = 8 + (i * 7919 + perturbation * 104729) % (400 + 400 * perturbation);
-                    auto *block = static_cast<volatile char *>(std::malloc(size));
-                    block[0] = static_cast<char>(i);
-                    kept->push_back(block);
-                }
-                for (std::size_t i = perturbation % 2; i < kept->size(); i += 2)
-                    std::free(const_cast<char *>((*kept)[i]));
-            }
-            const std::vector<double> out = run();
-            const auto *bytes = reinterpret_cast<const char *>(out.data());
-            std::size_t left = out.size() * sizeof(double);
-            while (left > 0)
-            {
-                const ssize_t n = write(fds[1], bytes, left);
-                if (n <= 0)
-                    break;
-                bytes += n;
-                left -= static_cast<std::size_t>(n);
-            }
-            code = left == 0 ? 0 : 1;
-        }
-        catch (...)
-        {
-        }
-        close(fds[1]);
-        _exit(code);
-    }
-    close(fds[1]);
-    std::vector<char> bytes;
-    char buffer[65536];
-    ssize_t n = 0;
-    while (pid > 0 && (n = read(fds[0], buffer, sizeof buffer)) > 0)
-        bytes.insert(bytes.end(), buffer, buffer + n);
-    close(fds[0]);
-    int status = 0;
-    if (pid > 0)
-        waitpid(pid, &status, 0);
-    if (pid <= 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0 || bytes.size() % sizeof(double) != 0)
-        return {};
-    std::vector<double> out(bytes.size() / sizeof(double));
-    std::copy(bytes.begin(), bytes.end(), reinterpret_cast<char *>(out.data()));
-    return out;
+    return numbersFromChild(
+               [&]
+               {
+                   if (perturbation > 0)
+                   {
+                       auto *kept = new std::vector<volatile char *>();  // never freed: the holes must stay
+                       for (std::size_t i = 0; i < 6000; ++i)
+                       {
+                           const std::size_t size =
+                               8 + (i * 7919 + perturbation * 104729) % (400 + 400 * perturbation);
+                           auto *block = static_cast<volatile char *>(std::malloc(size));
+                           block[0] = static_cast<char>(i);
+                           kept->push_back(block);
+                       }
+                       for (std::size_t i = perturbation % 2; i < kept->size(); i += 2)
+                           std::free(const_cast<char *>((*kept)[i]));
+                   }
+                   return run();
+               })
+        .value_or(std::vector<double>());
 }
 
 /** A seeded sequence of calls in 3D as in the fuzz test, the robot standing still as the manager holds it at an

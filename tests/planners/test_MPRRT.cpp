@@ -305,17 +305,19 @@ TEST(MPRRT_SUITE, ResultIsTheBestThreadResult)
         EXPECT_LE(result.path->length(), best + 1e-9) << "trial " << trial;
         ASSERT_GE(mprrt->getBestThread(), 0);
         EXPECT_NEAR(mprrt->getThreadReports()[mprrt->getBestThread()].bestLength, best, 1e-12);
+        // The threads share the work budget: on a loaded machine one may start only after the others spent it and
+        // run nothing, so only the best thread is sure to have run.
         std::size_t iterations = 0;
         for (const MPRRT::ThreadReport &report : mprrt->getThreadReports())
         {
             EXPECT_TRUE(report.started);
-            EXPECT_GE(report.runs, 1u);
             if (!mprrt->getRestart())
             {
-                EXPECT_EQ(report.runs, 1u);
+                EXPECT_LE(report.runs, 1u);
             }
             iterations += report.iterations;
         }
+        EXPECT_GE(mprrt->getThreadReports()[mprrt->getBestThread()].runs, 1u);
         EXPECT_EQ(result.statistics.iterations, iterations);
         EXPECT_EQ(result.statistics.nodesReused, 0u);
 
