@@ -67,18 +67,26 @@ SceneSnapshotPtr relaxed(const SceneSnapshotPtr &snapshot, const FCLStateValidit
 }  // namespace
 
 SceneSnapshotPtr inflatedSnapshot(const SceneSnapshotPtr &snapshot, double padding,
-                                  const FCLStateValidityChecker &checker, const std::vector<Eigen::VectorXd> &keepFree)
+                                  const FCLStateValidityChecker &checker, const std::vector<Eigen::VectorXd> &keepFree,
+                                  double peoplePadding)
 {
     if (!std::isfinite(padding))
         throw Exception("inflatedSnapshot: the padding must be finite (got " + std::to_string(padding) + ")");
-    if (!snapshot || padding <= 0.0 || snapshot->getObstacles().empty())
+    if (!std::isfinite(peoplePadding) || peoplePadding < 0.0)
+        throw Exception("inflatedSnapshot: the people's padding must be finite and >= 0 (got " +
+                        std::to_string(peoplePadding) + ")");
+    const bool padsPeople = peoplePadding > 0.0 && snapshot && snapshot->hasPeople();
+    if (!snapshot || (padding <= 0.0 && !padsPeople) || snapshot->getObstacles().empty())
         return snapshot;
     return relaxed(
         snapshot, checker, keepFree,
         [&](const Obstacle &obstacle, double scale)
         {
+            const double total = std::max(0.0, padding) + (obstacle.human ? peoplePadding : 0.0);
+            if (total <= 0.0)
+                return std::optional<Obstacle>();
             Obstacle candidate = obstacle;
-            candidate.shape = obstacle.shape.padded(scale * padding);
+            candidate.shape = obstacle.shape.padded(scale * total);
             return std::optional<Obstacle>(std::move(candidate));
         },
         [](const Obstacle &) { return std::optional<Obstacle>(); });

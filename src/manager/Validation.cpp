@@ -18,6 +18,10 @@ Validation::Validation(robot::RobotModelConstPtr robot, collision::CollisionSpac
   , exactTimeLaw_(std::move(exactTimeLaw))
   , goalTolerance_(settings.goalTolerance)
   , planningPadding_(settings.planningPadding)
+  , peoplePadding_(safety::protectiveSeparationDistance(
+                       settings.separation, settings.separation.effectiveHumanSpeed(), 0.0,
+                       settings.separation.effectiveReactionTime(settings.separationReactionTime()), 0.0, 0.0) +
+                   settings.separation.resumeHysteresis)
   , goal_(std::move(goal))
   , predictionSlab_(settings.predictionSlab)
 {
@@ -139,7 +143,7 @@ collision::SceneSnapshotPtr Validation::planningSnapshot(const collision::SceneS
     const std::vector<Eigen::VectorXd> keepFree{q, goal};
     const collision::SceneSnapshotPtr swept =
         collision::sweptSnapshot(snapshot, time, time + checkHorizon_, *space_.checker, keepFree);
-    return collision::inflatedSnapshot(swept, planningPadding_, *space_.checker, keepFree);
+    return collision::inflatedSnapshot(swept, planningPadding_, *space_.checker, keepFree, peoplePadding_);
 }
 
 std::optional<Eigen::VectorXd> Validation::escapeConfiguration(const Eigen::VectorXd &q,

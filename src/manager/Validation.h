@@ -95,8 +95,8 @@ public:
 
     /** \e snapshot as the replanner sees it at manager time \e time: every moving obstacle by what it sweeps while
         the robot passes (the check horizon; collision::sweptSnapshot()), then every obstacle inflated by the
-        planning padding, each halved until \e q and the goal stay free of it; \e snapshot itself when nothing
-        changes. Same revision. */
+        planning padding, and people by their protective separation at rest on top, each halved until \e q and the
+        goal stay free of it; \e snapshot itself when nothing changes. Same revision. */
     collision::SceneSnapshotPtr planningSnapshot(const collision::SceneSnapshotPtr &snapshot, const Eigen::VectorXd &q,
                                                  double time) const
     {
@@ -131,6 +131,9 @@ private:
     trajectory::TimeParameterizationPtr exactTimeLaw_;
     double goalTolerance_;
     double planningPadding_;
+    /** What people are padded by on top (m): the protective separation at rest and the resume hysteresis, where the
+        separation monitoring would hold the robot. */
+    double peoplePadding_;
     Eigen::VectorXd goal_;
     double sampleStep_{0.01};
     double checkHorizon_{1.0};

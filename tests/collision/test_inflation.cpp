@@ -125,3 +125,27 @@ TEST(Inflation, SameSnapshotWhenNothingToDo)
     EXPECT_EQ(inflatedSnapshot(snapshot, 0.1, *cs.checker, {point(0.0, 0.0, 0.0)}), snapshot);
     EXPECT_THROW(inflatedSnapshot(snapshot, std::nan(""), *cs.checker, keepFree), Exception);
 }
+
+TEST(Inflation, PeopleGetTheirPaddingOnTop)
+{
+    auto cs = pointRobot();
+    Obstacle person{"person", Shape::sphere(0.2), at(1.0, 1.0, 0.0)};
+    person.human = true;
+    Obstacle near{"near person", Shape::sphere(0.2), at(0.0, 0.0, 0.0)};
+    near.human = true;
+    const auto snapshot =
+        SceneSnapshot::create({person, near, {"ball", Shape::sphere(0.2), at(-1.0, 1.0, 0.0)}}, 5);
+    // The robot stands 0.14 from the near person's surface: 0.05 + 0.25 reaches it, and so does half of it (0.15);
+    // a quarter (0.075) does not.
+    const auto inflated = inflatedSnapshot(snapshot, 0.05, *cs.checker, {point(0.44, 0.0, 0.0)}, 0.25);
+    EXPECT_DOUBLE_EQ(obstacle(inflated, "person").shape.radius, 0.5);
+    EXPECT_DOUBLE_EQ(obstacle(inflated, "near person").shape.radius, 0.275);
+    EXPECT_DOUBLE_EQ(obstacle(inflated, "ball").shape.radius, 0.25) << "not a person: the padding alone";
+    EXPECT_TRUE(obstacle(inflated, "person").human);
+    // Without the planning padding, the people's alone.
+    const auto peopleOnly = inflatedSnapshot(snapshot, 0.0, *cs.checker, {}, 0.25);
+    EXPECT_DOUBLE_EQ(obstacle(peopleOnly, "person").shape.radius, 0.45);
+    EXPECT_DOUBLE_EQ(obstacle(peopleOnly, "ball").shape.radius, 0.2);
+    EXPECT_THROW(inflatedSnapshot(snapshot, 0.05, *cs.checker, {}, -0.1), Exception);
+    EXPECT_THROW(inflatedSnapshot(snapshot, 0.05, *cs.checker, {}, std::nan("")), Exception);
+}

@@ -24,12 +24,16 @@ class FCLStateValidityChecker;
     should be valid without obstacles). Meshes are padded like every other shape, with the rule and limits that
     robot::Shape::padded() documents.
 
-    The result has the revision and timestamp of \e snapshot. Returns \e snapshot itself when \e padding <= 0, when
-    it has no obstacles or when no obstacle could be padded. Typical \e keepFree: the replanning configuration and
+    Obstacles marked human get \e peoplePadding (>= 0) on top, halved with the rest: the manager passes the
+    protective separation at rest, so that paths keep out of where the separation monitoring would hold the robot.
+
+    The result has the revision and timestamp of \e snapshot. Returns \e snapshot itself when both paddings are
+    <= 0, when it has no obstacles or when no obstacle could be padded. Typical \e keepFree: the replanning configuration and
     the goal. Builds snapshots: for the planning side, not for executor cycles. Throws ompl_replan::Exception for
-    a non-finite \e padding, or (from the checker) for a configuration of the wrong size. */
+    a non-finite \e padding, a negative or non-finite \e peoplePadding, or (from the checker) for a configuration of the wrong size. */
 SceneSnapshotPtr inflatedSnapshot(const SceneSnapshotPtr &snapshot, double padding,
-                                  const FCLStateValidityChecker &checker, const std::vector<Eigen::VectorXd> &keepFree);
+                                  const FCLStateValidityChecker &checker, const std::vector<Eigen::VectorXd> &keepFree,
+                                  double peoplePadding = 0.0);
 
 /** \brief A static copy of \e snapshot in which every moving obstacle is replaced by the cover of the volume it is
     predicted to sweep over the times [\e from, \e to] (sweptObstacle()), so that a planner avoids where the
