@@ -91,6 +91,23 @@ protected:
         live_.erase(p);
     }
 
+    /** One round of a repaired tree: 100 elements from \e make added (and kept in \e order), then a random subset
+        of at most 80 of all those still there removed, as a repair loses a subtree. */
+    template <typename Make>
+    void growAndPrune(std::vector<Point *> &order, const Make &make)
+    {
+        for (int i = 0; i < 100; ++i)
+        {
+            Point *p = make();
+            add(p);
+            order.push_back(p);
+        }
+        std::size_t removed = 0;
+        for (Point *p : order)
+            if (!p->removed && rng_.uniform01() < 0.4 && removed++ < 80)
+                remove(p);
+    }
+
     /** The k nearest live elements, by brute force; equidistant ones by key. */
     std::vector<Point *> bruteK(const Point *q, std::size_t k) const
     {
@@ -145,17 +162,7 @@ TEST_F(DeferredRemovalTest, QueriesSkipRemovedElementsThroughRebuilds)
     bool sawRebuild = false;
     for (int round = 0; round < 40; ++round)
     {
-        for (int i = 0; i < 100; ++i)
-        {
-            Point *p = make();
-            add(p);
-            order.push_back(p);
-        }
-        // Remove a random subset, as a repaired tree loses a subtree.
-        std::size_t removed = 0;
-        for (Point *p : order)
-            if (!p->removed && rng_.uniform01() < 0.4 && removed++ < 80)
-                remove(p);
+        growAndPrune(order, [this] { return make(); });
         sawRebuild = sawRebuild || nn_.rebuilding();
         expectSameAsBruteForce();
         if (HasFatalFailure())
@@ -175,16 +182,7 @@ TEST_F(DeferredRemovalTest, EquidistantElementsComeByKey)
     std::vector<Point *> order;
     for (int round = 0; round < 30; ++round)
     {
-        for (int i = 0; i < 100; ++i)
-        {
-            Point *p = makeOnSite(12);
-            add(p);
-            order.push_back(p);
-        }
-        std::size_t removed = 0;
-        for (Point *p : order)
-            if (!p->removed && rng_.uniform01() < 0.4 && removed++ < 80)
-                remove(p);
+        growAndPrune(order, [this] { return makeOnSite(12); });
         expectSameAsBruteForce();
         for (int i = 0; i < 3 && !HasFatalFailure(); ++i)
         {
