@@ -452,6 +452,14 @@ void readSeparation(const Reader &r, const YAML::Node &node, safety::SeparationP
         *value = r.number(node, key, *value);
     if (node["use_measured_human_speed"])
         p.useMeasuredHumanSpeed = r.boolean(node["use_measured_human_speed"], "'use_measured_human_speed'");
+    try
+    {
+        p.validate("manager: separation");
+    }
+    catch (const Exception &e)
+    {
+        r.fail(node, e.what());
+    }
 }
 
 void readManager(const Reader &r, const YAML::Node &node, Scenario &scenario)

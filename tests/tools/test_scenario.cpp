@@ -158,6 +158,46 @@ TEST(Scenarios, PerceptionAndPersonKeysParse)
               tools::VelocitySource::NONE);
 }
 
+TEST(Scenarios, MovingWorldAndSeparationKeysParse)
+{
+    const auto s = tools::loadScenario(writeScenario(
+        "separation",
+        "{check_horizon: 0.8, prediction_slab: 0.02, escape: false, separation_from_moving_obstacles: true, "
+        "separation: {human_speed: 2.0, use_measured_human_speed: true, reaction_time: 0.1, intrusion_distance: 0.85, "
+        "human_position_uncertainty: 0.08, robot_position_uncertainty: 0.02, resume_hysteresis: 0.1}}",
+        PERSON));
+    EXPECT_DOUBLE_EQ(s.settings.checkHorizon, 0.8);
+    EXPECT_DOUBLE_EQ(s.settings.predictionSlab, 0.02);
+    EXPECT_FALSE(s.settings.escape);
+    EXPECT_TRUE(s.settings.separationFromMovingObstacles);
+    const safety::SeparationParameters &p = s.settings.separation;
+    EXPECT_DOUBLE_EQ(p.humanSpeed, 2.0);
+    EXPECT_TRUE(p.useMeasuredHumanSpeed);
+    EXPECT_DOUBLE_EQ(p.reactionTime, 0.1);
+    EXPECT_DOUBLE_EQ(p.intrusionDistance, 0.85);
+    EXPECT_DOUBLE_EQ(p.humanPositionUncertainty, 0.08);
+    EXPECT_DOUBLE_EQ(p.robotPositionUncertainty, 0.02);
+    EXPECT_DOUBLE_EQ(p.resumeHysteresis, 0.1);
+    // Defaults: ISO 13855's walking speed, the derived reaction time, people only.
+    const auto d = tools::loadScenario(writeScenario("separation_defaults", "{clock: simulated}", PERSON));
+    EXPECT_DOUBLE_EQ(d.settings.separation.humanSpeed, 1.6);
+    EXPECT_LT(d.settings.separation.reactionTime, 0.0);
+    EXPECT_FALSE(d.settings.separationFromMovingObstacles);
+    EXPECT_TRUE(d.settings.escape);
+
+    for (const auto &[manager, expected] : std::vector<std::pair<std::string, std::string>>{
+             {"{separation: {human_speed: -1}}", "humanSpeed (v_h) must be in (0, inf)"},
+             {"{separation: {human_sped: 1}}", "unknown key 'human_sped' in manager: separation"},
+             {"{separation_from_moving_obstacles: maybe}", "'separation_from_moving_obstacles' must be true or false"},
+             {"{prediction_slab: 0}", "prediction_slab must be positive"}})
+    {
+        const std::string file = writeScenario("bad_separation", manager, PERSON);
+        const std::string error = loadError(file);
+        EXPECT_NE(error.find(expected), std::string::npos) << manager << ": " << error;
+        EXPECT_NE(error.find(file + ":"), std::string::npos) << manager << ": " << error;  // FILE:LINE
+    }
+}
+
 TEST(Scenarios, BadPerceptionAndPersonValuesNameTheKey)
 {
     struct Case
