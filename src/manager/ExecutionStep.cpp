@@ -108,10 +108,8 @@ void ExecutionStep::claimPending(const PlanPtr &pending, double time, double dt)
     const bool wasBraking = plan_->kind == Plan::Kind::BRAKE;
     plan_ = pending;  // the exchange still holds the old one: not freed here
     plans_.switchTo(plan_);
-    if (plan_->kind == Plan::Kind::BRAKE)
-        scaling_ = 1.0;
-    else if (plan_->kind == Plan::Kind::RESUME)
-        scaling_ = plan_->resumeScaling;
+    if (plan_->switchScaling)
+        scaling_ = *plan_->switchScaling;
     hint_ = {};
     reportedStopped_ = false;
     if (newPath)

@@ -189,7 +189,6 @@ std::optional<double> PathCheck::monitorSeparation(const PlanPtr &plan, const Ch
     if (!monitor_ || !monitor_->monitors(*check.snapshot))
     {
         safety_.scaling.store(1.0, std::memory_order_relaxed);
-        separationLimit_ = 1.0;
         return std::nullopt;
     }
     // The motion at speed scaling 1 from the robot's instant of its trajectory: the fastest velocity it reaches
@@ -198,10 +197,10 @@ std::optional<double> PathCheck::monitorSeparation(const PlanPtr &plan, const Ch
     Eigen::VectorXd unitVelocity;
     double unitStoppingTime = 0.0;
     fastestAhead(*plan, state, unitVelocity, unitStoppingTime);
-    const safety::SeparationAssessment assessment = monitor_->assess(
-        state.q, unitVelocity, state.scaling, unitStoppingTime, *check.snapshot, state.time, separationLimit_ <= 0.0);
+    const bool held = safety_.scaling.load(std::memory_order_relaxed) <= 0.0;
+    const safety::SeparationAssessment assessment =
+        monitor_->assess(state.q, unitVelocity, state.scaling, unitStoppingTime, *check.snapshot, state.time, held);
     safety_.scaling.store(assessment.speedScaling, std::memory_order_relaxed);
-    separationLimit_ = assessment.speedScaling;
     const bool moving = state.qd.norm() > 1e-9 && plan->kind != Plan::Kind::BRAKE;
     if (assessment.mustStop && moving)
         return assessment.separation;
@@ -248,6 +247,7 @@ void PathCheck::brake(double time, const PlanPtr &plan, const CheckResult &check
 {
     const std::shared_ptr<Plan> brake = followUp(*plan, Plan::Kind::BRAKE, tauSwitch);
     brake->brakeScaling = check.timing.scaling;
+    brake->switchScaling = 1.0;
     brake->trajectory = plan->trajectory->stoppingTrajectory(tauSwitch - plan->switchTime, brake->brakeScaling);
     plans_.publish(brake);
     reporter_.emit({EventType::STOPPING, time, check.blockedAbscissa, check.revision, plan->pathVersion});
@@ -260,10 +260,9 @@ void PathCheck::resume(const PlanPtr &plan, const CheckResult &check, const Exec
     // bounded rate would take the robot inside S_p and stop it again at once (a stop-and-go every check). So the
     // resume runs at the limit from its switch, its trajectory starting at the braking velocity divided by it, which
     // the limits allow once the brake has slowed the robot that far.
-    const double scaling = std::min(state.targetScaling, separationLimit_);
+    const double scaling = std::min(state.targetScaling, safety_.scaling.load(std::memory_order_relaxed));
     trajectory::JointState resumeFrom = plan->trajectory->stateAt(tauSwitch - plan->switchTime);
-    if (scaling <= 0.0 ||
-        (resumeFrom.velocity.cwiseAbs().array() > scaling * fullSpeed_.array() * (1.0 + 1e-9)).any())
+    if (scaling <= 0.0 || (resumeFrom.velocity.cwiseAbs().array() > scaling * fullSpeed_.array() * (1.0 + 1e-9)).any())
         return;
     resumeFrom.velocity /= scaling;
     resumeFrom.acceleration /= scaling * scaling;
@@ -271,7 +270,7 @@ void PathCheck::resume(const PlanPtr &plan, const CheckResult &check, const Exec
     const std::shared_ptr<Plan> resume = followUp(*plan, Plan::Kind::RESUME, tauSwitch);
     const trajectory::Path rest =
         path.startFrom(resumeFrom.position, path.projectFrom(resumeFrom.position, check.robot));
-    resume->resumeScaling = scaling;
+    resume->switchScaling = scaling;
     // Until the switch the robot brakes at scaling 1, then runs at the resume's: the window covers both.
     Timing timing = check.timing.startingAt(tauSwitch);
     timing.targetScaling = std::min(timing.targetScaling, scaling);

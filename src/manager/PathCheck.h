@@ -87,8 +87,6 @@ private:
     std::uint64_t checkedPathVersion_{0};
     trajectory::Projection lastProjection_;
     bool wasBlocked_{false};
-    /** The separation monitoring's last speed limit (1 without people or moving obstacles to keep apart from). */
-    double separationLimit_{1.0};
     std::shared_ptr<const collision::PredictedScene> prediction_;
 };
 }  // namespace ompl_replan::manager::detail

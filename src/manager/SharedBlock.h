@@ -18,6 +18,7 @@
 #include <limits>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <vector>
 
 namespace ompl_replan::manager::detail
@@ -50,10 +51,11 @@ struct Plan
         followed at scaling 1, so that it decelerates with the whole limits; until it is switched to, the execution
         step holds the scaling at this value, so that the switch is continuous. */
     double brakeScaling{1.0};
-    /** A resume: the speed scaling it is followed at from its switch on (the user's request within the separation's
-        limit when it was built). Its trajectory starts at the braking velocity divided by it, so that the switch is
-        continuous and the robot does not speed up past the limit while the scaling comes down to it. */
-    double resumeScaling{1.0};
+    /** The speed scaling the execution step applies from the switch on; none: the applied one carries on. A brake:
+        1 (see brakeScaling). A resume: the user's request within the separation's limit when it was built; its
+        trajectory starts at the braking velocity divided by it, so that the switch is continuous and the robot does
+        not speed up past the limit while the scaling comes down to it. */
+    std::optional<double> switchScaling;
 
     /** What became of a published plan: the execution step switches to it or finds it too late, or the scene
         check withdraws it (blocked on a newer snapshot than it was timed on). One compare-exchange decides, so a

@@ -18,10 +18,9 @@ Validation::Validation(robot::RobotModelConstPtr robot, collision::CollisionSpac
   , exactTimeLaw_(std::move(exactTimeLaw))
   , goalTolerance_(settings.goalTolerance)
   , planningPadding_(settings.planningPadding)
-  , peoplePadding_(safety::protectiveSeparationDistance(
-                       settings.separation, settings.separation.effectiveHumanSpeed(), 0.0,
-                       settings.separation.effectiveReactionTime(settings.separationReactionTime()), 0.0, 0.0) +
-                   settings.separation.resumeHysteresis)
+  , peoplePadding_(
+        safety::resumeSeparation(settings.separation, settings.separation.effectiveHumanSpeed(),
+                                 settings.separation.effectiveReactionTime(settings.separationReactionTime())))
   , goal_(std::move(goal))
   , predictionSlab_(settings.predictionSlab)
 {

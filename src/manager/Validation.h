@@ -131,8 +131,8 @@ private:
     trajectory::TimeParameterizationPtr exactTimeLaw_;
     double goalTolerance_;
     double planningPadding_;
-    /** What people are padded by on top (m): the protective separation at rest and the resume hysteresis, where the
-        separation monitoring would hold the robot. */
+    /** What people are padded by on top (m): safety::resumeSeparation(), within which the separation monitoring
+        would hold the robot. */
     double peoplePadding_;
     Eigen::VectorXd goal_;
     double sampleStep_{0.01};

@@ -108,6 +108,13 @@ double protectiveSeparationDistance(const SeparationParameters &p, double humanS
     return separationTerms(p, humanSpeed, robotSpeed, reactionTime, stoppingTime, stoppingDistance).total;
 }
 
+double resumeSeparation(const SeparationParameters &p, double humanSpeed, double reactionTime)
+{
+    require(p.resumeHysteresis, false, "safety::resumeSeparation: SeparationParameters", "resumeHysteresis",
+            "resume hysteresis", "m");
+    return protectiveSeparationDistance(p, humanSpeed, 0.0, reactionTime, 0.0, 0.0) + p.resumeHysteresis;
+}
+
 double maxSpeedScaling(const SeparationParameters &p, double separation, double humanSpeed, double robotSpeed,
                        double reactionTime, double stoppingTime, bool stopped)
 {
@@ -128,7 +135,7 @@ double maxSpeedScaling(const SeparationParameters &p, double separation, double 
     const double minimum = sp(0.0);  // v_h T_r + C + Z_d + Z_r
     if (separation < minimum)
         return 0.0;  // even holding still (s = 0) is too close
-    if (stopped && separation < minimum + p.resumeHysteresis)
+    if (stopped && separation < resumeSeparation(p, humanSpeed, reactionTime))
         return 0.0;
     if (sp(1.0) <= separation)
         return 1.0;

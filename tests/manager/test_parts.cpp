@@ -288,7 +288,7 @@ TEST(ManagerParts, PathCheckResumesABrakeAtTheAllowedScalingWithoutAJump)
     const auto [resume, brake2] = resumeAt(0.35);
     ASSERT_NE(resume, nullptr);
     EXPECT_EQ(resume->kind, Plan::Kind::RESUME);
-    EXPECT_EQ(resume->resumeScaling, 0.5);
+    EXPECT_EQ(resume->switchScaling, 0.5);
     const Eigen::VectorXd atSwitch = brake2->trajectory->stateAt(resume->switchTime - brake2->switchTime).velocity;
     EXPECT_NEAR((0.5 * resume->trajectory->stateAt(0.0).velocity - atSwitch).norm(), 0.0, 1e-9)
         << "the commanded velocity at the switch is the brake's";

@@ -259,6 +259,11 @@ TEST(SeparationMonitoring, ResumeHysteresis)
     EXPECT_EQ(maxSpeedScaling(p, 0.42, 1.6, 1.0, 0.1, 0.3, true), maxSpeedScaling(p, 0.42, 1.6, 1.0, 0.1, 0.3));
     EXPECT_GT(maxSpeedScaling(p, 0.42, 1.6, 1.0, 0.1, 0.3, true), 0.0);
     EXPECT_EQ(maxSpeedScaling(p, 2.0, 1.6, 1.0, 0.1, 0.3, true), 1.0);
+    // The resume distance by itself, what the planner keeps people at: S_p(0) + the hysteresis.
+    EXPECT_NEAR(resumeSeparation(p, 1.6, 0.1), 0.41, 1e-12);
+    EXPECT_GT(maxSpeedScaling(p, resumeSeparation(p, 1.6, 0.1), 1.6, 1.0, 0.1, 0.3, true), 0.0);
+    p.resumeHysteresis = -1.0;
+    EXPECT_THROW(resumeSeparation(p, 1.6, 0.1), ompl_replan::Exception);
 }
 
 TEST(SeparationMonitoring, ValidateNamesTheField)

@@ -117,6 +117,11 @@ SeparationTerms separationTerms(const SeparationParameters &p, double humanSpeed
 double protectiveSeparationDistance(const SeparationParameters &p, double humanSpeed, double robotSpeed,
                                     double reactionTime, double stoppingTime, double stoppingDistance);
 
+/** \brief The separation (m) a robot held for a person needs before it may move again: S_p at rest,
+    v_h T_r + C + Z_d + Z_r, plus SeparationParameters::resumeHysteresis (see maxSpeedScaling()'s \e stopped). Throws
+    ompl_replan::Exception naming the argument when one is negative or not finite. */
+double resumeSeparation(const SeparationParameters &p, double humanSpeed, double reactionTime);
+
 /** \brief The largest speed scaling s in [0, 1] with S_p(s) <= \e separation, for a motion scaled as a whole by s.
 
     At scaling s the robot's speed toward the person is s v1 and, braking at constant deceleration, its stopping
