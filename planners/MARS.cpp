@@ -763,7 +763,7 @@ void MARS::getPlannerData(ob::PlannerData &data) const
     data.properties["graph edges INTEGER"] = std::to_string(graph_->numEdges());
     data.properties["alternative paths INTEGER"] = std::to_string(alternatives_.size());
     data.properties["replans INTEGER"] = std::to_string(replans_.load());
-    data.properties["sub-searches INTEGER"] = std::to_string(subSearches_.load());
+    data.properties["sub searches INTEGER"] = std::to_string(subSearches_.load());
     data.properties["best cost REAL"] = ompl::toString(bestCost_.load());
 }
 }  // namespace ompl_replan::planners

@@ -315,11 +315,10 @@ struct MPRRT::Worker
         if (context.simplify && candidate->getStateCount() > 2)
         {
             og::PathSimplifier simplifier(context.si);
-            shortcutInRounds(simplifier, *candidate, ptc);
             // Shortcuts hug obstacles, and a discrete motion check can pass a segment that clips a corner between
-            // two of its samples while another split of the same line does not: keep the shortcut path only if
-            // it passes a full re-check, else the planner's own path.
-            if (!candidate->check())
+            // two of its samples while another split of the same line does not: keep a changed path only if it
+            // passes a full re-check before the termination condition, else the planner's own path.
+            if (shortcutInRounds(simplifier, *candidate, ptc) && !planners::pathValid(*context.si, *candidate, ptc))
                 candidate = std::make_shared<og::PathGeometric>(*found);
         }
         return candidate;

@@ -38,12 +38,7 @@ void Replanner::checkRequest(const ReplanRequest &request) const
 bool Replanner::pathValid(const ompl::geometric::PathGeometric &path,
                           const ompl::base::PlannerTerminationCondition &ptc) const
 {
-    if (path.getStateCount() == 0 || !si_->isValid(path.getState(0)))
-        return false;
-    for (std::size_t i = 0; i + 1 < path.getStateCount(); ++i)
-        if (ptc || !si_->checkMotion(path.getState(i), path.getState(i + 1)))
-            return false;
-    return true;
+    return planners::pathValid(*si_, path, ptc);
 }
 
 bool Replanner::startAtConfiguration(ompl::geometric::PathGeometric &path, const ompl::base::State *configuration) const
@@ -91,5 +86,16 @@ bool shortcutInRounds(ompl::geometric::PathSimplifier &simplifier, ompl::geometr
         changedAny = changedAny || changed;
     }
     return changedAny;
+}
+
+bool pathValid(const ompl::base::SpaceInformation &si, const ompl::geometric::PathGeometric &path,
+               const ompl::base::PlannerTerminationCondition &ptc)
+{
+    if (path.getStateCount() == 0 || !si.isValid(path.getState(0)))
+        return false;
+    for (std::size_t i = 0; i + 1 < path.getStateCount(); ++i)
+        if (ptc || !si.checkMotion(path.getState(i), path.getState(i + 1)))
+            return false;
+    return true;
 }
 }  // namespace ompl_replan::planners

@@ -4,7 +4,7 @@
 # "testing" component); the project's own tests use them too.
 find_package(GTest REQUIRED)
 
-add_library(ompl_replan_testing STATIC PointScene.cpp Conformance.cpp)
+add_library(ompl_replan_testing STATIC PointScene.cpp Conformance.cpp OMPLTools.cpp)
 add_library(ompl_replan_testing_main STATIC TestMain.cpp)
 foreach(target ompl_replan_testing ompl_replan_testing_main)
     set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON CXX_EXTENSIONS OFF)

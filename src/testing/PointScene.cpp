@@ -133,6 +133,7 @@ ObstacleValidityChecker::ObstacleValidityChecker(const ob::SpaceInformationPtr &
 
 bool ObstacleValidityChecker::isValid(const ob::State *state) const
 {
+    checks_.fetch_add(1, std::memory_order_relaxed);
     if (!si_->satisfiesBounds(state))
         return false;
     const std::shared_ptr<const ObstacleSet> obstacles = std::atomic_load(&obstacles_);
@@ -170,6 +171,11 @@ std::uint64_t ObstacleValidityChecker::getRevision() const
     return revision_;
 }
 
+std::uint64_t ObstacleValidityChecker::getCheckCount() const
+{
+    return checks_.load(std::memory_order_relaxed);
+}
+
 // ---- PointScene ----
 
 PointScene::PointScene(unsigned int dim, ObstacleSet obstacles) : dimension_(dim)
@@ -204,6 +210,11 @@ void PointScene::addObstacle(const Obstacle &obstacle)
 std::uint64_t PointScene::getRevision() const
 {
     return checker_->getRevision();
+}
+
+std::uint64_t PointScene::getCheckCount() const
+{
+    return checker_->getCheckCount();
 }
 
 ob::State *PointScene::allocState(const std::vector<double> &values) const
@@ -430,6 +441,43 @@ ob::PlannerTerminationCondition workBudget(unsigned int evaluations, double guar
     return ob::PlannerTerminationCondition(
         [count, evaluations, deadline]
         { return count->fetch_add(1) >= evaluations || std::chrono::steady_clock::now() > deadline; });
+}
+
+namespace
+{
+ob::PlannerTerminationCondition probeCondition(std::shared_ptr<TerminationProbe::Shared> shared,
+                                               const PointScene *scene, unsigned int evaluations, double guardSeconds)
+{
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(guardSeconds);
+    return ob::PlannerTerminationCondition(
+        [shared = std::move(shared), scene, evaluations, deadline]
+        {
+            if (shared->triggered.load())
+                return true;
+            if (shared->evaluations.fetch_add(1) < evaluations && std::chrono::steady_clock::now() <= deadline)
+                return false;
+            const std::uint64_t now = scene->getCheckCount();
+            if (!shared->triggered.exchange(true))  // the first thread to get here notes the count
+                shared->checksAtTrigger.store(now);
+            return true;
+        });
+}
+}  // namespace
+
+TerminationProbe::TerminationProbe(const PointScene &scene, unsigned int evaluations, double guardSeconds)
+  : scene_(&scene), shared_(std::make_shared<Shared>()),
+    condition_(probeCondition(shared_, scene_, evaluations, guardSeconds))
+{
+}
+
+bool TerminationProbe::triggered() const
+{
+    return shared_->triggered.load();
+}
+
+std::uint64_t TerminationProbe::checksAfter() const
+{
+    return triggered() ? scene_->getCheckCount() - shared_->checksAtTrigger.load() : 0;
 }
 
 ::testing::AssertionResult validReplannedPath(const PointScene &scene, const planners::ReplanResult &result,

@@ -135,7 +135,7 @@ public:
         start and the last replanning configuration as start vertices, the goal nodes as goal vertices, and both
         directions of every edge not known to be blocked, weighted by length. Vertices point into the graph until
         the next call. Properties: "graph nodes INTEGER", "graph edges INTEGER", "alternative paths INTEGER",
-        "replans INTEGER", "sub-searches INTEGER", "best cost REAL". */
+        "replans INTEGER", "sub searches INTEGER", "best cost REAL". */
     void getPlannerData(ompl::base::PlannerData &data) const override;
 
     void setInnerPlanner(const std::string &plannerName);

@@ -202,6 +202,11 @@ protected:
     most). Returns whether \e path changed; the caller re-checks it. */
 bool shortcutInRounds(ompl::geometric::PathSimplifier &simplifier, ompl::geometric::PathGeometric &path,
                       const ompl::base::PlannerTerminationCondition &ptc);
+
+/** \brief Replanner::pathValid() on \e si: whether every state and segment of \e path is valid, false when \e ptc
+    cuts the check short (a segment at most is checked after \e ptc became true). */
+bool pathValid(const ompl::base::SpaceInformation &si, const ompl::geometric::PathGeometric &path,
+               const ompl::base::PlannerTerminationCondition &ptc);
 }  // namespace ompl_replan::planners
 
 #endif

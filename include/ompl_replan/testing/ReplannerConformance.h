@@ -49,7 +49,9 @@
 #include <ompl/base/StateValidityChecker.h>
 #include <ompl/geometric/PathGeometric.h>
 
+#include <algorithm>
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <random>
@@ -101,12 +103,15 @@ public:
     std::shared_ptr<const ObstacleSet> getObstacles() const;
     /** \brief Bumped by every setObstacles(). */
     std::uint64_t getRevision() const;
+    /** \brief isValid() calls so far: the work a planner did, whatever the clock says. */
+    std::uint64_t getCheckCount() const;
 
 private:
     unsigned int dimension_;
     double margin_;
     std::shared_ptr<const ObstacleSet> obstacles_;  // std::atomic_load / std::atomic_store only
     std::atomic<std::uint64_t> revision_{0};
+    mutable std::atomic<std::uint64_t> checks_{0};
 };
 
 /** \brief A point robot in [0,1]^dim (dim 2 or 3) among obstacles.
@@ -135,6 +140,8 @@ public:
     ObstacleSet getObstacles() const;
     void addObstacle(const Obstacle &obstacle);
     std::uint64_t getRevision() const;
+    /** \brief State checks the planner's checker has made so far (ObstacleValidityChecker::getCheckCount()). */
+    std::uint64_t getCheckCount() const;
 
     /** \brief A new state of the scene's space with these coordinates (the first getDimension() of them). */
     ompl::base::State *allocState(const std::vector<double> &values) const;
@@ -204,6 +211,80 @@ std::shared_ptr<ompl::geometric::PathGeometric> solutionPath(const ompl::base::P
 /** \brief A termination condition true after \e evaluations evaluations (thread-safe counter), or after
     \e guardSeconds of wall time, a guard against hangs that the tests never rely on. */
 ompl::base::PlannerTerminationCondition workBudget(unsigned int evaluations, double guardSeconds = 30.0);
+
+/** \brief A termination condition that a test controls by work: true from its \e evaluations-th evaluation on
+    (thread-safe), or after \e guardSeconds of wall time (a guard against hangs). It notes the scene's state-check
+    count when it first answers true, so that checksAfter() tells how much a planner checked after it was told to
+    stop: the cost of returning late, counted the same on any machine. */
+class TerminationProbe
+{
+public:
+    TerminationProbe(const PointScene &scene, unsigned int evaluations, double guardSeconds = 30.0);
+
+    const ompl::base::PlannerTerminationCondition &condition() const
+    {
+        return condition_;
+    }
+    /** \brief Whether the condition has answered true. */
+    bool triggered() const;
+    /** \brief State checks since the condition first answered true (0 before). */
+    std::uint64_t checksAfter() const;
+
+    /** \brief What the condition and the probe share (the condition may outlive the probe). */
+    struct Shared
+    {
+        std::atomic<unsigned int> evaluations{0};
+        std::atomic<bool> triggered{false};
+        std::atomic<std::uint64_t> checksAtTrigger{0};
+    };
+
+private:
+    const PointScene *scene_;
+    std::shared_ptr<Shared> shared_;
+    ompl::base::PlannerTerminationCondition condition_;
+};
+
+/** \brief The most state checks a replanner may make, over all its threads, after its termination condition became
+    true: 5 ms of checking on the Panda among ten spheres (5.6 us a state, docs/benchmarks.md). A round of shortcut
+    attempts begun just before the condition, and the re-check of its result, fit in it. */
+constexpr unsigned int MAX_CHECKS_AFTER_TERMINATION = 900;
+
+/** \brief Why \e nameAndType cannot be a planner or progress property in OMPL's benchmark log ("sub searches
+    INTEGER"), or an empty string when it can: its words but the last must join with '_' to a column name that
+    ompl_benchmark_statistics can add to its SQLite database unquoted (letters, digits and underscores, not starting
+    with a digit, not an SQL keyword, not one of the columns that Benchmark or the script write themselves), and the
+    last word must be one of the log's types (BOOLEAN, INTEGER, REAL, VARCHAR(n)). */
+std::string benchmarkPropertyProblem(const std::string &nameAndType);
+
+/** \brief The column that \e nameAndType makes in OMPL's benchmark database: its words but the last, joined by '_'. */
+std::string benchmarkColumnName(const std::string &nameAndType);
+/** \brief The type of \e nameAndType, its last word (empty for fewer than two words). */
+std::string benchmarkPropertyType(const std::string &nameAndType);
+
+/** \brief Why \e value cannot be logged as a property of type \e type (the last word of a property name), or an empty
+    string when it can: INTEGER a whole number, REAL a number, inf or nan, BOOLEAN 0 or 1, VARCHAR(n) at most n
+    characters without the log's separators. */
+std::string benchmarkValueProblem(const std::string &type, const std::string &value);
+
+/** \brief Every property \e planner reports to ompl::tools::Benchmark (its PlannerData's properties, and its progress
+    properties sampled now) fits the log: benchmarkPropertyProblem() and benchmarkValueProblem() find nothing, and
+    no two properties of a table make the same column. */
+::testing::AssertionResult propertiesFitBenchmarkLog(const ompl::base::Planner &planner);
+
+/** \brief Every parameter of \e planner can be read and set by name, as Benchmark's planner configurations and
+    applyPlannerParameters() do: its name has no space, '=' or ';', and setParam(name, getParam(name)) is accepted
+    and reads back the same. */
+::testing::AssertionResult parametersSettableByName(ompl::base::Planner &planner);
+
+/** \brief \e planner's PlannerData, stored and loaded with ompl::base::PlannerDataStorage, comes back with the same
+    vertices (states and tags), start and goal vertices and weighted edges; printGraphML() writes a graph. */
+::testing::AssertionResult plannerDataRoundTrip(const ompl::base::Planner &planner);
+
+/** \brief \e planner (on \e scene's space) as an OMPL user runs it: set on ompl::geometric::SimpleSetup with the
+    standard problem, solve() with \e budget evaluations, simplifySolution(), solve() again (it continues), clear()
+    and solve(); every solution and simplified solution free and from the start to the goal. */
+::testing::AssertionResult solvesThroughSimpleSetup(const PointScene &scene, const ompl::base::PlannerPtr &planner,
+                                                    unsigned int budget);
 
 /** \brief Checks a NEW_PATH result: a path that starts exactly at \e configuration, ends in \e goal and is
     free in \e scene. */
@@ -646,10 +727,84 @@ TYPED_TEST_P(ReplannerConformance, TreeReuse)
     }
 }
 
+// The termination condition is obeyed at once: after it first answers true, solve() and replan() make at most
+// MAX_CHECKS_AFTER_TERMINATION state checks before they return (final simplification and cleanup included),
+// whichever phase the condition interrupts. Counted in checks, not seconds, so that no machine is too slow for it.
+TYPED_TEST_P(ReplannerConformance, ReturnsSoonAfterTermination)
+{
+    const unsigned int dim = 2;
+    unsigned int interrupted = 0;
+    for (unsigned int evaluations : {1u, 3u, 10u, 30u, 100u, TypeParam::BUDGET / 20, TypeParam::BUDGET / 5,
+                                     TypeParam::BUDGET})
+    {
+        auto c = this->makeCase(dim, standardObstacles(dim));
+        const TerminationProbe solving(*c.scene, evaluations);
+        c.replanner->solve(solving.condition());
+        if (solving.triggered())
+        {
+            ++interrupted;
+            EXPECT_LE(solving.checksAfter(), MAX_CHECKS_AFTER_TERMINATION)
+                << "solve() stopped after " << evaluations << " evaluations";
+        }
+        c.pdef->clearSolutionPaths();
+        auto path = this->solveExact(c);
+        ASSERT_TRUE(path);
+        auto request = this->obstruct(c, *path, 0.12, 0.1);
+        ASSERT_TRUE(request);
+        const TerminationProbe replanning(*c.scene, evaluations);
+        c.replanner->replan(*request, replanning.condition());
+        if (replanning.triggered())
+        {
+            ++interrupted;
+            EXPECT_LE(replanning.checksAfter(), MAX_CHECKS_AFTER_TERMINATION)
+                << "replan() stopped after " << evaluations << " evaluations";
+        }
+    }
+    EXPECT_GT(interrupted, 0u) << "no call ran until its condition";
+}
+
+// What ompl::tools::Benchmark and ompl_benchmark_statistics read from a replanner: properties that make valid
+// columns with values of their type, after solve() and after replan(); parameters settable by name.
+TYPED_TEST_P(ReplannerConformance, FitsOMPLBenchmark)
+{
+    const unsigned int dim = 2;
+    auto c = this->makeCase(dim, standardObstacles(dim));
+    EXPECT_TRUE(propertiesFitBenchmarkLog(*c.replanner));  // before any call
+    auto path = this->solveExact(c);
+    ASSERT_TRUE(path);
+    EXPECT_TRUE(propertiesFitBenchmarkLog(*c.replanner));
+    auto request = this->obstruct(c, *path, 0.12, 0.1);
+    ASSERT_TRUE(request);
+    c.replanner->replan(*request, this->budget());
+    EXPECT_TRUE(propertiesFitBenchmarkLog(*c.replanner));
+    EXPECT_TRUE(parametersSettableByName(*c.replanner));
+}
+
+// The rest of an OMPL user's path: SimpleSetup, and the tree or graph through PlannerDataStorage and GraphML.
+TYPED_TEST_P(ReplannerConformance, WorksWithOMPLTools)
+{
+    for (unsigned int dim : {2u, 3u})
+    {
+        PointScene scene(dim, standardObstacles(dim));
+        EXPECT_TRUE(solvesThroughSimpleSetup(scene, TypeParam::allocate(scene.getSpaceInformation()),
+                                             TypeParam::BUDGET))
+            << "dim " << dim;
+        auto c = this->makeCase(dim, standardObstacles(dim));
+        auto path = this->solveExact(c);
+        ASSERT_TRUE(path);
+        EXPECT_TRUE(plannerDataRoundTrip(*c.replanner)) << "dim " << dim << ", after solve()";
+        auto request = this->obstruct(c, *path, 0.12, 0.1);
+        ASSERT_TRUE(request);
+        c.replanner->replan(*request, this->budget());
+        EXPECT_TRUE(plannerDataRoundTrip(*c.replanner)) << "dim " << dim << ", after replan()";
+    }
+}
+
 REGISTER_TYPED_TEST_SUITE_P(ReplannerConformance, SolveResumeClearSolve, TinyBudgetReturnsStatus,
                             PlannerDataIsConsistent, ReplanAfterObstruction, InvalidConfigurationFails,
                             ReplanWithoutProblemThrows, EnclosedGoalFailsThenRecovers, FuzzObstacleChanges,
-                            SuccessRates, TreeReuse);
+                            SuccessRates, TreeReuse, ReturnsSoonAfterTermination, FitsOMPLBenchmark,
+                            WorksWithOMPLTools);
 
 // ---- the one-line form ----
 
