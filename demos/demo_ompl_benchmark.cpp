@@ -1,0 +1,294 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Author: the ompl_replan developers
+// The replanners in OMPL's own benchmark (docs/omplTools.md): every registered replanner (or those named) solves one
+// problem in ompl::tools::Benchmark, which writes an OMPL log for ompl_benchmark_statistics and Planner Arena.
+// Also built against the installed package by CI's consumer stage.
+//
+//   demo_ompl_benchmark --robot panda --runs 10 --time 1 --log panda.log
+//   ompl_benchmark_statistics panda.log -d panda.db
+#include <ompl_replan/Exception.h>
+#include <ompl_replan/collision/Scene.h>
+#include <ompl_replan/collision/SpaceInformation.h>
+#include <ompl_replan/planners/GeometricPlanners.h>
+#include <ompl_replan/planners/PlannerParameters.h>
+#include <ompl_replan/planners/ReplannerPlugin.h>
+#include <ompl_replan/planners/ReplannerRegistry.h>
+#include <ompl_replan/robot/RobotModel.h>
+#include <ompl_replan/robot/StateSpace.h>
+#include <ompl_replan/tools/Scenario.h>
+
+#include <ompl/base/ScopedState.h>
+#include <ompl/geometric/SimpleSetup.h>
+#include <ompl/tools/benchmark/Benchmark.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#ifndef OMPL_REPLAN_DEFAULT_ROBOTS_DIR
+#define OMPL_REPLAN_DEFAULT_ROBOTS_DIR "../shared/robots"  // built outside the tree (CI's consumer)
+#endif
+
+using namespace ompl_replan;
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+namespace
+{
+struct Options
+{
+    std::string robot{"arm"};
+    std::vector<std::string> replanners;  // NAME or NAME:param=value,...; empty: every registered one
+    std::vector<std::string> omplPlanners;  // OMPL's own planners beside them, for reference
+    bool overrun{false};
+    unsigned int runs{10};
+    double time{1.0};
+    unsigned long seed{1};
+    std::string log{"demo_ompl_benchmark.log"};
+};
+
+[[noreturn]] void fail(const std::string &message)
+{
+    std::fprintf(stderr, "demo_ompl_benchmark: %s\n", message.c_str());
+    std::exit(2);
+}
+
+void usage()
+{
+    std::printf("usage: demo_ompl_benchmark [--robot arm|panda] [--replanner NAME[:param=value,...]]... "
+                "[--plugin FILE.so]... [--ompl-planner NAME]... [--runs N] [--time SECONDS] [--seed N] [--log FILE] "
+                "[--overrun]\n"
+                "  Each replanner solves the robot's problem N times (default 10) for at most SECONDS (default 1) in\n"
+                "  ompl::tools::Benchmark; the OMPL log goes to FILE (default demo_ompl_benchmark.log), for\n"
+                "  ompl_benchmark_statistics FILE -d FILE.db and Planner Arena. --ompl-planner adds one of OMPL's\n"
+                "  planners for reference; --overrun then times each solve() against a time limit evaluated in the\n"
+                "  planner's own thread (Benchmark's is evaluated every 0.1 s by a helper thread).\n"
+                "  replanners (default: all):");
+    for (const auto &name : planners::registeredReplanners())
+        std::printf(" %s", name.c_str());
+    std::printf("\n  OMPL planners:");
+    for (const auto &name : planners::geometricPlannerNames())
+        std::printf(" %s", name.c_str());
+    std::printf("\n  The Panda is read from $OMPL_REPLAN_ROBOTS_DIR (default %s).\n", OMPL_REPLAN_DEFAULT_ROBOTS_DIR);
+}
+
+unsigned long parseCount(const std::string &flag, const std::string &text, unsigned long low, unsigned long high)
+{
+    errno = 0;
+    char *end = nullptr;
+    const unsigned long value = std::strtoul(text.c_str(), &end, 10);
+    if (text.empty() || text[0] == '-' || *end != '\0' || errno == ERANGE || value < low || value > high)
+        fail(flag + " '" + text + "': expected a whole number in [" + std::to_string(low) + ", " +
+             std::to_string(high) + "]");
+    return value;
+}
+
+double parseSeconds(const std::string &flag, const std::string &text, double low, double high)
+{
+    char *end = nullptr;
+    const double value = std::strtod(text.c_str(), &end);
+    if (text.empty() || *end != '\0' || !std::isfinite(value) || value < low || value > high)
+        fail(flag + " '" + text + "': expected seconds in [" + std::to_string(low) + ", " + std::to_string(high) +
+             "]");
+    return value;
+}
+
+Options parse(int argc, char **argv)
+{
+    Options o;
+    for (int i = 1; i < argc; ++i)
+    {
+        const std::string a = argv[i];
+        auto value = [&]() -> std::string {
+            if (i + 1 >= argc)
+                fail(a + " needs a value");
+            return argv[++i];
+        };
+        if (a == "--robot")
+            o.robot = value();
+        else if (a == "--replanner")
+            o.replanners.push_back(value());
+        else if (a == "--plugin")
+        {
+            const std::string file = value();
+            try
+            {
+                planners::loadReplannerPlugin(file);
+            }
+            catch (const std::exception &e)
+            {
+                fail(e.what());
+            }
+        }
+        else if (a == "--ompl-planner")
+        {
+            o.omplPlanners.push_back(value());
+            const auto known = planners::geometricPlannerNames();
+            if (std::find(known.begin(), known.end(), o.omplPlanners.back()) == known.end())
+                fail("--ompl-planner '" + o.omplPlanners.back() + "' is not one of OMPL's planners (see --help)");
+        }
+        else if (a == "--overrun")
+            o.overrun = true;
+        else if (a == "--runs")
+            o.runs = static_cast<unsigned int>(parseCount(a, value(), 1, 100000));
+        else if (a == "--time")
+            o.time = parseSeconds(a, value(), 1e-3, 3600.0);
+        else if (a == "--seed")
+            o.seed = parseCount(a, value(), 0, 4294967295UL);
+        else if (a == "--log")
+            o.log = value();
+        else if (a == "--help" || a == "-h")
+        {
+            usage();
+            std::exit(0);
+        }
+        else
+        {
+            usage();
+            fail("unknown argument '" + a + "'");
+        }
+    }
+    if (o.robot != "arm" && o.robot != "panda")
+        fail("--robot '" + o.robot + "': expected arm or panda");
+    return o;
+}
+
+/** The robot of --robot, with its start and goal: the demos' problem (demo_planning). */
+robot::RobotModelPtr loadRobot(const std::string &which, Eigen::VectorXd &start, Eigen::VectorXd &goal)
+{
+    if (which == "panda")
+    {
+        const char *dir = std::getenv("OMPL_REPLAN_ROBOTS_DIR");
+        robot::RobotModelOptions options;
+        options.baseLink = "panda_link0";
+        options.tipLink = "panda_link8";
+        start.resize(7);
+        start << 0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785;
+        goal.resize(7);
+        goal << 1.5, 0.3, 0.5, -1.5, 0.3, 2.0, 0.0;
+        return robot::RobotModel::fromUrdfFile(
+            std::string(dir ? dir : OMPL_REPLAN_DEFAULT_ROBOTS_DIR) + "/panda/panda.urdf", options);
+    }
+    start.resize(6);
+    start << -1.2, -1.6, 1.4, -1.4, -1.57, 0.0;
+    goal.resize(6);
+    goal << 1.2, -1.2, 1.0, -1.4, -1.57, 0.0;
+    return robot::RobotModel::makeDefaultArm();
+}
+double median(std::vector<double> values)
+{
+    if (values.empty())
+        return 0.0;
+    std::sort(values.begin(), values.end());
+    const std::size_t n = values.size();
+    return 0.5 * (values[(n - 1) / 2] + values[n / 2]);
+}
+
+/** How long after a time limit of \e seconds each of \e runs solve() calls returns, when the limit is evaluated in
+    the planner's thread at every check (ompl::base::timedPlannerTerminationCondition(seconds)). */
+std::vector<double> overruns(const ob::PlannerPtr &planner, og::SimpleSetup &setup, unsigned int runs, double seconds)
+{
+    std::vector<double> late;
+    planner->setProblemDefinition(setup.getProblemDefinition());
+    for (unsigned int r = 0; r < runs; ++r)
+    {
+        planner->clear();
+        setup.getProblemDefinition()->clearSolutionPaths();
+        const auto start = std::chrono::steady_clock::now();
+        planner->solve(ob::timedPlannerTerminationCondition(seconds));
+        late.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() - seconds);
+    }
+    return late;
+}
+}  // namespace
+
+int main(int argc, char **argv)
+{
+    const Options options = parse(argc, argv);
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    ompl::RNG::setSeed(options.seed);
+    try
+    {
+        Eigen::VectorXd start, goal;
+        const robot::RobotModelPtr model = loadRobot(options.robot, start, goal);
+        collision::Scene scene;
+        const auto at = [](double x, double y, double z) { return Eigen::Isometry3d(Eigen::Translation3d(x, y, z)); };
+        scene.addObstacle("table", robot::Shape::box(1.2, 1.2, 0.05), at(0.4, 0.0, -0.03));
+        scene.addObstacle("ball_1", robot::Shape::sphere(0.1), at(0.5, 0.2, 0.6));
+        scene.addObstacle("ball_2", robot::Shape::sphere(0.1), at(0.45, -0.25, 0.45));
+        scene.addObstacle("post", robot::Shape::cylinder(0.05, 0.5), at(0.3, -0.4, 0.25));
+
+        // The space of any OMPL program: state space, validity checker and motion validator in one call.
+        const collision::CollisionSpaceInformation space = collision::makeSpaceInformation(model, scene);
+        og::SimpleSetup setup(space.si);
+        ob::ScopedState<> s(space.si->getStateSpace()), g(space.si->getStateSpace());
+        robot::fromEigen(*space.si->getStateSpace(), start, s.get());
+        robot::fromEigen(*space.si->getStateSpace(), goal, g.get());
+        setup.setStartAndGoalStates(s, g);
+
+        ompl::tools::Benchmark benchmark(setup, "ompl_replan_" + options.robot);
+        std::vector<ob::PlannerPtr> all;
+        std::vector<std::string> specs = options.replanners;
+        if (specs.empty())
+            specs = planners::registeredReplanners();
+        for (const auto &spec : specs)
+        {
+            const tools::ReplannerEntry entry = tools::parseReplannerEntry(spec);
+            const planners::ReplannerPtr replanner = planners::allocateReplanner(entry.name, space.si);
+            planners::applyPlannerParameters(*replanner, entry.parameters);
+            replanner->setName(entry.label);
+            all.push_back(replanner);
+        }
+        for (const auto &name : options.omplPlanners)
+            all.push_back(planners::allocateGeometricPlanner(name, space.si));
+        for (const auto &planner : all)
+            benchmark.addPlanner(planner);
+        // Benchmark's simplification and progress sampling as OMPL's own demos use them.
+        ompl::tools::Benchmark::Request request(options.time, 4096.0, options.runs, 0.05, false, false, true);
+        benchmark.benchmark(request);
+        if (!benchmark.saveResultsToFile(options.log.c_str()))
+            throw Exception("cannot write the OMPL log '" + options.log + "'");
+
+        const ompl::tools::Benchmark::CompleteExperiment &experiment = benchmark.getRecordedExperimentData();
+        std::printf("%s: %zu replanners x %u runs of at most %.3f s -> %s\n", experiment.name.c_str(),
+                    experiment.planners.size(), options.runs, options.time, options.log.c_str());
+        for (const auto &planner : experiment.planners)
+        {
+            std::vector<double> times;
+            unsigned int solved = 0;
+            for (const auto &run : planner.runs)
+            {
+                times.push_back(std::stod(run.at("time REAL")));
+                solved += run.at("solved BOOLEAN") == "1" ? 1 : 0;
+            }
+            std::printf("  %-40s solved %u/%zu, solve() median %.4f s, max %.4f s\n", planner.name.c_str(), solved,
+                        planner.runs.size(), median(times),
+                        times.empty() ? 0.0 : *std::max_element(times.begin(), times.end()));
+        }
+        if (options.overrun)
+        {
+            std::printf("solve() past a %.3f s limit evaluated in the planner's thread (%u runs; a planner that "
+                        "solves sooner shows a negative time):\n",
+                        options.time, options.runs);
+            for (const auto &planner : all)
+            {
+                const std::vector<double> late = overruns(planner, setup, options.runs, options.time);
+                std::printf("  %-40s median %+.2f ms, max %+.2f ms\n", planner->getName().c_str(), 1e3 * median(late),
+                            1e3 * *std::max_element(late.begin(), late.end()));
+            }
+        }
+        return 0;
+    }
+    catch (const std::exception &e)
+    {
+        std::fprintf(stderr, "demo_ompl_benchmark: %s\n", e.what());
+        return 1;
+    }
+}
