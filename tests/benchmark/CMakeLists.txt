@@ -9,6 +9,6 @@ endif()
 if(TARGET demo_ompl_benchmark)  # the example plugin comes from tests/plugins
     add_test(NAME OMPLTools.BenchmarkLogLoads
              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_ompl_benchmark.sh $<TARGET_FILE:demo_ompl_benchmark>
-                     $<TARGET_FILE:ompl_replan_example_plugin>)
+                     $<TARGET_FILE:ompl_replan_example_plugin> StraightLineFirst)
     set_tests_properties(OMPLTools.BenchmarkLogLoads PROPERTIES LABELS integration TIMEOUT 600)
 endif()

@@ -3,9 +3,12 @@
 # OMPL's own pipeline end to end, as an OMPL user runs it (docs/omplTools.md): every registered replanner and one
 # from a plugin in ompl::tools::Benchmark (demo_ompl_benchmark), the log read by Debian's ompl_benchmark_statistics
 # into SQLite, and the database queried for every planner's runs and its progress properties.
+#
+#   test_ompl_benchmark.sh DEMO PLUGIN.so REPLANNER_OF_THE_PLUGIN
 set -euo pipefail
 demo=$1
 plugin=$2
+plugin_replanner=$3
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
@@ -20,7 +23,7 @@ query() { sqlite3 "$work/arm.db" "$1"; }
 # Every replanner (the registered ones, listed by --help, and the plugin's) has its runs, solved.
 planners=$("$demo" --plugin "$plugin" --help | sed -n 's/^  replanners (default: all)://p')
 [ -n "$planners" ] || fail "--help lists no replanners"
-echo "$planners" | grep -qw StraightLineFirst || fail "--help does not list the plugin's replanner"
+echo "$planners" | grep -qw "$plugin_replanner" || fail "--help does not list the plugin's replanner"
 for name in $planners; do
     n=$(query "SELECT COUNT(*) FROM runs JOIN plannerConfigs ON runs.plannerid = plannerConfigs.id
                WHERE plannerConfigs.name = 'geometric_$name' AND runs.solved = 1")

@@ -554,7 +554,7 @@ TYPED_TEST_P(ReplannerConformance, FuzzObstacleChanges)
 #ifdef NDEBUG
     constexpr int STEPS = 30;
 #else
-    constexpr int STEPS = 12;
+    constexpr int STEPS = 12;  // a plugin's tests built without optimization
 #endif
     for (unsigned int dim : {2u, 3u})
     {
@@ -655,7 +655,7 @@ TYPED_TEST_P(ReplannerConformance, FuzzObstacleChanges)
                     break;
             }
         }
-        EXPECT_GE(newPaths, 3) << "dim " << dim;
+        EXPECT_GE(newPaths, STEPS / 10) << "dim " << dim << ", " << STEPS << " steps";  // 3 of 30 steps
     }
 }
 
