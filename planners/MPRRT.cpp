@@ -393,6 +393,17 @@ double MPRRT::lowerBound(const ob::State *state) const
     return std::max(0.0, region->distanceGoal(state) - region->getThreshold());
 }
 
+bool MPRRT::keptFits(const std::vector<const ob::State *> &starts, const ob::OptimizationObjectivePtr &objective) const
+{
+    if (!kept_.planner || kept_.goal != pdef_->getGoal().get() || kept_.objective != objective.get() ||
+        kept_.problem->getStartStateCount() != starts.size())
+        return false;
+    for (std::size_t i = 0; i < starts.size(); ++i)
+        if (!si_->equalStates(kept_.problem->getStartState(static_cast<unsigned int>(i)), starts[i]))
+            return false;
+    return true;
+}
+
 std::size_t MPRRT::retireKept()
 {
     const std::size_t vertices = kept_.vertices;
@@ -404,7 +415,7 @@ std::size_t MPRRT::retireKept()
 
 MPRRT::Search MPRRT::search(const std::vector<const ob::State *> &starts, const ob::GoalPtr &goal,
                             const ob::OptimizationObjectivePtr &objective, double lowerBound,
-                            const ob::PlannerTerminationCondition &ptc)
+                            const ob::PlannerTerminationCondition &ptc, Slot resumed)
 {
     reports_.clear();
     bestThread_ = -1;
@@ -414,9 +425,15 @@ MPRRT::Search MPRRT::search(const std::vector<const ob::State *> &starts, const 
     std::vector<Worker> workers(count);
     for (Worker &worker : workers)
     {
-        worker.slots[0] = makeSlot(starts, shared, objective);
+        worker.slots[0] = &worker == &workers[0] && resumed.planner ? std::move(resumed) :
+                                                                      makeSlot(starts, shared, objective);
         if (restart_)
             worker.slots[1] = makeSlot(starts, shared, objective);
+        for (Slot &slot : worker.slots)
+        {
+            slot.goal = goal.get();
+            slot.objective = objective.get();
+        }
     }
     for (std::size_t i = 0; i < retired_.size(); ++i)
         workers[i % count].retired.push_back(std::move(retired_[i]));
@@ -521,10 +538,15 @@ ob::PlannerStatus MPRRT::solve(const ob::PlannerTerminationCondition &ptc)
         return ob::PlannerStatus::INVALID_START;
     }
 
-    retireKept();
+    // OMPL's contract: a solve() after another on the same problem goes on with the tree it kept.
     const ob::OptimizationObjectivePtr objective =
         pdef_->hasOptimizationObjective() ? pdef_->getOptimizationObjective() : nullptr;
-    const Search found = search(starts, pdef_->getGoal(), objective, bound, ptc);
+    Slot resumed;
+    if (keptFits(starts, objective))
+        resumed = std::exchange(kept_, Slot());
+    else
+        retireKept();
+    const Search found = search(starts, pdef_->getGoal(), objective, bound, ptc, std::move(resumed));
     if (found.path)
     {
         ob::PlannerSolution solution(found.path);
@@ -575,7 +597,7 @@ ReplanResult MPRRT::replan(const ReplanRequest &request, const ob::PlannerTermin
 
     const ob::OptimizationObjectivePtr objective =
         pdef_->hasOptimizationObjective() ? pdef_->getOptimizationObjective() : nullptr;
-    const Search found = search({configuration}, pdef_->getGoal(), objective, bound, ptc);
+    const Search found = search({configuration}, pdef_->getGoal(), objective, bound, ptc, Slot());
     result.statistics.iterations = found.statistics.iterations;
     result.statistics.nodesAdded = found.statistics.nodesAdded;
     result.statistics.nodesRemoved += found.statistics.nodesRemoved;

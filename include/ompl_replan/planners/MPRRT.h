@@ -203,11 +203,23 @@ protected:
         ReplanStatistics statistics;
     };
 
+    /** \brief A planner and the problem it solved: the tree exported by getPlannerData(). */
+    struct Slot
+    {
+        ompl::base::PlannerPtr planner;
+        ompl::base::ProblemDefinitionPtr problem;
+        std::size_t vertices{0};
+        /** The goal and objective the caller gave (the problem may hold a wrapper of the goal). */
+        const ompl::base::Goal *goal{nullptr};
+        const ompl::base::OptimizationObjective *objective{nullptr};
+    };
+
     /** \brief Runs the workers from \e starts to \e goal under \e ptc, keeps the best tree in kept_ and fills
-        reports_; workers stop early once a path no longer than \e lowerBound is found. */
+        reports_; workers stop early once a path no longer than \e lowerBound is found. The first worker goes on
+        with \e resumed when it has a planner (a solve() after a solve() on the same problem). */
     Search search(const std::vector<const ompl::base::State *> &starts, const ompl::base::GoalPtr &goal,
                   const ompl::base::OptimizationObjectivePtr &objective, double lowerBound,
-                  const ompl::base::PlannerTerminationCondition &ptc);
+                  const ompl::base::PlannerTerminationCondition &ptc, Slot resumed);
 
     /** \brief The length no path from \e state to the goal of pdef_ can beat (0 when unknown). */
     double lowerBound(const ompl::base::State *state) const;
@@ -215,13 +227,9 @@ protected:
     /** \brief Moves the kept tree to the retired ones; returns its vertex count. */
     std::size_t retireKept();
 
-    /** \brief A planner and the problem it solved: the tree exported by getPlannerData(). */
-    struct Slot
-    {
-        ompl::base::PlannerPtr planner;
-        ompl::base::ProblemDefinitionPtr problem;
-        std::size_t vertices{0};
-    };
+    /** \brief Whether the tree kept from the last call plans from exactly \e starts to the problem's goal. */
+    bool keptFits(const std::vector<const ompl::base::State *> &starts,
+                  const ompl::base::OptimizationObjectivePtr &objective) const;
 
     /** \brief One parallel planner and its counters (defined in MPRRT.cpp). */
     struct Worker;

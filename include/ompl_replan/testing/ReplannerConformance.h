@@ -780,6 +780,41 @@ TYPED_TEST_P(ReplannerConformance, FitsOMPLBenchmark)
     EXPECT_TRUE(parametersSettableByName(*c.replanner));
 }
 
+// OMPL's contract for solve(): called again without clear(), a planner goes on from where it stopped. After a call
+// cut short before it found a solution, the next call keeps every vertex of the first (a restart would lose them).
+TYPED_TEST_P(ReplannerConformance, RepeatedSolveContinues)
+{
+    unsigned int cutShort = 0;
+    for (unsigned int dim : {2u, 3u})
+        for (unsigned int evaluations : {5u, 20u, 60u})
+        {
+            auto c = this->makeCase(dim, standardObstacles(dim));
+            const ompl::base::PlannerStatus first = c.replanner->solve(workBudget(evaluations));
+            if (first == ompl::base::PlannerStatus::EXACT_SOLUTION)
+                continue;
+            ++cutShort;
+            ompl::base::PlannerData before(c.scene->getSpaceInformation());
+            c.replanner->getPlannerData(before);
+            std::vector<std::vector<double>> kept;
+            for (unsigned int v = 0; v < before.numVertices(); ++v)
+                kept.push_back(c.scene->values(before.getVertex(v).getState()));
+            c.replanner->solve(workBudget(evaluations));
+            ompl::base::PlannerData after(c.scene->getSpaceInformation());
+            c.replanner->getPlannerData(after);
+            std::vector<std::vector<double>> now;
+            for (unsigned int v = 0; v < after.numVertices(); ++v)
+                now.push_back(c.scene->values(after.getVertex(v).getState()));
+            std::sort(now.begin(), now.end());
+            std::size_t lost = 0;
+            for (const auto &vertex : kept)
+                lost += std::binary_search(now.begin(), now.end(), vertex) ? 0 : 1;
+            EXPECT_EQ(lost, 0u) << "dim " << dim << ", " << evaluations << " evaluations: " << lost << " of "
+                                << kept.size() << " vertices gone after the second solve()";
+        }
+    if (cutShort == 0)
+        GTEST_SKIP() << "every first solve() found a solution";
+}
+
 // The rest of an OMPL user's path: SimpleSetup, and the tree or graph through PlannerDataStorage and GraphML.
 TYPED_TEST_P(ReplannerConformance, WorksWithOMPLTools)
 {
@@ -804,7 +839,7 @@ REGISTER_TYPED_TEST_SUITE_P(ReplannerConformance, SolveResumeClearSolve, TinyBud
                             PlannerDataIsConsistent, ReplanAfterObstruction, InvalidConfigurationFails,
                             ReplanWithoutProblemThrows, EnclosedGoalFailsThenRecovers, FuzzObstacleChanges,
                             SuccessRates, TreeReuse, ReturnsSoonAfterTermination, FitsOMPLBenchmark,
-                            WorksWithOMPLTools);
+                            RepeatedSolveContinues, WorksWithOMPLTools);
 
 // ---- the one-line form ----
 
