@@ -422,6 +422,7 @@ MPRRT::Search MPRRT::search(const std::vector<const ob::State *> &starts, const 
 
     const unsigned int count = numThreads();
     const ob::GoalPtr shared = shareable(goal);
+    const bool resuming = resumed.planner != nullptr;
     std::vector<Worker> workers(count);
     for (Worker &worker : workers)
     {
@@ -490,9 +491,12 @@ MPRRT::Search MPRRT::search(const std::vector<const ob::State *> &starts, const 
     if (exception)
         std::rethrow_exception(exception);
 
-    // The tree of the best path is kept; the other trees are retired, to be freed by the next call's workers rather
-    // than here, after the termination condition.
-    const int keep = exact >= 0 ? exact : (approximate >= 0 ? approximate : anyTree);
+    // The tree of the best path is kept; without an exact path, a resumed tree (the first worker's) stays kept, as it
+    // holds the most work. The other trees are retired, to be freed by the next call's workers rather than here,
+    // after the termination condition.
+    if (resuming && workers[0].best < 0)
+        workers[0].best = 0;  // the resumed tree, which the first worker had no turn to grow
+    const int keep = exact >= 0 ? exact : (resuming ? 0 : (approximate >= 0 ? approximate : anyTree));
     for (unsigned int i = 0; i < count; ++i)
     {
         Worker &worker = workers[i];

@@ -505,13 +505,22 @@ TEST(MPRRT_SUITE, SolveAddsTheBestPath)
     }
     EXPECT_EQ(replanner->numReplans(), 0u);
 
-    // An always-true condition: no thread plans, and the status says so.
+    ob::PlannerData first(scene.getSpaceInformation());
+    replanner->getPlannerData(first);
+    ASSERT_GT(first.numVertices(), 0u);
+
+    // An always-true condition: no thread plans, and the status says so; the tree of the first call stays (a repeated
+    // solve() goes on with it) until clear().
     pdef->clearSolutionPaths();
     EXPECT_EQ(replanner->solve(ob::plannerAlwaysTerminatingCondition()), ob::PlannerStatus::TIMEOUT);
     ob::PlannerData data(scene.getSpaceInformation());
     replanner->getPlannerData(data);
-    EXPECT_EQ(data.numVertices(), 0u);
+    EXPECT_EQ(data.numVertices(), first.numVertices());
     EXPECT_EQ(data.properties["best thread INTEGER"], "-1");
+    replanner->clear();
+    ob::PlannerData cleared(scene.getSpaceInformation());
+    replanner->getPlannerData(cleared);
+    EXPECT_EQ(cleared.numVertices(), 0u);
 }
 
 // A free path is kept unless the new one is shorter; a free straight path is kept without planning.
