@@ -37,11 +37,12 @@ OMPL_CLASS_FORWARD(MPRRT);
    termination condition, which every worker evaluates once per iteration (it must be thread-safe, as
    OMPL's are; a ompl::base::PlannerTerminationCondition::terminate() from any thread stops all workers at
    their next iteration). A worker plans from the start to the goal, shortcuts the path it found with
-   ompl::geometric::PathSimplifier (parameter \e simplify; a shortcut path that fails a full re-check is
-   replaced by the planner's own path) and, with \e restart set (the default, as in OpenMORE, where each
-   thread plans again until 98 % of the time is used), plans again from scratch until the termination
-   condition, keeping its shortest path and the tree that produced it. Workers also stop once a path as
-   short as the distance to a GoalRegion is found, which cannot be improved. Counters are kept per worker
+   ompl::geometric::PathSimplifier (parameter \e simplify; a shortcut path that fails a full re-check, or
+   that the termination condition leaves unchecked, is replaced by the planner's own path) and, with
+   \e restart set (the default, as in OpenMORE, where each thread plans again until 98 % of the time is used),
+   plans again from scratch until the termination condition, keeping its shortest path and the tree that
+   produced it. Workers also stop once a path as short as the distance to a GoalRegion is found, which cannot
+   be improved. Counters are kept per worker
    and merged after the join. The shortest path over all workers is the result; getPlannerData() exports
    the tree that produced it (or, when no worker found a path, the tree of a worker that got closest), and
    getThreadReports() what each worker did. So that a call returns within a few milliseconds of its
@@ -51,8 +52,10 @@ OMPL_CLASS_FORWARD(MPRRT);
 
    The first solve() runs this scheme from the ProblemDefinition's start states to its goal, adding the
    best path to the ProblemDefinition under this planner's name (an approximate one when no worker found an
-   exact path and the inner planner gives approximate solutions). Repeated solve() calls plan from scratch
-   again. Paths are ranked by length (SpaceInformation::distance summed along the path), as the edge costs of
+   exact path and the inner planner gives approximate solutions). A solve() after another on the same problem
+   (the same start states, goal and objective, no clear() between) goes on as OMPL's contract asks: the first
+   worker continues the tree kept from the call before (the other workers start trees of their own), and that
+   tree stays the exported one until a worker finds an exact path. Paths are ranked by length (SpaceInformation::distance summed along the path), as the edge costs of
    a ReplanRequest are; the ProblemDefinition's optimization objective, if any, is passed to the inner
    planners.
 
