@@ -102,13 +102,24 @@ urdf::ModelInterfaceSharedPtr parseCapturingErrors(const std::string &xml, std::
     return model;
 }
 
-Eigen::Isometry3d toIsometry(const urdf::Pose &pose)
+/** No origin in a robot model is farther than this from its parent frame (m): FCL's trees fail on huge coordinates. */
+constexpr double MAX_ORIGIN_DISTANCE = 1e3;
+
+/** \e pose as a transform; throws, naming \e where, when it is not finite or lies beyond MAX_ORIGIN_DISTANCE. */
+Eigen::Isometry3d toIsometry(const urdf::Pose &pose, const std::string &where)
 {
+    const Eigen::Vector3d p(pose.position.x, pose.position.y, pose.position.z);
+    const Eigen::Vector4d q(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z);
+    if (!p.allFinite() || !q.allFinite() || !(q.norm() > 1e-12))
+        throw Exception(where + ": origin is not finite (xyz " + std::to_string(p.x()) + " " + std::to_string(p.y()) +
+                        " " + std::to_string(p.z()) + ")");
+    if (p.cwiseAbs().maxCoeff() > MAX_ORIGIN_DISTANCE)
+        throw Exception(where + ": origin xyz is beyond " + std::to_string(static_cast<int>(MAX_ORIGIN_DISTANCE)) +
+                        " m of its parent frame (got " + std::to_string(p.x()) + " " + std::to_string(p.y()) + " " +
+                        std::to_string(p.z()) + ")");
     Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-    t.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
-    t.linear() = Eigen::Quaterniond(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z)
-                     .normalized()
-                     .toRotationMatrix();
+    t.translation() = p;
+    t.linear() = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
     return t;
 }
 
@@ -209,6 +220,17 @@ RobotModelPtr RobotModelBuilder::fromUrdf(const std::string &xml, const RobotMod
             throw Exception(where + ": base link '" + options.baseLink + "' not found");
     }
 
+    // A URDF is a tree: urdfdom accepts a link with two parent joints (a loop, or two branches that meet), which
+    // would make the walk below go round for ever.
+    std::map<std::string, std::vector<std::string>> parentJoints;
+    for (const auto &[name, joint] : urdfModel->joints_)
+        if (joint)
+            parentJoints[joint->child_link_name].push_back(name);
+    for (const auto &[child, joints] : parentJoints)
+        if (joints.size() > 1)
+            throw Exception(where + ", link '" + child + "': two parent joints, '" + joints[0] + "' and '" + joints[1] +
+                            "' (the joints form a loop, or two branches meet; a URDF must be a tree)");
+
     // Walk the subtree below the base depth-first (urdfdom's maps are sorted by name, not tree order).
     std::map<std::string, int> jointIndex;
     std::map<std::string, std::shared_ptr<const TriangleMesh>> meshCache;
@@ -231,8 +253,8 @@ RobotModelPtr RobotModelBuilder::fromUrdf(const std::string &xml, const RobotMod
             const urdf::Joint &uj = *ul.parent_joint;
             Joint joint;
             joint.name = uj.name;
-            joint.origin = toIsometry(uj.parent_to_joint_origin_transform);
             const std::string jwhere = where + ", joint '" + uj.name + "'";
+            joint.origin = toIsometry(uj.parent_to_joint_origin_transform, jwhere);
             joint.type = jointType(uj, jwhere);
             if (joint.type != JointType::FIXED)
             {
@@ -273,8 +295,8 @@ RobotModelPtr RobotModelBuilder::fromUrdf(const std::string &xml, const RobotMod
             if (!collision || !collision->geometry)
                 continue;
             CollisionElement element;
-            element.origin = toIsometry(collision->origin);
             const std::string gwhere = where + ", link '" + ul.name + "'";
+            element.origin = toIsometry(collision->origin, gwhere + " collision");
             switch (collision->geometry->type)
             {
                 case urdf::Geometry::SPHERE:

@@ -156,6 +156,51 @@ TEST(RobotBadInput, JointsWithoutLimits)
                 AllOf(HasSubstr("elbow"), HasSubstr("velocity")));
 }
 
+// A link with two parent joints (urdfdom accepts it): the joints form a loop, or two branches share a link. Either
+// way the model is refused at once, naming the link and both joints (the tree walk used to run forever).
+TEST(RobotBadInput, LinkWithTwoParentJoints)
+{
+    const std::string revolute = R"(type="revolute"><axis xyz="0 0 1"/>)" + LIMIT;
+    const auto joint = [&](const std::string &name, const std::string &parent, const std::string &child)
+    {
+        return "<joint name=\"" + name + "\" " + revolute + "<parent link=\"" + parent + "\"/><child link=\"" + child +
+               "\"/></joint>";
+    };
+    const std::string loop = R"(<robot name="loop"><link name="base"/><link name="l1"/><link name="l2"/>)" +
+                             joint("j1", "base", "l1") + joint("j2", "l1", "l2") + joint("j3", "l2", "l1") +
+                             "</robot>";
+    EXPECT_THAT(errorOf([&] { load(loop); }),
+                AllOf(HasSubstr("test.urdf"), HasSubstr("link 'l1'"), HasSubstr("'j1'"), HasSubstr("'j3'"),
+                      HasSubstr("two parent joints")));
+    const std::string diamond = R"(<robot name="diamond"><link name="base"/><link name="a"/><link name="b"/>)"
+                                R"(<link name="c"/>)" +
+                                joint("ja", "base", "a") + joint("jb", "base", "b") + joint("jc1", "a", "c") +
+                                joint("jc2", "b", "c") + "</robot>";
+    EXPECT_THAT(errorOf([&] { load(diamond); }),
+                AllOf(HasSubstr("link 'c'"), HasSubstr("'jc1'"), HasSubstr("'jc2'")));
+}
+
+// Origins of joints and collision elements must be finite (urdfdom refuses nan and inf itself) and of a robot's
+// size: FCL's trees fail on huge coordinates.
+TEST(RobotBadInput, NonFiniteOrHugeOrigins)
+{
+    for (const std::string xyz : {"nan 0 0", "0 inf 0", "1e200 0 0", "0 0 -2e3"})
+    {
+        const std::string bad = R"(<origin xyz=")" + xyz + R"("/>)";
+        EXPECT_THAT(errorOf([&] { load(twoLinks("revolute", R"(<axis xyz="0 0 1"/>)" + LIMIT + bad)); }),
+                    AllOf(HasSubstr("test.urdf"), HasSubstr("elbow"), HasSubstr("origin")))
+            << xyz;
+        const std::string element = "<collision>" + bad + R"(<geometry><sphere radius="0.1"/></geometry></collision>)";
+        EXPECT_THAT(errorOf([&] { load(twoLinks("revolute", R"(<axis xyz="0 0 1"/>)" + LIMIT, element)); }),
+                    AllOf(HasSubstr("test.urdf"), HasSubstr("arm"), HasSubstr("collision")))
+            << xyz;
+    }
+    EXPECT_THAT(errorOf([&] { load(twoLinks("revolute", R"(<axis xyz="0 0 1"/>)" + LIMIT + R"(<origin xyz="1e200 0 0"/>)")); }),
+                HasSubstr("beyond 1000 m"));
+    EXPECT_THAT(errorOf([&] { load(twoLinks("revolute", R"(<axis xyz="0 0 1"/>)" + LIMIT + R"(<origin rpy="nan 0 0"/>)")); }),
+                AllOf(HasSubstr("elbow"), HasSubstr("origin")));
+}
+
 TEST(RobotBadInput, LowerAboveUpper)
 {
     EXPECT_THAT(errorOf([] { load(twoLinks("revolute", R"(<limit lower="1" upper="-1" effort="1" velocity="1"/>)")); }),
