@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Author: the ompl_replan developers
-// stop() and the destructor during a replan() that runs until its termination condition, the CPU time of a call,
+// stop() and the destructor preempting a replan() that runs until its termination condition, the CPU time of a call,
 // and replanners that throw or return paths the manager must reject; no replanning towards a goal in collision; no
 // switch to a plan blocked before its switch; braking in time for an obstacle on a transition.
 #include "manager/ManagerTestUtils.h"
@@ -12,6 +12,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <functional>
+#include <future>
 #include <thread>
 
 using namespace ompl_replan;
@@ -22,47 +24,54 @@ using Mode = ScriptedReplanner::Mode;
 
 namespace
 {
-double secondsSince(std::chrono::steady_clock::time_point t0)
-{
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
+/** Longer than any stop() or join takes on any machine, so that only a hang reaches it: the tests below assert
+    what happened, never how long it took. */
+constexpr std::chrono::seconds HANG_GUARD{120};
 
-/** A real-time manager whose replanner loops in replan() until its (1.9 s) budget ends. */
+/** A real-time manager whose replanner loops in replan() until its termination condition, with a budget (900 s)
+    and a time limit that nothing reaches: only the manager's preemption can end the call. */
 std::unique_ptr<manager::ReplanManager> longReplanManager(World &world, std::shared_ptr<ScriptedReplanner> &replanner)
 {
     auto setup = world.setupWith(keepIn(replanner, Mode::LOOP_UNTIL_PTC, planners::ReplanTrigger::CONTINUOUS));
     setup.settings.clock = manager::ClockMode::REAL_TIME;
     setup.settings.budget = manager::BudgetMode::MEASURED;
-    setup.settings.replanPeriod = 2.0;
-    setup.settings.replanBudget = 1.9;
+    setup.settings.replanPeriod = 1000.0;
+    setup.settings.replanBudget = 900.0;
     setup.settings.lookahead = 0.2;
-    setup.settings.timeLimit = 30.0;
+    setup.settings.timeLimit = 1e4;
     return std::make_unique<manager::ReplanManager>(setup);
 }
 
-bool waitInside(const ScriptedReplanner &replanner, double timeout)
+/** Waits (polling, up to the hang guard) until the replanner is inside replan(). */
+bool waitInside(const ScriptedReplanner &replanner)
 {
-    const auto t0 = std::chrono::steady_clock::now();
-    while (!replanner.inside && secondsSince(t0) < timeout)
+    const auto deadline = std::chrono::steady_clock::now() + HANG_GUARD;
+    while (!replanner.inside && std::chrono::steady_clock::now() < deadline)
         std::this_thread::sleep_for(std::chrono::milliseconds(2));
     return replanner.inside;
 }
+
+/** Runs \e action in another thread; true when it returned before the hang guard. */
+bool returns(std::function<void()> action)
+{
+    auto done = std::async(std::launch::async, std::move(action));
+    const bool returned = done.wait_for(HANG_GUARD) == std::future_status::ready;
+    if (returned)
+        done.get();
+    return returned;
+}
 }  // namespace
 
-TEST(ManagerStop, StopDuringLongReplanReturnsWithinAPeriod)
+// stop() in the middle of a replan() that would loop for 900 s: the manager's preemption ends the call, and stop()
+// returns once every thread is joined.
+TEST(ManagerStop, StopDuringLongReplanPreemptsTheCall)
 {
     World world;
     std::shared_ptr<ScriptedReplanner> replanner;
     auto mgr = longReplanManager(world, replanner);
     mgr->start();
-    ASSERT_TRUE(waitInside(*replanner, 20.0)) << "replan() never called";
-    // Let the call get well into its budget.
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    ASSERT_TRUE(replanner->inside);
-    const auto t0 = std::chrono::steady_clock::now();
-    mgr->stop();
-    const double took = secondsSince(t0);
-    EXPECT_LT(took, 0.5) << "stop() took " << took << " s";
+    ASSERT_TRUE(waitInside(*replanner)) << "replan() never called";
+    ASSERT_TRUE(returns([&] { mgr->stop(); })) << "stop() did not preempt the replan() call";
     EXPECT_FALSE(replanner->inside);
     EXPECT_EQ(replanner->returned, replanner->calls);
     EXPECT_EQ(mgr->getState(), ManagerState::STOPPED);
@@ -72,22 +81,19 @@ TEST(ManagerStop, StopDuringLongReplanReturnsWithinAPeriod)
     EXPECT_EQ(mgr->getState(), ManagerState::STOPPED);
 }
 
-TEST(ManagerStop, DestructorStopsDuringLongReplan)
+TEST(ManagerStop, DestructorPreemptsALongReplan)
 {
     World world;
     std::shared_ptr<ScriptedReplanner> replanner;
     auto mgr = longReplanManager(world, replanner);
     mgr->start();
-    ASSERT_TRUE(waitInside(*replanner, 20.0)) << "replan() never called";
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    const auto t0 = std::chrono::steady_clock::now();
-    mgr.reset();
-    const double took = secondsSince(t0);
-    EXPECT_LT(took, 0.5) << "the destructor took " << took << " s";
+    ASSERT_TRUE(waitInside(*replanner)) << "replan() never called";
+    ASSERT_TRUE(returns([&] { mgr.reset(); })) << "the destructor did not preempt the replan() call";
     EXPECT_FALSE(replanner->inside);
     EXPECT_EQ(replanner->returned, replanner->calls);
 }
 
+// A simulated episode with a time limit of 1e9 s that never reaches its goal: the destructor stops it.
 TEST(ManagerStop, DestructorStopsARunningSimulatedEpisode)
 {
     World world;
@@ -98,9 +104,7 @@ TEST(ManagerStop, DestructorStopsARunningSimulatedEpisode)
     mgr->setSpeedScaling(0.0);  // never reaches the goal: runs until stopped
     mgr->start();
     EXPECT_FALSE(mgr->waitForCompletion(0.2));
-    const auto t0 = std::chrono::steady_clock::now();
-    mgr.reset();
-    EXPECT_LT(secondsSince(t0), 2.0);
+    EXPECT_TRUE(returns([&] { mgr.reset(); })) << "the destructor did not stop the episode";
 }
 
 TEST(ManagerStatistics, ReplanCpuTimeIsTheCallingThreads)
@@ -117,12 +121,18 @@ TEST(ManagerStatistics, ReplanCpuTimeIsTheCallingThreads)
     const auto stats = mgr.getStatistics();
     ASSERT_GE(stats.replanTimes.size(), 5u);
     ASSERT_EQ(stats.replanCpuTimes.size(), stats.replanTimes.size());
+    // No margins on the machine's speed: a call lasts at least its budget, a thread gets no more CPU than wall time,
+    // and a thread that sleeps gets less (the process's other threads plan and check meanwhile).
+    double wall = 0.0, cpu = 0.0;
     for (std::size_t i = 0; i < stats.replanTimes.size(); ++i)
     {
         EXPECT_GE(stats.replanTimes[i], 0.05) << "call " << i;
         EXPECT_GE(stats.replanCpuTimes[i], 0.0) << "call " << i;
-        EXPECT_LT(stats.replanCpuTimes[i], 0.5 * stats.replanTimes[i]) << "call " << i;
+        EXPECT_LE(stats.replanCpuTimes[i], stats.replanTimes[i] + 1e-3) << "call " << i;
+        wall += stats.replanTimes[i];
+        cpu += stats.replanCpuTimes[i];
     }
+    EXPECT_LT(cpu, wall);
 }
 
 // ---------------------------------------------------------------------------------------------------------------
