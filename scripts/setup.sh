@@ -11,7 +11,7 @@ packages=(
     libassimp-dev libyaml-cpp-dev
     libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev
     ompl-demos sqlite3 python3 python3-matplotlib python3-numpy
-    doxygen
+    doxygen parallel
 )
 
 missing=()

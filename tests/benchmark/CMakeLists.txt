@@ -4,6 +4,10 @@ if(TARGET ompl_replan_benchmark)
              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_benchmark_tool.sh $<TARGET_FILE:ompl_replan_benchmark>
                      ${PROJECT_SOURCE_DIR}/scenarios/point3d_simple.yaml)
     set_tests_properties(BenchmarkTool.EndToEnd PROPERTIES LABELS integration TIMEOUT 600)
+    add_test(NAME BenchmarkTool.SweepThroughGnuParallel
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_sweep_parallel.sh $<TARGET_FILE:ompl_replan_benchmark>
+                     ${PROJECT_SOURCE_DIR}/scenarios/point3d_simple.yaml)
+    set_tests_properties(BenchmarkTool.SweepThroughGnuParallel PROPERTIES LABELS integration TIMEOUT 600)
 endif()
 
 if(TARGET demo_ompl_benchmark)  # the example plugin comes from tests/plugins
