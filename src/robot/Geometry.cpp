@@ -3,6 +3,7 @@
 #include "ompl_replan/robot/Geometry.h"
 
 #include "ompl_replan/Exception.h"
+#include "robot/RegularFile.h"
 
 #include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
@@ -177,10 +178,14 @@ Shape Shape::padded(double padding) const
     return s;
 }
 
+/** The largest mesh file read (the Panda's largest is under 2 MiB). */
+constexpr std::uintmax_t MAX_MESH_BYTES = std::uintmax_t{256} << 20;
+
 std::shared_ptr<const TriangleMesh> loadMesh(const std::string &filename, const Eigen::Vector3d &scale)
 {
     if (!scale.allFinite() || (scale.array() == 0.0).any())
         throw Exception("mesh '" + filename + "': scale must be finite and non-zero");
+    requireRegularFile(filename, "mesh file", MAX_MESH_BYTES);
     if (!std::ifstream(filename))
         throw Exception("mesh file '" + filename + "' does not exist or cannot be read");
 

@@ -4,6 +4,7 @@
 #include "ompl_replan/robot/RobotModel.h"
 
 #include "ompl_replan/Exception.h"
+#include "robot/RegularFile.h"
 
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
@@ -101,6 +102,9 @@ urdf::ModelInterfaceSharedPtr parseCapturingErrors(const std::string &xml, std::
     messages = handler.messages;
     return model;
 }
+
+/** The largest URDF file read (the Panda's is 20 KiB; the meshes are files of their own). */
+constexpr std::uintmax_t MAX_URDF_BYTES = std::uintmax_t{16} << 20;
 
 /** No origin in a robot model is farther than this from its parent frame (m): FCL's trees fail on huge coordinates. */
 constexpr double MAX_ORIGIN_DISTANCE = 1e3;
@@ -528,9 +532,7 @@ RobotModelPtr RobotModelBuilder::planarArm(unsigned int numLinks, double linkLen
 
 RobotModelPtr RobotModel::fromUrdfFile(const std::string &filename, const RobotModelOptions &options)
 {
-    std::error_code error;
-    if (std::filesystem::is_directory(filename, error))
-        throw Exception("cannot read URDF file '" + filename + "': it is a directory");
+    requireRegularFile(filename, "URDF file", MAX_URDF_BYTES);
     std::ifstream in(filename);
     if (!in)
         throw Exception("cannot read URDF file '" + filename + "': it does not exist or is not readable");

@@ -94,6 +94,15 @@ TEST(RobotBadInput, DirectoryInsteadOfFile)
     EXPECT_THAT(errorOf([&] { RobotModel::fromUrdfFile(dir); }), AllOf(HasSubstr(dir), HasSubstr("directory")));
 }
 
+// A device or a pipe is not a model: /dev/zero would be read until memory ran out.
+TEST(RobotBadInput, DeviceInsteadOfFile)
+{
+    EXPECT_THAT(errorOf([] { RobotModel::fromUrdfFile("/dev/zero"); }),
+                AllOf(HasSubstr("/dev/zero"), HasSubstr("not a regular file")));
+    const std::string xml = twoLinks("revolute", LIMIT, collision(R"(<mesh filename="/dev/zero"/>)"));
+    EXPECT_THAT(errorOf([&] { load(xml); }), AllOf(HasSubstr("'arm'"), HasSubstr("/dev/zero"), HasSubstr("not a regular file")));
+}
+
 TEST(RobotBadInput, MalformedXml)
 {
     EXPECT_THAT(errorOf([] { RobotModel::fromUrdfFile(resource("malformed.urdf")); }),
