@@ -45,7 +45,7 @@ namespace
 struct Options
 {
     std::string robot{"arm"};
-    std::vector<std::string> replanners;  // NAME or NAME:param=value,...; empty: every registered one
+    std::vector<std::string> replanners;    // NAME or NAME:param=value,...; empty: every registered one
     std::vector<std::string> omplPlanners;  // OMPL's own planners beside them, for reference
     bool overrun{false};
     unsigned int runs{10};
@@ -62,15 +62,16 @@ struct Options
 
 void usage()
 {
-    std::printf("usage: demo_ompl_benchmark [--robot arm|panda] [--replanner NAME[:param=value,...]]... "
-                "[--plugin FILE.so]... [--ompl-planner NAME]... [--runs N] [--time SECONDS] [--seed N] [--log FILE] "
-                "[--overrun]\n"
-                "  Each replanner solves the robot's problem N times (default 10) for at most SECONDS (default 1) in\n"
-                "  ompl::tools::Benchmark; the OMPL log goes to FILE (default demo_ompl_benchmark.log), for\n"
-                "  ompl_benchmark_statistics FILE -d FILE.db and Planner Arena. --ompl-planner adds one of OMPL's\n"
-                "  planners for reference; --overrun then times each solve() against a time limit evaluated in the\n"
-                "  planner's own thread (Benchmark's is evaluated every 0.1 s by a helper thread).\n"
-                "  replanners (default: all):");
+    std::printf(
+        "usage: demo_ompl_benchmark [--robot arm|panda] [--replanner NAME[:param=value,...]]... "
+        "[--plugin FILE.so]... [--ompl-planner NAME]... [--runs N] [--time SECONDS] [--seed N] [--log FILE] "
+        "[--overrun]\n"
+        "  Each replanner solves the robot's problem N times (default 10) for at most SECONDS (default 1) in\n"
+        "  ompl::tools::Benchmark; the OMPL log goes to FILE (default demo_ompl_benchmark.log), for\n"
+        "  ompl_benchmark_statistics FILE -d FILE.db and Planner Arena. --ompl-planner adds one of OMPL's\n"
+        "  planners for reference; --overrun then times each solve() against a time limit evaluated in the\n"
+        "  planner's own thread (Benchmark's is evaluated every 0.1 s by a helper thread).\n"
+        "  replanners (default: all):");
     for (const auto &name : planners::registeredReplanners())
         std::printf(" %s", name.c_str());
     std::printf("\n  OMPL planners:");
@@ -95,8 +96,7 @@ double parseSeconds(const std::string &flag, const std::string &text, double low
     char *end = nullptr;
     const double value = std::strtod(text.c_str(), &end);
     if (text.empty() || *end != '\0' || !std::isfinite(value) || value < low || value > high)
-        fail(flag + " '" + text + "': expected seconds in [" + std::to_string(low) + ", " + std::to_string(high) +
-             "]");
+        fail(flag + " '" + text + "': expected seconds in [" + std::to_string(low) + ", " + std::to_string(high) + "]");
     return value;
 }
 
@@ -106,7 +106,8 @@ Options parse(int argc, char **argv)
     for (int i = 1; i < argc; ++i)
     {
         const std::string a = argv[i];
-        auto value = [&]() -> std::string {
+        auto value = [&]() -> std::string
+        {
             if (i + 1 >= argc)
                 fail(a + " needs a value");
             return argv[++i];
@@ -274,9 +275,10 @@ int main(int argc, char **argv)
         }
         if (options.overrun)
         {
-            std::printf("solve() past a %.3f s limit evaluated in the planner's thread (%u runs; a planner that "
-                        "solves sooner shows a negative time):\n",
-                        options.time, options.runs);
+            std::printf(
+                "solve() past a %.3f s limit evaluated in the planner's thread (%u runs; a planner that "
+                "solves sooner shows a negative time):\n",
+                options.time, options.runs);
             for (const auto &planner : all)
             {
                 const std::vector<double> late = overruns(planner, setup, options.runs, options.time);

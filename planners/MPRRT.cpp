@@ -426,8 +426,7 @@ MPRRT::Search MPRRT::search(const std::vector<const ob::State *> &starts, const 
     std::vector<Worker> workers(count);
     for (Worker &worker : workers)
     {
-        worker.slots[0] = &worker == &workers[0] && resumed.planner ? std::move(resumed) :
-                                                                      makeSlot(starts, shared, objective);
+        worker.slots[0] = resuming && &worker == &workers[0] ? std::move(resumed) : makeSlot(starts, shared, objective);
         if (restart_)
             worker.slots[1] = makeSlot(starts, shared, objective);
         for (Slot &slot : worker.slots)

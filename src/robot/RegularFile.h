@@ -26,8 +26,8 @@ inline void requireRegularFile(const std::string &filename, const std::string &w
         throw Exception("cannot read " + what + " '" + filename + "': not a regular file (a device, pipe or socket)");
     const std::uintmax_t size = std::filesystem::file_size(filename, error);
     if (error || size > maxBytes)
-        throw Exception("cannot read " + what + " '" + filename + "': larger than " +
-                        std::to_string(maxBytes >> 20) + " MiB");
+        throw Exception("cannot read " + what + " '" + filename + "': larger than " + std::to_string(maxBytes >> 20) +
+                        " MiB");
 }
 }  // namespace ompl_replan::robot
 

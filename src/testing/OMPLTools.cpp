@@ -22,6 +22,7 @@ namespace
 {
 // SQLite's keywords (sqlite.org/lang_keywords.html): some are accepted as column names, some not, and another
 // database that reads the log may differ; none is allowed.
+// clang-format off
 const char *const SQL_KEYWORDS[] = {
     "ABORT", "ACTION", "ADD", "AFTER", "ALL", "ALTER", "ALWAYS", "ANALYZE", "AND", "AS", "ASC", "ATTACH",
     "AUTOINCREMENT", "BEFORE", "BEGIN", "BETWEEN", "BY", "CASCADE", "CASE", "CAST", "CHECK", "COLLATE", "COLUMN",
@@ -47,6 +48,7 @@ const char *const RESERVED_COLUMNS[] = {
     "simplified_solution_length", "simplified_solution_smoothness", "simplified_solution_clearance",
     "simplified_solution_segments", "simplified_correct_solution", "simplified_correct_solution_strict",
     "graph_states", "graph_motions"};
+// clang-format on
 
 std::vector<std::string> words(const std::string &text)
 {
@@ -112,8 +114,9 @@ std::string benchmarkPropertyProblem(const std::string &nameAndType)
             return "'" + nameAndType + "': the column name '" + column + "' is an SQL keyword";
     for (const char *reserved : RESERVED_COLUMNS)
         if (column == reserved)
-            return "'" + nameAndType + "': '" + column + "' is a column that Benchmark or ompl_benchmark_statistics "
-                                                          "write themselves";
+            return "'" + nameAndType + "': '" + column +
+                   "' is a column that Benchmark or ompl_benchmark_statistics "
+                   "write themselves";
     return {};
 }
 
@@ -160,8 +163,8 @@ std::string benchmarkValueProblem(const std::string &type, const std::string &va
     std::map<std::string, std::string> progress;
     for (const auto &[name, sample] : planner.getPlannerProgressProperties())
         progress[name] = sample();
-    for (const auto &[kind, properties] : {std::make_pair("planner data property", &runProperties),
-                                           std::make_pair("progress property", &progress)})
+    for (const auto &[kind, properties] :
+         {std::make_pair("planner data property", &runProperties), std::make_pair("progress property", &progress)})
     {
         std::map<std::string, std::string> columns;  // column -> the property that made it
         for (const auto &[name, value] : *properties)
@@ -188,8 +191,8 @@ std::string benchmarkValueProblem(const std::string &type, const std::string &va
     {
         // Benchmark's log writes "name = value" lines, and its planner configurations set parameters by name.
         if (name.empty() || name.find_first_of(" =;\n") != std::string::npos)
-            return ::testing::AssertionFailure() << planner.getName() << ": parameter name '" << name
-                                                 << "' has a space, '=', ';' or a line break";
+            return ::testing::AssertionFailure()
+                   << planner.getName() << ": parameter name '" << name << "' has a space, '=', ';' or a line break";
         std::string value;
         if (!planner.params().getParam(name, value))
             return ::testing::AssertionFailure() << planner.getName() << ": getParam('" << name << "') fails";
@@ -217,8 +220,8 @@ std::string benchmarkValueProblem(const std::string &type, const std::string &va
     storage.load(stored, loaded);
     const auto failure = [&] { return ::testing::AssertionFailure() << planner.getName() << ": PlannerDataStorage "; };
     if (loaded.numVertices() != data.numVertices() || loaded.numEdges() != data.numEdges())
-        return failure() << "stored " << data.numVertices() << " vertices and " << data.numEdges()
-                         << " edges, loaded " << loaded.numVertices() << " and " << loaded.numEdges();
+        return failure() << "stored " << data.numVertices() << " vertices and " << data.numEdges() << " edges, loaded "
+                         << loaded.numVertices() << " and " << loaded.numEdges();
     if (loaded.numStartVertices() != data.numStartVertices() || loaded.numGoalVertices() != data.numGoalVertices())
         return failure() << "lost start or goal vertices";
     for (unsigned int v = 0; v < data.numVertices(); ++v)

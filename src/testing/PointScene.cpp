@@ -465,8 +465,9 @@ ob::PlannerTerminationCondition probeCondition(std::shared_ptr<TerminationProbe:
 }  // namespace
 
 TerminationProbe::TerminationProbe(const PointScene &scene, unsigned int evaluations, double guardSeconds)
-  : scene_(&scene), shared_(std::make_shared<Shared>()),
-    condition_(probeCondition(shared_, scene_, evaluations, guardSeconds))
+  : scene_(&scene)
+  , shared_(std::make_shared<Shared>())
+  , condition_(probeCondition(shared_, scene_, evaluations, guardSeconds))
 {
 }
 

@@ -100,7 +100,8 @@ TEST(RobotBadInput, DeviceInsteadOfFile)
     EXPECT_THAT(errorOf([] { RobotModel::fromUrdfFile("/dev/zero"); }),
                 AllOf(HasSubstr("/dev/zero"), HasSubstr("not a regular file")));
     const std::string xml = twoLinks("revolute", LIMIT, collision(R"(<mesh filename="/dev/zero"/>)"));
-    EXPECT_THAT(errorOf([&] { load(xml); }), AllOf(HasSubstr("'arm'"), HasSubstr("/dev/zero"), HasSubstr("not a regular file")));
+    EXPECT_THAT(errorOf([&] { load(xml); }),
+                AllOf(HasSubstr("'arm'"), HasSubstr("/dev/zero"), HasSubstr("not a regular file")));
 }
 
 TEST(RobotBadInput, MalformedXml)
@@ -176,17 +177,14 @@ TEST(RobotBadInput, LinkWithTwoParentJoints)
                "\"/></joint>";
     };
     const std::string loop = R"(<robot name="loop"><link name="base"/><link name="l1"/><link name="l2"/>)" +
-                             joint("j1", "base", "l1") + joint("j2", "l1", "l2") + joint("j3", "l2", "l1") +
-                             "</robot>";
-    EXPECT_THAT(errorOf([&] { load(loop); }),
-                AllOf(HasSubstr("test.urdf"), HasSubstr("link 'l1'"), HasSubstr("'j1'"), HasSubstr("'j3'"),
-                      HasSubstr("two parent joints")));
+                             joint("j1", "base", "l1") + joint("j2", "l1", "l2") + joint("j3", "l2", "l1") + "</robot>";
+    EXPECT_THAT(errorOf([&] { load(loop); }), AllOf(HasSubstr("test.urdf"), HasSubstr("link 'l1'"), HasSubstr("'j1'"),
+                                                    HasSubstr("'j3'"), HasSubstr("two parent joints")));
     const std::string diamond = R"(<robot name="diamond"><link name="base"/><link name="a"/><link name="b"/>)"
                                 R"(<link name="c"/>)" +
                                 joint("ja", "base", "a") + joint("jb", "base", "b") + joint("jc1", "a", "c") +
                                 joint("jc2", "b", "c") + "</robot>";
-    EXPECT_THAT(errorOf([&] { load(diamond); }),
-                AllOf(HasSubstr("link 'c'"), HasSubstr("'jc1'"), HasSubstr("'jc2'")));
+    EXPECT_THAT(errorOf([&] { load(diamond); }), AllOf(HasSubstr("link 'c'"), HasSubstr("'jc1'"), HasSubstr("'jc2'")));
 }
 
 // Origins of joints and collision elements must be finite (urdfdom refuses nan and inf itself) and of a robot's
@@ -204,10 +202,12 @@ TEST(RobotBadInput, NonFiniteOrHugeOrigins)
                     AllOf(HasSubstr("test.urdf"), HasSubstr("arm"), HasSubstr("collision")))
             << xyz;
     }
-    EXPECT_THAT(errorOf([&] { load(twoLinks("revolute", R"(<axis xyz="0 0 1"/>)" + LIMIT + R"(<origin xyz="1e200 0 0"/>)")); }),
-                HasSubstr("beyond 1000 m"));
-    EXPECT_THAT(errorOf([&] { load(twoLinks("revolute", R"(<axis xyz="0 0 1"/>)" + LIMIT + R"(<origin rpy="nan 0 0"/>)")); }),
-                AllOf(HasSubstr("elbow"), HasSubstr("origin")));
+    EXPECT_THAT(
+        errorOf([&] { load(twoLinks("revolute", R"(<axis xyz="0 0 1"/>)" + LIMIT + R"(<origin xyz="1e200 0 0"/>)")); }),
+        HasSubstr("beyond 1000 m"));
+    EXPECT_THAT(
+        errorOf([&] { load(twoLinks("revolute", R"(<axis xyz="0 0 1"/>)" + LIMIT + R"(<origin rpy="nan 0 0"/>)")); }),
+        AllOf(HasSubstr("elbow"), HasSubstr("origin")));
 }
 
 TEST(RobotBadInput, LowerAboveUpper)

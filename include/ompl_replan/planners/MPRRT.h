@@ -42,22 +42,21 @@ OMPL_CLASS_FORWARD(MPRRT);
    \e restart set (the default, as in OpenMORE, where each thread plans again until 98 % of the time is used),
    plans again from scratch until the termination condition, keeping its shortest path and the tree that
    produced it. Workers also stop once a path as short as the distance to a GoalRegion is found, which cannot
-   be improved. Counters are kept per worker
-   and merged after the join. The shortest path over all workers is the result; getPlannerData() exports
-   the tree that produced it (or, when no worker found a path, the tree of a worker that got closest), and
-   getThreadReports() what each worker did. So that a call returns within a few milliseconds of its
-   termination condition however large the trees grew, nothing is freed after it: the other trees of a call
-   are kept until the workers of the next call free them, in parallel, first thing (clear() and the
-   destructor free them too); the tree sizes of RRT and RRTConnect are read in constant time.
+   be improved. Counters are kept per worker and merged after the join. The shortest path over all workers is the
+   result; getPlannerData() exports the tree that produced it (or, when no worker found a path, the tree of a worker
+   that got closest), and getThreadReports() what each worker did. So that a call returns within a few milliseconds of
+   its termination condition however large the trees grew, nothing is freed after it: the other trees of a call are kept
+   until the workers of the next call free them, in parallel, first thing (clear() and the destructor free them too);
+   the tree sizes of RRT and RRTConnect are read in constant time.
 
    The first solve() runs this scheme from the ProblemDefinition's start states to its goal, adding the
    best path to the ProblemDefinition under this planner's name (an approximate one when no worker found an
    exact path and the inner planner gives approximate solutions). A solve() after another on the same problem
    (the same start states, goal and objective, no clear() between) goes on as OMPL's contract asks: the first
    worker continues the tree kept from the call before (the other workers start trees of their own), and that
-   tree stays the exported one until a worker finds an exact path. Paths are ranked by length (SpaceInformation::distance summed along the path), as the edge costs of
-   a ReplanRequest are; the ProblemDefinition's optimization objective, if any, is passed to the inner
-   planners.
+   tree stays the exported one until a worker finds an exact path. Paths are ranked by length
+   (SpaceInformation::distance summed along the path), as the edge costs of a ReplanRequest are; the
+   ProblemDefinition's optimization objective, if any, is passed to the inner planners.
 
    replan() plans from ReplanRequest::configuration() to the goal of that ProblemDefinition in problem
    definitions of its own and never adds solutions to the user's one. Nothing is reused between calls

@@ -734,8 +734,8 @@ TYPED_TEST_P(ReplannerConformance, ReturnsSoonAfterTermination)
 {
     const unsigned int dim = 2;
     unsigned int interrupted = 0;
-    for (unsigned int evaluations : {1u, 3u, 10u, 30u, 100u, TypeParam::BUDGET / 20, TypeParam::BUDGET / 5,
-                                     TypeParam::BUDGET})
+    for (unsigned int evaluations :
+         {1u, 3u, 10u, 30u, 100u, TypeParam::BUDGET / 20, TypeParam::BUDGET / 5, TypeParam::BUDGET})
     {
         auto c = this->makeCase(dim, standardObstacles(dim));
         const TerminationProbe solving(*c.scene, evaluations);
@@ -823,8 +823,8 @@ TYPED_TEST_P(ReplannerConformance, WorksWithOMPLTools)
     for (unsigned int dim : {2u, 3u})
     {
         PointScene scene(dim, standardObstacles(dim));
-        EXPECT_TRUE(solvesThroughSimpleSetup(scene, TypeParam::allocate(scene.getSpaceInformation()),
-                                             TypeParam::BUDGET))
+        EXPECT_TRUE(
+            solvesThroughSimpleSetup(scene, TypeParam::allocate(scene.getSpaceInformation()), TypeParam::BUDGET))
             << "dim " << dim;
         auto c = this->makeCase(dim, standardObstacles(dim));
         auto path = this->solveExact(c);
