@@ -94,6 +94,10 @@ public:
                             SceneSnapshotPtr snapshot, const CheckerOptions &options = {});
     ~FCLStateValidityChecker() override;
 
+    // OMPL's other overloads (with a valid state to fill in) stay visible beside the ones declared here.
+    using ompl::base::StateValidityChecker::clearance;
+    using ompl::base::StateValidityChecker::isValid;
+
     /** \brief Bounds, obstacles of the current snapshot, self-collision. */
     bool isValid(const ompl::base::State *state) const override;
     /** \brief As isValid(state); \e dist is clearance() when valid, 0 otherwise. */
