@@ -205,6 +205,18 @@ RobotModelPtr RobotModelBuilder::fromUrdf(const std::string &xml, const RobotMod
     if (!urdfModel)
         throw Exception("cannot parse URDF '" + source + "': " +
                         (messages.empty() ? std::string("malformed XML or invalid URDF") : join(messages)));
+    // A link with two parent joints makes urdfdom's links own each other (child_links are shared pointers): break
+    // those links on every way out, or the model leaks.
+    struct ReleaseLinks
+    {
+        const urdf::ModelInterfaceSharedPtr &model;
+        ~ReleaseLinks()
+        {
+            for (auto &entry : model->links_)
+                if (entry.second)
+                    entry.second->child_links.clear();
+        }
+    } releaseLinks{urdfModel};
     const std::string where = "URDF '" + source + "'";
     // A link that urdfdom stopped reading would silently lose its collision geometry.
     const std::string cutShort = linkCutShort(messages);
