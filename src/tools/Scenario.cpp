@@ -34,6 +34,64 @@ std::string directoryOf(const std::string &path)
     return slash == std::string::npos ? std::string(".") : path.substr(0, slash);
 }
 
+// What a scenario may hold (docs/scenarios.md, "Limits"). Beyond these a value is a typing mistake, and it would make
+// FCL fail (a sphere of radius 1e160 or a box at 1e200 m crash it) or the simulation run for ever.
+/** m: |x|, |y|, |z| of a position, a waypoint, a region's corner, a point robot's bounds, a mesh vertex. */
+constexpr double MAX_COORDINATE = 1e4;
+/** m: a box's side, a radius, a length. */
+constexpr double MAX_SIZE = 1e3;
+/** m/s: a dynamic obstacle's speed, a point robot's velocity limit. */
+constexpr double MAX_SPEED = 100.0;
+/** m/s^2 (rad/s^2 for a revolute joint): an acceleration limit. */
+constexpr double MAX_ACCELERATION = 1e3;
+/** |component| of an orientation quaternion (written unnormalised at will, but not so large that its norm
+    overflows). */
+constexpr double MAX_QUATERNION = 1e3;
+
+std::string str(double v)
+{
+    std::ostringstream os;
+    os << v;
+    return os.str();
+}
+
+/** The interval a number must lie in, and its unit, as the errors state it ("in (0, 1000] m"). */
+struct Range
+{
+    double lower;
+    double upper;
+    bool lowerOpen;
+    bool upperOpen;
+    std::string unit;
+
+    bool contains(double v) const
+    {
+        return std::isfinite(v) && (lowerOpen ? v > lower : v >= lower) && (upperOpen ? v < upper : v <= upper);
+    }
+    std::string text() const
+    {
+        return std::string("in ") + (lowerOpen ? "(" : "[") + str(lower) + ", " + str(upper) + (upperOpen ? ")" : "]") +
+               (unit.empty() ? "" : " " + unit);
+    }
+};
+
+/** [lower, upper] */
+Range closed(double lower, double upper, const std::string &unit = "")
+{
+    return {lower, upper, false, false, unit};
+}
+
+/** (0, upper] */
+Range positive(double upper, const std::string &unit = "")
+{
+    return {0.0, upper, true, false, unit};
+}
+
+const Range COORDINATE = closed(-MAX_COORDINATE, MAX_COORDINATE, "m");
+const Range SIZE = positive(MAX_SIZE, "m");
+const Range SPEED = positive(MAX_SPEED, "m/s");
+const Range ACCELERATION = positive(MAX_ACCELERATION, "m/s^2 or rad/s^2");
+
 /** Reads YAML nodes with errors that name the file and the line. */
 class Reader
 {
@@ -99,6 +157,30 @@ public:
         return map[key] ? number(map[key], "'" + key + "'") : fallback;
     }
 
+    /** A number in \e range; anything else (also NaN and infinities) is an error stating the range. */
+    double number(const YAML::Node &node, const std::string &what, const Range &range) const
+    {
+        if (!node.IsScalar())
+            fail(node, what + " must be a number " + range.text());
+        double v = 0.0;
+        try
+        {
+            v = node.as<double>();
+        }
+        catch (const YAML::BadConversion &)
+        {
+            fail(node, what + " must be a number " + range.text() + " (got '" + node.Scalar() + "')");
+        }
+        if (!range.contains(v))
+            fail(node, what + " must be " + range.text() + " (got " + node.Scalar() + ")");
+        return v;
+    }
+
+    double number(const YAML::Node &map, const std::string &key, double fallback, const Range &range) const
+    {
+        return map[key] ? number(map[key], "'" + key + "'", range) : fallback;
+    }
+
     std::size_t count(const YAML::Node &node, const std::string &what) const
     {
         const double v = number(node, what);
@@ -139,9 +221,24 @@ public:
         return values;
     }
 
-    Eigen::Vector3d vector3(const YAML::Node &node, const std::string &what) const
+    /** A list of numbers, each in \e range; \e size > 0: exactly that many. */
+    std::vector<double> numbers(const YAML::Node &node, const std::string &what, const Range &range,
+                                std::size_t size = 0) const
     {
-        const auto v = numbers(node, what, 3);
+        if (!node.IsSequence())
+            fail(node, what + " must be a list of numbers " + range.text());
+        if (size > 0 && node.size() != size)
+            fail(node,
+                 what + " must have " + std::to_string(size) + " values (got " + std::to_string(node.size()) + ")");
+        std::vector<double> values;
+        for (const auto &v : node)
+            values.push_back(number(v, what, range));
+        return values;
+    }
+
+    Eigen::Vector3d vector3(const YAML::Node &node, const std::string &what, const Range &range) const
+    {
+        const auto v = numbers(node, what, range, 3);
         return {v[0], v[1], v[2]};
     }
 
@@ -160,15 +257,17 @@ robot::Shape readShape(const Reader &r, const YAML::Node &node, const std::strin
     robot::Shape shape;
     if (type == "box")
     {
-        const auto s = r.vector3(r.required(node, "size", context), "box 'size'");
+        const auto s = r.vector3(r.required(node, "size", context), "box 'size'", SIZE);
         shape = robot::Shape::box(s.x(), s.y(), s.z());
     }
     else if (type == "sphere")
-        shape = robot::Shape::sphere(r.number(r.required(node, "radius", context), "'radius'"));
+        shape = robot::Shape::sphere(r.number(r.required(node, "radius", context), "'radius'", SIZE));
     else if (type == "cylinder" || type == "capsule")
     {
-        const double radius = r.number(r.required(node, "radius", context), "'radius'");
-        const double length = r.number(r.required(node, "length", context), "'length'");
+        // A capsule of no cylindrical part is a sphere; a cylinder needs a length.
+        const double radius = r.number(r.required(node, "radius", context), "'radius'", SIZE);
+        const double length = r.number(r.required(node, "length", context), "'length'",
+                                       type == "cylinder" ? SIZE : closed(0.0, MAX_SIZE, "m"));
         shape = type == "cylinder" ? robot::Shape::cylinder(radius, length) : robot::Shape::capsule(radius, length);
     }
     else if (type == "mesh")
@@ -176,7 +275,8 @@ robot::Shape readShape(const Reader &r, const YAML::Node &node, const std::strin
         std::string file = r.text(r.required(node, "file", context), "mesh 'file'");
         if (!file.empty() && file[0] != '/')
             file = dir + "/" + file;
-        Eigen::Vector3d scale = node["scale"] ? r.vector3(node["scale"], "mesh 'scale'") : Eigen::Vector3d::Ones();
+        Eigen::Vector3d scale = node["scale"] ? r.vector3(node["scale"], "mesh 'scale'", closed(-MAX_SIZE, MAX_SIZE))
+                                              : Eigen::Vector3d::Ones();
         try
         {
             shape = robot::Shape::fromMesh(robot::loadMesh(file, scale));
@@ -185,6 +285,10 @@ robot::Shape readShape(const Reader &r, const YAML::Node &node, const std::strin
         {
             r.fail(node, e.what());
         }
+        for (const auto &v : shape.mesh->vertices)
+            if (!(v.cwiseAbs().maxCoeff() <= MAX_COORDINATE))
+                r.fail(node, context + ": mesh '" + file + "' (scaled) has a vertex beyond " + str(MAX_COORDINATE) +
+                                 " m of its origin (|x|, |y|, |z| must be <= " + str(MAX_COORDINATE) + " m)");
     }
     else
         r.fail(node["shape"], "unknown shape '" + type + "' (expected box, sphere, cylinder, capsule or mesh)");
@@ -203,7 +307,8 @@ Eigen::Matrix3d readOrientation(const Reader &r, const YAML::Node &node)
 {
     if (!node["orientation"])
         return Eigen::Matrix3d::Identity();
-    const auto q = r.numbers(node["orientation"], "'orientation' (quaternion x y z w)", 4);
+    const auto q = r.numbers(node["orientation"], "'orientation' (quaternion x y z w)",
+                             closed(-MAX_QUATERNION, MAX_QUATERNION), 4);
     Eigen::Quaterniond quaternion(q[3], q[0], q[1], q[2]);
     if (quaternion.norm() < 1e-9)
         r.fail(node["orientation"], "'orientation' must be a non-zero quaternion x y z w");
@@ -225,6 +330,13 @@ std::set<std::string> withDynamicKeys(std::set<std::string> keys)
     return withShapeKeys(std::move(keys));
 }
 
+/** max_acceleration: one number for every joint, or a list. */
+std::vector<double> readAccelerations(const Reader &r, const YAML::Node &node)
+{
+    return node.IsSequence() ? r.numbers(node, "'max_acceleration'", ACCELERATION)
+                             : std::vector<double>{r.number(node, "'max_acceleration'", ACCELERATION)};
+}
+
 robot::RobotModelConstPtr readRobot(const Reader &r, const YAML::Node &node, const std::string &dir,
                                     const std::string &robotsDir)
 {
@@ -239,10 +351,12 @@ robot::RobotModelConstPtr readRobot(const Reader &r, const YAML::Node &node, con
         try
         {
             return robot::RobotModel::makePointRobot(
-                static_cast<unsigned int>(dimension), r.number(r.required(p, "radius", "robot.point"), "'radius'"),
-                r.numbers(r.required(p, "lower", "robot.point"), "'lower'"),
-                r.numbers(r.required(p, "upper", "robot.point"), "'upper'"), r.number(p, "max_velocity", 1.0),
-                r.number(p, "max_acceleration", robot::DEFAULT_MAX_ACCELERATION));
+                static_cast<unsigned int>(dimension),
+                r.number(r.required(p, "radius", "robot.point"), "'radius'", SIZE),
+                r.numbers(r.required(p, "lower", "robot.point"), "'lower'", COORDINATE),
+                r.numbers(r.required(p, "upper", "robot.point"), "'upper'", COORDINATE),
+                r.number(p, "max_velocity", 1.0, positive(MAX_SPEED, "m/s")),
+                r.number(p, "max_acceleration", robot::DEFAULT_MAX_ACCELERATION, ACCELERATION));
         }
         catch (const Exception &e)
         {
@@ -257,10 +371,7 @@ robot::RobotModelConstPtr readRobot(const Reader &r, const YAML::Node &node, con
             r.fail(node["builtin"], "unknown built-in robot '" + which + "' (expected arm)");
         robot::RobotModelOptions options;
         if (node["max_acceleration"])
-            options.maxAcceleration =
-                node["max_acceleration"].IsSequence()
-                    ? r.numbers(node["max_acceleration"], "'max_acceleration'")
-                    : std::vector<double>{r.number(node["max_acceleration"], "'max_acceleration'")};
+            options.maxAcceleration = readAccelerations(r, node["max_acceleration"]);
         try
         {
             return robot::RobotModel::makeDefaultArm(options);
@@ -314,9 +425,7 @@ robot::RobotModelConstPtr readRobot(const Reader &r, const YAML::Node &node, con
             options.packagePaths.push_back(!path.empty() && path[0] == '/' ? path : dir + "/" + path);
         }
     if (node["max_acceleration"])
-        options.maxAcceleration = node["max_acceleration"].IsSequence()
-                                      ? r.numbers(node["max_acceleration"], "'max_acceleration'")
-                                      : std::vector<double>{r.number(node["max_acceleration"], "'max_acceleration'")};
+        options.maxAcceleration = readAccelerations(r, node["max_acceleration"]);
     try
     {
         return robot::RobotModel::fromUrdfFile(found, options);
@@ -359,7 +468,7 @@ DynamicObstacleSpec readDynamic(const Reader &r, const YAML::Node &node, std::si
                                 "direction_change_interval"}),
                context);
         spec = DynamicObstacleSpec::spawnOnPath(shape, r.numbers(r.required(node, "times", context), "'times'"),
-                                                r.number(node, "speed", 0.0), id);
+                                                r.number(node, "speed", 0.0, closed(0.0, MAX_SPEED, "m/s")), id);
         if (node["path_fraction"])
         {
             const auto f = r.numbers(node["path_fraction"], "'path_fraction' [min, max]", 2);
@@ -372,10 +481,11 @@ DynamicObstacleSpec readDynamic(const Reader &r, const YAML::Node &node, std::si
     {
         r.keys(node, withDynamicKeys({"motion", "from", "to", "speed", "start_time", "appear_time", "bounce"}),
                context);
-        spec = DynamicObstacleSpec::linear(
-            shape, r.vector3(r.required(node, "from", context), "'from'"),
-            r.vector3(r.required(node, "to", context), "'to'"), r.number(r.required(node, "speed", context), "'speed'"),
-            r.number(node, "start_time", 0.0), node["bounce"] ? r.boolean(node["bounce"], "'bounce'") : false, id);
+        spec = DynamicObstacleSpec::linear(shape, r.vector3(r.required(node, "from", context), "'from'", COORDINATE),
+                                           r.vector3(r.required(node, "to", context), "'to'", COORDINATE),
+                                           r.number(r.required(node, "speed", context), "'speed'", SPEED),
+                                           r.number(node, "start_time", 0.0),
+                                           node["bounce"] ? r.boolean(node["bounce"], "'bounce'") : false, id);
         spec.appearTime = r.number(node, "appear_time", 0.0);
     }
     else if (motion == "waypoints")
@@ -387,10 +497,10 @@ DynamicObstacleSpec readDynamic(const Reader &r, const YAML::Node &node, std::si
             r.fail(points, "'points' must be a list of [x, y, z]");
         std::vector<Eigen::Vector3d> list;
         for (const auto &p : points)
-            list.push_back(r.vector3(p, "a waypoint"));
-        spec = DynamicObstacleSpec::waypoints(shape, list, r.number(r.required(node, "speed", context), "'speed'"),
-                                              node["loop"] ? r.boolean(node["loop"], "'loop'") : false,
-                                              r.number(node, "start_time", 0.0), id);
+            list.push_back(r.vector3(p, "a waypoint of 'points'", COORDINATE));
+        spec = DynamicObstacleSpec::waypoints(
+            shape, list, r.number(r.required(node, "speed", context), "'speed'", SPEED),
+            node["loop"] ? r.boolean(node["loop"], "'loop'") : false, r.number(node, "start_time", 0.0), id);
         spec.appearTime = r.number(node, "appear_time", 0.0);
         if (node["pauses"])  // one number for every waypoint, or one per waypoint
             spec.pauses = node["pauses"].IsSequence()
@@ -404,10 +514,10 @@ DynamicObstacleSpec readDynamic(const Reader &r, const YAML::Node &node, std::si
                context);
         const YAML::Node region = r.required(node, "region", context);
         r.keys(region, {"lower", "upper"}, context + " region");
-        const Eigen::AlignedBox3d box(r.vector3(r.required(region, "lower", "region"), "region 'lower'"),
-                                      r.vector3(r.required(region, "upper", "region"), "region 'upper'"));
+        const Eigen::AlignedBox3d box(r.vector3(r.required(region, "lower", "region"), "region 'lower'", COORDINATE),
+                                      r.vector3(r.required(region, "upper", "region"), "region 'upper'", COORDINATE));
         spec = DynamicObstacleSpec::randomWalk(shape, node["count"] ? r.count(node["count"], "'count'") : 1, box,
-                                               r.number(r.required(node, "speed", context), "'speed'"),
+                                               r.number(r.required(node, "speed", context), "'speed'", SPEED),
                                                r.number(node, "direction_change_interval", 0.75), id);
         spec.appearTime = r.number(node, "appear_time", 0.0);
     }
@@ -418,8 +528,9 @@ DynamicObstacleSpec readDynamic(const Reader &r, const YAML::Node &node, std::si
     {
         const YAML::Node region = node["region"];
         r.keys(region, {"lower", "upper"}, context + " region");
-        spec.region = Eigen::AlignedBox3d(r.vector3(r.required(region, "lower", "region"), "region 'lower'"),
-                                          r.vector3(r.required(region, "upper", "region"), "region 'upper'"));
+        spec.region =
+            Eigen::AlignedBox3d(r.vector3(r.required(region, "lower", "region"), "region 'lower'", COORDINATE),
+                                r.vector3(r.required(region, "upper", "region"), "region 'upper'", COORDINATE));
     }
     spec.orientation = readOrientation(r, node);
     spec.human = node["human"] ? r.boolean(node["human"], "'human'") : false;
@@ -685,7 +796,7 @@ Scenario loadScenario(const std::string &file, const std::string &robotsDir)
             obstacle.id = o["id"] ? r.text(o["id"], "'id'") : "static_" + std::to_string(index);
             obstacle.shape = readShape(r, o, context, dir);
             obstacle.pose.linear() = readOrientation(r, o);
-            obstacle.pose.translation() = r.vector3(r.required(o, "position", context), "'position'");
+            obstacle.pose.translation() = r.vector3(r.required(o, "position", context), "'position'", COORDINATE);
             scenario.staticObstacles.push_back(obstacle);
         }
     }

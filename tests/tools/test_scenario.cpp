@@ -74,6 +74,71 @@ std::string loadError(const std::string &file)
     }
     return "";
 }
+
+const std::string POINT_ROBOT = "robot: {point: {dimension: 3, radius: 0.05, lower: [0, 0, 0], upper: [2, 2, 2]}}";
+
+/** A point-robot scenario: name, \e robot, start and goal on lines 1 to 4, then \e lines (from line 5 on), then
+    "replanners: [FromScratch]" unless \e lines give the replanners. */
+std::string writeLines(const std::string &name, const std::string &lines, const std::string &robot = POINT_ROBOT)
+{
+    const std::string file = testing::TempDir() + "/" + name + ".yaml";
+    std::ofstream out(file);
+    out << "name: " << name << "\n"
+        << robot << "\n"
+        << "start: [0.1, 0.1, 0.1]\n"
+        << "goal: [1.9, 1.9, 1.9]\n"
+        << lines;
+    if (lines.find("replanners:") == std::string::npos)
+        out << "replanners: [FromScratch]\n";
+    return file;
+}
+
+/** A mistake in a scenario and what its error must say. */
+struct BadScenario
+{
+    std::string name;
+    std::string lines;
+    int line;
+    std::vector<std::string> parts;
+    std::string robot{POINT_ROBOT};
+};
+
+/** Loading \e file throws an ompl_replan::Exception, nothing else, whose message starts with "FILE:LINE: " and
+    holds each of \e parts and none of yaml-cpp's own texts. */
+void expectLoadError(const std::string &file, int line, const std::vector<std::string> &parts)
+{
+    std::string message;
+    try
+    {
+        tools::loadScenario(file, test::robotsDir());
+        ADD_FAILURE() << file << " loads";
+        return;
+    }
+    catch (const Exception &e)
+    {
+        message = e.what();
+    }
+    catch (const std::exception &e)
+    {
+        ADD_FAILURE() << "not an ompl_replan::Exception: " << e.what();
+        return;
+    }
+    const std::string where = file + ":" + std::to_string(line) + ": ";
+    EXPECT_EQ(message.rfind(where, 0), 0u) << "expected " << where << "...; got: " << message;
+    for (const auto &p : parts)
+        EXPECT_NE(message.find(p), std::string::npos) << "'" << p << "' missing from: " << message;
+    for (const char *raw : {"operator[]", "bad conversion", "basic_filebuf", "SceneSnapshot"})
+        EXPECT_EQ(message.find(raw), std::string::npos) << message;
+}
+
+void expectLoadErrors(const std::vector<BadScenario> &cases)
+{
+    for (const auto &c : cases)
+    {
+        SCOPED_TRACE(c.name);
+        expectLoadError(writeLines(c.name, c.lines, c.robot), c.line, c.parts);
+    }
+}
 }  // namespace
 
 TEST(Scenarios, EveryShippedScenarioLoads)
@@ -230,4 +295,90 @@ TEST(Scenarios, BadPerceptionAndPersonValuesNameTheKey)
         EXPECT_NE(error.find(c.expected), std::string::npos) << c.name << ": " << error;
         EXPECT_NE(error.find(file + ":"), std::string::npos) << c.name << ": " << error;  // FILE:LINE
     }
+}
+
+TEST(Scenarios, HugeOrNonFiniteGeometryIsRefused)
+{
+    // An ASCII STL with a vertex at 1e30 m.
+    const std::string hugeMesh = testing::TempDir() + "/huge_mesh.stl";
+    std::ofstream(hugeMesh) << "solid huge\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1e30 0 0\n"
+                               "vertex 0 1 0\nendloop\nendfacet\nendsolid huge\n";
+    const std::string tetra = test::resourcesDir() + "/robot/meshes/tetra_ascii.stl";
+    const std::string statics = "static_obstacles:\n  - ";
+    const std::string dynamics = "dynamic_obstacles:\n  - ";
+    expectLoadErrors({
+        {"position_1e200",
+         statics + "{shape: sphere, radius: 0.1, position: [1e200, 0, 0]}\n",
+         6,
+         {"'position'", "in [-10000, 10000] m", "1e200"}},
+        {"position_nan",
+         statics + "{shape: sphere, radius: 0.1, position: [1, .nan, 1]}\n",
+         6,
+         {"'position'", "in [-10000, 10000] m"}},
+        {"radius_1e160",
+         statics + "{shape: sphere, radius: 1e160, position: [1, 1, 1]}\n",
+         6,
+         {"'radius'", "in (0, 1000] m", "1e160"}},
+        {"box_size",
+         statics + "{shape: box, size: [0.1, 1e5, 0.1], position: [1, 1, 1]}\n",
+         6,
+         {"box 'size'", "in (0, 1000] m"}},
+        {"cylinder_length",
+         statics + "{shape: cylinder, radius: 0.1, length: 1e9, position: [1, 1, 1]}\n",
+         6,
+         {"'length'", "in (0, 1000] m"}},
+        {"capsule_length",
+         statics + "{shape: capsule, radius: 0.1, length: -1, position: [1, 1, 1]}\n",
+         6,
+         {"'length'", "in [0, 1000] m"}},
+        {"orientation_1e200",
+         statics + "{shape: sphere, radius: 0.1, position: [1, 1, 1], orientation: [1e200, 0, 0, 1]}\n",
+         6,
+         {"'orientation'", "in [-1000, 1000]"}},
+        {"mesh_scale",
+         statics + "{shape: mesh, file: " + tetra + ", scale: [1e200, 1, 1], position: [1, 1, 1]}\n",
+         6,
+         {"mesh 'scale'", "in [-1000, 1000]"}},
+        {"mesh_vertex",
+         statics + "{shape: mesh, file: " + hugeMesh + ", position: [1, 1, 1]}\n",
+         6,
+         {"static obstacle 1", "huge_mesh.stl", "10000 m"}},
+        {"linear_from",
+         dynamics + "{motion: linear, shape: sphere, radius: 0.1, from: [0, 0, 1e300], to: [1, 1, 1], speed: 1}\n",
+         6,
+         {"'from'", "in [-10000, 10000] m"}},
+        {"waypoint",
+         dynamics + "{motion: waypoints, shape: sphere, radius: 0.1, points: [[1, 1, 1], [1e9, 1, 1]], speed: 1}\n",
+         6,
+         {"'points'", "in [-10000, 10000] m"}},
+        {"region",
+         dynamics + "{motion: random_walk, shape: sphere, radius: 0.1, speed: 1,\n"
+                    "     region: {lower: [0, 0, 0],\n              upper: [1, 1, 1e50]}}\n",
+         8,
+         {"region 'upper'", "in [-10000, 10000] m"}},
+        {"speed",
+         dynamics + "{motion: linear, shape: sphere, radius: 0.1, from: [1, 1, 1], to: [1, 2, 1], speed: 1e300}\n",
+         6,
+         {"'speed'", "in (0, 100] m/s"}},
+        {"robot_bounds",
+         "",
+         2,
+         {"'upper'", "in [-10000, 10000] m"},
+         "robot: {point: {dimension: 3, radius: 0.05, lower: [0, 0, 0], upper: [2, 2, 1e300]}}"},
+        {"robot_radius",
+         "",
+         2,
+         {"'radius'", "in (0, 1000] m"},
+         "robot: {point: {dimension: 3, radius: 1e160, lower: [0, 0, 0], upper: [2, 2, 2]}}"},
+        {"robot_velocity",
+         "",
+         2,
+         {"'max_velocity'", "in (0, 100]"},
+         "robot: {point: {dimension: 3, radius: 0.05, lower: [0, 0, 0], upper: [2, 2, 2], max_velocity: 1e300}}"},
+        {"arm_acceleration",
+         "",
+         2,
+         {"'max_acceleration'", "in (0, 1000]"},
+         "robot: {builtin: arm, max_acceleration: [3, 3, 3, 3, 3, 1e300]}"},
+    });
 }
