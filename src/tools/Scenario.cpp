@@ -14,6 +14,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -44,6 +45,14 @@ constexpr double MAX_SIZE = 1e3;
 constexpr double MAX_SPEED = 100.0;
 /** m/s^2 (rad/s^2 for a revolute joint): an acceleration limit. */
 constexpr double MAX_ACCELERATION = 1e3;
+/** Episodes of a scenario. */
+constexpr std::uint64_t MAX_EPISODES = 100000;
+/** Episode i is seeded with seed + i, which OMPL's RNG::setSeed() takes as a 32-bit number. */
+constexpr std::uint64_t MAX_SEED = 4294967295u;
+/** Obstacles of one dynamic obstacle entry: a random walk's count, a spawn_on_path's times. */
+constexpr std::uint64_t MAX_GROUP = 1000;
+/** Termination-condition checks per replan() call with budget: work. */
+constexpr std::uint64_t MAX_WORK_BUDGET = 10000000;
 /** |component| of an orientation quaternion (written unnormalised at will, but not so large that its norm
     overflows). */
 constexpr double MAX_QUATERNION = 1e3;
@@ -181,12 +190,23 @@ public:
         return map[key] ? number(map[key], "'" + key + "'", range) : fallback;
     }
 
-    std::size_t count(const YAML::Node &node, const std::string &what) const
+    /** A decimal integer in [\e lower, \e upper], read as an integer: "1e18", "2.5", "0x10" or a value out of the
+        range (also one beyond 64 bits) is an error stating the range, never a float cast or a wrap-around. */
+    std::uint64_t integer(const YAML::Node &node, const std::string &what, std::uint64_t lower,
+                          std::uint64_t upper) const
     {
-        const double v = number(node, what);
-        if (v < 0 || std::floor(v) != v)
-            fail(node, what + " must be a non-negative integer");
-        return static_cast<std::size_t>(v);
+        const std::string expected =
+            what + " must be an integer in [" + std::to_string(lower) + ", " + std::to_string(upper) + "]";
+        if (!node.IsScalar())
+            fail(node, expected);
+        const std::string &text = node.Scalar();
+        const char *begin = text.c_str() + (!text.empty() && text[0] == '+' ? 1 : 0);
+        const char *end = text.c_str() + text.size();
+        std::uint64_t v = 0;
+        const auto [stop, error] = std::from_chars(begin, end, v);
+        if (begin == end || error != std::errc() || stop != end || v < lower || v > upper)
+            fail(node, expected + " (got " + text + ")");
+        return v;
     }
 
     bool boolean(const YAML::Node &node, const std::string &what) const
@@ -347,7 +367,7 @@ robot::RobotModelConstPtr readRobot(const Reader &r, const YAML::Node &node, con
         r.keys(node, {"point"}, "robot");
         const YAML::Node p = node["point"];
         r.keys(p, {"dimension", "radius", "lower", "upper", "max_velocity", "max_acceleration"}, "robot.point");
-        const auto dimension = r.count(r.required(p, "dimension", "robot.point"), "'dimension'");
+        const auto dimension = r.integer(r.required(p, "dimension", "robot.point"), "'dimension'", 1, 3);
         try
         {
             return robot::RobotModel::makePointRobot(
@@ -467,7 +487,11 @@ DynamicObstacleSpec readDynamic(const Reader &r, const YAML::Node &node, std::si
                withDynamicKeys({"motion", "times", "speed", "path_fraction", "min_distance", "region",
                                 "direction_change_interval"}),
                context);
-        spec = DynamicObstacleSpec::spawnOnPath(shape, r.numbers(r.required(node, "times", context), "'times'"),
+        const YAML::Node times = r.required(node, "times", context);
+        if (times.IsSequence() && times.size() > MAX_GROUP)
+            r.fail(times, "'times' must list at most " + std::to_string(MAX_GROUP) + " spawn times (got " +
+                              std::to_string(times.size()) + ")");
+        spec = DynamicObstacleSpec::spawnOnPath(shape, r.numbers(times, "'times'"),
                                                 r.number(node, "speed", 0.0, closed(0.0, MAX_SPEED, "m/s")), id);
         if (node["path_fraction"])
         {
@@ -516,8 +540,9 @@ DynamicObstacleSpec readDynamic(const Reader &r, const YAML::Node &node, std::si
         r.keys(region, {"lower", "upper"}, context + " region");
         const Eigen::AlignedBox3d box(r.vector3(r.required(region, "lower", "region"), "region 'lower'", COORDINATE),
                                       r.vector3(r.required(region, "upper", "region"), "region 'upper'", COORDINATE));
-        spec = DynamicObstacleSpec::randomWalk(shape, node["count"] ? r.count(node["count"], "'count'") : 1, box,
-                                               r.number(r.required(node, "speed", context), "'speed'", SPEED),
+        spec = DynamicObstacleSpec::randomWalk(shape,
+                                               node["count"] ? r.integer(node["count"], "'count'", 1, MAX_GROUP) : 1,
+                                               box, r.number(r.required(node, "speed", context), "'speed'", SPEED),
                                                r.number(node, "direction_change_interval", 0.75), id);
         spec.appearTime = r.number(node, "appear_time", 0.0);
     }
@@ -607,7 +632,7 @@ void readManager(const Reader &r, const YAML::Node &node, Scenario &scenario)
         s.budget = budget == "work" ? manager::BudgetMode::WORK : manager::BudgetMode::MEASURED;
     }
     if (node["work_budget"])
-        s.workBudget = r.count(node["work_budget"], "'work_budget'");
+        s.workBudget = r.integer(node["work_budget"], "'work_budget'", 1, MAX_WORK_BUDGET);
     s.timeLimit = r.number(node, "time_limit", s.timeLimit);
     s.goalTolerance = r.number(node, "goal_tolerance", s.goalTolerance);
     s.stopMargin = r.number(node, "stop_margin", s.stopMargin);
@@ -759,9 +784,13 @@ Scenario loadScenario(const std::string &file, const std::string &robotsDir)
     if (scenario.name.size() > 5 && scenario.name.substr(scenario.name.size() - 5) == ".yaml")
         scenario.name.resize(scenario.name.size() - 5);
     if (root["seed"])
-        scenario.seed = r.count(root["seed"], "'seed'");
+        scenario.seed = r.integer(root["seed"], "'seed'", 0, MAX_SEED);
     if (root["episodes"])
-        scenario.episodes = r.count(root["episodes"], "'episodes'");
+        scenario.episodes = r.integer(root["episodes"], "'episodes'", 1, MAX_EPISODES);
+    if (scenario.seed + scenario.episodes - 1 > MAX_SEED)
+        r.fail(root["seed"],
+               "'seed' + 'episodes' - 1 (the last episode's seed) must be <= " + std::to_string(MAX_SEED) + " (got " +
+                   std::to_string(scenario.seed) + " + " + std::to_string(scenario.episodes) + " - 1)");
     scenario.robot = readRobot(r, r.required(root, "robot", "the scenario"), dir, robotsDir);
     const auto &robot = *scenario.robot;
 

@@ -382,3 +382,46 @@ TEST(Scenarios, HugeOrNonFiniteGeometryIsRefused)
          "robot: {builtin: arm, max_acceleration: [3, 3, 3, 3, 3, 1e300]}"},
     });
 }
+
+TEST(Scenarios, IntegerKeysAreIntegersInRange)
+{
+    const std::string walk =
+        "dynamic_obstacles:\n  - {motion: random_walk, shape: sphere, radius: 0.05, speed: 0.5, "
+        "region: {lower: [0.5, 0.5, 0.5], upper: [1.5, 1.5, 1.5]}, count: ";
+    std::string times = "[1";
+    for (int i = 2; i <= 1001; ++i)
+        times += ", " + std::to_string(i);
+    times += "]";
+    expectLoadErrors({
+        {"episodes_1e18", "episodes: 1e18\n", 5, {"'episodes'", "an integer in [1, 100000]", "1e18"}},
+        {"episodes_0", "episodes: 0\n", 5, {"'episodes'", "an integer in [1, 100000]"}},
+        {"episodes_fraction", "episodes: 2.5\n", 5, {"'episodes'", "an integer in [1, 100000]"}},
+        {"seed_1e30", "seed: 1e30\n", 5, {"'seed'", "an integer in [0, 4294967295]", "1e30"}},
+        {"seed_negative", "seed: -1\n", 5, {"'seed'", "an integer in [0, 4294967295]"}},
+        {"seed_2_32", "seed: 4294967296\n", 5, {"'seed'", "an integer in [0, 4294967295]"}},
+        {"seed_overflow", "seed: 18446744073709551617\n", 5, {"'seed'", "an integer in [0, 4294967295]"}},
+        {"seed_plus_episodes", "seed: 4294967295\nepisodes: 2\n", 5, {"'seed'", "'episodes'", "4294967295"}},
+        {"dimension",
+         "",
+         2,
+         {"'dimension'", "an integer in [1, 3]", "4294967297"},
+         "robot: {point: {dimension: 4294967297, radius: 0.05, lower: [0, 0, 0], upper: [2, 2, 2]}}"},
+        {"count", walk + "100000}\n", 6, {"'count'", "an integer in [1, 1000]", "100000"}},
+        {"count_0", walk + "0}\n", 6, {"'count'", "an integer in [1, 1000]"}},
+        {"work_budget",
+         "manager: {budget: work, work_budget: 1e18}\n",
+         5,
+         {"'work_budget'", "an integer in [1, 10000000]"}},
+        {"spawn_times",
+         "dynamic_obstacles:\n  - {motion: spawn_on_path, shape: sphere, radius: 0.05, times: " + times + "}\n",
+         6,
+         {"'times'", "at most 1000"}},
+    });
+    // The ends of the ranges load.
+    const auto s =
+        tools::loadScenario(writeLines("integer_ends", "seed: 4294967295\nepisodes: 1\n" + walk + "1000}\n"));
+    EXPECT_EQ(s.seed, 4294967295u);
+    EXPECT_EQ(s.episodes, 1u);
+    EXPECT_EQ(s.dynamicObstacles.at(0).count, 1000u);
+    EXPECT_EQ(tools::loadScenario(writeLines("seed_0", "seed: 0\nepisodes: 100000\n")).episodes, 100000u);
+}
