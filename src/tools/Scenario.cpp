@@ -53,6 +53,12 @@ constexpr std::uint64_t MAX_SEED = 4294967295u;
 constexpr std::uint64_t MAX_GROUP = 1000;
 /** Termination-condition checks per replan() call with budget: work. */
 constexpr std::uint64_t MAX_WORK_BUDGET = 10000000;
+/** s: a time limit, a time of a dynamic obstacle's motion, the initial planning time. */
+constexpr double MAX_TIME = 3600.0;
+/** s: the shortest interval between repeated events (direction changes, replans). */
+constexpr double MIN_INTERVAL = 1e-3;
+/** Hz: the fastest execution and scene check rates. */
+constexpr double MAX_RATE = 1e4;
 /** |component| of an orientation quaternion (written unnormalised at will, but not so large that its norm
     overflows). */
 constexpr double MAX_QUATERNION = 1e3;
@@ -64,23 +70,39 @@ std::string str(double v)
     return os.str();
 }
 
-/** The interval a number must lie in, and its unit, as the errors state it ("in (0, 1000] m"). */
+/** The interval a number must lie in, and its unit, as the errors state it ("in (0, 1000] m"); optionally also 0 or
+    any negative number, a documented special value ("0 (no limit) or in [0.0001, 100]"). */
 struct Range
 {
+    enum class Also
+    {
+        NOTHING,
+        ZERO,
+        NEGATIVE
+    };
+
     double lower;
     double upper;
     bool lowerOpen;
     bool upperOpen;
     std::string unit;
+    Also also{Also::NOTHING};
+    /** What the special value means. */
+    std::string meaning{};
 
     bool contains(double v) const
     {
-        return std::isfinite(v) && (lowerOpen ? v > lower : v >= lower) && (upperOpen ? v < upper : v <= upper);
+        if (!std::isfinite(v))
+            return false;
+        if ((also == Also::ZERO && v == 0.0) || (also == Also::NEGATIVE && v < 0.0))
+            return true;
+        return (lowerOpen ? v > lower : v >= lower) && (upperOpen ? v < upper : v <= upper);
     }
     std::string text() const
     {
-        return std::string("in ") + (lowerOpen ? "(" : "[") + str(lower) + ", " + str(upper) + (upperOpen ? ")" : "]") +
-               (unit.empty() ? "" : " " + unit);
+        const std::string special = also == Also::ZERO ? "0" : also == Also::NEGATIVE ? "negative" : "";
+        return (special.empty() ? "" : special + " (" + meaning + ") or ") + "in " + (lowerOpen ? "(" : "[") +
+               str(lower) + ", " + str(upper) + (upperOpen ? ")" : "]") + (unit.empty() ? "" : " " + unit);
     }
 };
 
@@ -96,10 +118,30 @@ Range positive(double upper, const std::string &unit = "")
     return {0.0, upper, true, false, unit};
 }
 
+/** \e range, or 0 meaning \e meaning. */
+Range orZero(Range range, const std::string &meaning)
+{
+    range.also = Range::Also::ZERO;
+    range.meaning = meaning;
+    return range;
+}
+
+/** \e range, or any negative number meaning \e meaning. */
+Range orNegative(Range range, const std::string &meaning)
+{
+    range.also = Range::Also::NEGATIVE;
+    range.meaning = meaning;
+    return range;
+}
+
 const Range COORDINATE = closed(-MAX_COORDINATE, MAX_COORDINATE, "m");
 const Range SIZE = positive(MAX_SIZE, "m");
 const Range SPEED = positive(MAX_SPEED, "m/s");
 const Range ACCELERATION = positive(MAX_ACCELERATION, "m/s^2 or rad/s^2");
+/** A time of an obstacle's motion (a start, an appearance, a pause). */
+const Range TIME = closed(0.0, MAX_TIME, "s");
+/** Seconds between two things that repeat (a direction change, a replanning period). */
+const Range INTERVAL = closed(MIN_INTERVAL, MAX_TIME, "s");
 
 /** Reads YAML nodes with errors that name the file and the line. */
 class Reader
@@ -159,11 +201,6 @@ public:
         {
             fail(node, what + " must be a number (got '" + node.Scalar() + "')");
         }
-    }
-
-    double number(const YAML::Node &map, const std::string &key, double fallback) const
-    {
-        return map[key] ? number(map[key], "'" + key + "'") : fallback;
     }
 
     /** A number in \e range; anything else (also NaN and infinities) is an error stating the range. */
@@ -491,15 +528,15 @@ DynamicObstacleSpec readDynamic(const Reader &r, const YAML::Node &node, std::si
         if (times.IsSequence() && times.size() > MAX_GROUP)
             r.fail(times, "'times' must list at most " + std::to_string(MAX_GROUP) + " spawn times (got " +
                               std::to_string(times.size()) + ")");
-        spec = DynamicObstacleSpec::spawnOnPath(shape, r.numbers(times, "'times'"),
+        spec = DynamicObstacleSpec::spawnOnPath(shape, r.numbers(times, "'times'", positive(MAX_TIME, "s")),
                                                 r.number(node, "speed", 0.0, closed(0.0, MAX_SPEED, "m/s")), id);
         if (node["path_fraction"])
         {
-            const auto f = r.numbers(node["path_fraction"], "'path_fraction' [min, max]", 2);
+            const auto f = r.numbers(node["path_fraction"], "'path_fraction' [min, max]", closed(0.0, 1.0), 2);
             spec.pathFractionMin = f[0];
             spec.pathFractionMax = f[1];
         }
-        spec.minDistance = r.number(node, "min_distance", spec.minDistance);
+        spec.minDistance = r.number(node, "min_distance", spec.minDistance, closed(0.0, MAX_SIZE, "m"));
     }
     else if (motion == "linear")
     {
@@ -508,9 +545,9 @@ DynamicObstacleSpec readDynamic(const Reader &r, const YAML::Node &node, std::si
         spec = DynamicObstacleSpec::linear(shape, r.vector3(r.required(node, "from", context), "'from'", COORDINATE),
                                            r.vector3(r.required(node, "to", context), "'to'", COORDINATE),
                                            r.number(r.required(node, "speed", context), "'speed'", SPEED),
-                                           r.number(node, "start_time", 0.0),
+                                           r.number(node, "start_time", 0.0, TIME),
                                            node["bounce"] ? r.boolean(node["bounce"], "'bounce'") : false, id);
-        spec.appearTime = r.number(node, "appear_time", 0.0);
+        spec.appearTime = r.number(node, "appear_time", 0.0, TIME);
     }
     else if (motion == "waypoints")
     {
@@ -524,12 +561,12 @@ DynamicObstacleSpec readDynamic(const Reader &r, const YAML::Node &node, std::si
             list.push_back(r.vector3(p, "a waypoint of 'points'", COORDINATE));
         spec = DynamicObstacleSpec::waypoints(
             shape, list, r.number(r.required(node, "speed", context), "'speed'", SPEED),
-            node["loop"] ? r.boolean(node["loop"], "'loop'") : false, r.number(node, "start_time", 0.0), id);
-        spec.appearTime = r.number(node, "appear_time", 0.0);
+            node["loop"] ? r.boolean(node["loop"], "'loop'") : false, r.number(node, "start_time", 0.0, TIME), id);
+        spec.appearTime = r.number(node, "appear_time", 0.0, TIME);
         if (node["pauses"])  // one number for every waypoint, or one per waypoint
             spec.pauses = node["pauses"].IsSequence()
-                              ? r.numbers(node["pauses"], "'pauses'", list.size())
-                              : std::vector<double>(list.size(), r.number(node["pauses"], "'pauses'"));
+                              ? r.numbers(node["pauses"], "'pauses'", TIME, list.size())
+                              : std::vector<double>(list.size(), r.number(node["pauses"], "'pauses'", TIME));
     }
     else if (motion == "random_walk")
     {
@@ -543,8 +580,8 @@ DynamicObstacleSpec readDynamic(const Reader &r, const YAML::Node &node, std::si
         spec = DynamicObstacleSpec::randomWalk(shape,
                                                node["count"] ? r.integer(node["count"], "'count'", 1, MAX_GROUP) : 1,
                                                box, r.number(r.required(node, "speed", context), "'speed'", SPEED),
-                                               r.number(node, "direction_change_interval", 0.75), id);
-        spec.appearTime = r.number(node, "appear_time", 0.0);
+                                               r.number(node, "direction_change_interval", 0.75, INTERVAL), id);
+        spec.appearTime = r.number(node, "appear_time", 0.0, TIME);
     }
     else
         r.fail(node["motion"],
@@ -570,22 +607,29 @@ DynamicObstacleSpec readDynamic(const Reader &r, const YAML::Node &node, std::si
     return spec;
 }
 
-// ISO/TS 15066's quantities under the names of safety::SeparationParameters (docs/safety.md).
+// ISO/TS 15066's quantities under the names of safety::SeparationParameters (docs/safety.md), with their ranges.
 void readSeparation(const Reader &r, const YAML::Node &node, safety::SeparationParameters &p)
 {
-    const std::pair<const char *, double *> quantities[] = {
-        {"human_speed", &p.humanSpeed},
-        {"reaction_time", &p.reactionTime},
-        {"intrusion_distance", &p.intrusionDistance},
-        {"human_position_uncertainty", &p.humanPositionUncertainty},
-        {"robot_position_uncertainty", &p.robotPositionUncertainty},
-        {"resume_hysteresis", &p.resumeHysteresis}};
+    const Range distance = closed(0.0, 10.0, "m");
+    struct Quantity
+    {
+        const char *key;
+        double *value;
+        Range range;
+    };
+    const Quantity quantities[] = {
+        {"human_speed", &p.humanSpeed, positive(10.0, "m/s")},
+        {"reaction_time", &p.reactionTime, orNegative(closed(0.0, 10.0, "s"), "derived from the manager's rates")},
+        {"intrusion_distance", &p.intrusionDistance, distance},
+        {"human_position_uncertainty", &p.humanPositionUncertainty, distance},
+        {"robot_position_uncertainty", &p.robotPositionUncertainty, distance},
+        {"resume_hysteresis", &p.resumeHysteresis, distance}};
     std::set<std::string> allowed{"use_measured_human_speed"};
-    for (const auto &[key, value] : quantities)
-        allowed.insert(key);
+    for (const auto &q : quantities)
+        allowed.insert(q.key);
     r.keys(node, allowed, "manager: separation");
-    for (const auto &[key, value] : quantities)
-        *value = r.number(node, key, *value);
+    for (const auto &q : quantities)
+        *q.value = r.number(node, q.key, *q.value, q.range);
     if (node["use_measured_human_speed"])
         p.useMeasuredHumanSpeed = r.boolean(node["use_measured_human_speed"], "'use_measured_human_speed'");
     try
@@ -610,13 +654,16 @@ void readManager(const Reader &r, const YAML::Node &node, Scenario &scenario)
            "manager");
     // clang-format on
     auto &s = scenario.settings;
-    s.executionRate = r.number(node, "execution_rate", s.executionRate);
-    s.checkRate = r.number(node, "check_rate", s.checkRate);
-    s.replanPeriod = r.number(node, "replan_period", s.replanPeriod);
+    const Range rate = closed(1.0, MAX_RATE, "Hz");
+    s.executionRate = r.number(node, "execution_rate", s.executionRate, rate);
+    s.checkRate = r.number(node, "check_rate", s.checkRate, rate);
+    s.replanPeriod = r.number(node, "replan_period", s.replanPeriod, closed(MIN_INTERVAL, 10.0, "s"));
+    // Negative values of these two mean "the default" to ManagerSettings; here they are mistakes.
     if (node["replan_budget"])
-        s.replanBudget = r.number(node["replan_budget"], "'replan_budget'");
+        s.replanBudget = r.number(node["replan_budget"], "'replan_budget'", positive(10.0, "s"));
     if (node["lookahead"])  // a factor of the replanning period, as in the paper
-        s.lookahead = r.number(node["lookahead"], "'lookahead'") * s.replanPeriod;
+        s.lookahead =
+            r.number(node["lookahead"], "'lookahead'", positive(100.0, "(a factor of replan_period)")) * s.replanPeriod;
     if (node["clock"])
     {
         const std::string clock = r.text(node["clock"], "'clock'");
@@ -633,22 +680,19 @@ void readManager(const Reader &r, const YAML::Node &node, Scenario &scenario)
     }
     if (node["work_budget"])
         s.workBudget = r.integer(node["work_budget"], "'work_budget'", 1, MAX_WORK_BUDGET);
-    s.timeLimit = r.number(node, "time_limit", s.timeLimit);
-    s.goalTolerance = r.number(node, "goal_tolerance", s.goalTolerance);
-    s.stopMargin = r.number(node, "stop_margin", s.stopMargin);
-    s.planningPadding = r.number(node, "planning_padding", s.planningPadding);
-    s.speedScalingRate = r.number(node, "speed_scaling_rate", s.speedScalingRate);
-    s.speedScalingReserve = r.number(node, "speed_scaling_reserve", s.speedScalingReserve);
-    s.blendTolerance = r.number(node, "blend_tolerance", s.blendTolerance);
-    scenario.initialPlanningTime = r.number(node, "initial_planning_time", scenario.initialPlanningTime);
-    scenario.perceptionDelay = r.number(node, "perception_delay", scenario.perceptionDelay);
-    scenario.perceptionPadding = r.number(node, "perception_padding", scenario.perceptionPadding);
-    if (scenario.perceptionDelay < 0.0)
-        r.fail(node["perception_delay"],
-               "'perception_delay' must be >= 0 s (got " + std::to_string(scenario.perceptionDelay) + ")");
-    if (scenario.perceptionPadding < 0.0)
-        r.fail(node["perception_padding"],
-               "'perception_padding' must be >= 0 m (got " + std::to_string(scenario.perceptionPadding) + ")");
+    s.timeLimit = r.number(node, "time_limit", s.timeLimit, positive(MAX_TIME, "s"));
+    s.goalTolerance = r.number(node, "goal_tolerance", s.goalTolerance, positive(10.0));
+    s.stopMargin = r.number(node, "stop_margin", s.stopMargin, closed(0.0, 10.0));
+    s.planningPadding = r.number(node, "planning_padding", s.planningPadding, closed(0.0, 1.0, "m"));
+    s.speedScalingRate = r.number(node, "speed_scaling_rate", s.speedScalingRate, positive(1000.0, "1/s"));
+    s.speedScalingReserve =
+        r.number(node, "speed_scaling_reserve", s.speedScalingReserve, Range{0.0, 1.0, false, true, ""});
+    s.blendTolerance = r.number(node, "blend_tolerance", s.blendTolerance, positive(1.0));
+    scenario.initialPlanningTime =
+        r.number(node, "initial_planning_time", scenario.initialPlanningTime, positive(MAX_TIME, "s"));
+    scenario.perceptionDelay = r.number(node, "perception_delay", scenario.perceptionDelay, closed(0.0, 10.0, "s"));
+    scenario.perceptionPadding =
+        r.number(node, "perception_padding", scenario.perceptionPadding, closed(0.0, 1.0, "m"));
     if (node["velocities"])
     {
         const std::string source = r.text(node["velocities"], "'velocities'");
@@ -661,12 +705,10 @@ void readManager(const Reader &r, const YAML::Node &node, Scenario &scenario)
             r.fail(node["velocities"], "'velocities' must be given, estimated or none (got '" + source + "')");
         }
     }
-    scenario.positionNoise = r.number(node, "position_noise", scenario.positionNoise);
-    if (scenario.positionNoise < 0.0)
-        r.fail(node["position_noise"], "'position_noise' must be >= 0 m (a standard deviation; got " +
-                                           std::to_string(scenario.positionNoise) + ")");
-    s.checkHorizon = r.number(node, "check_horizon", s.checkHorizon);
-    s.predictionSlab = r.number(node, "prediction_slab", s.predictionSlab);
+    scenario.positionNoise = r.number(node, "position_noise", scenario.positionNoise, closed(0.0, 1.0, "m"));
+    s.checkHorizon = r.number(node, "check_horizon", s.checkHorizon,
+                              orNegative(positive(60.0, "s"), "braking time plus one replan period"));
+    s.predictionSlab = r.number(node, "prediction_slab", s.predictionSlab, closed(MIN_INTERVAL, 10.0, "s"));
     if (node["escape"])
         s.escape = r.boolean(node["escape"], "'escape'");
     if (node["separation_from_moving_obstacles"])
@@ -674,8 +716,11 @@ void readManager(const Reader &r, const YAML::Node &node, Scenario &scenario)
             r.boolean(node["separation_from_moving_obstacles"], "'separation_from_moving_obstacles'");
     if (node["separation"])
         readSeparation(r, node["separation"], s.separation);
-    scenario.spaceOptions.resolution = r.number(node, "resolution", scenario.spaceOptions.resolution);
-    scenario.spaceOptions.maxStep = r.number(node, "max_step", scenario.spaceOptions.maxStep);
+    // 0 keeps OMPL's resolution and sets no step limit (SpaceInformationOptions); negative values are mistakes.
+    scenario.spaceOptions.resolution =
+        r.number(node, "resolution", scenario.spaceOptions.resolution, orZero(closed(1e-5, 1.0), "OMPL's 0.01"));
+    scenario.spaceOptions.maxStep =
+        r.number(node, "max_step", scenario.spaceOptions.maxStep, orZero(closed(1e-4, 100.0), "no limit"));
     try
     {
         s.validate();

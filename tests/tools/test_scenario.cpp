@@ -251,10 +251,10 @@ TEST(Scenarios, MovingWorldAndSeparationKeysParse)
     EXPECT_TRUE(d.settings.escape);
 
     for (const auto &[manager, expected] : std::vector<std::pair<std::string, std::string>>{
-             {"{separation: {human_speed: -1}}", "humanSpeed (v_h) must be in (0, inf)"},
+             {"{separation: {human_speed: -1}}", "'human_speed' must be in (0, 10] m/s"},
              {"{separation: {human_sped: 1}}", "unknown key 'human_sped' in manager: separation"},
              {"{separation_from_moving_obstacles: maybe}", "'separation_from_moving_obstacles' must be true or false"},
-             {"{prediction_slab: 0}", "prediction_slab must be positive"}})
+             {"{prediction_slab: 0}", "'prediction_slab' must be in [0.001, 10] s"}})
     {
         const std::string file = writeScenario("bad_separation", manager, PERSON);
         const std::string error = loadError(file);
@@ -271,9 +271,9 @@ TEST(Scenarios, BadPerceptionAndPersonValuesNameTheKey)
     };
     const std::vector<Case> cases = {
         {"bad_source", "{velocities: sometimes}", PERSON, "'velocities' must be given, estimated or none"},
-        {"bad_noise", "{position_noise: -0.1}", PERSON, "'position_noise' must be >= 0"},
+        {"bad_noise", "{position_noise: -0.1}", PERSON, "'position_noise' must be in [0, 1] m"},
         {"bad_noise_type", "{position_noise: [1]}", PERSON, "'position_noise' must be a number"},
-        {"bad_padding", "{perception_padding: -1}", PERSON, "'perception_padding' must be >= 0"},
+        {"bad_padding", "{perception_padding: -1}", PERSON, "'perception_padding' must be in [0, 1] m"},
         {"bad_human", "{}",
          "{motion: linear, shape: sphere, radius: 0.1, from: [1, 1, 1], to: [1, 1.5, 1], speed: 1, human: maybe}",
          "'human' must be true or false"},
@@ -424,4 +424,68 @@ TEST(Scenarios, IntegerKeysAreIntegersInRange)
     EXPECT_EQ(s.episodes, 1u);
     EXPECT_EQ(s.dynamicObstacles.at(0).count, 1000u);
     EXPECT_EQ(tools::loadScenario(writeLines("seed_0", "seed: 0\nepisodes: 100000\n")).episodes, 100000u);
+}
+
+TEST(Scenarios, RatesIntervalsAndDelaysAreBoundedAndNegativesAreNoDefaults)
+{
+    const std::string walk =
+        "dynamic_obstacles:\n  - {motion: random_walk, shape: sphere, radius: 0.05, speed: 0.5, "
+        "region: {lower: [0.5, 0.5, 0.5], upper: [1.5, 1.5, 1.5]}, ";
+    const std::string line =
+        "dynamic_obstacles:\n  - {motion: linear, shape: sphere, radius: 0.1, from: [1, 1, 1], "
+        "to: [1, 2, 1], speed: 1, ";
+    const std::string spawn = "dynamic_obstacles:\n  - {motion: spawn_on_path, shape: sphere, radius: 0.05, ";
+    expectLoadErrors({
+        {"execution_rate", "manager: {execution_rate: 1e12}\n", 5, {"'execution_rate'", "in [1, 10000] Hz", "1e12"}},
+        // In a block map the key's own line is named, not the manager's.
+        {"execution_rate_line", "manager:\n  clock: simulated\n  execution_rate: 1e12\n", 7, {"'execution_rate'"}},
+        {"check_rate", "manager: {check_rate: 0}\n", 5, {"'check_rate'", "in [1, 10000] Hz"}},
+        {"replan_period", "manager: {replan_period: 1e-9}\n", 5, {"'replan_period'", "in [0.001, 10] s"}},
+        {"replan_budget", "manager: {replan_budget: -0.5}\n", 5, {"'replan_budget'", "in (0, 10] s"}},
+        {"lookahead", "manager: {lookahead: -1}\n", 5, {"'lookahead'", "in (0, 100]"}},
+        {"time_limit", "manager: {time_limit: 1e300}\n", 5, {"'time_limit'", "in (0, 3600] s"}},
+        {"initial_planning_time",
+         "manager: {initial_planning_time: 1e300}\n",
+         5,
+         {"'initial_planning_time'", "in (0, 3600] s"}},
+        {"max_step_tiny", "manager: {max_step: 1e-9}\n", 5, {"'max_step'", "0 (no limit) or in [0.0001, 100]"}},
+        {"max_step_negative", "manager: {max_step: -1}\n", 5, {"'max_step'", "0 (no limit) or in [0.0001, 100]"}},
+        {"resolution_negative", "manager: {resolution: -0.1}\n", 5, {"'resolution'", "or in [1e-05, 1]"}},
+        {"resolution_tiny", "manager: {resolution: 1e-12}\n", 5, {"'resolution'", "or in [1e-05, 1]"}},
+        {"perception_delay_huge", "manager: {perception_delay: 1e300}\n", 5, {"'perception_delay'", "in [0, 10] s"}},
+        {"perception_delay_negative", "manager: {perception_delay: -1}\n", 5, {"'perception_delay'", "in [0, 10] s"}},
+        {"check_horizon", "manager: {check_horizon: 1e9}\n", 5, {"'check_horizon'", "or in (0, 60] s"}},
+        {"prediction_slab", "manager: {prediction_slab: 1e-9}\n", 5, {"'prediction_slab'", "in [0.001, 10] s"}},
+        {"goal_tolerance", "manager: {goal_tolerance: 1e300}\n", 5, {"'goal_tolerance'", "in (0, 10]"}},
+        {"speed_scaling_rate", "manager: {speed_scaling_rate: 1e300}\n", 5, {"'speed_scaling_rate'", "in (0, 1000]"}},
+        {"speed_scaling_reserve", "manager: {speed_scaling_reserve: 1}\n", 5, {"'speed_scaling_reserve'", "in [0, 1)"}},
+        {"human_speed", "manager:\n  separation:\n    human_speed: 1e300\n", 7, {"'human_speed'", "in (0, 10] m/s"}},
+        {"reaction_time", "manager: {separation: {reaction_time: 1e300}}\n", 5, {"'reaction_time'", "or in [0, 10] s"}},
+        {"direction_change_interval",
+         walk + "direction_change_interval: 1e-10}\n",
+         6,
+         {"'direction_change_interval'", "in [0.001, 3600] s"}},
+        {"start_time", line + "start_time: 1e300}\n", 6, {"'start_time'", "in [0, 3600] s"}},
+        {"appear_time", walk + "appear_time: -1}\n", 6, {"'appear_time'", "in [0, 3600] s"}},
+        {"pauses",
+         "dynamic_obstacles:\n  - {motion: waypoints, shape: sphere, radius: 0.1, speed: 1, "
+         "points: [[1, 1, 1], [1, 1.5, 1]], pauses: [1, 1e300]}\n",
+         6,
+         {"'pauses'", "in [0, 3600] s"}},
+        {"spawn_time", spawn + "times: [1, 1e300]}\n", 6, {"'times'", "in (0, 3600] s"}},
+        {"path_fraction", spawn + "times: [1], path_fraction: [0.1, 2]}\n", 6, {"'path_fraction'", "in [0, 1]"}},
+        {"min_distance", spawn + "times: [1], min_distance: -1}\n", 6, {"'min_distance'", "in [0, 1000] m"}},
+    });
+    // The documented special values still load: 0 for resolution and max_step, negative for check_horizon and
+    // reaction_time.
+    const auto s = tools::loadScenario(
+        writeLines("special_values",
+                   "manager: {resolution: 0, max_step: 0, check_horizon: -1, separation: {reaction_time: -1}, "
+                   "execution_rate: 10000, replan_period: 0.1, perception_delay: 10}\n"));
+    EXPECT_EQ(s.spaceOptions.resolution, 0.0);
+    EXPECT_EQ(s.spaceOptions.maxStep, 0.0);
+    EXPECT_LT(s.settings.checkHorizon, 0.0);
+    EXPECT_LT(s.settings.separation.reactionTime, 0.0);
+    EXPECT_EQ(s.settings.executionRate, 10000.0);
+    EXPECT_EQ(s.perceptionDelay, 10.0);
 }
