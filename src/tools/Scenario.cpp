@@ -17,6 +17,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -161,10 +162,28 @@ public:
         throw Exception(os.str());
     }
 
-    void keys(const YAML::Node &map, const std::set<std::string> &allowed, const std::string &context) const
+    /** Checks that \e map is a map and gives no key twice (yaml-cpp would keep the first silently). */
+    void uniqueKeys(const YAML::Node &map, const std::string &context) const
     {
         if (!map.IsMap())
             fail(map, context + " must be a map");
+        std::map<std::string, int> lines;
+        for (const auto &item : map)
+        {
+            const auto key = item.first.as<std::string>();
+            const int line = item.first.Mark().line + 1;
+            const auto [first, inserted] = lines.emplace(key, line);
+            if (!inserted)
+                fail(item.first, "'" + key + "' is given twice in " + context +
+                                     (first->second == line ? " (both on line " + std::to_string(line) + ")"
+                                                            : " (lines " + std::to_string(first->second) + " and " +
+                                                                  std::to_string(line) + ")"));
+        }
+    }
+
+    void keys(const YAML::Node &map, const std::set<std::string> &allowed, const std::string &context) const
+    {
+        uniqueKeys(map, context);
         for (const auto &item : map)
         {
             const auto key = item.first.as<std::string>();
@@ -397,8 +416,7 @@ std::vector<double> readAccelerations(const Reader &r, const YAML::Node &node)
 robot::RobotModelConstPtr readRobot(const Reader &r, const YAML::Node &node, const std::string &dir,
                                     const std::string &robotsDir)
 {
-    if (!node.IsMap())
-        r.fail(node, "'robot' must be a map");
+    r.uniqueKeys(node, "robot");
     if (node["point"])
     {
         r.keys(node, {"point"}, "robot");
@@ -514,6 +532,7 @@ Eigen::VectorXd readConfiguration(const Reader &r, const YAML::Node &node, const
 DynamicObstacleSpec readDynamic(const Reader &r, const YAML::Node &node, std::size_t index, const std::string &dir)
 {
     const std::string context = "dynamic obstacle " + std::to_string(index + 1);
+    r.uniqueKeys(node, context);
     const std::string motion = r.text(r.required(node, "motion", context), "'motion'");
     const robot::Shape shape = readShape(r, node, context, dir);
     const std::string id = node["id"] ? r.text(node["id"], "'id'") : "";
@@ -746,7 +765,8 @@ ReplannerEntry parseReplannerEntry(const std::string &text)
             const auto eq = item.find('=');
             if (eq == std::string::npos || eq == 0)
                 throw Exception("replanner '" + text + "': expected NAME:param=value,... (bad item '" + item + "')");
-            entry.parameters[item.substr(0, eq)] = item.substr(eq + 1);
+            if (!entry.parameters.emplace(item.substr(0, eq), item.substr(eq + 1)).second)
+                throw Exception("replanner '" + text + "': parameter '" + item.substr(0, eq) + "' is given twice");
         }
     }
     const auto names = planners::registeredReplanners();
@@ -895,6 +915,7 @@ Scenario loadScenario(const std::string &file, const std::string &robotsDir)
             text = entry.Scalar();
         else if (entry.IsMap())
         {
+            r.uniqueKeys(entry, "a replanner");
             text = r.text(r.required(entry, "name", "a replanner"), "replanner 'name'");
             std::string params;
             for (const auto &item : entry)

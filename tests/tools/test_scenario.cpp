@@ -489,3 +489,44 @@ TEST(Scenarios, RatesIntervalsAndDelaysAreBoundedAndNegativesAreNoDefaults)
     EXPECT_EQ(s.settings.executionRate, 10000.0);
     EXPECT_EQ(s.perceptionDelay, 10.0);
 }
+
+TEST(Scenarios, DuplicateKeysAreRefused)
+{
+    expectLoadErrors({
+        {"root", "seed: 1\nepisodes: 3\nseed: 2\n", 7, {"'seed'", "given twice", "lines 5 and 7"}},
+        {"root_robot", "robot: {builtin: arm}\n", 5, {"'robot'", "lines 2 and 5"}},
+        {"flow_map", "manager: {time_limit: 10, time_limit: 20}\n", 5, {"'time_limit'", "in manager"}},
+        {"obstacle",
+         "static_obstacles:\n  - shape: sphere\n    radius: 0.1\n    position: [1, 1, 1]\n"
+         "    radius: 0.2\n",
+         9,
+         {"'radius'", "static obstacle 1", "lines 7 and 9"}},
+        {"dynamic",
+         "dynamic_obstacles:\n  - {motion: linear, shape: sphere, radius: 0.1, from: [1, 1, 1], "
+         "to: [1, 2, 1], speed: 1, speed: 2}\n",
+         6,
+         {"'speed'", "dynamic obstacle 1"}},
+        {"region",
+         "dynamic_obstacles:\n  - {motion: random_walk, shape: sphere, radius: 0.05, speed: 0.5,\n"
+         "     region: {lower: [0.5, 0.5, 0.5], upper: [1.5, 1.5, 1.5], lower: [0, 0, 0]}}\n",
+         7,
+         {"'lower'"}},
+        {"separation", "manager: {separation: {human_speed: 1, human_speed: 2}}\n", 5, {"'human_speed'"}},
+        {"replanner",
+         "replanners:\n  - {name: FromScratch, planner: RRTConnect, planner: RRTstar}\n",
+         6,
+         {"'planner'", "a replanner"}},
+        {"replanner_name", "replanners:\n  - {name: FromScratch, name: MARS}\n", 6, {"'name'", "a replanner"}},
+        {"command_line_form",
+         "replanners: ['FromScratch:planner=RRTstar,planner=RRTConnect']\n",
+         5,
+         {"'planner'", "twice"}},
+        {"point_robot",
+         "",
+         2,
+         {"'radius'", "robot.point"},
+         "robot: {point: {dimension: 3, radius: 0.05, lower: [0, 0, 0], upper: [2, 2, 2], radius: 1}}"},
+    });
+    // The command-line form refuses them too.
+    EXPECT_THROW(tools::parseReplannerEntry("FromScratch:planner=RRTstar,planner=RRTConnect"), Exception);
+}
