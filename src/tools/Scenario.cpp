@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
@@ -170,7 +171,14 @@ public:
         std::map<std::string, int> lines;
         for (const auto &item : map)
         {
-            const auto key = item.first.as<std::string>();
+            // YAML allows any node as a key ("? [a, b]: 1"), yaml-cpp's conversion to a name fails on them.
+            if (!item.first.IsScalar())
+                fail(item.first, "a key of " + context + " must be a name (got " +
+                                     (item.first.IsSequence() ? "a list"
+                                      : item.first.IsMap()    ? "a map"
+                                                              : "nothing") +
+                                     ")");
+            const auto key = item.first.Scalar();
             const int line = item.first.Mark().line + 1;
             const auto [first, inserted] = lines.emplace(key, line);
             if (!inserted)
@@ -186,7 +194,7 @@ public:
         uniqueKeys(map, context);
         for (const auto &item : map)
         {
-            const auto key = item.first.as<std::string>();
+            const auto key = item.first.Scalar();
             if (!allowed.count(key))
             {
                 std::string list;
@@ -391,6 +399,15 @@ Eigen::Matrix3d readOrientation(const Reader &r, const YAML::Node &node)
     return quaternion.normalized().toRotationMatrix();
 }
 
+/** An obstacle's id: not empty (an empty one would be a generated name, or no name, without a word). */
+std::string readId(const Reader &r, const YAML::Node &node)
+{
+    std::string id = r.text(node, "'id'");
+    if (id.empty())
+        r.fail(node, "'id' must not be empty (leave it out for a generated name)");
+    return id;
+}
+
 const std::set<std::string> SHAPE_KEYS = {"shape", "size", "radius", "length", "file", "scale", "orientation", "id"};
 
 std::set<std::string> withShapeKeys(std::set<std::string> keys)
@@ -535,7 +552,7 @@ DynamicObstacleSpec readDynamic(const Reader &r, const YAML::Node &node, std::si
     r.uniqueKeys(node, context);
     const std::string motion = r.text(r.required(node, "motion", context), "'motion'");
     const robot::Shape shape = readShape(r, node, context, dir);
-    const std::string id = node["id"] ? r.text(node["id"], "'id'") : "";
+    const std::string id = node["id"] ? readId(r, node["id"]) : "";
     DynamicObstacleSpec spec;
     if (motion == "spawn_on_path")
     {
@@ -617,13 +634,59 @@ DynamicObstacleSpec readDynamic(const Reader &r, const YAML::Node &node, std::si
     spec.human = node["human"] ? r.boolean(node["human"], "'human'") : false;
     try
     {
-        spec.validate(r.file() + ", " + context);
+        spec.validate(context);
     }
     catch (const Exception &e)
     {
         r.fail(node, e.what());
     }
     return spec;
+}
+
+/** The names SimulatedWorld gives the obstacles of \e spec, the dynamic obstacle of 0-based index \e index: its id,
+    or its motion and index ("linear0"), with "_k" (k from 0) for each obstacle of a group (spawns, random walkers). */
+std::vector<std::string> worldNames(const DynamicObstacleSpec &spec, std::size_t index)
+{
+    const std::string base = spec.id.empty() ? std::string(toString(spec.motion)) + std::to_string(index) : spec.id;
+    std::size_t group = 0;
+    if (spec.motion == MotionType::SPAWN_ON_PATH)
+        group = spec.spawnTimes.size();
+    else if (spec.motion == MotionType::RANDOM_WALK)
+        group = spec.count;
+    else
+        return {base};
+    std::vector<std::string> names;
+    for (std::size_t k = 0; k < group; ++k)
+        names.push_back(base + "_" + std::to_string(k));
+    return names;
+}
+
+/** Every obstacle of an episode's scenes needs a name of its own (SceneSnapshot and SimulatedWorld refuse a second
+    one, without a line, when an episode starts): the static obstacles' ids and the names of the dynamic obstacles'
+    obstacles (worldNames()) are checked here, each at its obstacle's line. */
+void checkObstacleNames(const Reader &r, const Scenario &scenario, const std::vector<YAML::Node> &staticNodes,
+                        const std::vector<YAML::Node> &dynamicNodes)
+{
+    std::map<std::string, std::pair<std::string, int>> owners;  // name -> (obstacle, line)
+    auto claim = [&](const std::string &name, const std::string &owner, const YAML::Node &node, const std::string &how)
+    {
+        const auto [taken, inserted] = owners.emplace(name, std::pair{owner, node.Mark().line + 1});
+        if (!inserted)
+            r.fail(node, owner + ": the name '" + name + "'" + how + " is already taken by " + taken->second.first +
+                             " (line " + std::to_string(taken->second.second) + "); obstacle ids must be unique");
+    };
+    for (std::size_t i = 0; i < scenario.staticObstacles.size(); ++i)
+        claim(scenario.staticObstacles[i].id, "static obstacle " + std::to_string(i + 1), staticNodes[i],
+              staticNodes[i]["id"] ? "" : " (its name, for want of an 'id')");
+    for (std::size_t i = 0; i < scenario.dynamicObstacles.size(); ++i)
+    {
+        const DynamicObstacleSpec &spec = scenario.dynamicObstacles[i];
+        for (const auto &name : worldNames(spec, i))
+            claim(name, "dynamic obstacle " + std::to_string(i + 1), dynamicNodes[i],
+                  name == spec.id   ? ""
+                  : spec.id.empty() ? " (made of its motion and its index counted from 0, for want of an 'id')"
+                                    : " (made of its 'id' and the obstacle's number in its group, counted from 0)");
+    }
 }
 
 // ISO/TS 15066's quantities under the names of safety::SeparationParameters (docs/safety.md), with their ranges.
@@ -803,20 +866,11 @@ ReplannerEntry parseReplannerEntry(const std::string &text)
     return entry;
 }
 
-Scenario loadScenario(const std::string &file, const std::string &robotsDir)
+namespace
 {
-    if (!readable(file))
-        throw Exception("cannot read scenario file '" + file + "'");
-    const Reader r(file);
-    YAML::Node root;
-    try
-    {
-        root = YAML::LoadFile(file);
-    }
-    catch (const YAML::ParserException &e)
-    {
-        throw Exception(file + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML: " + e.msg);
-    }
+Scenario readScenario(const Reader &r, const YAML::Node &root, const std::string &robotsDir)
+{
+    const std::string &file = r.file();
     r.keys(root,
            {"name", "seed", "episodes", "robot", "start", "goal", "queries", "static_obstacles", "dynamic_obstacles",
             "manager", "plugins", "replanners"},
@@ -877,6 +931,8 @@ Scenario loadScenario(const std::string &file, const std::string &robotsDir)
             {readConfiguration(r, r.required(root, "start", "the scenario (or 'queries')"), "'start'", robot),
              readConfiguration(r, r.required(root, "goal", "the scenario (or 'queries')"), "'goal'", robot)});
 
+    std::vector<YAML::Node> staticNodes;
+    std::vector<YAML::Node> dynamicNodes;
     if (root["static_obstacles"])
     {
         if (!root["static_obstacles"].IsSequence())
@@ -884,10 +940,11 @@ Scenario loadScenario(const std::string &file, const std::string &robotsDir)
         std::size_t index = 0;
         for (const auto &o : root["static_obstacles"])
         {
+            staticNodes.push_back(o);
             const std::string context = "static obstacle " + std::to_string(++index);
             r.keys(o, withShapeKeys({"position"}), context);
             collision::Obstacle obstacle;
-            obstacle.id = o["id"] ? r.text(o["id"], "'id'") : "static_" + std::to_string(index);
+            obstacle.id = o["id"] ? readId(r, o["id"]) : "static_" + std::to_string(index);
             obstacle.shape = readShape(r, o, context, dir);
             obstacle.pose.linear() = readOrientation(r, o);
             obstacle.pose.translation() = r.vector3(r.required(o, "position", context), "'position'", COORDINATE);
@@ -900,8 +957,12 @@ Scenario loadScenario(const std::string &file, const std::string &robotsDir)
             r.fail(root["dynamic_obstacles"], "'dynamic_obstacles' must be a list");
         std::size_t index = 0;
         for (const auto &o : root["dynamic_obstacles"])
+        {
+            dynamicNodes.push_back(o);
             scenario.dynamicObstacles.push_back(readDynamic(r, o, index++, dir));
+        }
     }
+    checkObstacleNames(r, scenario, staticNodes, dynamicNodes);
     if (root["manager"])
         readManager(r, root["manager"], scenario);
 
@@ -920,7 +981,7 @@ Scenario loadScenario(const std::string &file, const std::string &robotsDir)
             std::string params;
             for (const auto &item : entry)
             {
-                const auto key = item.first.as<std::string>();
+                const auto key = item.first.Scalar();
                 if (key != "name")
                     params += (params.empty() ? "" : ",") + key + "=" + r.text(item.second, "'" + key + "'");
             }
@@ -962,6 +1023,41 @@ Scenario loadScenario(const std::string &file, const std::string &robotsDir)
             }
         }
     return scenario;
+}
+}  // namespace
+
+Scenario loadScenario(const std::string &file, const std::string &robotsDir)
+{
+    std::error_code error;
+    if (std::filesystem::is_directory(file, error))  // yaml-cpp would read it as a file and fail in the C++ library
+        throw Exception("cannot read scenario file '" + file + "': it is a directory");
+    if (!readable(file))
+        throw Exception("cannot read scenario file '" + file + "'");
+    const Reader r(file);
+    YAML::Node root;
+    try
+    {
+        root = YAML::LoadFile(file);
+    }
+    catch (const YAML::ParserException &e)
+    {
+        throw Exception(file + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML: " + e.msg);
+    }
+    catch (const YAML::Exception &e)
+    {
+        throw Exception("cannot read scenario file '" + file + "': " + e.msg);
+    }
+    try
+    {
+        return readScenario(r, root, robotsDir);
+    }
+    catch (const YAML::Exception &e)
+    {
+        // Every read above checks the node's kind first; this is the net for what slips through, so that no
+        // yaml-cpp exception leaves without the file and the line.
+        throw Exception(file + (e.mark.is_null() ? "" : ":" + std::to_string(e.mark.line + 1)) +
+                        ": unexpected YAML here (" + e.msg + ")");
+    }
 }
 
 EpisodeConfig Scenario::episodeConfig(std::size_t episode, const ReplannerEntry &entry) const

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <dirent.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -529,4 +530,63 @@ TEST(Scenarios, DuplicateKeysAreRefused)
     });
     // The command-line form refuses them too.
     EXPECT_THROW(tools::parseReplannerEntry("FromScratch:planner=RRTstar,planner=RRTConnect"), Exception);
+}
+
+TEST(Scenarios, StructureMistakesAndObstacleIdsAreNamedAtTheirLine)
+{
+    const std::string ball = "shape: sphere, radius: 0.05, position: ";
+    const std::string walker =
+        "motion: random_walk, shape: sphere, radius: 0.05, speed: 0.5, "
+        "region: {lower: [0.5, 0.5, 0.5], upper: [1.5, 1.5, 1.5]}";
+    expectLoadErrors({
+        {"scalar_obstacle", "dynamic_obstacles: [spawn]\n", 5, {"dynamic obstacle 1 must be a map"}},
+        {"list_obstacle", "static_obstacles:\n  - [1, 2]\n", 6, {"static obstacle 1 must be a map"}},
+        {"complex_key", "? [a, b]\n: 1\n", 5, {"a key of the scenario must be a name", "a list"}},
+        {"complex_key_in_manager", "manager: {{a: 1}: 2}\n", 5, {"a key of manager must be a name", "a map"}},
+        {"complex_key_in_replanner",
+         "replanners:\n  - {name: FromScratch, [a]: 1}\n",
+         6,
+         {"a key of a replanner must be a name"}},
+        {"duplicate_static_ids",
+         "static_obstacles:\n  - {id: box, " + ball + "[1, 0.5, 1]}\n  - {id: box, " + ball + "[0.5, 1, 1]}\n",
+         7,
+         {"static obstacle 2", "'box'", "static obstacle 1 (line 6)"}},
+        {"generated_static_id",
+         "static_obstacles:\n  - {id: static_2, " + ball + "[1, 0.5, 1]}\n  - {" + ball + "[0.5, 1, 1]}\n",
+         7,
+         {"static obstacle 2", "'static_2'", "static obstacle 1 (line 6)"}},
+        {"dynamic_id_of_a_static_one",
+         "static_obstacles:\n  - {id: wall, " + ball +
+             "[1, 0.5, 1]}\ndynamic_obstacles:\n  - {id: wall, motion: linear, shape: sphere, "
+             "radius: 0.1, from: [1, 1, 1], to: [1, 2, 1], speed: 1}\n",
+         8,
+         {"dynamic obstacle 1", "'wall'", "static obstacle 1 (line 6)"}},
+        {"dynamic_group_names",
+         "dynamic_obstacles:\n  - {id: w, " + walker + ", count: 2}\n  - {id: w, " + walker + "}\n",
+         7,
+         {"dynamic obstacle 2", "'w_0'", "dynamic obstacle 1 (line 6)"}},
+        {"generated_dynamic_name",
+         "static_obstacles:\n  - {id: random_walk0_0, " + ball + "[1, 0.5, 1]}\ndynamic_obstacles:\n  - {" + walker +
+             "}\n",
+         8,
+         {"dynamic obstacle 1", "'random_walk0_0'", "static obstacle 1 (line 6)"}},
+        {"empty_static_id", "static_obstacles:\n  - {id: '', " + ball + "[1, 0.5, 1]}\n", 6, {"'id'", "empty"}},
+        {"empty_dynamic_id", "dynamic_obstacles:\n  - {id: '', " + walker + "}\n", 6, {"'id'", "empty"}},
+        {"robot_directory", "", 2, {"directory"}, "robot: {urdf: " + testing::TempDir() + "}"},
+    });
+    // A file that is a directory.
+    const std::string dir = testing::TempDir() + "/a_directory.yaml";
+    ::mkdir(dir.c_str(), 0755);
+    const std::string error = loadError(dir);
+    EXPECT_NE(error.find(dir), std::string::npos) << error;
+    EXPECT_NE(error.find("directory"), std::string::npos) << error;
+    EXPECT_EQ(error.find("basic_filebuf"), std::string::npos) << error;
+    // What the obstacle's own checks say names the file once.
+    const std::string unsorted =
+        writeLines("unsorted_times",
+                   "dynamic_obstacles:\n  - {motion: spawn_on_path, shape: sphere, radius: 0.05, "
+                   "times: [2, 1]}\n");
+    const std::string message = loadError(unsorted);
+    EXPECT_EQ(message.rfind(unsorted + ":6: dynamic obstacle 1", 0), 0u) << message;
+    EXPECT_EQ(message.find(unsorted, 1), std::string::npos) << message;
 }
