@@ -376,6 +376,22 @@ robot::Shape readShape(const Reader &r, const YAML::Node &node, const std::strin
     }
     else
         r.fail(node["shape"], "unknown shape '" + type + "' (expected box, sphere, cylinder, capsule or mesh)");
+    // Every shape key is allowed in an obstacle's map; those of another shape would be ignored.
+    const std::map<std::string, std::vector<std::string>> keysOf = {{"box", {"size"}},
+                                                                    {"sphere", {"radius"}},
+                                                                    {"cylinder", {"radius", "length"}},
+                                                                    {"capsule", {"radius", "length"}},
+                                                                    {"mesh", {"file", "scale"}}};
+    const auto &own = keysOf.at(type);
+    for (const char *key : {"size", "radius", "length", "file", "scale"})
+        if (node[key] && std::find(own.begin(), own.end(), key) == own.end())
+        {
+            std::string list;
+            for (const auto &k : own)
+                list += (list.empty() ? "'" : "' and '") + k;
+            r.fail(node[key],
+                   std::string("'") + key + "' is not a key of a " + type + " (a " + type + " takes " + list + "')");
+        }
     try
     {
         shape.validate(context);
@@ -505,11 +521,13 @@ robot::RobotModelConstPtr readRobot(const Reader &r, const YAML::Node &node, con
         options.tipLink = r.text(node["tip_link"], "'tip_link'");
     if (node["joints"])
     {
-        if (!node["joints"].IsSequence())
-            r.fail(node["joints"], "'joints' must be a list of joint names");
+        if (!node["joints"].IsSequence() || node["joints"].size() == 0)
+            r.fail(node["joints"], "'joints' must be a list of at least one joint name");
         for (const auto &j : node["joints"])
             options.joints.push_back(r.text(j, "a joint name"));
     }
+    if (node["package_paths"] && !node["package_paths"].IsSequence())
+        r.fail(node["package_paths"], "'package_paths' must be a list of folders");
     if (node["package_paths"])
         for (const auto &p : node["package_paths"])
         {
@@ -544,6 +562,20 @@ Eigen::VectorXd readConfiguration(const Reader &r, const YAML::Node &node, const
                              std::to_string(j.lower) + ", " + std::to_string(j.upper) + "]");
     }
     return q;
+}
+
+/** A region {lower, upper}: a box, so lower <= upper in every coordinate (a reversed one would be an empty box,
+    which a spawn_on_path would take for no region at all). */
+Eigen::AlignedBox3d readRegion(const Reader &r, const YAML::Node &node, const std::string &context)
+{
+    r.keys(node, {"lower", "upper"}, context + " region");
+    const Eigen::Vector3d lower = r.vector3(r.required(node, "lower", "region"), "region 'lower'", COORDINATE);
+    const Eigen::Vector3d upper = r.vector3(r.required(node, "upper", "region"), "region 'upper'", COORDINATE);
+    for (int i = 0; i < 3; ++i)
+        if (lower[i] > upper[i])
+            r.fail(node, "'region': 'lower' must not exceed 'upper' in any coordinate (got " + str(lower[i]) + " > " +
+                             str(upper[i]) + " in " + "xyz"[i] + ")");
+    return {lower, upper};
 }
 
 DynamicObstacleSpec readDynamic(const Reader &r, const YAML::Node &node, std::size_t index, const std::string &dir)
@@ -609,10 +641,7 @@ DynamicObstacleSpec readDynamic(const Reader &r, const YAML::Node &node, std::si
         r.keys(node,
                withDynamicKeys({"motion", "count", "region", "speed", "direction_change_interval", "appear_time"}),
                context);
-        const YAML::Node region = r.required(node, "region", context);
-        r.keys(region, {"lower", "upper"}, context + " region");
-        const Eigen::AlignedBox3d box(r.vector3(r.required(region, "lower", "region"), "region 'lower'", COORDINATE),
-                                      r.vector3(r.required(region, "upper", "region"), "region 'upper'", COORDINATE));
+        const Eigen::AlignedBox3d box = readRegion(r, r.required(node, "region", context), context);
         spec = DynamicObstacleSpec::randomWalk(shape,
                                                node["count"] ? r.integer(node["count"], "'count'", 1, MAX_GROUP) : 1,
                                                box, r.number(r.required(node, "speed", context), "'speed'", SPEED),
@@ -622,13 +651,17 @@ DynamicObstacleSpec readDynamic(const Reader &r, const YAML::Node &node, std::si
     else
         r.fail(node["motion"],
                "unknown motion '" + motion + "' (expected spawn_on_path, linear, waypoints or random_walk)");
-    if (motion == "spawn_on_path" && node["region"])
+    if (motion == "spawn_on_path")
     {
-        const YAML::Node region = node["region"];
-        r.keys(region, {"lower", "upper"}, context + " region");
-        spec.region =
-            Eigen::AlignedBox3d(r.vector3(r.required(region, "lower", "region"), "region 'lower'", COORDINATE),
-                                r.vector3(r.required(region, "upper", "region"), "region 'upper'", COORDINATE));
+        // The region and the direction changes are those of a moving spawn; a still one would ignore them.
+        for (const char *key : {"region", "direction_change_interval"})
+            if (node[key] && spec.speed == 0.0)
+                r.fail(node[key],
+                       std::string("'") + key + "' applies to moving spawns only: give a 'speed' > 0 or leave it out");
+        if (node["region"])
+            spec.region = readRegion(r, node["region"], context);
+        spec.directionChangeInterval = r.number(node, "direction_change_interval", spec.directionChangeInterval,
+                                                orZero(INTERVAL, "keep the first direction"));
     }
     spec.orientation = readOrientation(r, node);
     spec.human = node["human"] ? r.boolean(node["human"], "'human'") : false;
@@ -814,24 +847,11 @@ void readManager(const Reader &r, const YAML::Node &node, Scenario &scenario)
 }
 }  // namespace
 
-ReplannerEntry parseReplannerEntry(const std::string &text)
+namespace
 {
-    ReplannerEntry entry;
-    const auto colon = text.find(':');
-    entry.name = text.substr(0, colon);
-    if (colon != std::string::npos)
-    {
-        std::stringstream rest(text.substr(colon + 1));
-        std::string item;
-        while (std::getline(rest, item, ','))
-        {
-            const auto eq = item.find('=');
-            if (eq == std::string::npos || eq == 0)
-                throw Exception("replanner '" + text + "': expected NAME:param=value,... (bad item '" + item + "')");
-            if (!entry.parameters.emplace(item.substr(0, eq), item.substr(eq + 1)).second)
-                throw Exception("replanner '" + text + "': parameter '" + item.substr(0, eq) + "' is given twice");
-        }
-    }
+/** \e entry with its name and OMPL planner checked and its label made. */
+ReplannerEntry checkedEntry(ReplannerEntry entry)
+{
     const auto names = planners::registeredReplanners();
     if (std::find(names.begin(), names.end(), entry.name) == names.end())
     {
@@ -865,9 +885,44 @@ ReplannerEntry parseReplannerEntry(const std::string &text)
     }
     return entry;
 }
+}  // namespace
+
+ReplannerEntry parseReplannerEntry(const std::string &text)
+{
+    ReplannerEntry entry;
+    const auto colon = text.find(':');
+    entry.name = text.substr(0, colon);
+    if (colon != std::string::npos)
+    {
+        std::stringstream rest(text.substr(colon + 1));
+        std::string item;
+        while (std::getline(rest, item, ','))
+        {
+            const auto eq = item.find('=');
+            if (eq == std::string::npos || eq == 0)
+                throw Exception("replanner '" + text + "': expected NAME:param=value,... (bad item '" + item + "')");
+            if (!entry.parameters.emplace(item.substr(0, eq), item.substr(eq + 1)).second)
+                throw Exception("replanner '" + text + "': parameter '" + item.substr(0, eq) + "' is given twice");
+        }
+    }
+    return checkedEntry(std::move(entry));
+}
 
 namespace
 {
+/** The scenario's name, which names the folder and the log of its results (ompl_replan_benchmark): a file name. */
+std::string readName(const Reader &r, const YAML::Node &node)
+{
+    const std::string name = r.text(node, "'name'");
+    const bool control = std::any_of(name.begin(), name.end(), [](unsigned char c) { return c < 0x20 || c == 0x7f; });
+    if (name.empty() || name == "." || name == ".." || name.find('/') != std::string::npos || control)
+        r.fail(node,
+               "'name' must be a file name (not empty, '.' or '..', no '/' or control character): it names the "
+               "folder and the log of the results (got '" +
+                   name + "')");
+    return name;
+}
+
 Scenario readScenario(const Reader &r, const YAML::Node &root, const std::string &robotsDir)
 {
     const std::string &file = r.file();
@@ -899,7 +954,7 @@ Scenario readScenario(const Reader &r, const YAML::Node &root, const std::string
             scenario.plugins.push_back(plugin);
         }
     }
-    scenario.name = root["name"] ? r.text(root["name"], "'name'") : file.substr(file.find_last_of('/') + 1);
+    scenario.name = root["name"] ? readName(r, root["name"]) : file.substr(file.find_last_of('/') + 1);
     if (scenario.name.size() > 5 && scenario.name.substr(scenario.name.size() - 5) == ".yaml")
         scenario.name.resize(scenario.name.size() - 5);
     if (root["seed"])
@@ -971,28 +1026,23 @@ Scenario readScenario(const Reader &r, const YAML::Node &root, const std::string
         r.fail(replanners, "'replanners' must be a non-empty list");
     for (const auto &entry : replanners)
     {
-        std::string text;
-        if (entry.IsScalar())
-            text = entry.Scalar();
-        else if (entry.IsMap())
+        if (!entry.IsScalar() && !entry.IsMap())
+            r.fail(entry, "a replanner is a name or a map {name: NAME, param: value, ...}");
+        // A map is taken as written, not joined into the command line's form NAME:param=value,..., where a ',' or
+        // '=' in a value would make more parameters.
+        ReplannerEntry written;
+        if (entry.IsMap())
         {
             r.uniqueKeys(entry, "a replanner");
-            text = r.text(r.required(entry, "name", "a replanner"), "replanner 'name'");
-            std::string params;
+            written.name = r.text(r.required(entry, "name", "a replanner"), "replanner 'name'");
             for (const auto &item : entry)
-            {
-                const auto key = item.first.Scalar();
-                if (key != "name")
-                    params += (params.empty() ? "" : ",") + key + "=" + r.text(item.second, "'" + key + "'");
-            }
-            if (!params.empty())
-                text += ":" + params;
+                if (item.first.Scalar() != "name")
+                    written.parameters[item.first.Scalar()] = r.text(item.second, "'" + item.first.Scalar() + "'");
         }
-        else
-            r.fail(entry, "a replanner is a name or a map {name: NAME, param: value, ...}");
         try
         {
-            scenario.replanners.push_back(parseReplannerEntry(text));
+            scenario.replanners.push_back(entry.IsScalar() ? parseReplannerEntry(entry.Scalar())
+                                                           : checkedEntry(std::move(written)));
         }
         catch (const Exception &e)
         {
@@ -1034,10 +1084,10 @@ Scenario loadScenario(const std::string &file, const std::string &robotsDir)
     if (!readable(file))
         throw Exception("cannot read scenario file '" + file + "'");
     const Reader r(file);
-    YAML::Node root;
+    std::vector<YAML::Node> documents;  // yaml-cpp's LoadFile() would read the first one and drop the others
     try
     {
-        root = YAML::LoadFile(file);
+        documents = YAML::LoadAllFromFile(file);
     }
     catch (const YAML::ParserException &e)
     {
@@ -1047,9 +1097,11 @@ Scenario loadScenario(const std::string &file, const std::string &robotsDir)
     {
         throw Exception("cannot read scenario file '" + file + "': " + e.msg);
     }
+    if (documents.size() > 1)
+        r.fail(documents[1], "a second YAML document (after '---'): a scenario file holds one");
     try
     {
-        return readScenario(r, root, robotsDir);
+        return readScenario(r, documents.empty() ? YAML::Node() : documents.front(), robotsDir);
     }
     catch (const YAML::Exception &e)
     {

@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <fstream>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -589,4 +590,66 @@ TEST(Scenarios, StructureMistakesAndObstacleIdsAreNamedAtTheirLine)
     const std::string message = loadError(unsorted);
     EXPECT_EQ(message.rfind(unsorted + ":6: dynamic obstacle 1", 0), 0u) << message;
     EXPECT_EQ(message.find(unsorted, 1), std::string::npos) << message;
+}
+
+TEST(Scenarios, KeysWithoutEffectAndOtherSilentMistakesAreRefused)
+{
+    const std::string spawn =
+        "dynamic_obstacles:\n  - {motion: spawn_on_path, shape: sphere, radius: 0.05, times: [1], ";
+    const std::string urdf = "robot: {urdf: " + test::resourcesDir() + "/robot/primitives.urdf, ";
+    expectLoadErrors({
+        // yaml-cpp reads the first document of a file only.
+        {"second_document", "episodes: 2\n---\nepisodes: 3\n", 7, {"a second YAML document", "one"}},
+        {"key_of_another_shape",
+         "static_obstacles:\n  - {shape: sphere, radius: 0.1, size: [1, 1, 1], position: [1, 1, 1]}\n",
+         6,
+         {"'size'", "sphere", "'radius'"}},
+        {"length_of_a_box",
+         "static_obstacles:\n  - {shape: box, size: [0.1, 0.1, 0.1], length: 2, position: [1, 1, 1]}\n",
+         6,
+         {"'length'", "box", "'size'"}},
+        {"region_of_a_still_spawn",
+         spawn + "region: {lower: [0, 0, 0], upper: [2, 2, 2]}}\n",
+         6,
+         {"'region'", "'speed'"}},
+        {"interval_of_a_still_spawn",
+         spawn + "direction_change_interval: 0.5}\n",
+         6,
+         {"'direction_change_interval'", "'speed'"}},
+        {"reversed_region",
+         spawn + "speed: 0.5, region: {lower: [0, 0, 2], upper: [2, 2, 0]}}\n",
+         6,
+         {"'region'", "'lower'", "'upper'"}},
+        {"spawn_interval_range",
+         spawn + "speed: 0.5, direction_change_interval: 1e-10}\n",
+         6,
+         {"'direction_change_interval'", "0 (keep the first direction) or in [0.001, 3600] s"}},
+        {"package_paths", "", 2, {"'package_paths'", "list"}, urdf + "package_paths: some/dir}"},
+        {"no_joints", "", 2, {"'joints'", "at least one"}, urdf + "joints: []}"},
+    });
+    // The name of a scenario names the folder and the log of its results: no path, not empty.
+    for (const std::string name : {"../elsewhere", "a/b", "''", ".", ".."})
+    {
+        const std::string file = testing::TempDir() + "/bad_name.yaml";
+        std::ofstream(file) << "name: " << name << "\n"
+                            << POINT_ROBOT << "\nstart: [0.1, 0.1, 0.1]\ngoal: [1.9, 1.9, 1.9]\n"
+                            << "replanners: [FromScratch]\n";
+        SCOPED_TRACE(name);
+        expectLoadError(file, 1, {"'name'"});
+    }
+
+    // A moving spawn's direction change interval is read (it was accepted and ignored), 0 keeps the first direction.
+    const auto s = tools::loadScenario(writeLines(
+        "spawn_interval", spawn +
+                              "speed: 0.5, direction_change_interval: 0.3}\n  - {motion: spawn_on_path, "
+                              "shape: sphere, radius: 0.05, times: [2], speed: 0.5, direction_change_interval: 0}\n"));
+    ASSERT_EQ(s.dynamicObstacles.size(), 2u);
+    EXPECT_DOUBLE_EQ(s.dynamicObstacles[0].directionChangeInterval, 0.3);
+    EXPECT_EQ(s.dynamicObstacles[1].directionChangeInterval, 0.0);
+    // A replanner's parameters in the map form are taken as written: a comma in a value does not add parameters.
+    const auto r = tools::loadScenario(writeLines(
+        "replanner_values", "replanners:\n  - {name: FromScratch, planner: RRTConnect, range: '5,goal_bias=1'}\n"));
+    ASSERT_EQ(r.replanners.size(), 1u);
+    EXPECT_EQ(r.replanners[0].parameters,
+              (std::map<std::string, std::string>{{"planner", "RRTConnect"}, {"range", "5,goal_bias=1"}}));
 }
