@@ -37,8 +37,9 @@ std::string directoryOf(const std::string &path)
     return slash == std::string::npos ? std::string(".") : path.substr(0, slash);
 }
 
-// What a scenario may hold (docs/scenarios.md, "Limits"). Beyond these a value is a typing mistake, and it would make
-// FCL fail (a sphere of radius 1e160 or a box at 1e200 m crash it) or the simulation run for ever.
+// What a scenario may hold (docs/scenarios.md, "Limits"). Beyond these a value is a typing mistake: it would hand FCL
+// magnitudes it is not made for (obstacles at 1e200 m or of radius 1e160 have been seen to crash it) or make the
+// simulation run for ever.
 /** m: |x|, |y|, |z| of a position, a waypoint, a region's corner, a point robot's bounds, a mesh vertex. */
 constexpr double MAX_COORDINATE = 1e4;
 /** m: a box's side, a radius, a length. */
@@ -207,6 +208,8 @@ public:
 
     YAML::Node required(const YAML::Node &map, const std::string &key, const std::string &context) const
     {
+        if (!map.IsMap())  // yaml-cpp's operator[] throws on a scalar ("operator[] call on a scalar")
+            fail(map, context + " must be a map");
         const YAML::Node node = map[key];
         if (!node)
             fail(map, context + " needs '" + key + "'");

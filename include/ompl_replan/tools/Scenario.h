@@ -60,11 +60,13 @@ struct Scenario
     EpisodeConfig episodeConfig(std::size_t episode, const ReplannerEntry &entry) const;
 };
 
-/** \brief Reads and checks a scenario file. Every mistake (unknown key, wrong type, wrong dimension of a start or
-    goal, a start or goal out of bounds or in collision, an unknown replanner, OMPL planner or parameter, a missing
-    robot file, a plugin that cannot be loaded) throws ompl_replan::Exception naming the file, the line and what
-    was expected. The plugins of 'plugins' are loaded (planners::loadReplannerPlugin()) before the replanners are
-    resolved, so that 'replanners' can name theirs.
+/** \brief Reads and checks a scenario file. Every mistake (unknown key, wrong type, a key given twice or that is not
+    a name, a number out of its documented range (docs/scenarios.md, "Limits"; integers are read as integers), a
+    key without effect, two obstacles of the same name, wrong dimension of a start or goal, a start or goal out of
+    bounds or in collision, an unknown replanner, OMPL planner or parameter, a missing robot file, a plugin that
+    cannot be loaded) throws ompl_replan::Exception naming the file, the line and what was expected.
+    The plugins of 'plugins' are loaded (planners::loadReplannerPlugin()) before the replanners are resolved, so
+    that 'replanners' can name theirs.
     Robot files are looked up as given (absolute), relative to the scenario file, then relative to
     \e robotsDir ($OMPL_REPLAN_ROBOTS_DIR, or the default passed by the caller). */
 Scenario loadScenario(const std::string &file, const std::string &robotsDir = "");
