@@ -48,6 +48,8 @@ constexpr double MAX_SIZE = 1e3;
 constexpr double MAX_SPEED = 100.0;
 /** m/s^2 (rad/s^2 for a revolute joint): an acceleration limit. */
 constexpr double MAX_ACCELERATION = 1e3;
+/** Bytes of a scenario file (the shipped ones have a few kB). */
+constexpr std::uintmax_t MAX_FILE_SIZE = 16u << 20;
 /** Episodes of a scenario. */
 constexpr std::uint64_t MAX_EPISODES = 100000;
 /** Episode i is seeded with seed + i, which OMPL's RNG::setSeed() takes as a 32-bit number. */
@@ -1081,11 +1083,21 @@ Scenario readScenario(const Reader &r, const YAML::Node &root, const std::string
 
 Scenario loadScenario(const std::string &file, const std::string &robotsDir)
 {
+    // Checked before it is opened: yaml-cpp would read a directory as a file and fail in the C++ library
+    // (basic_filebuf::underflow), wait for ever on a pipe nobody writes to and read a device as long as it gives.
+    // The same rule as the robot layer's for URDF and mesh files.
     std::error_code error;
-    if (std::filesystem::is_directory(file, error))  // yaml-cpp would read it as a file and fail in the C++ library
+    const std::filesystem::file_status status = std::filesystem::status(file, error);
+    if (std::filesystem::is_directory(status))
         throw Exception("cannot read scenario file '" + file + "': it is a directory");
+    if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+        throw Exception("cannot read scenario file '" + file + "': not a regular file (a device, pipe or socket)");
     if (!readable(file))
         throw Exception("cannot read scenario file '" + file + "'");
+    const std::uintmax_t size = std::filesystem::file_size(file, error);
+    if (!error && size > MAX_FILE_SIZE)
+        throw Exception("cannot read scenario file '" + file + "': larger than " + std::to_string(MAX_FILE_SIZE >> 20) +
+                        " MiB");
     const Reader r(file);
     std::vector<YAML::Node> documents;  // yaml-cpp's LoadFile() would read the first one and drop the others
     try

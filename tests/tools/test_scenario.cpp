@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <string>
@@ -652,4 +653,25 @@ TEST(Scenarios, KeysWithoutEffectAndOtherSilentMistakesAreRefused)
     ASSERT_EQ(r.replanners.size(), 1u);
     EXPECT_EQ(r.replanners[0].parameters,
               (std::map<std::string, std::string>{{"planner", "RRTConnect"}, {"range", "5,goal_bias=1"}}));
+}
+
+TEST(Scenarios, TheScenarioFileIsARegularFileOfBoundedSize)
+{
+    // A pipe nobody writes to would block the reader for ever, a device could be read for ever.
+    const std::string fifo = testing::TempDir() + "/a_fifo.yaml";
+    ::unlink(fifo.c_str());
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
+    std::string error = loadError(fifo);
+    EXPECT_NE(error.find("'" + fifo + "'"), std::string::npos) << error;
+    EXPECT_NE(error.find("not a regular file"), std::string::npos) << error;
+    ::unlink(fifo.c_str());
+    error = loadError("/dev/zero");
+    EXPECT_NE(error.find("not a regular file"), std::string::npos) << error;
+    // Larger than any scenario (a sparse file: nothing is written).
+    const std::string huge = testing::TempDir() + "/huge_scenario.yaml";
+    std::ofstream(huge).close();
+    std::filesystem::resize_file(huge, (16u << 20) + 1);
+    error = loadError(huge);
+    EXPECT_NE(error.find("larger than 16 MiB"), std::string::npos) << error;
+    std::filesystem::remove(huge);
 }
