@@ -14,8 +14,11 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -33,6 +36,117 @@ std::string directoryOf(const std::string &path)
     const auto slash = path.find_last_of('/');
     return slash == std::string::npos ? std::string(".") : path.substr(0, slash);
 }
+
+// What a scenario may hold (docs/scenarios.md, "Limits"). Beyond these a value is a typing mistake: it would hand FCL
+// magnitudes it is not made for (obstacles at 1e200 m or of radius 1e160 have been seen to crash it) or make the
+// simulation run for ever.
+/** m: |x|, |y|, |z| of a position, a waypoint, a region's corner, a point robot's bounds, a mesh vertex. */
+constexpr double MAX_COORDINATE = 1e4;
+/** m: a box's side, a radius, a length. */
+constexpr double MAX_SIZE = 1e3;
+/** m/s: a dynamic obstacle's speed, a point robot's velocity limit. */
+constexpr double MAX_SPEED = 100.0;
+/** m/s^2 (rad/s^2 for a revolute joint): an acceleration limit. */
+constexpr double MAX_ACCELERATION = 1e3;
+/** Bytes of a scenario file (the shipped ones have a few kB). */
+constexpr std::uintmax_t MAX_FILE_SIZE = 16u << 20;
+/** Episodes of a scenario. */
+constexpr std::uint64_t MAX_EPISODES = 100000;
+/** Episode i is seeded with seed + i, which OMPL's RNG::setSeed() takes as a 32-bit number. */
+constexpr std::uint64_t MAX_SEED = 4294967295u;
+/** Obstacles of one dynamic obstacle entry: a random walk's count, a spawn_on_path's times. */
+constexpr std::uint64_t MAX_GROUP = 1000;
+/** Termination-condition checks per replan() call with budget: work. */
+constexpr std::uint64_t MAX_WORK_BUDGET = 10000000;
+/** s: a time limit, a time of a dynamic obstacle's motion, the initial planning time. */
+constexpr double MAX_TIME = 3600.0;
+/** s: the shortest interval between repeated events (direction changes, replans). */
+constexpr double MIN_INTERVAL = 1e-3;
+/** Hz: the fastest execution and scene check rates. */
+constexpr double MAX_RATE = 1e4;
+/** |component| of an orientation quaternion (written unnormalised at will, but not so large that its norm
+    overflows). */
+constexpr double MAX_QUATERNION = 1e3;
+
+std::string str(double v)
+{
+    std::ostringstream os;
+    os << v;
+    return os.str();
+}
+
+/** The interval a number must lie in, and its unit, as the errors state it ("in (0, 1000] m"); optionally also 0 or
+    any negative number, a documented special value ("0 (no limit) or in [0.0001, 100]"). */
+struct Range
+{
+    enum class Also
+    {
+        NOTHING,
+        ZERO,
+        NEGATIVE
+    };
+
+    double lower;
+    double upper;
+    bool lowerOpen;
+    bool upperOpen;
+    std::string unit;
+    Also also{Also::NOTHING};
+    /** What the special value means. */
+    std::string meaning{};
+
+    bool contains(double v) const
+    {
+        if (!std::isfinite(v))
+            return false;
+        if ((also == Also::ZERO && v == 0.0) || (also == Also::NEGATIVE && v < 0.0))
+            return true;
+        return (lowerOpen ? v > lower : v >= lower) && (upperOpen ? v < upper : v <= upper);
+    }
+    std::string text() const
+    {
+        const std::string special = also == Also::ZERO ? "0" : also == Also::NEGATIVE ? "negative" : "";
+        return (special.empty() ? "" : special + " (" + meaning + ") or ") + "in " + (lowerOpen ? "(" : "[") +
+               str(lower) + ", " + str(upper) + (upperOpen ? ")" : "]") + (unit.empty() ? "" : " " + unit);
+    }
+};
+
+/** [lower, upper] */
+Range closed(double lower, double upper, const std::string &unit = "")
+{
+    return {lower, upper, false, false, unit};
+}
+
+/** (0, upper] */
+Range positive(double upper, const std::string &unit = "")
+{
+    return {0.0, upper, true, false, unit};
+}
+
+/** \e range, or 0 meaning \e meaning. */
+Range orZero(Range range, const std::string &meaning)
+{
+    range.also = Range::Also::ZERO;
+    range.meaning = meaning;
+    return range;
+}
+
+/** \e range, or any negative number meaning \e meaning. */
+Range orNegative(Range range, const std::string &meaning)
+{
+    range.also = Range::Also::NEGATIVE;
+    range.meaning = meaning;
+    return range;
+}
+
+const Range COORDINATE = closed(-MAX_COORDINATE, MAX_COORDINATE, "m");
+const Range SIZE = positive(MAX_SIZE, "m");
+const Range SPEED = positive(MAX_SPEED, "m/s");
+const Range ACCELERATION = positive(MAX_ACCELERATION, "m/s^2 or rad/s^2");
+/** A time of an obstacle's motion (a start, an appearance, a pause). */
+const Range TIME = closed(0.0, MAX_TIME, "s");
+/** Seconds between two things that repeat (a direction change, a replanning period). */
+const Range INTERVAL = closed(MIN_INTERVAL, MAX_TIME, "s");
 
 /** Reads YAML nodes with errors that name the file and the line. */
 class Reader
@@ -52,13 +166,38 @@ public:
         throw Exception(os.str());
     }
 
-    void keys(const YAML::Node &map, const std::set<std::string> &allowed, const std::string &context) const
+    /** Checks that \e map is a map and gives no key twice (yaml-cpp would keep the first silently). */
+    void uniqueKeys(const YAML::Node &map, const std::string &context) const
     {
         if (!map.IsMap())
             fail(map, context + " must be a map");
+        std::map<std::string, int> lines;
         for (const auto &item : map)
         {
-            const auto key = item.first.as<std::string>();
+            // YAML allows any node as a key ("? [a, b]: 1"), yaml-cpp's conversion to a name fails on them.
+            if (!item.first.IsScalar())
+                fail(item.first, "a key of " + context + " must be a name (got " +
+                                     (item.first.IsSequence() ? "a list"
+                                      : item.first.IsMap()    ? "a map"
+                                                              : "nothing") +
+                                     ")");
+            const auto key = item.first.Scalar();
+            const int line = item.first.Mark().line + 1;
+            const auto [first, inserted] = lines.emplace(key, line);
+            if (!inserted)
+                fail(item.first, "'" + key + "' is given twice in " + context +
+                                     (first->second == line ? " (both on line " + std::to_string(line) + ")"
+                                                            : " (lines " + std::to_string(first->second) + " and " +
+                                                                  std::to_string(line) + ")"));
+        }
+    }
+
+    void keys(const YAML::Node &map, const std::set<std::string> &allowed, const std::string &context) const
+    {
+        uniqueKeys(map, context);
+        for (const auto &item : map)
+        {
+            const auto key = item.first.Scalar();
             if (!allowed.count(key))
             {
                 std::string list;
@@ -71,6 +210,8 @@ public:
 
     YAML::Node required(const YAML::Node &map, const std::string &key, const std::string &context) const
     {
+        if (!map.IsMap())  // yaml-cpp's operator[] throws on a scalar ("operator[] call on a scalar")
+            fail(map, context + " must be a map");
         const YAML::Node node = map[key];
         if (!node)
             fail(map, context + " needs '" + key + "'");
@@ -94,17 +235,47 @@ public:
         }
     }
 
-    double number(const YAML::Node &map, const std::string &key, double fallback) const
+    /** A number in \e range; anything else (also NaN and infinities) is an error stating the range. */
+    double number(const YAML::Node &node, const std::string &what, const Range &range) const
     {
-        return map[key] ? number(map[key], "'" + key + "'") : fallback;
+        if (!node.IsScalar())
+            fail(node, what + " must be a number " + range.text());
+        double v = 0.0;
+        try
+        {
+            v = node.as<double>();
+        }
+        catch (const YAML::BadConversion &)
+        {
+            fail(node, what + " must be a number " + range.text() + " (got '" + node.Scalar() + "')");
+        }
+        if (!range.contains(v))
+            fail(node, what + " must be " + range.text() + " (got " + node.Scalar() + ")");
+        return v;
     }
 
-    std::size_t count(const YAML::Node &node, const std::string &what) const
+    double number(const YAML::Node &map, const std::string &key, double fallback, const Range &range) const
     {
-        const double v = number(node, what);
-        if (v < 0 || std::floor(v) != v)
-            fail(node, what + " must be a non-negative integer");
-        return static_cast<std::size_t>(v);
+        return map[key] ? number(map[key], "'" + key + "'", range) : fallback;
+    }
+
+    /** A decimal integer in [\e lower, \e upper], read as an integer: "1e18", "2.5", "0x10" or a value out of the
+        range (also one beyond 64 bits) is an error stating the range, never a float cast or a wrap-around. */
+    std::uint64_t integer(const YAML::Node &node, const std::string &what, std::uint64_t lower,
+                          std::uint64_t upper) const
+    {
+        const std::string expected =
+            what + " must be an integer in [" + std::to_string(lower) + ", " + std::to_string(upper) + "]";
+        if (!node.IsScalar())
+            fail(node, expected);
+        const std::string &text = node.Scalar();
+        const char *begin = text.c_str() + (!text.empty() && text[0] == '+' ? 1 : 0);
+        const char *end = text.c_str() + text.size();
+        std::uint64_t v = 0;
+        const auto [stop, error] = std::from_chars(begin, end, v);
+        if (begin == end || error != std::errc() || stop != end || v < lower || v > upper)
+            fail(node, expected + " (got " + text + ")");
+        return v;
     }
 
     bool boolean(const YAML::Node &node, const std::string &what) const
@@ -139,9 +310,24 @@ public:
         return values;
     }
 
-    Eigen::Vector3d vector3(const YAML::Node &node, const std::string &what) const
+    /** A list of numbers, each in \e range; \e size > 0: exactly that many. */
+    std::vector<double> numbers(const YAML::Node &node, const std::string &what, const Range &range,
+                                std::size_t size = 0) const
     {
-        const auto v = numbers(node, what, 3);
+        if (!node.IsSequence())
+            fail(node, what + " must be a list of numbers " + range.text());
+        if (size > 0 && node.size() != size)
+            fail(node,
+                 what + " must have " + std::to_string(size) + " values (got " + std::to_string(node.size()) + ")");
+        std::vector<double> values;
+        for (const auto &v : node)
+            values.push_back(number(v, what, range));
+        return values;
+    }
+
+    Eigen::Vector3d vector3(const YAML::Node &node, const std::string &what, const Range &range) const
+    {
+        const auto v = numbers(node, what, range, 3);
         return {v[0], v[1], v[2]};
     }
 
@@ -160,15 +346,17 @@ robot::Shape readShape(const Reader &r, const YAML::Node &node, const std::strin
     robot::Shape shape;
     if (type == "box")
     {
-        const auto s = r.vector3(r.required(node, "size", context), "box 'size'");
+        const auto s = r.vector3(r.required(node, "size", context), "box 'size'", SIZE);
         shape = robot::Shape::box(s.x(), s.y(), s.z());
     }
     else if (type == "sphere")
-        shape = robot::Shape::sphere(r.number(r.required(node, "radius", context), "'radius'"));
+        shape = robot::Shape::sphere(r.number(r.required(node, "radius", context), "'radius'", SIZE));
     else if (type == "cylinder" || type == "capsule")
     {
-        const double radius = r.number(r.required(node, "radius", context), "'radius'");
-        const double length = r.number(r.required(node, "length", context), "'length'");
+        // A capsule of no cylindrical part is a sphere; a cylinder needs a length.
+        const double radius = r.number(r.required(node, "radius", context), "'radius'", SIZE);
+        const double length = r.number(r.required(node, "length", context), "'length'",
+                                       type == "cylinder" ? SIZE : closed(0.0, MAX_SIZE, "m"));
         shape = type == "cylinder" ? robot::Shape::cylinder(radius, length) : robot::Shape::capsule(radius, length);
     }
     else if (type == "mesh")
@@ -176,7 +364,8 @@ robot::Shape readShape(const Reader &r, const YAML::Node &node, const std::strin
         std::string file = r.text(r.required(node, "file", context), "mesh 'file'");
         if (!file.empty() && file[0] != '/')
             file = dir + "/" + file;
-        Eigen::Vector3d scale = node["scale"] ? r.vector3(node["scale"], "mesh 'scale'") : Eigen::Vector3d::Ones();
+        Eigen::Vector3d scale = node["scale"] ? r.vector3(node["scale"], "mesh 'scale'", closed(-MAX_SIZE, MAX_SIZE))
+                                              : Eigen::Vector3d::Ones();
         try
         {
             shape = robot::Shape::fromMesh(robot::loadMesh(file, scale));
@@ -185,9 +374,29 @@ robot::Shape readShape(const Reader &r, const YAML::Node &node, const std::strin
         {
             r.fail(node, e.what());
         }
+        for (const auto &v : shape.mesh->vertices)
+            if (!(v.cwiseAbs().maxCoeff() <= MAX_COORDINATE))
+                r.fail(node, context + ": mesh '" + file + "' (scaled) has a vertex beyond " + str(MAX_COORDINATE) +
+                                 " m of its origin (|x|, |y|, |z| must be <= " + str(MAX_COORDINATE) + " m)");
     }
     else
         r.fail(node["shape"], "unknown shape '" + type + "' (expected box, sphere, cylinder, capsule or mesh)");
+    // Every shape key is allowed in an obstacle's map; those of another shape would be ignored.
+    const std::map<std::string, std::vector<std::string>> keysOf = {{"box", {"size"}},
+                                                                    {"sphere", {"radius"}},
+                                                                    {"cylinder", {"radius", "length"}},
+                                                                    {"capsule", {"radius", "length"}},
+                                                                    {"mesh", {"file", "scale"}}};
+    const auto &own = keysOf.at(type);
+    for (const char *key : {"size", "radius", "length", "file", "scale"})
+        if (node[key] && std::find(own.begin(), own.end(), key) == own.end())
+        {
+            std::string list;
+            for (const auto &k : own)
+                list += (list.empty() ? "'" : "' and '") + k;
+            r.fail(node[key],
+                   std::string("'") + key + "' is not a key of a " + type + " (a " + type + " takes " + list + "')");
+        }
     try
     {
         shape.validate(context);
@@ -203,11 +412,21 @@ Eigen::Matrix3d readOrientation(const Reader &r, const YAML::Node &node)
 {
     if (!node["orientation"])
         return Eigen::Matrix3d::Identity();
-    const auto q = r.numbers(node["orientation"], "'orientation' (quaternion x y z w)", 4);
+    const auto q = r.numbers(node["orientation"], "'orientation' (quaternion x y z w)",
+                             closed(-MAX_QUATERNION, MAX_QUATERNION), 4);
     Eigen::Quaterniond quaternion(q[3], q[0], q[1], q[2]);
     if (quaternion.norm() < 1e-9)
         r.fail(node["orientation"], "'orientation' must be a non-zero quaternion x y z w");
     return quaternion.normalized().toRotationMatrix();
+}
+
+/** An obstacle's id: not empty (an empty one would be a generated name, or no name, without a word). */
+std::string readId(const Reader &r, const YAML::Node &node)
+{
+    std::string id = r.text(node, "'id'");
+    if (id.empty())
+        r.fail(node, "'id' must not be empty (leave it out for a generated name)");
+    return id;
 }
 
 const std::set<std::string> SHAPE_KEYS = {"shape", "size", "radius", "length", "file", "scale", "orientation", "id"};
@@ -225,24 +444,32 @@ std::set<std::string> withDynamicKeys(std::set<std::string> keys)
     return withShapeKeys(std::move(keys));
 }
 
+/** max_acceleration: one number for every joint, or a list. */
+std::vector<double> readAccelerations(const Reader &r, const YAML::Node &node)
+{
+    return node.IsSequence() ? r.numbers(node, "'max_acceleration'", ACCELERATION)
+                             : std::vector<double>{r.number(node, "'max_acceleration'", ACCELERATION)};
+}
+
 robot::RobotModelConstPtr readRobot(const Reader &r, const YAML::Node &node, const std::string &dir,
                                     const std::string &robotsDir)
 {
-    if (!node.IsMap())
-        r.fail(node, "'robot' must be a map");
+    r.uniqueKeys(node, "robot");
     if (node["point"])
     {
         r.keys(node, {"point"}, "robot");
         const YAML::Node p = node["point"];
         r.keys(p, {"dimension", "radius", "lower", "upper", "max_velocity", "max_acceleration"}, "robot.point");
-        const auto dimension = r.count(r.required(p, "dimension", "robot.point"), "'dimension'");
+        const auto dimension = r.integer(r.required(p, "dimension", "robot.point"), "'dimension'", 1, 3);
         try
         {
             return robot::RobotModel::makePointRobot(
-                static_cast<unsigned int>(dimension), r.number(r.required(p, "radius", "robot.point"), "'radius'"),
-                r.numbers(r.required(p, "lower", "robot.point"), "'lower'"),
-                r.numbers(r.required(p, "upper", "robot.point"), "'upper'"), r.number(p, "max_velocity", 1.0),
-                r.number(p, "max_acceleration", robot::DEFAULT_MAX_ACCELERATION));
+                static_cast<unsigned int>(dimension),
+                r.number(r.required(p, "radius", "robot.point"), "'radius'", SIZE),
+                r.numbers(r.required(p, "lower", "robot.point"), "'lower'", COORDINATE),
+                r.numbers(r.required(p, "upper", "robot.point"), "'upper'", COORDINATE),
+                r.number(p, "max_velocity", 1.0, positive(MAX_SPEED, "m/s")),
+                r.number(p, "max_acceleration", robot::DEFAULT_MAX_ACCELERATION, ACCELERATION));
         }
         catch (const Exception &e)
         {
@@ -257,10 +484,7 @@ robot::RobotModelConstPtr readRobot(const Reader &r, const YAML::Node &node, con
             r.fail(node["builtin"], "unknown built-in robot '" + which + "' (expected arm)");
         robot::RobotModelOptions options;
         if (node["max_acceleration"])
-            options.maxAcceleration =
-                node["max_acceleration"].IsSequence()
-                    ? r.numbers(node["max_acceleration"], "'max_acceleration'")
-                    : std::vector<double>{r.number(node["max_acceleration"], "'max_acceleration'")};
+            options.maxAcceleration = readAccelerations(r, node["max_acceleration"]);
         try
         {
             return robot::RobotModel::makeDefaultArm(options);
@@ -302,11 +526,13 @@ robot::RobotModelConstPtr readRobot(const Reader &r, const YAML::Node &node, con
         options.tipLink = r.text(node["tip_link"], "'tip_link'");
     if (node["joints"])
     {
-        if (!node["joints"].IsSequence())
-            r.fail(node["joints"], "'joints' must be a list of joint names");
+        if (!node["joints"].IsSequence() || node["joints"].size() == 0)
+            r.fail(node["joints"], "'joints' must be a list of at least one joint name");
         for (const auto &j : node["joints"])
             options.joints.push_back(r.text(j, "a joint name"));
     }
+    if (node["package_paths"] && !node["package_paths"].IsSequence())
+        r.fail(node["package_paths"], "'package_paths' must be a list of folders");
     if (node["package_paths"])
         for (const auto &p : node["package_paths"])
         {
@@ -314,9 +540,7 @@ robot::RobotModelConstPtr readRobot(const Reader &r, const YAML::Node &node, con
             options.packagePaths.push_back(!path.empty() && path[0] == '/' ? path : dir + "/" + path);
         }
     if (node["max_acceleration"])
-        options.maxAcceleration = node["max_acceleration"].IsSequence()
-                                      ? r.numbers(node["max_acceleration"], "'max_acceleration'")
-                                      : std::vector<double>{r.number(node["max_acceleration"], "'max_acceleration'")};
+        options.maxAcceleration = readAccelerations(r, node["max_acceleration"]);
     try
     {
         return robot::RobotModel::fromUrdfFile(found, options);
@@ -345,12 +569,27 @@ Eigen::VectorXd readConfiguration(const Reader &r, const YAML::Node &node, const
     return q;
 }
 
+/** A region {lower, upper}: a box, so lower <= upper in every coordinate (a reversed one would be an empty box,
+    which a spawn_on_path would take for no region at all). */
+Eigen::AlignedBox3d readRegion(const Reader &r, const YAML::Node &node, const std::string &context)
+{
+    r.keys(node, {"lower", "upper"}, context + " region");
+    const Eigen::Vector3d lower = r.vector3(r.required(node, "lower", "region"), "region 'lower'", COORDINATE);
+    const Eigen::Vector3d upper = r.vector3(r.required(node, "upper", "region"), "region 'upper'", COORDINATE);
+    for (int i = 0; i < 3; ++i)
+        if (lower[i] > upper[i])
+            r.fail(node, "'region': 'lower' must not exceed 'upper' in any coordinate (got " + str(lower[i]) + " > " +
+                             str(upper[i]) + " in " + "xyz"[i] + ")");
+    return {lower, upper};
+}
+
 DynamicObstacleSpec readDynamic(const Reader &r, const YAML::Node &node, std::size_t index, const std::string &dir)
 {
     const std::string context = "dynamic obstacle " + std::to_string(index + 1);
+    r.uniqueKeys(node, context);
     const std::string motion = r.text(r.required(node, "motion", context), "'motion'");
     const robot::Shape shape = readShape(r, node, context, dir);
-    const std::string id = node["id"] ? r.text(node["id"], "'id'") : "";
+    const std::string id = node["id"] ? readId(r, node["id"]) : "";
     DynamicObstacleSpec spec;
     if (motion == "spawn_on_path")
     {
@@ -358,25 +597,30 @@ DynamicObstacleSpec readDynamic(const Reader &r, const YAML::Node &node, std::si
                withDynamicKeys({"motion", "times", "speed", "path_fraction", "min_distance", "region",
                                 "direction_change_interval"}),
                context);
-        spec = DynamicObstacleSpec::spawnOnPath(shape, r.numbers(r.required(node, "times", context), "'times'"),
-                                                r.number(node, "speed", 0.0), id);
+        const YAML::Node times = r.required(node, "times", context);
+        if (times.IsSequence() && times.size() > MAX_GROUP)
+            r.fail(times, "'times' must list at most " + std::to_string(MAX_GROUP) + " spawn times (got " +
+                              std::to_string(times.size()) + ")");
+        spec = DynamicObstacleSpec::spawnOnPath(shape, r.numbers(times, "'times'", positive(MAX_TIME, "s")),
+                                                r.number(node, "speed", 0.0, closed(0.0, MAX_SPEED, "m/s")), id);
         if (node["path_fraction"])
         {
-            const auto f = r.numbers(node["path_fraction"], "'path_fraction' [min, max]", 2);
+            const auto f = r.numbers(node["path_fraction"], "'path_fraction' [min, max]", closed(0.0, 1.0), 2);
             spec.pathFractionMin = f[0];
             spec.pathFractionMax = f[1];
         }
-        spec.minDistance = r.number(node, "min_distance", spec.minDistance);
+        spec.minDistance = r.number(node, "min_distance", spec.minDistance, closed(0.0, MAX_SIZE, "m"));
     }
     else if (motion == "linear")
     {
         r.keys(node, withDynamicKeys({"motion", "from", "to", "speed", "start_time", "appear_time", "bounce"}),
                context);
-        spec = DynamicObstacleSpec::linear(
-            shape, r.vector3(r.required(node, "from", context), "'from'"),
-            r.vector3(r.required(node, "to", context), "'to'"), r.number(r.required(node, "speed", context), "'speed'"),
-            r.number(node, "start_time", 0.0), node["bounce"] ? r.boolean(node["bounce"], "'bounce'") : false, id);
-        spec.appearTime = r.number(node, "appear_time", 0.0);
+        spec = DynamicObstacleSpec::linear(shape, r.vector3(r.required(node, "from", context), "'from'", COORDINATE),
+                                           r.vector3(r.required(node, "to", context), "'to'", COORDINATE),
+                                           r.number(r.required(node, "speed", context), "'speed'", SPEED),
+                                           r.number(node, "start_time", 0.0, TIME),
+                                           node["bounce"] ? r.boolean(node["bounce"], "'bounce'") : false, id);
+        spec.appearTime = r.number(node, "appear_time", 0.0, TIME);
     }
     else if (motion == "waypoints")
     {
@@ -387,45 +631,48 @@ DynamicObstacleSpec readDynamic(const Reader &r, const YAML::Node &node, std::si
             r.fail(points, "'points' must be a list of [x, y, z]");
         std::vector<Eigen::Vector3d> list;
         for (const auto &p : points)
-            list.push_back(r.vector3(p, "a waypoint"));
-        spec = DynamicObstacleSpec::waypoints(shape, list, r.number(r.required(node, "speed", context), "'speed'"),
-                                              node["loop"] ? r.boolean(node["loop"], "'loop'") : false,
-                                              r.number(node, "start_time", 0.0), id);
-        spec.appearTime = r.number(node, "appear_time", 0.0);
+            list.push_back(r.vector3(p, "a waypoint of 'points'", COORDINATE));
+        spec = DynamicObstacleSpec::waypoints(
+            shape, list, r.number(r.required(node, "speed", context), "'speed'", SPEED),
+            node["loop"] ? r.boolean(node["loop"], "'loop'") : false, r.number(node, "start_time", 0.0, TIME), id);
+        spec.appearTime = r.number(node, "appear_time", 0.0, TIME);
         if (node["pauses"])  // one number for every waypoint, or one per waypoint
             spec.pauses = node["pauses"].IsSequence()
-                              ? r.numbers(node["pauses"], "'pauses'", list.size())
-                              : std::vector<double>(list.size(), r.number(node["pauses"], "'pauses'"));
+                              ? r.numbers(node["pauses"], "'pauses'", TIME, list.size())
+                              : std::vector<double>(list.size(), r.number(node["pauses"], "'pauses'", TIME));
     }
     else if (motion == "random_walk")
     {
         r.keys(node,
                withDynamicKeys({"motion", "count", "region", "speed", "direction_change_interval", "appear_time"}),
                context);
-        const YAML::Node region = r.required(node, "region", context);
-        r.keys(region, {"lower", "upper"}, context + " region");
-        const Eigen::AlignedBox3d box(r.vector3(r.required(region, "lower", "region"), "region 'lower'"),
-                                      r.vector3(r.required(region, "upper", "region"), "region 'upper'"));
-        spec = DynamicObstacleSpec::randomWalk(shape, node["count"] ? r.count(node["count"], "'count'") : 1, box,
-                                               r.number(r.required(node, "speed", context), "'speed'"),
-                                               r.number(node, "direction_change_interval", 0.75), id);
-        spec.appearTime = r.number(node, "appear_time", 0.0);
+        const Eigen::AlignedBox3d box = readRegion(r, r.required(node, "region", context), context);
+        spec = DynamicObstacleSpec::randomWalk(shape,
+                                               node["count"] ? r.integer(node["count"], "'count'", 1, MAX_GROUP) : 1,
+                                               box, r.number(r.required(node, "speed", context), "'speed'", SPEED),
+                                               r.number(node, "direction_change_interval", 0.75, INTERVAL), id);
+        spec.appearTime = r.number(node, "appear_time", 0.0, TIME);
     }
     else
         r.fail(node["motion"],
                "unknown motion '" + motion + "' (expected spawn_on_path, linear, waypoints or random_walk)");
-    if (motion == "spawn_on_path" && node["region"])
+    if (motion == "spawn_on_path")
     {
-        const YAML::Node region = node["region"];
-        r.keys(region, {"lower", "upper"}, context + " region");
-        spec.region = Eigen::AlignedBox3d(r.vector3(r.required(region, "lower", "region"), "region 'lower'"),
-                                          r.vector3(r.required(region, "upper", "region"), "region 'upper'"));
+        // The region and the direction changes are those of a moving spawn; a still one would ignore them.
+        for (const char *key : {"region", "direction_change_interval"})
+            if (node[key] && spec.speed == 0.0)
+                r.fail(node[key],
+                       std::string("'") + key + "' applies to moving spawns only: give a 'speed' > 0 or leave it out");
+        if (node["region"])
+            spec.region = readRegion(r, node["region"], context);
+        spec.directionChangeInterval = r.number(node, "direction_change_interval", spec.directionChangeInterval,
+                                                orZero(INTERVAL, "keep the first direction"));
     }
     spec.orientation = readOrientation(r, node);
     spec.human = node["human"] ? r.boolean(node["human"], "'human'") : false;
     try
     {
-        spec.validate(r.file() + ", " + context);
+        spec.validate(context);
     }
     catch (const Exception &e)
     {
@@ -434,22 +681,75 @@ DynamicObstacleSpec readDynamic(const Reader &r, const YAML::Node &node, std::si
     return spec;
 }
 
-// ISO/TS 15066's quantities under the names of safety::SeparationParameters (docs/safety.md).
+/** The names SimulatedWorld gives the obstacles of \e spec, the dynamic obstacle of 0-based index \e index: its id,
+    or its motion and index ("linear0"), with "_k" (k from 0) for each obstacle of a group (spawns, random walkers). */
+std::vector<std::string> worldNames(const DynamicObstacleSpec &spec, std::size_t index)
+{
+    const std::string base = spec.id.empty() ? std::string(toString(spec.motion)) + std::to_string(index) : spec.id;
+    std::size_t group = 0;
+    if (spec.motion == MotionType::SPAWN_ON_PATH)
+        group = spec.spawnTimes.size();
+    else if (spec.motion == MotionType::RANDOM_WALK)
+        group = spec.count;
+    else
+        return {base};
+    std::vector<std::string> names;
+    for (std::size_t k = 0; k < group; ++k)
+        names.push_back(base + "_" + std::to_string(k));
+    return names;
+}
+
+/** Every obstacle of an episode's scenes needs a name of its own (SceneSnapshot and SimulatedWorld refuse a second
+    one, without a line, when an episode starts): the static obstacles' ids and the names of the dynamic obstacles'
+    obstacles (worldNames()) are checked here, each at its obstacle's line. */
+void checkObstacleNames(const Reader &r, const Scenario &scenario, const std::vector<YAML::Node> &staticNodes,
+                        const std::vector<YAML::Node> &dynamicNodes)
+{
+    std::map<std::string, std::pair<std::string, int>> owners;  // name -> (obstacle, line)
+    auto claim = [&](const std::string &name, const std::string &owner, const YAML::Node &node, const std::string &how)
+    {
+        const auto [taken, inserted] = owners.emplace(name, std::pair{owner, node.Mark().line + 1});
+        if (!inserted)
+            r.fail(node, owner + ": the name '" + name + "'" + how + " is already taken by " + taken->second.first +
+                             " (line " + std::to_string(taken->second.second) + "); obstacle ids must be unique");
+    };
+    for (std::size_t i = 0; i < scenario.staticObstacles.size(); ++i)
+        claim(scenario.staticObstacles[i].id, "static obstacle " + std::to_string(i + 1), staticNodes[i],
+              staticNodes[i]["id"] ? "" : " (its name, for want of an 'id')");
+    for (std::size_t i = 0; i < scenario.dynamicObstacles.size(); ++i)
+    {
+        const DynamicObstacleSpec &spec = scenario.dynamicObstacles[i];
+        for (const auto &name : worldNames(spec, i))
+            claim(name, "dynamic obstacle " + std::to_string(i + 1), dynamicNodes[i],
+                  name == spec.id   ? ""
+                  : spec.id.empty() ? " (made of its motion and its index counted from 0, for want of an 'id')"
+                                    : " (made of its 'id' and the obstacle's number in its group, counted from 0)");
+    }
+}
+
+// ISO/TS 15066's quantities under the names of safety::SeparationParameters (docs/safety.md), with their ranges.
 void readSeparation(const Reader &r, const YAML::Node &node, safety::SeparationParameters &p)
 {
-    const std::pair<const char *, double *> quantities[] = {
-        {"human_speed", &p.humanSpeed},
-        {"reaction_time", &p.reactionTime},
-        {"intrusion_distance", &p.intrusionDistance},
-        {"human_position_uncertainty", &p.humanPositionUncertainty},
-        {"robot_position_uncertainty", &p.robotPositionUncertainty},
-        {"resume_hysteresis", &p.resumeHysteresis}};
+    const Range distance = closed(0.0, 10.0, "m");
+    struct Quantity
+    {
+        const char *key;
+        double *value;
+        Range range;
+    };
+    const Quantity quantities[] = {
+        {"human_speed", &p.humanSpeed, positive(10.0, "m/s")},
+        {"reaction_time", &p.reactionTime, orNegative(closed(0.0, 10.0, "s"), "derived from the manager's rates")},
+        {"intrusion_distance", &p.intrusionDistance, distance},
+        {"human_position_uncertainty", &p.humanPositionUncertainty, distance},
+        {"robot_position_uncertainty", &p.robotPositionUncertainty, distance},
+        {"resume_hysteresis", &p.resumeHysteresis, distance}};
     std::set<std::string> allowed{"use_measured_human_speed"};
-    for (const auto &[key, value] : quantities)
-        allowed.insert(key);
+    for (const auto &q : quantities)
+        allowed.insert(q.key);
     r.keys(node, allowed, "manager: separation");
-    for (const auto &[key, value] : quantities)
-        *value = r.number(node, key, *value);
+    for (const auto &q : quantities)
+        *q.value = r.number(node, q.key, *q.value, q.range);
     if (node["use_measured_human_speed"])
         p.useMeasuredHumanSpeed = r.boolean(node["use_measured_human_speed"], "'use_measured_human_speed'");
     try
@@ -474,13 +774,16 @@ void readManager(const Reader &r, const YAML::Node &node, Scenario &scenario)
            "manager");
     // clang-format on
     auto &s = scenario.settings;
-    s.executionRate = r.number(node, "execution_rate", s.executionRate);
-    s.checkRate = r.number(node, "check_rate", s.checkRate);
-    s.replanPeriod = r.number(node, "replan_period", s.replanPeriod);
+    const Range rate = closed(1.0, MAX_RATE, "Hz");
+    s.executionRate = r.number(node, "execution_rate", s.executionRate, rate);
+    s.checkRate = r.number(node, "check_rate", s.checkRate, rate);
+    s.replanPeriod = r.number(node, "replan_period", s.replanPeriod, closed(MIN_INTERVAL, 10.0, "s"));
+    // Negative values of these two mean "the default" to ManagerSettings; here they are mistakes.
     if (node["replan_budget"])
-        s.replanBudget = r.number(node["replan_budget"], "'replan_budget'");
+        s.replanBudget = r.number(node["replan_budget"], "'replan_budget'", positive(10.0, "s"));
     if (node["lookahead"])  // a factor of the replanning period, as in the paper
-        s.lookahead = r.number(node["lookahead"], "'lookahead'") * s.replanPeriod;
+        s.lookahead =
+            r.number(node["lookahead"], "'lookahead'", positive(100.0, "(a factor of replan_period)")) * s.replanPeriod;
     if (node["clock"])
     {
         const std::string clock = r.text(node["clock"], "'clock'");
@@ -496,23 +799,20 @@ void readManager(const Reader &r, const YAML::Node &node, Scenario &scenario)
         s.budget = budget == "work" ? manager::BudgetMode::WORK : manager::BudgetMode::MEASURED;
     }
     if (node["work_budget"])
-        s.workBudget = r.count(node["work_budget"], "'work_budget'");
-    s.timeLimit = r.number(node, "time_limit", s.timeLimit);
-    s.goalTolerance = r.number(node, "goal_tolerance", s.goalTolerance);
-    s.stopMargin = r.number(node, "stop_margin", s.stopMargin);
-    s.planningPadding = r.number(node, "planning_padding", s.planningPadding);
-    s.speedScalingRate = r.number(node, "speed_scaling_rate", s.speedScalingRate);
-    s.speedScalingReserve = r.number(node, "speed_scaling_reserve", s.speedScalingReserve);
-    s.blendTolerance = r.number(node, "blend_tolerance", s.blendTolerance);
-    scenario.initialPlanningTime = r.number(node, "initial_planning_time", scenario.initialPlanningTime);
-    scenario.perceptionDelay = r.number(node, "perception_delay", scenario.perceptionDelay);
-    scenario.perceptionPadding = r.number(node, "perception_padding", scenario.perceptionPadding);
-    if (scenario.perceptionDelay < 0.0)
-        r.fail(node["perception_delay"],
-               "'perception_delay' must be >= 0 s (got " + std::to_string(scenario.perceptionDelay) + ")");
-    if (scenario.perceptionPadding < 0.0)
-        r.fail(node["perception_padding"],
-               "'perception_padding' must be >= 0 m (got " + std::to_string(scenario.perceptionPadding) + ")");
+        s.workBudget = r.integer(node["work_budget"], "'work_budget'", 1, MAX_WORK_BUDGET);
+    s.timeLimit = r.number(node, "time_limit", s.timeLimit, positive(MAX_TIME, "s"));
+    s.goalTolerance = r.number(node, "goal_tolerance", s.goalTolerance, positive(10.0));
+    s.stopMargin = r.number(node, "stop_margin", s.stopMargin, closed(0.0, 10.0));
+    s.planningPadding = r.number(node, "planning_padding", s.planningPadding, closed(0.0, 1.0, "m"));
+    s.speedScalingRate = r.number(node, "speed_scaling_rate", s.speedScalingRate, positive(1000.0, "1/s"));
+    s.speedScalingReserve =
+        r.number(node, "speed_scaling_reserve", s.speedScalingReserve, Range{0.0, 1.0, false, true, ""});
+    s.blendTolerance = r.number(node, "blend_tolerance", s.blendTolerance, positive(1.0));
+    scenario.initialPlanningTime =
+        r.number(node, "initial_planning_time", scenario.initialPlanningTime, positive(MAX_TIME, "s"));
+    scenario.perceptionDelay = r.number(node, "perception_delay", scenario.perceptionDelay, closed(0.0, 10.0, "s"));
+    scenario.perceptionPadding =
+        r.number(node, "perception_padding", scenario.perceptionPadding, closed(0.0, 1.0, "m"));
     if (node["velocities"])
     {
         const std::string source = r.text(node["velocities"], "'velocities'");
@@ -525,12 +825,10 @@ void readManager(const Reader &r, const YAML::Node &node, Scenario &scenario)
             r.fail(node["velocities"], "'velocities' must be given, estimated or none (got '" + source + "')");
         }
     }
-    scenario.positionNoise = r.number(node, "position_noise", scenario.positionNoise);
-    if (scenario.positionNoise < 0.0)
-        r.fail(node["position_noise"], "'position_noise' must be >= 0 m (a standard deviation; got " +
-                                           std::to_string(scenario.positionNoise) + ")");
-    s.checkHorizon = r.number(node, "check_horizon", s.checkHorizon);
-    s.predictionSlab = r.number(node, "prediction_slab", s.predictionSlab);
+    scenario.positionNoise = r.number(node, "position_noise", scenario.positionNoise, closed(0.0, 1.0, "m"));
+    s.checkHorizon = r.number(node, "check_horizon", s.checkHorizon,
+                              orNegative(positive(60.0, "s"), "braking time plus one replan period"));
+    s.predictionSlab = r.number(node, "prediction_slab", s.predictionSlab, closed(MIN_INTERVAL, 10.0, "s"));
     if (node["escape"])
         s.escape = r.boolean(node["escape"], "'escape'");
     if (node["separation_from_moving_obstacles"])
@@ -538,8 +836,11 @@ void readManager(const Reader &r, const YAML::Node &node, Scenario &scenario)
             r.boolean(node["separation_from_moving_obstacles"], "'separation_from_moving_obstacles'");
     if (node["separation"])
         readSeparation(r, node["separation"], s.separation);
-    scenario.spaceOptions.resolution = r.number(node, "resolution", scenario.spaceOptions.resolution);
-    scenario.spaceOptions.maxStep = r.number(node, "max_step", scenario.spaceOptions.maxStep);
+    // 0 keeps OMPL's resolution and sets no step limit (SpaceInformationOptions); negative values are mistakes.
+    scenario.spaceOptions.resolution =
+        r.number(node, "resolution", scenario.spaceOptions.resolution, orZero(closed(1e-5, 1.0), "OMPL's 0.01"));
+    scenario.spaceOptions.maxStep =
+        r.number(node, "max_step", scenario.spaceOptions.maxStep, orZero(closed(1e-4, 100.0), "no limit"));
     try
     {
         s.validate();
@@ -551,23 +852,11 @@ void readManager(const Reader &r, const YAML::Node &node, Scenario &scenario)
 }
 }  // namespace
 
-ReplannerEntry parseReplannerEntry(const std::string &text)
+namespace
 {
-    ReplannerEntry entry;
-    const auto colon = text.find(':');
-    entry.name = text.substr(0, colon);
-    if (colon != std::string::npos)
-    {
-        std::stringstream rest(text.substr(colon + 1));
-        std::string item;
-        while (std::getline(rest, item, ','))
-        {
-            const auto eq = item.find('=');
-            if (eq == std::string::npos || eq == 0)
-                throw Exception("replanner '" + text + "': expected NAME:param=value,... (bad item '" + item + "')");
-            entry.parameters[item.substr(0, eq)] = item.substr(eq + 1);
-        }
-    }
+/** \e entry with its name and OMPL planner checked and its label made. */
+ReplannerEntry checkedEntry(ReplannerEntry entry)
+{
     const auto names = planners::registeredReplanners();
     if (std::find(names.begin(), names.end(), entry.name) == names.end())
     {
@@ -601,21 +890,47 @@ ReplannerEntry parseReplannerEntry(const std::string &text)
     }
     return entry;
 }
+}  // namespace
 
-Scenario loadScenario(const std::string &file, const std::string &robotsDir)
+ReplannerEntry parseReplannerEntry(const std::string &text)
 {
-    if (!readable(file))
-        throw Exception("cannot read scenario file '" + file + "'");
-    const Reader r(file);
-    YAML::Node root;
-    try
+    ReplannerEntry entry;
+    const auto colon = text.find(':');
+    entry.name = text.substr(0, colon);
+    if (colon != std::string::npos)
     {
-        root = YAML::LoadFile(file);
+        std::stringstream rest(text.substr(colon + 1));
+        std::string item;
+        while (std::getline(rest, item, ','))
+        {
+            const auto eq = item.find('=');
+            if (eq == std::string::npos || eq == 0)
+                throw Exception("replanner '" + text + "': expected NAME:param=value,... (bad item '" + item + "')");
+            if (!entry.parameters.emplace(item.substr(0, eq), item.substr(eq + 1)).second)
+                throw Exception("replanner '" + text + "': parameter '" + item.substr(0, eq) + "' is given twice");
+        }
     }
-    catch (const YAML::ParserException &e)
-    {
-        throw Exception(file + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML: " + e.msg);
-    }
+    return checkedEntry(std::move(entry));
+}
+
+namespace
+{
+/** The scenario's name, which names the folder and the log of its results (ompl_replan_benchmark): a file name. */
+std::string readName(const Reader &r, const YAML::Node &node)
+{
+    const std::string name = r.text(node, "'name'");
+    const bool control = std::any_of(name.begin(), name.end(), [](unsigned char c) { return c < 0x20 || c == 0x7f; });
+    if (name.empty() || name == "." || name == ".." || name.find('/') != std::string::npos || control)
+        r.fail(node,
+               "'name' must be a file name (not empty, '.' or '..', no '/' or control character): it names the "
+               "folder and the log of the results (got '" +
+                   name + "')");
+    return name;
+}
+
+Scenario readScenario(const Reader &r, const YAML::Node &root, const std::string &robotsDir)
+{
+    const std::string &file = r.file();
     r.keys(root,
            {"name", "seed", "episodes", "robot", "start", "goal", "queries", "static_obstacles", "dynamic_obstacles",
             "manager", "plugins", "replanners"},
@@ -644,13 +959,17 @@ Scenario loadScenario(const std::string &file, const std::string &robotsDir)
             scenario.plugins.push_back(plugin);
         }
     }
-    scenario.name = root["name"] ? r.text(root["name"], "'name'") : file.substr(file.find_last_of('/') + 1);
+    scenario.name = root["name"] ? readName(r, root["name"]) : file.substr(file.find_last_of('/') + 1);
     if (scenario.name.size() > 5 && scenario.name.substr(scenario.name.size() - 5) == ".yaml")
         scenario.name.resize(scenario.name.size() - 5);
     if (root["seed"])
-        scenario.seed = r.count(root["seed"], "'seed'");
+        scenario.seed = r.integer(root["seed"], "'seed'", 0, MAX_SEED);
     if (root["episodes"])
-        scenario.episodes = r.count(root["episodes"], "'episodes'");
+        scenario.episodes = r.integer(root["episodes"], "'episodes'", 1, MAX_EPISODES);
+    if (scenario.seed + scenario.episodes - 1 > MAX_SEED)
+        r.fail(root["seed"],
+               "'seed' + 'episodes' - 1 (the last episode's seed) must be <= " + std::to_string(MAX_SEED) + " (got " +
+                   std::to_string(scenario.seed) + " + " + std::to_string(scenario.episodes) + " - 1)");
     scenario.robot = readRobot(r, r.required(root, "robot", "the scenario"), dir, robotsDir);
     const auto &robot = *scenario.robot;
 
@@ -672,6 +991,8 @@ Scenario loadScenario(const std::string &file, const std::string &robotsDir)
             {readConfiguration(r, r.required(root, "start", "the scenario (or 'queries')"), "'start'", robot),
              readConfiguration(r, r.required(root, "goal", "the scenario (or 'queries')"), "'goal'", robot)});
 
+    std::vector<YAML::Node> staticNodes;
+    std::vector<YAML::Node> dynamicNodes;
     if (root["static_obstacles"])
     {
         if (!root["static_obstacles"].IsSequence())
@@ -679,13 +1000,14 @@ Scenario loadScenario(const std::string &file, const std::string &robotsDir)
         std::size_t index = 0;
         for (const auto &o : root["static_obstacles"])
         {
+            staticNodes.push_back(o);
             const std::string context = "static obstacle " + std::to_string(++index);
             r.keys(o, withShapeKeys({"position"}), context);
             collision::Obstacle obstacle;
-            obstacle.id = o["id"] ? r.text(o["id"], "'id'") : "static_" + std::to_string(index);
+            obstacle.id = o["id"] ? readId(r, o["id"]) : "static_" + std::to_string(index);
             obstacle.shape = readShape(r, o, context, dir);
             obstacle.pose.linear() = readOrientation(r, o);
-            obstacle.pose.translation() = r.vector3(r.required(o, "position", context), "'position'");
+            obstacle.pose.translation() = r.vector3(r.required(o, "position", context), "'position'", COORDINATE);
             scenario.staticObstacles.push_back(obstacle);
         }
     }
@@ -695,8 +1017,12 @@ Scenario loadScenario(const std::string &file, const std::string &robotsDir)
             r.fail(root["dynamic_obstacles"], "'dynamic_obstacles' must be a list");
         std::size_t index = 0;
         for (const auto &o : root["dynamic_obstacles"])
+        {
+            dynamicNodes.push_back(o);
             scenario.dynamicObstacles.push_back(readDynamic(r, o, index++, dir));
+        }
     }
+    checkObstacleNames(r, scenario, staticNodes, dynamicNodes);
     if (root["manager"])
         readManager(r, root["manager"], scenario);
 
@@ -705,27 +1031,23 @@ Scenario loadScenario(const std::string &file, const std::string &robotsDir)
         r.fail(replanners, "'replanners' must be a non-empty list");
     for (const auto &entry : replanners)
     {
-        std::string text;
-        if (entry.IsScalar())
-            text = entry.Scalar();
-        else if (entry.IsMap())
-        {
-            text = r.text(r.required(entry, "name", "a replanner"), "replanner 'name'");
-            std::string params;
-            for (const auto &item : entry)
-            {
-                const auto key = item.first.as<std::string>();
-                if (key != "name")
-                    params += (params.empty() ? "" : ",") + key + "=" + r.text(item.second, "'" + key + "'");
-            }
-            if (!params.empty())
-                text += ":" + params;
-        }
-        else
+        if (!entry.IsScalar() && !entry.IsMap())
             r.fail(entry, "a replanner is a name or a map {name: NAME, param: value, ...}");
+        // A map is taken as written, not joined into the command line's form NAME:param=value,..., where a ',' or
+        // '=' in a value would make more parameters.
+        ReplannerEntry written;
+        if (entry.IsMap())
+        {
+            r.uniqueKeys(entry, "a replanner");
+            written.name = r.text(r.required(entry, "name", "a replanner"), "replanner 'name'");
+            for (const auto &item : entry)
+                if (item.first.Scalar() != "name")
+                    written.parameters[item.first.Scalar()] = r.text(item.second, "'" + item.first.Scalar() + "'");
+        }
         try
         {
-            scenario.replanners.push_back(parseReplannerEntry(text));
+            scenario.replanners.push_back(entry.IsScalar() ? parseReplannerEntry(entry.Scalar())
+                                                           : checkedEntry(std::move(written)));
         }
         catch (const Exception &e)
         {
@@ -756,6 +1078,53 @@ Scenario loadScenario(const std::string &file, const std::string &robotsDir)
             }
         }
     return scenario;
+}
+}  // namespace
+
+Scenario loadScenario(const std::string &file, const std::string &robotsDir)
+{
+    // Checked before it is opened: yaml-cpp would read a directory as a file and fail in the C++ library
+    // (basic_filebuf::underflow), wait for ever on a pipe nobody writes to and read a device as long as it gives.
+    // The same rule as the robot layer's for URDF and mesh files.
+    std::error_code error;
+    const std::filesystem::file_status status = std::filesystem::status(file, error);
+    if (std::filesystem::is_directory(status))
+        throw Exception("cannot read scenario file '" + file + "': it is a directory");
+    if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+        throw Exception("cannot read scenario file '" + file + "': not a regular file (a device, pipe or socket)");
+    if (!readable(file))
+        throw Exception("cannot read scenario file '" + file + "'");
+    const std::uintmax_t size = std::filesystem::file_size(file, error);
+    if (!error && size > MAX_FILE_SIZE)
+        throw Exception("cannot read scenario file '" + file + "': larger than " + std::to_string(MAX_FILE_SIZE >> 20) +
+                        " MiB");
+    const Reader r(file);
+    std::vector<YAML::Node> documents;  // yaml-cpp's LoadFile() would read the first one and drop the others
+    try
+    {
+        documents = YAML::LoadAllFromFile(file);
+    }
+    catch (const YAML::ParserException &e)
+    {
+        throw Exception(file + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML: " + e.msg);
+    }
+    catch (const YAML::Exception &e)
+    {
+        throw Exception("cannot read scenario file '" + file + "': " + e.msg);
+    }
+    if (documents.size() > 1)
+        r.fail(documents[1], "a second YAML document (after '---'): a scenario file holds one");
+    try
+    {
+        return readScenario(r, documents.empty() ? YAML::Node() : documents.front(), robotsDir);
+    }
+    catch (const YAML::Exception &e)
+    {
+        // Every read above checks the node's kind first; this is the net for what slips through, so that no
+        // yaml-cpp exception leaves without the file and the line.
+        throw Exception(file + (e.mark.is_null() ? "" : ":" + std::to_string(e.mark.line + 1)) +
+                        ": unexpected YAML here (" + e.msg + ")");
+    }
 }
 
 EpisodeConfig Scenario::episodeConfig(std::size_t episode, const ReplannerEntry &entry) const
