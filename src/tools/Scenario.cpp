@@ -8,6 +8,7 @@
 #include "ompl_replan/planners/ReplannerPlugin.h"
 #include "ompl_replan/planners/ReplannerRegistry.h"
 #include "ompl_replan/robot/StateSpace.h"
+#include "tools/YamlReader.h"
 
 #include <ompl/base/SpaceInformation.h>
 
@@ -68,77 +69,6 @@ constexpr double MAX_RATE = 1e4;
     overflows). */
 constexpr double MAX_QUATERNION = 1e3;
 
-std::string str(double v)
-{
-    std::ostringstream os;
-    os << v;
-    return os.str();
-}
-
-/** The interval a number must lie in, and its unit, as the errors state it ("in (0, 1000] m"); optionally also 0 or
-    any negative number, a documented special value ("0 (no limit) or in [0.0001, 100]"). */
-struct Range
-{
-    enum class Also
-    {
-        NOTHING,
-        ZERO,
-        NEGATIVE
-    };
-
-    double lower;
-    double upper;
-    bool lowerOpen;
-    bool upperOpen;
-    std::string unit;
-    Also also{Also::NOTHING};
-    /** What the special value means. */
-    std::string meaning{};
-
-    bool contains(double v) const
-    {
-        if (!std::isfinite(v))
-            return false;
-        if ((also == Also::ZERO && v == 0.0) || (also == Also::NEGATIVE && v < 0.0))
-            return true;
-        return (lowerOpen ? v > lower : v >= lower) && (upperOpen ? v < upper : v <= upper);
-    }
-    std::string text() const
-    {
-        const std::string special = also == Also::ZERO ? "0" : also == Also::NEGATIVE ? "negative" : "";
-        return (special.empty() ? "" : special + " (" + meaning + ") or ") + "in " + (lowerOpen ? "(" : "[") +
-               str(lower) + ", " + str(upper) + (upperOpen ? ")" : "]") + (unit.empty() ? "" : " " + unit);
-    }
-};
-
-/** [lower, upper] */
-Range closed(double lower, double upper, const std::string &unit = "")
-{
-    return {lower, upper, false, false, unit};
-}
-
-/** (0, upper] */
-Range positive(double upper, const std::string &unit = "")
-{
-    return {0.0, upper, true, false, unit};
-}
-
-/** \e range, or 0 meaning \e meaning. */
-Range orZero(Range range, const std::string &meaning)
-{
-    range.also = Range::Also::ZERO;
-    range.meaning = meaning;
-    return range;
-}
-
-/** \e range, or any negative number meaning \e meaning. */
-Range orNegative(Range range, const std::string &meaning)
-{
-    range.also = Range::Also::NEGATIVE;
-    range.meaning = meaning;
-    return range;
-}
-
 const Range COORDINATE = closed(-MAX_COORDINATE, MAX_COORDINATE, "m");
 const Range SIZE = positive(MAX_SIZE, "m");
 const Range SPEED = positive(MAX_SPEED, "m/s");
@@ -148,199 +78,7 @@ const Range TIME = closed(0.0, MAX_TIME, "s");
 /** Seconds between two things that repeat (a direction change, a replanning period). */
 const Range INTERVAL = closed(MIN_INTERVAL, MAX_TIME, "s");
 
-/** Reads YAML nodes with errors that name the file and the line. */
-class Reader
-{
-public:
-    explicit Reader(std::string file) : file_(std::move(file))
-    {
-    }
-
-    [[noreturn]] void fail(const YAML::Node &node, const std::string &what) const
-    {
-        std::ostringstream os;
-        os << file_;
-        if (node && node.Mark().line >= 0)
-            os << ":" << node.Mark().line + 1;
-        os << ": " << what;
-        throw Exception(os.str());
-    }
-
-    /** Checks that \e map is a map and gives no key twice (yaml-cpp would keep the first silently). */
-    void uniqueKeys(const YAML::Node &map, const std::string &context) const
-    {
-        if (!map.IsMap())
-            fail(map, context + " must be a map");
-        std::map<std::string, int> lines;
-        for (const auto &item : map)
-        {
-            // YAML allows any node as a key ("? [a, b]: 1"), yaml-cpp's conversion to a name fails on them.
-            if (!item.first.IsScalar())
-                fail(item.first, "a key of " + context + " must be a name (got " +
-                                     (item.first.IsSequence() ? "a list"
-                                      : item.first.IsMap()    ? "a map"
-                                                              : "nothing") +
-                                     ")");
-            const auto key = item.first.Scalar();
-            const int line = item.first.Mark().line + 1;
-            const auto [first, inserted] = lines.emplace(key, line);
-            if (!inserted)
-                fail(item.first, "'" + key + "' is given twice in " + context +
-                                     (first->second == line ? " (both on line " + std::to_string(line) + ")"
-                                                            : " (lines " + std::to_string(first->second) + " and " +
-                                                                  std::to_string(line) + ")"));
-        }
-    }
-
-    void keys(const YAML::Node &map, const std::set<std::string> &allowed, const std::string &context) const
-    {
-        uniqueKeys(map, context);
-        for (const auto &item : map)
-        {
-            const auto key = item.first.Scalar();
-            if (!allowed.count(key))
-            {
-                std::string list;
-                for (const auto &a : allowed)
-                    list += (list.empty() ? "" : ", ") + a;
-                fail(item.first, "unknown key '" + key + "' in " + context + " (expected one of: " + list + ")");
-            }
-        }
-    }
-
-    YAML::Node required(const YAML::Node &map, const std::string &key, const std::string &context) const
-    {
-        if (!map.IsMap())  // yaml-cpp's operator[] throws on a scalar ("operator[] call on a scalar")
-            fail(map, context + " must be a map");
-        const YAML::Node node = map[key];
-        if (!node)
-            fail(map, context + " needs '" + key + "'");
-        return node;
-    }
-
-    double number(const YAML::Node &node, const std::string &what) const
-    {
-        if (!node.IsScalar())
-            fail(node, what + " must be a number");
-        try
-        {
-            const double v = node.as<double>();
-            if (!std::isfinite(v))
-                fail(node, what + " must be finite");
-            return v;
-        }
-        catch (const YAML::BadConversion &)
-        {
-            fail(node, what + " must be a number (got '" + node.Scalar() + "')");
-        }
-    }
-
-    /** A number in \e range; anything else (also NaN and infinities) is an error stating the range. */
-    double number(const YAML::Node &node, const std::string &what, const Range &range) const
-    {
-        if (!node.IsScalar())
-            fail(node, what + " must be a number " + range.text());
-        double v = 0.0;
-        try
-        {
-            v = node.as<double>();
-        }
-        catch (const YAML::BadConversion &)
-        {
-            fail(node, what + " must be a number " + range.text() + " (got '" + node.Scalar() + "')");
-        }
-        if (!range.contains(v))
-            fail(node, what + " must be " + range.text() + " (got " + node.Scalar() + ")");
-        return v;
-    }
-
-    double number(const YAML::Node &map, const std::string &key, double fallback, const Range &range) const
-    {
-        return map[key] ? number(map[key], "'" + key + "'", range) : fallback;
-    }
-
-    /** A decimal integer in [\e lower, \e upper], read as an integer: "1e18", "2.5", "0x10" or a value out of the
-        range (also one beyond 64 bits) is an error stating the range, never a float cast or a wrap-around. */
-    std::uint64_t integer(const YAML::Node &node, const std::string &what, std::uint64_t lower,
-                          std::uint64_t upper) const
-    {
-        const std::string expected =
-            what + " must be an integer in [" + std::to_string(lower) + ", " + std::to_string(upper) + "]";
-        if (!node.IsScalar())
-            fail(node, expected);
-        const std::string &text = node.Scalar();
-        const char *begin = text.c_str() + (!text.empty() && text[0] == '+' ? 1 : 0);
-        const char *end = text.c_str() + text.size();
-        std::uint64_t v = 0;
-        const auto [stop, error] = std::from_chars(begin, end, v);
-        if (begin == end || error != std::errc() || stop != end || v < lower || v > upper)
-            fail(node, expected + " (got " + text + ")");
-        return v;
-    }
-
-    bool boolean(const YAML::Node &node, const std::string &what) const
-    {
-        try
-        {
-            return node.as<bool>();
-        }
-        catch (const YAML::BadConversion &)
-        {
-            fail(node, what + " must be true or false");
-        }
-    }
-
-    std::string text(const YAML::Node &node, const std::string &what) const
-    {
-        if (!node.IsScalar())
-            fail(node, what + " must be a string");
-        return node.Scalar();
-    }
-
-    std::vector<double> numbers(const YAML::Node &node, const std::string &what, std::size_t size = 0) const
-    {
-        if (!node.IsSequence())
-            fail(node, what + " must be a list of numbers");
-        std::vector<double> values;
-        for (const auto &v : node)
-            values.push_back(number(v, what));
-        if (size > 0 && values.size() != size)
-            fail(node,
-                 what + " must have " + std::to_string(size) + " values (got " + std::to_string(values.size()) + ")");
-        return values;
-    }
-
-    /** A list of numbers, each in \e range; \e size > 0: exactly that many. */
-    std::vector<double> numbers(const YAML::Node &node, const std::string &what, const Range &range,
-                                std::size_t size = 0) const
-    {
-        if (!node.IsSequence())
-            fail(node, what + " must be a list of numbers " + range.text());
-        if (size > 0 && node.size() != size)
-            fail(node,
-                 what + " must have " + std::to_string(size) + " values (got " + std::to_string(node.size()) + ")");
-        std::vector<double> values;
-        for (const auto &v : node)
-            values.push_back(number(v, what, range));
-        return values;
-    }
-
-    Eigen::Vector3d vector3(const YAML::Node &node, const std::string &what, const Range &range) const
-    {
-        const auto v = numbers(node, what, range, 3);
-        return {v[0], v[1], v[2]};
-    }
-
-    const std::string &file() const
-    {
-        return file_;
-    }
-
-private:
-    std::string file_;
-};
-
-robot::Shape readShape(const Reader &r, const YAML::Node &node, const std::string &context, const std::string &dir)
+robot::Shape readShape(const YamlReader &r, const YAML::Node &node, const std::string &context, const std::string &dir)
 {
     const std::string type = r.text(r.required(node, "shape", context), "'shape'");
     robot::Shape shape;
@@ -408,7 +146,7 @@ robot::Shape readShape(const Reader &r, const YAML::Node &node, const std::strin
     return shape;
 }
 
-Eigen::Matrix3d readOrientation(const Reader &r, const YAML::Node &node)
+Eigen::Matrix3d readOrientation(const YamlReader &r, const YAML::Node &node)
 {
     if (!node["orientation"])
         return Eigen::Matrix3d::Identity();
@@ -421,7 +159,7 @@ Eigen::Matrix3d readOrientation(const Reader &r, const YAML::Node &node)
 }
 
 /** An obstacle's id: not empty (an empty one would be a generated name, or no name, without a word). */
-std::string readId(const Reader &r, const YAML::Node &node)
+std::string readId(const YamlReader &r, const YAML::Node &node)
 {
     std::string id = r.text(node, "'id'");
     if (id.empty())
@@ -445,13 +183,13 @@ std::set<std::string> withDynamicKeys(std::set<std::string> keys)
 }
 
 /** max_acceleration: one number for every joint, or a list. */
-std::vector<double> readAccelerations(const Reader &r, const YAML::Node &node)
+std::vector<double> readAccelerations(const YamlReader &r, const YAML::Node &node)
 {
     return node.IsSequence() ? r.numbers(node, "'max_acceleration'", ACCELERATION)
                              : std::vector<double>{r.number(node, "'max_acceleration'", ACCELERATION)};
 }
 
-robot::RobotModelConstPtr readRobot(const Reader &r, const YAML::Node &node, const std::string &dir,
+robot::RobotModelConstPtr readRobot(const YamlReader &r, const YAML::Node &node, const std::string &dir,
                                     const std::string &robotsDir)
 {
     r.uniqueKeys(node, "robot");
@@ -551,7 +289,7 @@ robot::RobotModelConstPtr readRobot(const Reader &r, const YAML::Node &node, con
     }
 }
 
-Eigen::VectorXd readConfiguration(const Reader &r, const YAML::Node &node, const std::string &what,
+Eigen::VectorXd readConfiguration(const YamlReader &r, const YAML::Node &node, const std::string &what,
                                   const robot::RobotModel &robot)
 {
     const auto values = r.numbers(node, what);
@@ -571,7 +309,7 @@ Eigen::VectorXd readConfiguration(const Reader &r, const YAML::Node &node, const
 
 /** A region {lower, upper}: a box, so lower <= upper in every coordinate (a reversed one would be an empty box,
     which a spawn_on_path would take for no region at all). */
-Eigen::AlignedBox3d readRegion(const Reader &r, const YAML::Node &node, const std::string &context)
+Eigen::AlignedBox3d readRegion(const YamlReader &r, const YAML::Node &node, const std::string &context)
 {
     r.keys(node, {"lower", "upper"}, context + " region");
     const Eigen::Vector3d lower = r.vector3(r.required(node, "lower", "region"), "region 'lower'", COORDINATE);
@@ -583,7 +321,7 @@ Eigen::AlignedBox3d readRegion(const Reader &r, const YAML::Node &node, const st
     return {lower, upper};
 }
 
-DynamicObstacleSpec readDynamic(const Reader &r, const YAML::Node &node, std::size_t index, const std::string &dir)
+DynamicObstacleSpec readDynamic(const YamlReader &r, const YAML::Node &node, std::size_t index, const std::string &dir)
 {
     const std::string context = "dynamic obstacle " + std::to_string(index + 1);
     r.uniqueKeys(node, context);
@@ -702,7 +440,7 @@ std::vector<std::string> worldNames(const DynamicObstacleSpec &spec, std::size_t
 /** Every obstacle of an episode's scenes needs a name of its own (SceneSnapshot and SimulatedWorld refuse a second
     one, without a line, when an episode starts): the static obstacles' ids and the names of the dynamic obstacles'
     obstacles (worldNames()) are checked here, each at its obstacle's line. */
-void checkObstacleNames(const Reader &r, const Scenario &scenario, const std::vector<YAML::Node> &staticNodes,
+void checkObstacleNames(const YamlReader &r, const Scenario &scenario, const std::vector<YAML::Node> &staticNodes,
                         const std::vector<YAML::Node> &dynamicNodes)
 {
     std::map<std::string, std::pair<std::string, int>> owners;  // name -> (obstacle, line)
@@ -728,7 +466,7 @@ void checkObstacleNames(const Reader &r, const Scenario &scenario, const std::ve
 }
 
 // ISO/TS 15066's quantities under the names of safety::SeparationParameters (docs/safety.md), with their ranges.
-void readSeparation(const Reader &r, const YAML::Node &node, safety::SeparationParameters &p)
+void readSeparation(const YamlReader &r, const YAML::Node &node, safety::SeparationParameters &p)
 {
     const Range distance = closed(0.0, 10.0, "m");
     struct Quantity
@@ -762,7 +500,7 @@ void readSeparation(const Reader &r, const YAML::Node &node, safety::SeparationP
     }
 }
 
-void readManager(const Reader &r, const YAML::Node &node, Scenario &scenario)
+void readManager(const YamlReader &r, const YAML::Node &node, Scenario &scenario)
 {
     // clang-format off
     r.keys(node,
@@ -916,7 +654,7 @@ ReplannerEntry parseReplannerEntry(const std::string &text)
 namespace
 {
 /** The scenario's name, which names the folder and the log of its results (ompl_replan_benchmark): a file name. */
-std::string readName(const Reader &r, const YAML::Node &node)
+std::string readName(const YamlReader &r, const YAML::Node &node)
 {
     const std::string name = r.text(node, "'name'");
     const bool control = std::any_of(name.begin(), name.end(), [](unsigned char c) { return c < 0x20 || c == 0x7f; });
@@ -928,7 +666,7 @@ std::string readName(const Reader &r, const YAML::Node &node)
     return name;
 }
 
-Scenario readScenario(const Reader &r, const YAML::Node &root, const std::string &robotsDir)
+Scenario readScenario(const YamlReader &r, const YAML::Node &root, const std::string &robotsDir)
 {
     const std::string &file = r.file();
     r.keys(root,
@@ -1098,7 +836,7 @@ Scenario loadScenario(const std::string &file, const std::string &robotsDir)
     if (!error && size > MAX_FILE_SIZE)
         throw Exception("cannot read scenario file '" + file + "': larger than " + std::to_string(MAX_FILE_SIZE >> 20) +
                         " MiB");
-    const Reader r(file);
+    const YamlReader r(file);
     std::vector<YAML::Node> documents;  // yaml-cpp's LoadFile() would read the first one and drop the others
     try
     {
