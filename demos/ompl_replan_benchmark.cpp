@@ -12,6 +12,8 @@
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include "CommandLine.h"
+
 #include <poll.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -27,6 +29,7 @@
 #include <fstream>
 #include <iomanip>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -35,8 +38,10 @@ using namespace ompl_replan;
 
 namespace
 {
-const char *USAGE = R"(usage: ompl_replan_benchmark SCENARIO.yaml... [options]
-       ompl_replan_benchmark --merge DIR... --out DIR
+const char *PROGRAM = "ompl_replan_benchmark";
+
+const char *DESCRIPTION = R"(ompl_replan_benchmark SCENARIO.yaml... [options]
+ompl_replan_benchmark --merge DIR... --out DIR     (joins the results of --shard runs)
 
 Runs every episode of every scenario with every replanner of the scenario (or of --replanners) and writes, in
 the output folder (default results/<scenario>/, or DIR/<scenario>/ with --out DIR when several scenarios run):
@@ -48,37 +53,27 @@ the output folder (default results/<scenario>/, or DIR/<scenario>/ with --out DI
                    collision onsets over time)
 and prints a summary table. Each episode runs in its own process, seeded with the scenario's seed + episode, so a
 simulated-clock episode with a work-based budget gives the same result whatever --jobs and --shard are.
+Exit status: 2 for a refused command line.
+)";
 
-options:
-  --replanners A,B     replanners to run instead of the scenario's (NAME or NAME:param=value;param=value)
-  --plugin FILE.so     load the replanners of a plugin (docs/newReplanner.md) before any name is resolved;
-                       repeatable (a scenario's plugins: key loads more)
-  --episodes N         episodes per replanner (overrides the scenario)
-  --seed S             first seed (overrides the scenario); episode i uses S + i
-  --budget B           measured (each replan() gets the wall-clock replan_budget, and the simulated clock
-                       waits for it: replanning times are real) or work (replan_budget's worth of planner
-                       iterations, work_budget: reproducible); overrides the scenario's manager.budget
-  --jobs J             episodes run in parallel (default 1)
-  --shard I/N          run only the episodes k (counted over all scenarios, replanners and episodes) with
-                       k % N == I - 1, I in 1..N; join the shards' folders with --merge
-  --out DIR            output folder
-  --record             write replay files
-  --merge DIR...       join results.csv files of shard folders into --out
-  --quiet              no progress output
-  --verbose            OMPL's and the manager's warnings from the episodes
-  -h, --help           this text (after --plugin: with the plugins' replanners)
-Replanners: )";
+/** The most episodes per replanner and scenario, and the most episodes run at a time. */
+constexpr std::uint64_t MAX_EPISODES = 100000;
+constexpr std::uint64_t MAX_JOBS = 256;
+/** The most shards a run is split into. */
+constexpr std::uint64_t MAX_SHARDS = 10000;
 
 struct Options
 {
     std::vector<std::string> scenarios;
     std::vector<std::string> replanners;
     std::vector<std::string> plugins;
-    long episodes{-1};
-    long seed{-1};
+    /** 0: the scenario's. */
+    std::size_t episodes{0};
+    /** 0: the scenario's. */
+    std::uint64_t seed{0};
     std::string budget;
-    unsigned int jobs{1};
-    unsigned int shardIndex{1}, shardCount{1};
+    std::size_t jobs{1};
+    std::size_t shardIndex{1}, shardCount{1};
     std::string out;
     bool record{false};
     bool quiet{false};
@@ -512,86 +507,144 @@ void makeDirectories(const std::string &path)
     }
 }
 
+/** A CLI11 check of --shard: I/N with 1 <= I <= N <= MAX_SHARDS. */
+CLI::Validator shardFormat()
+{
+    return CLI::Validator(
+        [](std::string &text) {
+            const auto slash = text.find('/');
+            std::uint64_t index = 0, count = 0;
+            if (slash == std::string::npos || !demos::parseWholeNumber(text.substr(0, slash), index) ||
+                !demos::parseWholeNumber(text.substr(slash + 1), count) || index < 1 || index > count ||
+                count > MAX_SHARDS)
+                return "'" + text + "' is not I/N with 1 <= I <= N <= " + std::to_string(MAX_SHARDS);
+            text = std::to_string(index) + "/" + std::to_string(count);
+            return std::string();
+        },
+        "", "shardFormat");
+}
+
+/** The replanner entries of --replanners A,B (NAME:param=value;param=value inside the comma list). */
+std::vector<std::string> splitReplanners(const std::string &text)
+{
+    std::vector<std::string> items;
+    std::string item;
+    std::stringstream list(text);
+    while (std::getline(list, item, ','))
+    {
+        std::replace(item.begin(), item.end(), ';', ',');
+        items.push_back(item);
+    }
+    if (text.empty() || text.back() == ',')
+        items.emplace_back();
+    for (const auto &i : items)
+        if (i.empty())
+            demos::refuse(PROGRAM, "--replanners: '" + text + "' has an empty replanner name (expected A,B,...)");
+    return items;
+}
+
 Options parse(int argc, char **argv)
 {
     Options o;
-    auto needValue = [&](int &i) -> std::string {
-        if (i + 1 >= argc)
-            throw Exception(std::string(argv[i]) + " needs a value");
-        return argv[++i];
-    };
-    bool merging = false;
+    CLI::App app(DESCRIPTION, PROGRAM);
+    app.set_help_flag();  // ours: the replanners are listed after the plugins are loaded
+    app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);  // as before: the last counts
     bool help = false;
-    for (int i = 1; i < argc; ++i)
+    app.add_flag("-h,--help", help, "this text (after --plugin: with the plugins' replanners)");
+    auto *scenarios = app.add_option("scenarios", o.scenarios, "scenario files (docs/scenarios.md)")
+                          ->type_name("SCENARIO.yaml")
+                          ->check(demos::notEmpty());
+    std::vector<std::string> replannerLists;
+    auto *replanners =
+        app.add_option("--replanners", replannerLists,
+                       "replanners to run instead of the scenario's\n(NAME or NAME:param=value;param=value)")
+            ->type_name("A,B")
+            ->allow_extra_args(false);
+    auto *plugin = app.add_option("--plugin", o.plugins,
+                                  "load the replanners of a plugin (docs/newReplanner.md) before any name is\n"
+                                  "resolved; repeatable (a scenario's plugins: key loads more)")
+                       ->type_name("FILE.so")
+                       ->allow_extra_args(false)
+                       ->check(demos::notEmpty());
+    auto *episodes = app.add_option("--episodes", o.episodes,
+                                    "episodes per replanner, " + demos::rangeText(1, MAX_EPISODES) +
+                                        " (overrides the scenario)")
+                         ->type_name("N")
+                         ->check(demos::wholeNumberIn(1, MAX_EPISODES));
+    auto *seed = app.add_option("--seed", o.seed,
+                                "first seed, " + demos::rangeText(1, demos::MAX_SEED) +
+                                    " (overrides the scenario); episode i uses S + i")
+                     ->type_name("S")
+                     ->check(demos::wholeNumberIn(1, demos::MAX_SEED));
+    auto *budget = app.add_option("--budget", o.budget,
+                                  "measured (each replan() gets the wall-clock replan_budget, and the\n"
+                                  "simulated clock waits for it: replanning times are real) or work\n"
+                                  "(replan_budget's worth of planner iterations, work_budget: reproducible);\n"
+                                  "overrides the scenario's manager.budget")
+                       ->type_name("B")
+                       ->check(demos::oneOf({"measured", "work"}));
+    auto *jobs = app.add_option("--jobs", o.jobs, "episodes run in parallel, " + demos::rangeText(1, MAX_JOBS) +
+                                                      " (default 1)")
+                     ->type_name("J")
+                     ->check(demos::wholeNumberIn(1, MAX_JOBS));
+    std::string shard;
+    auto *shardOption = app.add_option("--shard", shard,
+                                       "run only the episodes k (counted over all scenarios, replanners and\n"
+                                       "episodes) with k % N == I - 1, 1 <= I <= N <= " +
+                                           std::to_string(MAX_SHARDS) + ";\njoin the shards' folders with --merge")
+                            ->type_name("I/N")
+                            ->check(shardFormat());
+    app.add_option("--out", o.out, "output folder")->type_name("DIR")->check(demos::notEmpty());
+    auto *record = app.add_flag("--record", o.record, "write replay files");
+    app.add_option("--merge", o.merge, "join the results.csv files of shard folders into --out")
+                      ->type_name("DIR")
+                      ->check(demos::notEmpty());
+    app.add_flag("--quiet", o.quiet, "no progress output");
+    auto *verbose = app.add_flag("--verbose", o.verbose, "OMPL's and the manager's warnings from the episodes");
+    demos::parseOrRefuse(app, argc, argv);
+    if (!o.merge.empty())
+        for (const CLI::Option *option : {scenarios, replanners, plugin, episodes, seed, budget, jobs, shardOption,
+                                          record, verbose})
+            if (option->count() > 0)
+                demos::refuse(PROGRAM, "--merge joins the results of shard folders: " +
+                                           (option == scenarios ? "a scenario file (" + o.scenarios.front() + ")"
+                                                                : option->get_name()) +
+                                           " has no effect on it");
+
+    for (const auto &list : replannerLists)
+        for (const auto &item : splitReplanners(list))
+            o.replanners.push_back(item);
+    if (!shard.empty())
     {
-        const std::string a = argv[i];
-        if (a == "-h" || a == "--help")
-            help = true;
-        else if (a == "--plugin")
-            o.plugins.push_back(needValue(i));
-        else if (a == "--replanners")
-        {
-            std::stringstream list(needValue(i));
-            std::string item;
-            while (std::getline(list, item, ','))
-            {
-                std::replace(item.begin(), item.end(), ';', ',');  // NAME:a=1;b=2 inside a comma list
-                o.replanners.push_back(item);
-            }
-        }
-        else if (a == "--episodes")
-            o.episodes = std::stol(needValue(i));
-        else if (a == "--seed")
-            o.seed = std::stol(needValue(i));
-        else if (a == "--budget")
-        {
-            o.budget = needValue(i);
-            if (o.budget != "measured" && o.budget != "work")
-                throw Exception("--budget expects measured or work (got '" + o.budget + "')");
-        }
-        else if (a == "--jobs")
-            o.jobs = static_cast<unsigned int>(std::max(1L, std::stol(needValue(i))));
-        else if (a == "--shard")
-        {
-            const std::string s = needValue(i);
-            const auto slash = s.find('/');
-            if (slash == std::string::npos)
-                throw Exception("--shard expects I/N (got '" + s + "')");
-            o.shardIndex = static_cast<unsigned int>(std::stoul(s.substr(0, slash)));
-            o.shardCount = static_cast<unsigned int>(std::stoul(s.substr(slash + 1)));
-            if (o.shardCount == 0 || o.shardIndex < 1 || o.shardIndex > o.shardCount)
-                throw Exception("--shard I/N needs 1 <= I <= N (got '" + s + "')");
-        }
-        else if (a == "--out")
-            o.out = needValue(i);
-        else if (a == "--record")
-            o.record = true;
-        else if (a == "--quiet")
-            o.quiet = true;
-        else if (a == "--verbose")
-            o.verbose = true;
-        else if (a == "--merge")
-            merging = true;
-        else if (!a.empty() && a[0] == '-')
-            throw Exception("unknown option " + a + " (see --help)");
-        else if (merging)
-            o.merge.push_back(a);
-        else
-            o.scenarios.push_back(a);
+        const auto slash = shard.find('/');
+        o.shardIndex = std::stoul(shard.substr(0, slash));  // checked by shardFormat()
+        o.shardCount = std::stoul(shard.substr(slash + 1));
     }
     // Before any replanner name is resolved (and before --help lists them).
-    for (const auto &plugin : o.plugins)
-        planners::loadReplannerPlugin(plugin);
+    for (const auto &file : o.plugins)
+    {
+        try
+        {
+            planners::loadReplannerPlugin(file);
+        }
+        catch (const std::exception &e)
+        {
+            demos::refuse(PROGRAM, std::string("--plugin: ") + e.what());
+        }
+    }
     if (help)
     {
-        std::printf("%s", USAGE);
+        std::printf("%s", app.help().c_str());
+        std::printf("Replanners:");
         for (const auto &n : planners::registeredReplanners())
-            std::printf("%s ", n.c_str());
+            std::printf(" %s", n.c_str());
         std::printf("\n");
         std::exit(0);
     }
     if (o.scenarios.empty() && o.merge.empty())
-        throw Exception("no scenario file given (see --help)");
+        demos::refuse(PROGRAM, "no scenario file given");
+    if (!o.merge.empty() && o.out.empty())
+        demos::refuse(PROGRAM, "--merge needs --out DIR");
     return o;
 }
 
@@ -700,10 +753,61 @@ std::string defaultRobotsDir()
     return dir ? dir : OMPL_REPLAN_DEFAULT_ROBOTS_DIR;
 }
 
+/** The replanner entries of a scenario, each label once. */
+std::vector<tools::ReplannerEntry> replannerEntries(const tools::Scenario &scenario, const Options &options)
+{
+    std::vector<tools::ReplannerEntry> list = scenario.replanners;
+    const std::string from = options.replanners.empty() ? scenario.file + ": 'replanners'" : "--replanners";
+    if (!options.replanners.empty())
+    {
+        list.clear();
+        for (const auto &text : options.replanners)
+        {
+            try
+            {
+                list.push_back(tools::parseReplannerEntry(text));
+            }
+            catch (const std::exception &e)
+            {
+                throw Exception("--replanners: " + std::string(e.what()));
+            }
+        }
+    }
+    if (list.empty())
+        throw Exception(from + ": no replanner to run");
+    std::set<std::string> labels;
+    for (const auto &entry : list)
+        if (!labels.insert(entry.label).second)
+            throw Exception(from + ": '" + entry.label + "' is given twice (its results would mix)");
+    return list;
+}
+
+/** Applies the command line's overrides to a loaded scenario and checks its episodes and seeds. */
+void applyOverrides(tools::Scenario &s, const Options &options)
+{
+    if (options.episodes > 0)
+        s.episodes = options.episodes;
+    if (options.seed > 0)
+        s.seed = options.seed;
+    if (!options.budget.empty())
+        s.settings.budget = options.budget == "work" ? manager::BudgetMode::WORK : manager::BudgetMode::MEASURED;
+    if (s.episodes < 1 || s.episodes > MAX_EPISODES)
+        throw Exception(s.file + ": 'episodes' " + std::to_string(s.episodes) + " is outside " +
+                        demos::rangeText(1, MAX_EPISODES) + " (--episodes overrides it)");
+    // Episode i is seeded with seed + i: every one must be an OMPL seed.
+    const std::string from = options.seed > 0 ? "--seed" : s.file + ": 'seed'";
+    if (s.seed < 1 || s.seed > demos::MAX_SEED)
+        throw Exception(from + " " + std::to_string(s.seed) + " is outside " + demos::rangeText(1, demos::MAX_SEED) +
+                        " (OMPL's seeds are 32-bit, and OMPL replaces 0 by 1)");
+    if (s.episodes - 1 > demos::MAX_SEED - s.seed)
+        throw Exception(from + " " + std::to_string(s.seed) + " with " + std::to_string(s.episodes) +
+                        " episodes: the last episode's seed (seed + episode) " +
+                        std::to_string(s.seed + s.episodes - 1) + " is outside " +
+                        demos::rangeText(1, demos::MAX_SEED) + " (OMPL's seeds are 32-bit)");
+}
+
 int runMerge(const Options &options)
 {
-    if (options.out.empty())
-        throw Exception("--merge needs --out DIR");
     std::vector<Record> all;
     for (const auto &dir : options.merge)
     {
@@ -745,20 +849,8 @@ int main(int argc, char **argv)
         for (const auto &file : options.scenarios)
         {
             tools::Scenario s = tools::loadScenario(file, defaultRobotsDir());
-            if (options.episodes >= 0)
-                s.episodes = static_cast<std::size_t>(options.episodes);
-            if (options.seed >= 0)
-                s.seed = static_cast<std::uint64_t>(options.seed);
-            if (!options.budget.empty())
-                s.settings.budget =
-                    options.budget == "work" ? manager::BudgetMode::WORK : manager::BudgetMode::MEASURED;
-            std::vector<tools::ReplannerEntry> list = s.replanners;
-            if (!options.replanners.empty())
-            {
-                list.clear();
-                for (const auto &text : options.replanners)
-                    list.push_back(tools::parseReplannerEntry(text));
-            }
+            applyOverrides(s, options);
+            std::vector<tools::ReplannerEntry> list = replannerEntries(s, options);
             validateReplanners(s, list);
             scenarios.push_back(std::move(s));
             entries.push_back(std::move(list));
@@ -903,7 +995,7 @@ int main(int argc, char **argv)
     }
     catch (const std::exception &e)
     {
-        std::fprintf(stderr, "ompl_replan_benchmark: %s\n", e.what());
+        std::fprintf(stderr, "%s: %s\n", PROGRAM, e.what());
         return 1;
     }
 }

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: BSD-3-Clause
 # End-to-end test of ompl_replan_benchmark: results files, the OMPL log read by OMPL's own
-# ompl_benchmark_statistics into SQLite, --jobs and --shard/--merge giving the same episodes, and bad scenario files
-# rejected with the file and line.
+# ompl_benchmark_statistics into SQLite, --jobs and --shard/--merge giving the same episodes, bad scenario files
+# rejected with the file and line, and hostile command lines refused before any episode runs.
 set -euo pipefail
 tool=$1
 scenario=$2
@@ -50,4 +50,45 @@ if out=$("$tool" "$work/bad2.yaml" 2>&1); then fail "an unknown key was accepted
 echo "$out" | grep -q "bad2.yaml:6" || fail "no file:line for the unknown key in '$out'"
 if out=$("$tool" "$scenario" --budget sometimes 2>&1); then fail "a bad --budget was accepted"; fi
 echo "$out" | grep -q "measured or work" || fail "no hint in '$out'"
+
+# Hostile command lines: refused with a non-zero status and an error naming the flag, the value and what is allowed,
+# without a crash, a hang or a silent default. The flags not under test keep a refused run short when it is not.
+# refused EXPECTED COMMAND...: the command fails within 120 s and its error contains EXPECTED.
+refused() {
+    local expected=$1 out
+    shift
+    if out=$(timeout 120 "$@" 2>&1 </dev/null); then fail "'${*:2}' was accepted: $out"; fi
+    echo "$out" | grep -qF -- "$expected" || fail "the error for '${*:2}' does not say \"$expected\": $out"
+}
+quick=(--replanners FromScratch --episodes 1 --quiet --out "$work/refused")
+refused "--jobs: 'abc' is not a whole number in [1, 256]" "$tool" "$scenario" "${quick[@]}" --jobs abc
+refused "--jobs: '4294967296' is not a whole number in [1, 256]" "$tool" "$scenario" "${quick[@]}" --jobs 4294967296
+refused "--jobs: '0' is not a whole number in [1, 256]" "$tool" "$scenario" "${quick[@]}" --jobs 0
+no_episodes=(--replanners FromScratch --quiet --out "$work/refused")
+refused "--episodes: 'abc' is not a whole number in [1, 100000]" "$tool" "$scenario" "${no_episodes[@]}" --episodes abc
+refused "--episodes: '-5' is not a whole number in [1, 100000]" "$tool" "$scenario" "${no_episodes[@]}" --episodes -5
+# (Once, the job list of a trillion episodes was built in memory: a limit keeps that from taking the machine.)
+refused "--episodes: '1000000000000' is not a whole number in [1, 100000]" \
+    bash -c 'ulimit -v 4000000; exec "$@"' - "$tool" "$scenario" "${no_episodes[@]}" --episodes 1000000000000
+refused "--seed: '-7' is not a whole number in [1, 4294967295]" "$tool" "$scenario" "${quick[@]}" --seed -7
+refused "--seed: '99999999999999999999' is not a whole number in [1, 4294967295]" "$tool" "$scenario" \
+    "${quick[@]}" --seed 99999999999999999999
+refused "--seed 4294967295 with 2 episodes: the last episode's seed (seed + episode) 4294967296 is outside" \
+    "$tool" "$scenario" "${no_episodes[@]}" --episodes 2 --seed 4294967295
+no_replanners=(--episodes 1 --quiet --out "$work/refused")
+refused "--replanners: '' has an empty replanner name" "$tool" "$scenario" "${no_replanners[@]}" --replanners ""
+refused "--replanners: 'FromScratch,' has an empty replanner name" "$tool" "$scenario" "${no_replanners[@]}" \
+    --replanners FromScratch,
+refused "--replanners: 'FromScratch' is given twice" "$tool" "$scenario" "${no_replanners[@]}" \
+    --replanners FromScratch,FromScratch
+for shard in 1/2x 0/2 3/2 1/0 1/10001 a/b 1; do
+    refused "--shard: '$shard' is not I/N with 1 <= I <= N <= 10000" "$tool" "$scenario" "${quick[@]}" --shard "$shard"
+done
+refused "--out: the value is empty" "$tool" "$scenario" "${quick[@]}" --out ""
+refused "--merge joins the results of shard folders: --episodes has no effect" "$tool" --merge "$work/s1" \
+    --episodes 3 --out "$work/m2"
+refused "--merge joins the results of shard folders: a scenario file ($scenario) has no effect" "$tool" "$scenario" \
+    --merge "$work/s1" --out "$work/m2"
+# Unknown flags are named.
+refused "--bogus" "$tool" "$scenario" "${quick[@]}" --bogus
 echo "benchmark tool: all checks passed"
