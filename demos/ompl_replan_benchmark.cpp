@@ -20,6 +20,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -53,7 +54,8 @@ the output folder (default results/<scenario>/, or DIR/<scenario>/ with --out DI
                    collision onsets over time)
 and prints a summary table. Each episode runs in its own process, seeded with the scenario's seed + episode, so a
 simulated-clock episode with a work-based budget gives the same result whatever --jobs and --shard are.
-Exit status: 2 for a refused command line.
+Exit status: 0 when every episode ran to its end (whether it reached its goal or not), 1 when an episode
+failed to run or its process crashed (they are listed), 2 for a refused command line.
 )";
 
 /** The most episodes per replanner and scenario, and the most episodes run at a time. */
@@ -651,21 +653,23 @@ Options parse(int argc, char **argv)
 struct Job
 {
     std::size_t scenario;
-    tools::ReplannerEntry replanner;
+    /** Its index in the scenario's list of replanner entries. */
+    std::size_t entry;
     std::size_t episode;
 };
 
-/** Runs one episode in this (child) process and writes its record to \e fd. */
-[[noreturn]] void runChild(const tools::Scenario &scenario, const Job &job, const Options &options,
-                           const std::string &outDir, int fd)
+/** Runs one episode in this (child) process, writes its record to \e fd and exits: never returns to the parent's
+    code, whatever happens. */
+[[noreturn]] void runChild(const tools::Scenario &scenario, const tools::ReplannerEntry &entry, const Job &job,
+                           const Options &options, const std::string &outDir, int fd)
 {
     std::string line;
-    tools::EpisodeConfig config = scenario.episodeConfig(job.episode, job.replanner);
-    ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(config.seed));  // before any OMPL RNG exists in this process
-    ompl::msg::setLogLevel(options.verbose ? ompl::msg::LOG_WARN : ompl::msg::LOG_ERROR);
     const auto start = std::chrono::steady_clock::now();
     try
     {
+        const tools::EpisodeConfig config = scenario.episodeConfig(job.episode, entry);
+        ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(config.seed));  // before any OMPL RNG exists here
+        ompl::msg::setLogLevel(options.verbose ? ompl::msg::LOG_WARN : ompl::msg::LOG_ERROR);
         tools::EpisodeRecorder recorder;
         std::vector<tools::EpisodeObserver *> observers;
         if (options.record)
@@ -674,31 +678,70 @@ struct Job
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         if (options.record)
         {
-            std::string label = job.replanner.label;
+            std::string label = entry.label;
             std::replace_if(label.begin(), label.end(), [](char c) { return !std::isalnum(c) && c != '_'; }, '_');
             recorder.write(outDir + "/replays/" + label + "_" + std::to_string(job.episode) + ".csv");
         }
-        line = encode(toRecord(scenario.name, job.replanner.label, metrics, wall, ""));
+        line = encode(toRecord(scenario.name, entry.label, metrics, wall, ""));
     }
-    catch (const std::exception &e)
+    catch (...)
     {
+        std::string what = "unknown exception";
+        try
+        {
+            throw;
+        }
+        catch (const std::exception &e)
+        {
+            what = e.what();
+        }
+        catch (...)
+        {
+        }
         tools::EpisodeMetrics failed;
-        failed.replanner = job.replanner.label;
-        failed.seed = config.seed;
+        failed.replanner = entry.label;
+        failed.seed = scenario.seed + job.episode;
         failed.episode = job.episode;
         failed.finalState = "error";
-        line = encode(toRecord(scenario.name, job.replanner.label, failed, 0.0, e.what()));
+        line = encode(toRecord(scenario.name, entry.label, failed, 0.0, what));
     }
     std::size_t written = 0;
     while (written < line.size())
     {
         const ssize_t n = write(fd, line.data() + written, line.size() - written);
+        if (n < 0 && errno == EINTR)
+            continue;
         if (n <= 0)
-            break;
+            _exit(1);
         written += static_cast<std::size_t>(n);
     }
     close(fd);
     _exit(0);
+}
+
+/** Waits for the child \e pid; its status as waitpid() gives it (-1 if it could not be waited for). */
+int waitFor(pid_t pid)
+{
+    int status = 0;
+    while (waitpid(pid, &status, 0) < 0)
+        if (errno != EINTR)
+            return -1;
+    return status;
+}
+
+/** What went wrong with a child process that ended with \e status: "" when it exited with 0. */
+std::string processFailure(const std::string &what, int status)
+{
+    if (status == -1)
+        return what + " could not be waited for";
+    if (WIFSIGNALED(status))
+        return what + " was killed by signal " + std::to_string(WTERMSIG(status)) + " (" +
+               strsignal(WTERMSIG(status)) + ")";
+    if (!WIFEXITED(status))
+        return what + " ended with status " + std::to_string(status);
+    if (WEXITSTATUS(status) != 0)
+        return what + " exited with status " + std::to_string(WEXITSTATUS(status));
+    return "";
 }
 
 /** Checks in a child process that every replanner of the scenario can be made and takes its parameters (done in
@@ -709,7 +752,10 @@ void validateReplanners(const tools::Scenario &scenario, const std::vector<tools
     if (pipe(fds) != 0)
         throw Exception("pipe failed");
     std::fflush(stdout);
+    std::fflush(stderr);
     const pid_t pid = fork();
+    if (pid < 0)
+        throw Exception("fork failed");
     if (pid == 0)
     {
         close(fds[0]);
@@ -717,7 +763,6 @@ void validateReplanners(const tools::Scenario &scenario, const std::vector<tools
         try
         {
             ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
-            auto config = scenario.episodeConfig(0, entries.front());
             auto snapshot = collision::SceneSnapshot::create(scenario.staticObstacles);
             auto space = collision::makeSpaceInformation(scenario.robot, snapshot, scenario.spaceOptions);
             for (const auto &entry : entries)
@@ -730,8 +775,12 @@ void validateReplanners(const tools::Scenario &scenario, const std::vector<tools
         {
             message = e.what();
         }
+        catch (...)
+        {
+            message = "unknown exception";
+        }
         if (!message.empty() && write(fds[1], message.data(), message.size()) < 0)
-            message.clear();
+            _exit(1);
         close(fds[1]);
         _exit(0);
     }
@@ -739,12 +788,15 @@ void validateReplanners(const tools::Scenario &scenario, const std::vector<tools
     std::string message;
     char buffer[4096];
     ssize_t n;
-    while ((n = read(fds[0], buffer, sizeof(buffer))) > 0)
-        message.append(buffer, static_cast<std::size_t>(n));
+    while ((n = read(fds[0], buffer, sizeof(buffer))) != 0)
+        if (n > 0)
+            message.append(buffer, static_cast<std::size_t>(n));
+        else if (errno != EINTR)
+            break;
     close(fds[0]);
-    waitpid(pid, nullptr, 0);
-    if (!message.empty())
-        throw Exception(scenario.file + ": " + message);
+    const std::string failure = processFailure("the process checking its replanners", waitFor(pid));
+    if (!message.empty() || !failure.empty())
+        throw Exception(scenario.file + ": " + (message.empty() ? failure : message));
 }
 
 std::string defaultRobotsDir()
@@ -859,10 +911,10 @@ int main(int argc, char **argv)
         std::vector<Job> jobs;
         std::size_t k = 0;
         for (std::size_t s = 0; s < scenarios.size(); ++s)
-            for (const auto &entry : entries[s])
+            for (std::size_t r = 0; r < entries[s].size(); ++r)
                 for (std::size_t e = 0; e < scenarios[s].episodes; ++e, ++k)
                     if (k % options.shardCount == options.shardIndex - 1)
-                        jobs.push_back({s, entry, e});
+                        jobs.push_back({s, r, e});
 
         std::vector<std::string> outDirs;
         for (const auto &s : scenarios)
@@ -904,8 +956,9 @@ int main(int argc, char **argv)
                 if (pid == 0)
                 {
                     close(fds[0]);
-                    runChild(scenarios[jobs[next].scenario], jobs[next], options, outDirs[jobs[next].scenario],
-                             fds[1]);
+                    const Job &job = jobs[next];
+                    runChild(scenarios[job.scenario], entries[job.scenario][job.entry], job, options,
+                             outDirs[job.scenario], fds[1]);
                 }
                 close(fds[1]);
                 running.push_back({pid, fds[0], next, ""});
@@ -914,8 +967,12 @@ int main(int argc, char **argv)
             std::vector<pollfd> polls;
             for (const auto &r : running)
                 polls.push_back({r.fd, POLLIN, 0});
-            if (poll(polls.data(), polls.size(), -1) < 0 && errno != EINTR)
-                throw Exception("poll failed");
+            if (poll(polls.data(), polls.size(), -1) < 0)
+            {
+                if (errno != EINTR)
+                    throw Exception("poll failed");
+                continue;
+            }
             for (std::size_t i = 0; i < running.size();)
             {
                 if (!(polls[i].revents & (POLLIN | POLLHUP | POLLERR)))
@@ -925,25 +982,28 @@ int main(int argc, char **argv)
                 }
                 char buffer[8192];
                 const ssize_t n = read(running[i].fd, buffer, sizeof(buffer));
-                if (n > 0)
+                if (n > 0 || (n < 0 && errno == EINTR))
                 {
-                    running[i].buffer.append(buffer, static_cast<std::size_t>(n));
+                    running[i].buffer.append(buffer, static_cast<std::size_t>(std::max<ssize_t>(n, 0)));
                     ++i;
                     continue;
                 }
                 close(running[i].fd);
-                int status = 0;
-                waitpid(running[i].pid, &status, 0);
                 const Job job = jobs[running[i].job];
+                const tools::Scenario &scenario = scenarios[job.scenario];
+                const std::string &label = entries[job.scenario][job.entry].label;
                 Record record = decode(running[i].buffer);
-                if (record.empty())
+                std::string failure = processFailure("the episode process", waitFor(running[i].pid));
+                if (failure.empty() &&
+                    (running[i].buffer.empty() || running[i].buffer.back() != '\n' || record.size() != COLUMNS.size()))
+                    failure = "the episode process sent no complete result";
+                if (!failure.empty())
                 {
                     tools::EpisodeMetrics crashed;
                     crashed.episode = job.episode;
-                    crashed.seed = scenarios[job.scenario].seed + job.episode;
+                    crashed.seed = scenario.seed + job.episode;
                     crashed.finalState = "crashed";
-                    record = toRecord(scenarios[job.scenario].name, job.replanner.label, crashed, 0.0,
-                                      "episode process ended with status " + std::to_string(status));
+                    record = toRecord(scenario.name, label, crashed, 0.0, failure);
                 }
                 const bool success = field(record, "success") == "1";
                 succeeded += success ? 1 : 0;
@@ -966,14 +1026,16 @@ int main(int argc, char **argv)
                 }
                 else if (!options.quiet)
                     std::printf("episode %zu/%zu: %s %s #%zu %s (%.0f s left)\n", done, jobs.size(),
-                                scenarios[job.scenario].name.c_str(), job.replanner.label.c_str(), job.episode,
-                                success ? "success" : "failure", left);
+                                scenario.name.c_str(), label.c_str(), job.episode, success ? "success" : "failure",
+                                left);
             }
         }
         if (tty)
             std::printf("\n");
         const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
 
+        // The episodes that did not run to their end: exit status 1.
+        std::vector<std::string> failures;
         for (std::size_t s = 0; s < scenarios.size(); ++s)
         {
             std::vector<Record> records;
@@ -987,9 +1049,22 @@ int main(int argc, char **argv)
             printSummary(scenarios[s].name, records);
             for (const auto &r : records)
                 if (!field(r, "error").empty())
+                {
                     std::printf("  %s #%s: %s\n", field(r, "replanner").c_str(), field(r, "episode").c_str(),
                                 field(r, "error").c_str());
+                    failures.push_back(scenarios[s].name + " " + field(r, "replanner") + " episode " +
+                                       field(r, "episode") + " (seed " + field(r, "seed") + "): " + field(r, "error"));
+                }
             std::printf("results in %s (%.1f s wall)\n", outDirs[s].c_str(), total);
+        }
+        std::fflush(stdout);
+        if (!failures.empty())
+        {
+            std::fprintf(stderr, "%s: %zu of %zu episodes did not run to their end:\n", PROGRAM, failures.size(),
+                         jobs.size());
+            for (const auto &f : failures)
+                std::fprintf(stderr, "  %s\n", f.c_str());
+            return 1;
         }
         return 0;
     }

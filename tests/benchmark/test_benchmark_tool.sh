@@ -2,7 +2,8 @@
 # SPDX-License-Identifier: BSD-3-Clause
 # End-to-end test of ompl_replan_benchmark: results files, the OMPL log read by OMPL's own
 # ompl_benchmark_statistics into SQLite, --jobs and --shard/--merge giving the same episodes, bad scenario files
-# rejected with the file and line, and hostile command lines refused before any episode runs.
+# rejected with the file and line, hostile command lines refused before any episode runs, and episodes that crash or
+# fail to run named, with a non-zero exit status.
 set -euo pipefail
 tool=$1
 scenario=$2
@@ -91,4 +92,27 @@ refused "--merge joins the results of shard folders: a scenario file ($scenario)
     --merge "$work/s1" --out "$work/m2"
 # Unknown flags are named.
 refused "--bogus" "$tool" "$scenario" "${quick[@]}" --bogus
+
+# Episodes that crash or fail to run: the others' results are written, the tool exits non-zero and names them
+# (scenario, replanner, episode, seed and what happened). Episode 1's replay cannot be written (a folder is in the
+# way); an episode process of a real-time copy of the scenario is killed with SIGSEGV while it runs.
+mkdir -p "$work/e/replays/FromScratch_1.csv"
+refused "point3d_simple FromScratch episode 1 (seed 2): EpisodeRecorder: cannot write" \
+    "$tool" "$scenario" --replanners FromScratch --episodes 3 --record --quiet --out "$work/e"
+[ "$(tail -n +2 "$work/e/results.csv" | wc -l)" = 3 ] || fail "an episode's error lost the other episodes' results"
+sed 's/clock: simulated/clock: real/' "$scenario" >"$work/real.yaml"
+(ulimit -c 0; exec "$tool" "$work/real.yaml" --replanners FromScratch --episodes 1 --quiet --out "$work/k") \
+    >"$work/k.out" 2>&1 &
+tool_pid=$!
+child=
+for _ in $(seq 600); do  # the output folder is made after the replanners were checked, before the first episode
+    [ -d "$work/k" ] && child=$(pgrep -P "$tool_pid" | head -n 1) && [ -n "$child" ] && break
+    kill -0 "$tool_pid" 2>/dev/null || break
+    sleep 0.1
+done
+[ -n "$child" ] || fail "no episode process to kill: $(cat "$work/k.out")"
+kill -SEGV "$child"
+if wait "$tool_pid"; then fail "the tool exited with 0 after an episode process crashed: $(cat "$work/k.out")"; fi
+grep -qF "point3d_simple FromScratch episode 0 (seed 1): the episode process was killed by signal 11" "$work/k.out" ||
+    fail "the crashed episode is not named: $(cat "$work/k.out")"
 echo "benchmark tool: all checks passed"
