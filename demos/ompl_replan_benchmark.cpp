@@ -20,6 +20,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -28,11 +29,13 @@
 #include <cstring>
 #include <ctime>
 #include <fstream>
+#include <functional>
 #include <iomanip>
 #include <map>
 #include <set>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 using namespace ompl_replan;
@@ -45,7 +48,8 @@ const char *DESCRIPTION = R"(ompl_replan_benchmark SCENARIO.yaml... [options]
 ompl_replan_benchmark --merge DIR... --out DIR     (joins the results of --shard runs)
 
 Runs every episode of every scenario with every replanner of the scenario (or of --replanners) and writes, in
-the output folder (default results/<scenario>/, or DIR/<scenario>/ with --out DIR when several scenarios run):
+the output folder (default results/<scenario>/, or DIR/<scenario>/ with --out DIR when several scenarios run;
+<scenario> is the scenario's name with every character but letters, digits, '-', '_' and '.' replaced by '_'):
   results.json     one record per episode
   results.csv      the same columns
   <scenario>.log   an OMPL benchmark log (ompl_benchmark_statistics <scenario>.log -d db.sqlite builds the database
@@ -55,7 +59,8 @@ the output folder (default results/<scenario>/, or DIR/<scenario>/ with --out DI
 and prints a summary table. Each episode runs in its own process, seeded with the scenario's seed + episode, so a
 simulated-clock episode with a work-based budget gives the same result whatever --jobs and --shard are.
 Exit status: 0 when every episode ran to its end (whether it reached its goal or not), 1 when an episode
-failed to run or its process crashed (they are listed), 2 for a refused command line.
+failed to run or its process crashed (they are listed) or the results could not be written, 2 for a refused
+command line.
 )";
 
 /** The most episodes per replanner and scenario, and the most episodes run at a time. */
@@ -63,6 +68,8 @@ constexpr std::uint64_t MAX_EPISODES = 100000;
 constexpr std::uint64_t MAX_JOBS = 256;
 /** The most shards a run is split into. */
 constexpr std::uint64_t MAX_SHARDS = 10000;
+/** The longest scenario name kept in file names (the rest is cut; NAME_MAX is 255). */
+constexpr std::size_t MAX_FILE_NAME = 100;
 
 struct Options
 {
@@ -272,6 +279,7 @@ void writeCsv(const std::string &file, const std::vector<Record> &records)
             out << (i ? "," : "") << csvEscape(field(r, COLUMNS[i].name));
         out << "\n";
     }
+    out.close();  // the last buffered bytes are written here
     if (!out)
         throw Exception("cannot write " + file);
 }
@@ -341,6 +349,7 @@ void writeJson(const std::string &file, const std::vector<Record> &records)
         out << "}" << (n + 1 < records.size() ? "," : "") << "\n";
     }
     out << "]\n";
+    out.close();  // the last buffered bytes are written here
     if (!out)
         throw Exception("cannot write " + file);
 }
@@ -358,13 +367,18 @@ void writeOmplLog(const std::string &file, const std::string &scenario, const st
     const std::time_t now = std::time(nullptr);
     char date[64];
     std::strftime(date, sizeof(date), "%Y-%m-%d %H:%M:%S", std::localtime(&now));
+    std::string experiment = scenario;  // one line of the log
+    std::replace_if(
+        experiment.begin(), experiment.end(), [](char c) { return std::iscntrl(static_cast<unsigned char>(c)); }, ' ');
     std::ofstream out(file);
+    if (!out)
+        throw Exception("cannot write " + file + ": " + std::strerror(errno));
     out << "ompl_replan version 0.1.0\n";
-    out << "Experiment " << scenario << "\n";
+    out << "Experiment " << experiment << "\n";
     out << "0 experiment properties\n";
     out << "Running on " << host << "\n";
     out << "Starting at " << date << "\n";
-    out << "<<<|\nompl_replan_benchmark scenario " << scenario << "\n|>>>\n";
+    out << "<<<|\nompl_replan_benchmark scenario " << experiment << "\n|>>>\n";
     std::ifstream cpu("/proc/cpuinfo");
     std::string line, model;
     while (std::getline(cpu, line))
@@ -416,6 +430,9 @@ void writeOmplLog(const std::string &file, const std::string &scenario, const st
         }
         out << ".\n";
     }
+    out.close();  // the last buffered bytes are written here
+    if (!out)
+        throw Exception("cannot write " + file);
 }
 
 // ---- summary ----
@@ -492,6 +509,7 @@ void printSummary(const std::string &scenario, const std::vector<Record> &record
     }
 }
 
+/** Creates the folder \e path and its parents, and checks that this process can create files in it. */
 void makeDirectories(const std::string &path)
 {
     std::string partial;
@@ -507,6 +525,73 @@ void makeDirectories(const std::string &path)
         if (mkdir(partial.c_str(), 0755) != 0 && errno != EEXIST)
             throw Exception("cannot create folder " + partial + ": " + std::strerror(errno));
     }
+    struct stat info;
+    if (stat(path.c_str(), &info) != 0 || !S_ISDIR(info.st_mode))
+        throw Exception("cannot create folder " + path + ": a file of that name is in the way");
+    std::string probe = path + "/.ompl_replan_benchmark_XXXXXX";
+    const int fd = mkstemp(probe.data());
+    if (fd < 0)
+        throw Exception("cannot write in folder " + path + ": " + std::strerror(errno));
+    close(fd);
+    unlink(probe.c_str());
+}
+
+/** Checks that \e file can be written over: it is missing (its folder was checked) or a regular file this process
+    may write. */
+void checkWritable(const std::string &file)
+{
+    struct stat info;
+    if (stat(file.c_str(), &info) != 0)
+        return;
+    if (!S_ISREG(info.st_mode))
+        throw Exception("cannot write " + file + ": it exists and is not a regular file");
+    if (access(file.c_str(), W_OK) != 0)
+        throw Exception("cannot write " + file + ": " + std::strerror(errno));
+}
+
+/** The files a scenario's results are written to in its output folder (writeResults()). */
+std::vector<std::string> resultFiles(const std::string &dir, const std::string &scenarioFileName)
+{
+    return {dir + "/results.json", dir + "/results.csv", dir + "/" + scenarioFileName + ".log"};
+}
+
+/** The scenario's name as it appears in file and folder names: letters, digits, '-', '_' and '.' kept, anything
+    else (a '/', a space, a control character) and a leading '.' made '_' (no "..", no hidden file, nothing outside
+    the output folder), cut to MAX_FILE_NAME characters. */
+std::string fileName(const std::string &name)
+{
+    std::string out = name.substr(0, MAX_FILE_NAME);
+    for (char &c : out)
+        if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '.')
+            c = '_';
+    if (!out.empty() && out[0] == '.')
+        out[0] = '_';
+    return out;
+}
+
+/** Writes a scenario's results.json, results.csv and OMPL log; returns what could not be written ("" if all). */
+std::string writeResults(const std::string &dir, const std::string &scenario, const std::vector<Record> &records,
+                         double totalTime, double timeLimit)
+{
+    std::string failed;
+    const auto files = resultFiles(dir, fileName(scenario));
+    const std::vector<std::function<void()>> writers = {
+        [&] { writeJson(files[0], records); },
+        [&] { writeCsv(files[1], records); },
+        [&] { writeOmplLog(files[2], scenario, records, totalTime, timeLimit); },
+    };
+    for (const auto &write : writers)
+    {
+        try
+        {
+            write();
+        }
+        catch (const std::exception &e)
+        {
+            failed += std::string(failed.empty() ? "" : "; ") + e.what();
+        }
+    }
+    return failed;
 }
 
 /** A CLI11 check of --shard: I/N with 1 <= I <= N <= MAX_SHARDS. */
@@ -858,12 +943,25 @@ void applyOverrides(tools::Scenario &s, const Options &options)
                         demos::rangeText(1, demos::MAX_SEED) + " (OMPL's seeds are 32-bit)");
 }
 
+/** The rows of one scenario and one replanner, by episode. */
+using RunKey = std::tuple<std::string, std::string, std::string>;
+
 int runMerge(const Options &options)
 {
     std::vector<Record> all;
+    std::map<RunKey, std::string> seen;  // each episode's folder
     for (const auto &dir : options.merge)
     {
         auto records = readCsv(dir + "/results.csv");
+        for (const auto &r : records)
+        {
+            const RunKey key{field(r, "scenario"), field(r, "replanner"), field(r, "episode")};
+            const auto [it, added] = seen.emplace(key, dir);
+            if (!added)
+                throw Exception("--merge: episode " + field(r, "episode") + " of " + field(r, "scenario") + " with " +
+                                field(r, "replanner") + " is in " + it->second + " and in " + dir +
+                                " (the same shard twice?)");
+        }
         all.insert(all.end(), records.begin(), records.end());
     }
     std::stable_sort(all.begin(), all.end(), [](const Record &a, const Record &b) {
@@ -873,17 +971,106 @@ int runMerge(const Options &options)
     std::map<std::string, std::vector<Record>> byScenario;
     for (auto &r : all)
         byScenario[field(r, "scenario")].push_back(r);
-    makeDirectories(options.out);
+    // Check every output before writing any.
+    std::map<std::string, std::string> dirs, byFileName;
+    try
+    {
+        makeDirectories(options.out);
+        for (const auto &[scenario, records] : byScenario)
+        {
+            const std::string name = fileName(scenario);
+            if (name.empty())
+                throw Exception("a scenario without a name in the results");
+            if (!byFileName.emplace(name, scenario).second)
+                throw Exception("the scenarios '" + byFileName[name] + "' and '" + scenario +
+                                "' would write the same files (" + name + ")");
+            const std::string dir = byScenario.size() == 1 ? options.out : options.out + "/" + name;
+            makeDirectories(dir);
+            for (const auto &file : resultFiles(dir, name))
+                checkWritable(file);
+            dirs[scenario] = dir;
+        }
+    }
+    catch (const std::exception &e)
+    {
+        throw Exception("--out: " + std::string(e.what()));
+    }
+    std::string failed;
     for (const auto &[scenario, records] : byScenario)
     {
-        const std::string dir = byScenario.size() == 1 ? options.out : options.out + "/" + scenario;
-        makeDirectories(dir);
-        writeJson(dir + "/results.json", records);
-        writeCsv(dir + "/results.csv", records);
-        writeOmplLog(dir + "/" + scenario + ".log", scenario, records, 0.0, 0.0);
+        const std::string error = writeResults(dirs[scenario], scenario, records, 0.0, 0.0);
+        failed += error.empty() ? "" : (failed.empty() ? "" : "; ") + error;
         printSummary(scenario, records);
     }
+    if (!failed.empty())
+        throw Exception(failed);
     return 0;
+}
+
+/** Loads every scenario file, applies the overrides and checks the replanners, before any episode runs. */
+void loadScenarios(const Options &options, std::vector<tools::Scenario> &scenarios,
+                   std::vector<std::vector<tools::ReplannerEntry>> &entries)
+{
+    std::map<std::string, std::size_t> byFileName;  // the scenarios' file names, to find two that clash
+    for (const auto &file : options.scenarios)
+    {
+        tools::Scenario s = tools::loadScenario(file, defaultRobotsDir());
+        if (s.name.empty())
+            throw Exception(file + ": 'name' is empty");
+        const std::string name = fileName(s.name);
+        const auto [it, added] = byFileName.emplace(name, scenarios.size());
+        if (!added)
+        {
+            const tools::Scenario &other = scenarios[it->second];
+            throw Exception(file + ": the scenario name '" + s.name + "' is " +
+                            (other.name == s.name ? "that of " : "written " + name + " in file names, as '" +
+                                                                     other.name + "' of ") +
+                            other.file + " (their results would overwrite each other)");
+        }
+        applyOverrides(s, options);
+        std::vector<tools::ReplannerEntry> list = replannerEntries(s, options);
+        validateReplanners(s, list);
+        scenarios.push_back(std::move(s));
+        entries.push_back(std::move(list));
+    }
+}
+
+/** The output folder of each scenario, created and checked (with the files written at the end) before any
+    episode runs. */
+std::vector<std::string> prepareOutput(const Options &options, const std::vector<tools::Scenario> &scenarios)
+{
+    std::vector<std::string> outDirs;
+    for (const auto &s : scenarios)
+    {
+        const std::string name = fileName(s.name);
+        const std::string dir = options.out.empty()      ? "results/" + name
+                                : scenarios.size() == 1 ? options.out
+                                                        : options.out + "/" + name;
+        const std::string flag = options.out.empty() ? "the output folder (--out)" : "--out";
+        try
+        {
+            makeDirectories(dir);
+            for (const auto &file : resultFiles(dir, name))
+                checkWritable(file);
+        }
+        catch (const std::exception &e)
+        {
+            throw Exception(flag + ": " + e.what());
+        }
+        if (options.record)
+        {
+            try
+            {
+                makeDirectories(dir + "/replays");
+            }
+            catch (const std::exception &e)
+            {
+                throw Exception("--record: " + std::string(e.what()));
+            }
+        }
+        outDirs.push_back(dir);
+    }
+    return outDirs;
 }
 }  // namespace
 
@@ -898,15 +1085,7 @@ int main(int argc, char **argv)
         // Read and check everything before any episode runs.
         std::vector<tools::Scenario> scenarios;
         std::vector<std::vector<tools::ReplannerEntry>> entries;
-        for (const auto &file : options.scenarios)
-        {
-            tools::Scenario s = tools::loadScenario(file, defaultRobotsDir());
-            applyOverrides(s, options);
-            std::vector<tools::ReplannerEntry> list = replannerEntries(s, options);
-            validateReplanners(s, list);
-            scenarios.push_back(std::move(s));
-            entries.push_back(std::move(list));
-        }
+        loadScenarios(options, scenarios, entries);
 
         std::vector<Job> jobs;
         std::size_t k = 0;
@@ -916,16 +1095,7 @@ int main(int argc, char **argv)
                     if (k % options.shardCount == options.shardIndex - 1)
                         jobs.push_back({s, r, e});
 
-        std::vector<std::string> outDirs;
-        for (const auto &s : scenarios)
-        {
-            std::string dir = options.out.empty() ? "results/" + s.name
-                                                  : (scenarios.size() == 1 ? options.out : options.out + "/" + s.name);
-            makeDirectories(dir);
-            if (options.record)
-                makeDirectories(dir + "/replays");
-            outDirs.push_back(dir);
-        }
+        const std::vector<std::string> outDirs = prepareOutput(options, scenarios);
 
         // Episodes run in child processes, at most --jobs at a time; each sends one line back.
         struct Running
@@ -1034,18 +1204,18 @@ int main(int argc, char **argv)
             std::printf("\n");
         const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
 
-        // The episodes that did not run to their end: exit status 1.
-        std::vector<std::string> failures;
+        // The episodes that did not run to their end, and the files that could not be written: exit status 1.
+        std::vector<std::string> failures, unwrittenFiles;
         for (std::size_t s = 0; s < scenarios.size(); ++s)
         {
             std::vector<Record> records;
             for (std::size_t j = 0; j < jobs.size(); ++j)
                 if (jobs[j].scenario == s)
                     records.push_back(results[j]);
-            writeJson(outDirs[s] + "/results.json", records);
-            writeCsv(outDirs[s] + "/results.csv", records);
-            writeOmplLog(outDirs[s] + "/" + scenarios[s].name + ".log", scenarios[s].name, records, total,
-                         scenarios[s].settings.timeLimit);
+            const std::string unwritten =
+                writeResults(outDirs[s], scenarios[s].name, records, total, scenarios[s].settings.timeLimit);
+            if (!unwritten.empty())
+                unwrittenFiles.push_back(unwritten);
             printSummary(scenarios[s].name, records);
             for (const auto &r : records)
                 if (!field(r, "error").empty())
@@ -1064,9 +1234,10 @@ int main(int argc, char **argv)
                          jobs.size());
             for (const auto &f : failures)
                 std::fprintf(stderr, "  %s\n", f.c_str());
-            return 1;
         }
-        return 0;
+        for (const auto &f : unwrittenFiles)
+            std::fprintf(stderr, "%s: %s\n", PROGRAM, f.c_str());
+        return failures.empty() && unwrittenFiles.empty() ? 0 : 1;
     }
     catch (const std::exception &e)
     {

@@ -2,8 +2,8 @@
 # SPDX-License-Identifier: BSD-3-Clause
 # End-to-end test of ompl_replan_benchmark: results files, the OMPL log read by OMPL's own
 # ompl_benchmark_statistics into SQLite, --jobs and --shard/--merge giving the same episodes, bad scenario files
-# rejected with the file and line, hostile command lines refused before any episode runs, and episodes that crash or
-# fail to run named, with a non-zero exit status.
+# rejected with the file and line, hostile command lines and outputs refused before any episode runs, and episodes
+# that crash or fail to run named, with a non-zero exit status.
 set -euo pipefail
 tool=$1
 scenario=$2
@@ -90,6 +90,8 @@ refused "--merge joins the results of shard folders: --episodes has no effect" "
     --episodes 3 --out "$work/m2"
 refused "--merge joins the results of shard folders: a scenario file ($scenario) has no effect" "$tool" "$scenario" \
     --merge "$work/s1" --out "$work/m2"
+refused "--merge: episode 0 of point3d_simple with FromScratch is in $work/s1 and in $work/s1" "$tool" \
+    --merge "$work/s1" "$work/s1" --out "$work/m3"
 # Unknown flags are named.
 refused "--bogus" "$tool" "$scenario" "${quick[@]}" --bogus
 
@@ -115,4 +117,47 @@ kill -SEGV "$child"
 if wait "$tool_pid"; then fail "the tool exited with 0 after an episode process crashed: $(cat "$work/k.out")"; fi
 grep -qF "point3d_simple FromScratch episode 0 (seed 1): the episode process was killed by signal 11" "$work/k.out" ||
     fail "the crashed episode is not named: $(cat "$work/k.out")"
+
+# Outputs are checked before the first episode: an existing file as --out, a folder under a file, a results file
+# that is a folder, a replays folder that is a file.
+touch "$work/afile"
+refused "--out: cannot create folder $work/afile: a file of that name is in the way" \
+    "$tool" "$scenario" --replanners FromScratch --episodes 2 --out "$work/afile"
+refused "--out: cannot create folder $work/afile/sub/: Not a directory" \
+    "$tool" "$scenario" --replanners FromScratch --episodes 2 --out "$work/afile/sub"
+mkdir -p "$work/j/results.json"
+refused "--out: cannot write $work/j/results.json: it exists and is not a regular file" \
+    "$tool" "$scenario" --replanners FromScratch --episodes 2 --out "$work/j"
+mkdir -p "$work/r"
+touch "$work/r/replays"
+refused "--record: cannot create folder $work/r/replays: a file of that name is in the way" \
+    "$tool" "$scenario" --replanners FromScratch --episodes 2 --record --out "$work/r"
+for dir in afile/sub j r; do
+    if grep -q "episode 1/" <("$tool" "$scenario" --replanners FromScratch --episodes 2 --record --out "$work/$dir" \
+        2>&1); then
+        fail "an episode ran before the output $work/$dir was refused"
+    fi
+done
+# Scenario names become file names: nothing outside the output folder, the OMPL log always written, two scenarios
+# with the same (file) name refused.
+named() { sed "s|^name: .*|name: \"$1\"|" "$scenario" >"$2"; }
+named "a/b" "$work/slash.yaml"
+named "../../x" "$work/dots.yaml"
+named "$(printf 'n%.0s' $(seq 300))" "$work/long.yaml"
+mkdir -p "$work/deep/er"
+"$tool" "$work/slash.yaml" "$work/dots.yaml" --replanners FromScratch --episodes 1 --quiet --out "$work/deep/er/o" \
+    >/dev/null
+[ ! -e "$work/x" ] && [ ! -e "$work/deep/x" ] && [ ! -e "$work/deep/er/o/a" ] || fail "a name wrote outside --out"
+for log in "$work/deep/er/o/a_b/a_b.log" "$work/deep/er/o/_._.._x/_._.._x.log"; do
+    [ -s "$log" ] || fail "missing $log: $(find "$work/deep")"
+done
+"$tool" "$work/long.yaml" --replanners FromScratch --episodes 1 --quiet --out "$work/long" >/dev/null
+[ -s "$work/long/$(printf 'n%.0s' $(seq 100)).log" ] || fail "no OMPL log for a 300-character name: $(ls "$work/long")"
+named dup "$work/dup1.yaml"
+named dup "$work/dup2.yaml"
+refused "$work/dup2.yaml: the scenario name 'dup' is that of $work/dup1.yaml" \
+    "$tool" "$work/dup1.yaml" "$work/dup2.yaml" --replanners FromScratch --episodes 1 --out "$work/dup"
+named a_b "$work/underscore.yaml"
+refused "$work/underscore.yaml: the scenario name 'a_b' is written a_b in file names, as 'a/b' of $work/slash.yaml" \
+    "$tool" "$work/slash.yaml" "$work/underscore.yaml" --replanners FromScratch --episodes 1 --out "$work/dup"
 echo "benchmark tool: all checks passed"
