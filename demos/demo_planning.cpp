@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Author: the ompl_replan developers
 // Plain OMPL planning through the FCL checker: load a robot, build a scene, plan with RRTConnect, re-check the
-// path, print what happened. Usage: demo_planning [arm|panda]
+// path, print what happened. Usage: demo_planning [arm|panda] (--help)
 #include <ompl_replan/collision/FCLStateValidityChecker.h>
 #include <ompl_replan/collision/Scene.h>
 #include <ompl_replan/collision/SpaceInformation.h>
@@ -15,6 +15,8 @@
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/util/Console.h>
 
+#include "CommandLine.h"
+
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -26,8 +28,13 @@ namespace og = ompl::geometric;
 
 int main(int argc, char **argv)
 {
+    std::string which = "arm";
+    CLI::App app("Plans with RRTConnect through the FCL checker and re-checks the path.", "demo_planning");
+    app.add_option("robot", which, "arm (the project's own, default) or panda (read from $OMPL_REPLAN_ROBOTS_DIR)")
+        ->type_name("arm|panda")
+        ->check(ompl_replan::demos::oneOf({"arm", "panda"}));
+    ompl_replan::demos::parseOrRefuse(app, argc, argv);
     ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-    const std::string which = argc > 1 ? argv[1] : "arm";
     try
     {
         robot::RobotModelPtr model;

@@ -4,6 +4,7 @@
 // its workspace. The world is simulated (tools::SimulatedWorld: a true scene, and the perceived one the manager
 // sees); collisions are counted against the true scene with every link. Prints a line per event and a summary,
 // and writes a replay of the episode (commands, obstacle poses, paths, events) to a CSV file.
+#include <ompl_replan/Exception.h>
 #include <ompl_replan/planners/ReplannerPlugin.h>
 #include <ompl_replan/planners/ReplannerRegistry.h>
 #include <ompl_replan/robot/RobotModel.h>
@@ -14,8 +15,16 @@
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include "CommandLine.h"
+
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -23,6 +32,8 @@ using namespace ompl_replan;
 
 namespace
 {
+const char *PROGRAM = "demo_replanning";
+
 struct Options
 {
     std::string robot{"arm"};
@@ -33,64 +44,78 @@ struct Options
     double delay{0.0};
 };
 
-void usage()
-{
-    std::printf("usage: demo_replanning [--robot arm|panda] [--replanner NAME] [--plugin FILE.so]... [--seed N] "
-                "[--real-time] [--delay SECONDS] [--record FILE]\n  --plugin loads the replanners of a plugin "
-                "(docs/newReplanner.md) before --replanner is resolved\n  replanners:");
-    for (const auto &name : planners::registeredReplanners())
-        std::printf(" %s", name.c_str());
-    std::printf("\n  The Panda is read from $OMPL_REPLAN_ROBOTS_DIR (default %s).\n", OMPL_REPLAN_DEFAULT_ROBOTS_DIR);
-}
+/** The longest perception delay (s): the episode's time limit. */
+constexpr double MAX_DELAY = 30.0;
 
 Options parse(int argc, char **argv)
 {
     Options o;
     std::vector<std::string> plugins;
-    const char *unknown = nullptr;
-    for (int i = 1; i < argc && !unknown; ++i)
+    CLI::App app("The main demo: an arm moves to a goal while obstacles appear on its path and another one\n"
+                 "crosses its workspace; prints a line per event and writes a replay of the episode.",
+                 PROGRAM);
+    app.set_help_flag();  // ours: the replanners are listed after the plugins are loaded
+    app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);  // as before: the last counts
+    bool help = false;
+    app.add_flag("-h,--help", help, "this text (after --plugin: with the plugins' replanners)");
+    app.add_option("--robot", o.robot, "arm (the project's own) or panda (read from $OMPL_REPLAN_ROBOTS_DIR, default " +
+                                           std::string(OMPL_REPLAN_DEFAULT_ROBOTS_DIR) + ")")
+        ->type_name("arm|panda")
+        ->check(demos::oneOf({"arm", "panda"}));
+    app.add_option("--replanner", o.replanner, "the replanner (default FromScratch)")->type_name("NAME");
+    app.add_option("--plugin", plugins,
+                   "load the replanners of a plugin (docs/newReplanner.md) before --replanner is resolved; repeatable")
+        ->type_name("FILE.so")
+        ->allow_extra_args(false)
+        ->check(demos::notEmpty());
+    app.add_option("--seed", o.seed, "OMPL's and the world's seed, " + demos::rangeText(1, demos::MAX_SEED) +
+                                         " (default 1)")
+        ->type_name("N")
+        ->check(demos::wholeNumberIn(1, demos::MAX_SEED));
+    app.add_flag("--real-time", o.realTime, "run on the real-time clock (default: simulated)");
+    app.add_option("--delay", o.delay, "perception delay in seconds, " + demos::rangeText(0.0, MAX_DELAY) +
+                                           " (default 0)")
+        ->type_name("SECONDS")
+        ->check(demos::numberIn(0.0, MAX_DELAY));
+    app.add_option("--record", o.record, "the replay file (default demo_replanning.csv)")
+        ->type_name("FILE")
+        ->check(demos::notEmpty());
+    demos::parseOrRefuse(app, argc, argv);
+
+    for (const auto &plugin : plugins)
     {
-        const std::string a = argv[i];
-        auto value = [&]() -> std::string {
-            if (i + 1 >= argc)
-            {
-                std::fprintf(stderr, "%s needs a value\n", a.c_str());
-                std::exit(2);
-            }
-            return argv[++i];
-        };
-        if (a == "--robot")
-            o.robot = value();
-        else if (a == "--replanner")
-            o.replanner = value();
-        else if (a == "--plugin")
-            plugins.push_back(value());
-        else if (a == "--seed")
-            o.seed = static_cast<unsigned int>(std::stoul(value()));
-        else if (a == "--record")
-            o.record = value();
-        else if (a == "--delay")
-            o.delay = std::stod(value());
-        else if (a == "--real-time")
-            o.realTime = true;
-        else
-            unknown = argv[i];
-    }
-    try
-    {
-        for (const auto &plugin : plugins)
+        try
+        {
             planners::loadReplannerPlugin(plugin);
+        }
+        catch (const std::exception &e)
+        {
+            demos::refuse(PROGRAM, std::string("--plugin: ") + e.what());
+        }
     }
-    catch (const std::exception &e)
+    const auto names = planners::registeredReplanners();
+    if (help)
     {
-        std::fprintf(stderr, "demo_replanning: %s\n", e.what());
-        std::exit(2);
+        std::printf("%sReplanners:", app.help().c_str());
+        for (const auto &name : names)
+            std::printf(" %s", name.c_str());
+        std::printf("\n");
+        std::exit(0);
     }
-    if (unknown)
+    if (std::find(names.begin(), names.end(), o.replanner) == names.end())
     {
-        usage();  // with the plugins' replanners
-        std::exit(std::string(unknown) == "--help" || std::string(unknown) == "-h" ? 0 : 2);
+        std::string list;
+        for (const auto &name : names)
+            list += (list.empty() ? "" : ", ") + name;
+        demos::refuse(PROGRAM, "--replanner: unknown replanner '" + o.replanner + "' (registered: " + list + ")");
     }
+    // The replay is written after the episode: find out now whether it can be (and leave no file behind).
+    struct stat info;
+    const bool existed = stat(o.record.c_str(), &info) == 0;
+    if (!std::ofstream(o.record, std::ios::app))
+        demos::refuse(PROGRAM, "--record: cannot write '" + o.record + "': " + std::strerror(errno));
+    if (!existed)
+        std::remove(o.record.c_str());
     return o;
 }
 
@@ -171,10 +196,7 @@ int main(int argc, char **argv)
             config.goal << 1.2, -1.2, 1.0, -1.4, -1.57, 0.0;
         }
         else
-        {
-            usage();
-            return 2;
-        }
+            throw Exception("unknown robot '" + options.robot + "'");  // parse() checked it
 
         // The world: a floor; three spheres that appear on the robot's remaining path (at the tool tip of a
         // configuration on it); a box that crosses the workspace back and forth.

@@ -2,8 +2,8 @@
 # SPDX-License-Identifier: BSD-3-Clause
 # End-to-end test of ompl_replan_benchmark: results files, the OMPL log read by OMPL's own
 # ompl_benchmark_statistics into SQLite, --jobs and --shard/--merge giving the same episodes, bad scenario files
-# rejected with the file and line, hostile command lines and outputs refused before any episode runs, and episodes
-# that crash or fail to run named, with a non-zero exit status.
+# rejected with the file and line, and hostile command lines and outputs (of the tool and, when they were built
+# beside it, of demo_replanning and demo_planning) refused before any episode runs.
 set -euo pipefail
 tool=$1
 scenario=$2
@@ -160,4 +160,30 @@ refused "$work/dup2.yaml: the scenario name 'dup' is that of $work/dup1.yaml" \
 named a_b "$work/underscore.yaml"
 refused "$work/underscore.yaml: the scenario name 'a_b' is written a_b in file names, as 'a/b' of $work/slash.yaml" \
     "$tool" "$work/slash.yaml" "$work/underscore.yaml" --replanners FromScratch --episodes 1 --out "$work/dup"
+
+# The demos' command lines, when they were built beside the tool.
+demos=$(dirname "$tool")
+if [ -x "$demos/demo_replanning" ]; then
+    demo=("$demos/demo_replanning" --record "$work/demo.csv")
+    refused "--seed: 'abc' is not a whole number in [1, 4294967295]" "${demo[@]}" --seed abc
+    refused "--seed: '99999999999999999999' is not a whole number in [1, 4294967295]" "${demo[@]}" \
+        --seed 99999999999999999999
+    refused "--seed: '-7' is not a whole number in [1, 4294967295]" "${demo[@]}" --seed -7
+    refused "--delay: 'abc' is not a number in [0, 30]" "${demo[@]}" --delay abc
+    refused "--delay: '-1' is not a number in [0, 30]" "${demo[@]}" --delay -1
+    refused "--delay: 'nan' is not a number in [0, 30]" "${demo[@]}" --delay nan
+    refused "--robot: 'ur10' is not allowed (expected arm or panda)" "${demo[@]}" --robot ur10
+    refused "--replanner: unknown replanner 'Nope' (registered: " "${demo[@]}" --replanner Nope
+    refused "--bogus" "${demo[@]}" --bogus
+    refused "--record: cannot write '$work/afile/demo.csv'" "${demo[@]}" --record "$work/afile/demo.csv"
+    [ ! -e "$work/demo.csv" ] || fail "a refused demo_replanning left its record file"
+else
+    echo "demo_replanning not built beside the tool: its command line is not checked"
+fi
+if [ -x "$demos/demo_planning" ]; then
+    refused "robot: 'ur10' is not allowed (expected arm or panda)" "$demos/demo_planning" ur10
+    refused "--bogus" "$demos/demo_planning" --bogus
+else
+    echo "demo_planning not built beside the tool: its command line is not checked"
+fi
 echo "benchmark tool: all checks passed"
