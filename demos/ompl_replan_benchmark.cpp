@@ -764,7 +764,9 @@ struct Job
         if (options.record)
         {
             std::string label = entry.label;
-            std::replace_if(label.begin(), label.end(), [](char c) { return !std::isalnum(c) && c != '_'; }, '_');
+            std::replace_if(
+                label.begin(), label.end(),
+                [](char c) { return !std::isalnum(static_cast<unsigned char>(c)) && c != '_'; }, '_');
             recorder.write(outDir + "/replays/" + label + "_" + std::to_string(job.episode) + ".csv");
         }
         line = encode(toRecord(scenario.name, entry.label, metrics, wall, ""));
