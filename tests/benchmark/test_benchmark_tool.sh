@@ -68,9 +68,12 @@ refused "--jobs: '0' is not a whole number in [1, 256]" "$tool" "$scenario" "${q
 no_episodes=(--replanners FromScratch --quiet --out "$work/refused")
 refused "--episodes: 'abc' is not a whole number in [1, 100000]" "$tool" "$scenario" "${no_episodes[@]}" --episodes abc
 refused "--episodes: '-5' is not a whole number in [1, 100000]" "$tool" "$scenario" "${no_episodes[@]}" --episodes -5
-# (Once, the job list of a trillion episodes was built in memory: a limit keeps that from taking the machine.)
+# (Once, the job list of a trillion episodes was built in memory: a limit keeps that from taking the machine, but
+# not under AddressSanitizer, which reserves terabytes of address space.)
+limit=(bash -c 'ulimit -v 4000000; exec "$@"' -)
+if ldd "$tool" 2>/dev/null | grep -q libasan; then limit=(); fi
 refused "--episodes: '1000000000000' is not a whole number in [1, 100000]" \
-    bash -c 'ulimit -v 4000000; exec "$@"' - "$tool" "$scenario" "${no_episodes[@]}" --episodes 1000000000000
+    "${limit[@]}" "$tool" "$scenario" "${no_episodes[@]}" --episodes 1000000000000
 refused "--seed: '-7' is not a whole number in [1, 4294967295]" "$tool" "$scenario" "${quick[@]}" --seed -7
 refused "--seed: '99999999999999999999' is not a whole number in [1, 4294967295]" "$tool" "$scenario" \
     "${quick[@]}" --seed 99999999999999999999
@@ -97,14 +100,14 @@ refused "--bogus" "$tool" "$scenario" "${quick[@]}" --bogus
 
 # Episodes that crash or fail to run: the others' results are written, the tool exits non-zero and names them
 # (scenario, replanner, episode, seed and what happened). Episode 1's replay cannot be written (a folder is in the
-# way); an episode process of a real-time copy of the scenario is killed with SIGSEGV while it runs.
+# way); an episode process of a real-time copy of the scenario is killed while it runs (SIGKILL, as the OOM killer
+# does: AddressSanitizer would catch a SIGSEGV and exit with a status instead).
 mkdir -p "$work/e/replays/FromScratch_1.csv"
 refused "point3d_simple FromScratch episode 1 (seed 2): EpisodeRecorder: cannot write" \
     "$tool" "$scenario" --replanners FromScratch --episodes 3 --record --quiet --out "$work/e"
 [ "$(tail -n +2 "$work/e/results.csv" | wc -l)" = 3 ] || fail "an episode's error lost the other episodes' results"
 sed 's/clock: simulated/clock: real/' "$scenario" >"$work/real.yaml"
-(ulimit -c 0; exec "$tool" "$work/real.yaml" --replanners FromScratch --episodes 1 --quiet --out "$work/k") \
-    >"$work/k.out" 2>&1 &
+"$tool" "$work/real.yaml" --replanners FromScratch --episodes 1 --quiet --out "$work/k" >"$work/k.out" 2>&1 &
 tool_pid=$!
 child=
 for _ in $(seq 600); do  # the output folder is made after the replanners were checked, before the first episode
@@ -113,9 +116,9 @@ for _ in $(seq 600); do  # the output folder is made after the replanners were c
     sleep 0.1
 done
 [ -n "$child" ] || fail "no episode process to kill: $(cat "$work/k.out")"
-kill -SEGV "$child"
+kill -KILL "$child"
 if wait "$tool_pid"; then fail "the tool exited with 0 after an episode process crashed: $(cat "$work/k.out")"; fi
-grep -qF "point3d_simple FromScratch episode 0 (seed 1): the episode process was killed by signal 11" "$work/k.out" ||
+grep -qF "point3d_simple FromScratch episode 0 (seed 1): the episode process was killed by signal 9" "$work/k.out" ||
     fail "the crashed episode is not named: $(cat "$work/k.out")"
 
 # Outputs are checked before the first episode: an existing file as --out, a folder under a file, a results file
