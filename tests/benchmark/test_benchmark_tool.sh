@@ -109,9 +109,23 @@ refused "point3d_simple FromScratch episode 1 (seed 2): EpisodeRecorder: cannot 
 sed 's/clock: simulated/clock: real/' "$scenario" >"$work/real.yaml"
 "$tool" "$work/real.yaml" --replanners FromScratch --episodes 1 --quiet --out "$work/k" >"$work/k.out" 2>&1 &
 tool_pid=$!
+# child_of PID: a child process of PID, from /proc (no procps needed); the fields after "(comm) " are state, ppid.
+child_of() {
+    local stat line
+    for stat in /proc/[0-9]*/stat; do
+        { read -r line <"$stat"; } 2>/dev/null || continue
+        line=${line##*) }
+        line=${line#* }
+        if [ "${line%% *}" = "$1" ]; then
+            stat=${stat%/stat}
+            echo "${stat#/proc/}"
+            return
+        fi
+    done
+}
 child=
 for _ in $(seq 600); do  # the output folder is made after the replanners were checked, before the first episode
-    [ -d "$work/k" ] && child=$(pgrep -P "$tool_pid" | head -n 1) && [ -n "$child" ] && break
+    [ -d "$work/k" ] && child=$(child_of "$tool_pid") && [ -n "$child" ] && break
     kill -0 "$tool_pid" 2>/dev/null || break
     sleep 0.1
 done
