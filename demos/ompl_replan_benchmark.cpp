@@ -12,12 +12,16 @@
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include "CommandLine.h"
+
 #include <poll.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -25,21 +29,27 @@
 #include <cstring>
 #include <ctime>
 #include <fstream>
+#include <functional>
 #include <iomanip>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 using namespace ompl_replan;
 
 namespace
 {
-const char *USAGE = R"(usage: ompl_replan_benchmark SCENARIO.yaml... [options]
-       ompl_replan_benchmark --merge DIR... --out DIR
+const char *PROGRAM = "ompl_replan_benchmark";
+
+const char *DESCRIPTION = R"(ompl_replan_benchmark SCENARIO.yaml... [options]
+ompl_replan_benchmark --merge DIR... --out DIR     (joins the results of --shard runs)
 
 Runs every episode of every scenario with every replanner of the scenario (or of --replanners) and writes, in
-the output folder (default results/<scenario>/, or DIR/<scenario>/ with --out DIR when several scenarios run):
+the output folder (default results/<scenario>/, or DIR/<scenario>/ with --out DIR when several scenarios run;
+<scenario> is the scenario's name with every character but letters, digits, '-', '_' and '.' replaced by '_'):
   results.json     one record per episode
   results.csv      the same columns
   <scenario>.log   an OMPL benchmark log (ompl_benchmark_statistics <scenario>.log -d db.sqlite builds the database
@@ -48,37 +58,31 @@ the output folder (default results/<scenario>/, or DIR/<scenario>/ with --out DI
                    collision onsets over time)
 and prints a summary table. Each episode runs in its own process, seeded with the scenario's seed + episode, so a
 simulated-clock episode with a work-based budget gives the same result whatever --jobs and --shard are.
+Exit status: 0 when every episode ran to its end (whether it reached its goal or not), 1 when an episode
+failed to run or its process crashed (they are listed) or the results could not be written, 2 for a refused
+command line.
+)";
 
-options:
-  --replanners A,B     replanners to run instead of the scenario's (NAME or NAME:param=value;param=value)
-  --plugin FILE.so     load the replanners of a plugin (docs/newReplanner.md) before any name is resolved;
-                       repeatable (a scenario's plugins: key loads more)
-  --episodes N         episodes per replanner (overrides the scenario)
-  --seed S             first seed (overrides the scenario); episode i uses S + i
-  --budget B           measured (each replan() gets the wall-clock replan_budget, and the simulated clock
-                       waits for it: replanning times are real) or work (replan_budget's worth of planner
-                       iterations, work_budget: reproducible); overrides the scenario's manager.budget
-  --jobs J             episodes run in parallel (default 1)
-  --shard I/N          run only the episodes k (counted over all scenarios, replanners and episodes) with
-                       k % N == I - 1, I in 1..N; join the shards' folders with --merge
-  --out DIR            output folder
-  --record             write replay files
-  --merge DIR...       join results.csv files of shard folders into --out
-  --quiet              no progress output
-  --verbose            OMPL's and the manager's warnings from the episodes
-  -h, --help           this text (after --plugin: with the plugins' replanners)
-Replanners: )";
+/** The most episodes per replanner and scenario, and the most episodes run at a time. */
+constexpr std::uint64_t MAX_EPISODES = 100000;
+constexpr std::uint64_t MAX_JOBS = 256;
+/** The most shards a run is split into. */
+constexpr std::uint64_t MAX_SHARDS = 10000;
+/** The longest scenario name kept in file names (the rest is cut; NAME_MAX is 255). */
+constexpr std::size_t MAX_FILE_NAME = 100;
 
 struct Options
 {
     std::vector<std::string> scenarios;
     std::vector<std::string> replanners;
     std::vector<std::string> plugins;
-    long episodes{-1};
-    long seed{-1};
+    /** 0: the scenario's. */
+    std::size_t episodes{0};
+    /** 0: the scenario's. */
+    std::uint64_t seed{0};
     std::string budget;
-    unsigned int jobs{1};
-    unsigned int shardIndex{1}, shardCount{1};
+    std::size_t jobs{1};
+    std::size_t shardIndex{1}, shardCount{1};
     std::string out;
     bool record{false};
     bool quiet{false};
@@ -275,6 +279,7 @@ void writeCsv(const std::string &file, const std::vector<Record> &records)
             out << (i ? "," : "") << csvEscape(field(r, COLUMNS[i].name));
         out << "\n";
     }
+    out.close();  // the last buffered bytes are written here
     if (!out)
         throw Exception("cannot write " + file);
 }
@@ -344,6 +349,7 @@ void writeJson(const std::string &file, const std::vector<Record> &records)
         out << "}" << (n + 1 < records.size() ? "," : "") << "\n";
     }
     out << "]\n";
+    out.close();  // the last buffered bytes are written here
     if (!out)
         throw Exception("cannot write " + file);
 }
@@ -361,13 +367,18 @@ void writeOmplLog(const std::string &file, const std::string &scenario, const st
     const std::time_t now = std::time(nullptr);
     char date[64];
     std::strftime(date, sizeof(date), "%Y-%m-%d %H:%M:%S", std::localtime(&now));
+    std::string experiment = scenario;  // one line of the log
+    std::replace_if(
+        experiment.begin(), experiment.end(), [](char c) { return std::iscntrl(static_cast<unsigned char>(c)); }, ' ');
     std::ofstream out(file);
+    if (!out)
+        throw Exception("cannot write " + file + ": " + std::strerror(errno));
     out << "ompl_replan version 0.1.0\n";
-    out << "Experiment " << scenario << "\n";
+    out << "Experiment " << experiment << "\n";
     out << "0 experiment properties\n";
     out << "Running on " << host << "\n";
     out << "Starting at " << date << "\n";
-    out << "<<<|\nompl_replan_benchmark scenario " << scenario << "\n|>>>\n";
+    out << "<<<|\nompl_replan_benchmark scenario " << experiment << "\n|>>>\n";
     std::ifstream cpu("/proc/cpuinfo");
     std::string line, model;
     while (std::getline(cpu, line))
@@ -419,6 +430,9 @@ void writeOmplLog(const std::string &file, const std::string &scenario, const st
         }
         out << ".\n";
     }
+    out.close();  // the last buffered bytes are written here
+    if (!out)
+        throw Exception("cannot write " + file);
 }
 
 // ---- summary ----
@@ -495,6 +509,7 @@ void printSummary(const std::string &scenario, const std::vector<Record> &record
     }
 }
 
+/** Creates the folder \e path and its parents, and checks that this process can create files in it. */
 void makeDirectories(const std::string &path)
 {
     std::string partial;
@@ -510,109 +525,236 @@ void makeDirectories(const std::string &path)
         if (mkdir(partial.c_str(), 0755) != 0 && errno != EEXIST)
             throw Exception("cannot create folder " + partial + ": " + std::strerror(errno));
     }
+    struct stat info;
+    if (stat(path.c_str(), &info) != 0 || !S_ISDIR(info.st_mode))
+        throw Exception("cannot create folder " + path + ": a file of that name is in the way");
+    std::string probe = path + "/.ompl_replan_benchmark_XXXXXX";
+    const int fd = mkstemp(probe.data());
+    if (fd < 0)
+        throw Exception("cannot write in folder " + path + ": " + std::strerror(errno));
+    close(fd);
+    unlink(probe.c_str());
+}
+
+/** Checks that \e file can be written over: it is missing (its folder was checked) or a regular file this process
+    may write. */
+void checkWritable(const std::string &file)
+{
+    struct stat info;
+    if (stat(file.c_str(), &info) != 0)
+        return;
+    if (!S_ISREG(info.st_mode))
+        throw Exception("cannot write " + file + ": it exists and is not a regular file");
+    if (access(file.c_str(), W_OK) != 0)
+        throw Exception("cannot write " + file + ": " + std::strerror(errno));
+}
+
+/** The files a scenario's results are written to in its output folder (writeResults()). */
+std::vector<std::string> resultFiles(const std::string &dir, const std::string &scenarioFileName)
+{
+    return {dir + "/results.json", dir + "/results.csv", dir + "/" + scenarioFileName + ".log"};
+}
+
+/** The scenario's name as it appears in file and folder names: letters, digits, '-', '_' and '.' kept, anything
+    else (a '/', a space, a control character) and a leading '.' made '_' (no "..", no hidden file, nothing outside
+    the output folder), cut to MAX_FILE_NAME characters. */
+std::string fileName(const std::string &name)
+{
+    std::string out = name.substr(0, MAX_FILE_NAME);
+    for (char &c : out)
+        if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '.')
+            c = '_';
+    if (!out.empty() && out[0] == '.')
+        out[0] = '_';
+    return out;
+}
+
+/** Writes a scenario's results.json, results.csv and OMPL log; returns what could not be written ("" if all). */
+std::string writeResults(const std::string &dir, const std::string &scenario, const std::vector<Record> &records,
+                         double totalTime, double timeLimit)
+{
+    std::string failed;
+    const auto files = resultFiles(dir, fileName(scenario));
+    const std::vector<std::function<void()>> writers = {
+        [&] { writeJson(files[0], records); },
+        [&] { writeCsv(files[1], records); },
+        [&] { writeOmplLog(files[2], scenario, records, totalTime, timeLimit); },
+    };
+    for (const auto &write : writers)
+    {
+        try
+        {
+            write();
+        }
+        catch (const std::exception &e)
+        {
+            failed += std::string(failed.empty() ? "" : "; ") + e.what();
+        }
+    }
+    return failed;
+}
+
+/** A CLI11 check of --shard: I/N with 1 <= I <= N <= MAX_SHARDS. */
+CLI::Validator shardFormat()
+{
+    return CLI::Validator(
+        [](std::string &text) {
+            const auto slash = text.find('/');
+            std::uint64_t index = 0, count = 0;
+            if (slash == std::string::npos || !demos::parseWholeNumber(text.substr(0, slash), index) ||
+                !demos::parseWholeNumber(text.substr(slash + 1), count) || index < 1 || index > count ||
+                count > MAX_SHARDS)
+                return "'" + text + "' is not I/N with 1 <= I <= N <= " + std::to_string(MAX_SHARDS);
+            text = std::to_string(index) + "/" + std::to_string(count);
+            return std::string();
+        },
+        "", "shardFormat");
+}
+
+/** The replanner entries of --replanners A,B (NAME:param=value;param=value inside the comma list). */
+std::vector<std::string> splitReplanners(const std::string &text)
+{
+    std::vector<std::string> items;
+    std::string item;
+    std::stringstream list(text);
+    while (std::getline(list, item, ','))
+    {
+        std::replace(item.begin(), item.end(), ';', ',');
+        items.push_back(item);
+    }
+    if (text.empty() || text.back() == ',')
+        items.emplace_back();
+    for (const auto &i : items)
+        if (i.empty())
+            demos::refuse(PROGRAM, "--replanners: '" + text + "' has an empty replanner name (expected A,B,...)");
+    return items;
 }
 
 Options parse(int argc, char **argv)
 {
     Options o;
-    auto needValue = [&](int &i) -> std::string {
-        if (i + 1 >= argc)
-            throw Exception(std::string(argv[i]) + " needs a value");
-        return argv[++i];
-    };
-    bool merging = false;
+    CLI::App app(DESCRIPTION, PROGRAM);
+    app.set_help_flag();  // ours: the replanners are listed after the plugins are loaded
+    app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);  // as before: the last counts
     bool help = false;
-    for (int i = 1; i < argc; ++i)
+    app.add_flag("-h,--help", help, "this text (after --plugin: with the plugins' replanners)");
+    auto *scenarios = app.add_option("scenarios", o.scenarios, "scenario files (docs/scenarios.md)")
+                          ->type_name("SCENARIO.yaml")
+                          ->check(demos::notEmpty());
+    std::vector<std::string> replannerLists;
+    auto *replanners =
+        app.add_option("--replanners", replannerLists,
+                       "replanners to run instead of the scenario's\n(NAME or NAME:param=value;param=value)")
+            ->type_name("A,B")
+            ->allow_extra_args(false);
+    auto *plugin = app.add_option("--plugin", o.plugins,
+                                  "load the replanners of a plugin (docs/newReplanner.md) before any name is\n"
+                                  "resolved; repeatable (a scenario's plugins: key loads more)")
+                       ->type_name("FILE.so")
+                       ->allow_extra_args(false)
+                       ->check(demos::notEmpty());
+    auto *episodes = app.add_option("--episodes", o.episodes,
+                                    "episodes per replanner, " + demos::rangeText(1, MAX_EPISODES) +
+                                        " (overrides the scenario)")
+                         ->type_name("N")
+                         ->check(demos::wholeNumberIn(1, MAX_EPISODES));
+    auto *seed = app.add_option("--seed", o.seed,
+                                "first seed, " + demos::rangeText(1, demos::MAX_SEED) +
+                                    " (overrides the scenario); episode i uses S + i")
+                     ->type_name("S")
+                     ->check(demos::wholeNumberIn(1, demos::MAX_SEED));
+    auto *budget = app.add_option("--budget", o.budget,
+                                  "measured (each replan() gets the wall-clock replan_budget, and the\n"
+                                  "simulated clock waits for it: replanning times are real) or work\n"
+                                  "(replan_budget's worth of planner iterations, work_budget: reproducible);\n"
+                                  "overrides the scenario's manager.budget")
+                       ->type_name("B")
+                       ->check(demos::oneOf({"measured", "work"}));
+    auto *jobs = app.add_option("--jobs", o.jobs, "episodes run in parallel, " + demos::rangeText(1, MAX_JOBS) +
+                                                      " (default 1)")
+                     ->type_name("J")
+                     ->check(demos::wholeNumberIn(1, MAX_JOBS));
+    std::string shard;
+    auto *shardOption = app.add_option("--shard", shard,
+                                       "run only the episodes k (counted over all scenarios, replanners and\n"
+                                       "episodes) with k % N == I - 1, 1 <= I <= N <= " +
+                                           std::to_string(MAX_SHARDS) + ";\njoin the shards' folders with --merge")
+                            ->type_name("I/N")
+                            ->check(shardFormat());
+    app.add_option("--out", o.out, "output folder")->type_name("DIR")->check(demos::notEmpty());
+    auto *record = app.add_flag("--record", o.record, "write replay files");
+    app.add_option("--merge", o.merge, "join the results.csv files of shard folders into --out")
+                      ->type_name("DIR")
+                      ->check(demos::notEmpty());
+    app.add_flag("--quiet", o.quiet, "no progress output");
+    auto *verbose = app.add_flag("--verbose", o.verbose, "OMPL's and the manager's warnings from the episodes");
+    demos::parseOrRefuse(app, argc, argv);
+    if (!o.merge.empty())
+        for (const CLI::Option *option : {scenarios, replanners, plugin, episodes, seed, budget, jobs, shardOption,
+                                          record, verbose})
+            if (option->count() > 0)
+                demos::refuse(PROGRAM, "--merge joins the results of shard folders: " +
+                                           (option == scenarios ? "a scenario file (" + o.scenarios.front() + ")"
+                                                                : option->get_name()) +
+                                           " has no effect on it");
+
+    for (const auto &list : replannerLists)
+        for (const auto &item : splitReplanners(list))
+            o.replanners.push_back(item);
+    if (!shard.empty())
     {
-        const std::string a = argv[i];
-        if (a == "-h" || a == "--help")
-            help = true;
-        else if (a == "--plugin")
-            o.plugins.push_back(needValue(i));
-        else if (a == "--replanners")
-        {
-            std::stringstream list(needValue(i));
-            std::string item;
-            while (std::getline(list, item, ','))
-            {
-                std::replace(item.begin(), item.end(), ';', ',');  // NAME:a=1;b=2 inside a comma list
-                o.replanners.push_back(item);
-            }
-        }
-        else if (a == "--episodes")
-            o.episodes = std::stol(needValue(i));
-        else if (a == "--seed")
-            o.seed = std::stol(needValue(i));
-        else if (a == "--budget")
-        {
-            o.budget = needValue(i);
-            if (o.budget != "measured" && o.budget != "work")
-                throw Exception("--budget expects measured or work (got '" + o.budget + "')");
-        }
-        else if (a == "--jobs")
-            o.jobs = static_cast<unsigned int>(std::max(1L, std::stol(needValue(i))));
-        else if (a == "--shard")
-        {
-            const std::string s = needValue(i);
-            const auto slash = s.find('/');
-            if (slash == std::string::npos)
-                throw Exception("--shard expects I/N (got '" + s + "')");
-            o.shardIndex = static_cast<unsigned int>(std::stoul(s.substr(0, slash)));
-            o.shardCount = static_cast<unsigned int>(std::stoul(s.substr(slash + 1)));
-            if (o.shardCount == 0 || o.shardIndex < 1 || o.shardIndex > o.shardCount)
-                throw Exception("--shard I/N needs 1 <= I <= N (got '" + s + "')");
-        }
-        else if (a == "--out")
-            o.out = needValue(i);
-        else if (a == "--record")
-            o.record = true;
-        else if (a == "--quiet")
-            o.quiet = true;
-        else if (a == "--verbose")
-            o.verbose = true;
-        else if (a == "--merge")
-            merging = true;
-        else if (!a.empty() && a[0] == '-')
-            throw Exception("unknown option " + a + " (see --help)");
-        else if (merging)
-            o.merge.push_back(a);
-        else
-            o.scenarios.push_back(a);
+        const auto slash = shard.find('/');
+        o.shardIndex = std::stoul(shard.substr(0, slash));  // checked by shardFormat()
+        o.shardCount = std::stoul(shard.substr(slash + 1));
     }
     // Before any replanner name is resolved (and before --help lists them).
-    for (const auto &plugin : o.plugins)
-        planners::loadReplannerPlugin(plugin);
+    for (const auto &file : o.plugins)
+    {
+        try
+        {
+            planners::loadReplannerPlugin(file);
+        }
+        catch (const std::exception &e)
+        {
+            demos::refuse(PROGRAM, std::string("--plugin: ") + e.what());
+        }
+    }
     if (help)
     {
-        std::printf("%s", USAGE);
+        std::printf("%s", app.help().c_str());
+        std::printf("Replanners:");
         for (const auto &n : planners::registeredReplanners())
-            std::printf("%s ", n.c_str());
+            std::printf(" %s", n.c_str());
         std::printf("\n");
         std::exit(0);
     }
     if (o.scenarios.empty() && o.merge.empty())
-        throw Exception("no scenario file given (see --help)");
+        demos::refuse(PROGRAM, "no scenario file given");
+    if (!o.merge.empty() && o.out.empty())
+        demos::refuse(PROGRAM, "--merge needs --out DIR");
     return o;
 }
 
 struct Job
 {
     std::size_t scenario;
-    tools::ReplannerEntry replanner;
+    /** Its index in the scenario's list of replanner entries. */
+    std::size_t entry;
     std::size_t episode;
 };
 
-/** Runs one episode in this (child) process and writes its record to \e fd. */
-[[noreturn]] void runChild(const tools::Scenario &scenario, const Job &job, const Options &options,
-                           const std::string &outDir, int fd)
+/** Runs one episode in this (child) process, writes its record to \e fd and exits: never returns to the parent's
+    code, whatever happens. */
+[[noreturn]] void runChild(const tools::Scenario &scenario, const tools::ReplannerEntry &entry, const Job &job,
+                           const Options &options, const std::string &outDir, int fd)
 {
     std::string line;
-    tools::EpisodeConfig config = scenario.episodeConfig(job.episode, job.replanner);
-    ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(config.seed));  // before any OMPL RNG exists in this process
-    ompl::msg::setLogLevel(options.verbose ? ompl::msg::LOG_WARN : ompl::msg::LOG_ERROR);
     const auto start = std::chrono::steady_clock::now();
     try
     {
+        const tools::EpisodeConfig config = scenario.episodeConfig(job.episode, entry);
+        ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(config.seed));  // before any OMPL RNG exists here
+        ompl::msg::setLogLevel(options.verbose ? ompl::msg::LOG_WARN : ompl::msg::LOG_ERROR);
         tools::EpisodeRecorder recorder;
         std::vector<tools::EpisodeObserver *> observers;
         if (options.record)
@@ -621,31 +763,72 @@ struct Job
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         if (options.record)
         {
-            std::string label = job.replanner.label;
-            std::replace_if(label.begin(), label.end(), [](char c) { return !std::isalnum(c) && c != '_'; }, '_');
+            std::string label = entry.label;
+            std::replace_if(
+                label.begin(), label.end(),
+                [](char c) { return !std::isalnum(static_cast<unsigned char>(c)) && c != '_'; }, '_');
             recorder.write(outDir + "/replays/" + label + "_" + std::to_string(job.episode) + ".csv");
         }
-        line = encode(toRecord(scenario.name, job.replanner.label, metrics, wall, ""));
+        line = encode(toRecord(scenario.name, entry.label, metrics, wall, ""));
     }
-    catch (const std::exception &e)
+    catch (...)
     {
+        std::string what = "unknown exception";
+        try
+        {
+            throw;
+        }
+        catch (const std::exception &e)
+        {
+            what = e.what();
+        }
+        catch (...)
+        {
+        }
         tools::EpisodeMetrics failed;
-        failed.replanner = job.replanner.label;
-        failed.seed = config.seed;
+        failed.replanner = entry.label;
+        failed.seed = scenario.seed + job.episode;
         failed.episode = job.episode;
         failed.finalState = "error";
-        line = encode(toRecord(scenario.name, job.replanner.label, failed, 0.0, e.what()));
+        line = encode(toRecord(scenario.name, entry.label, failed, 0.0, what));
     }
     std::size_t written = 0;
     while (written < line.size())
     {
         const ssize_t n = write(fd, line.data() + written, line.size() - written);
+        if (n < 0 && errno == EINTR)
+            continue;
         if (n <= 0)
-            break;
+            _exit(1);
         written += static_cast<std::size_t>(n);
     }
     close(fd);
     _exit(0);
+}
+
+/** Waits for the child \e pid; its status as waitpid() gives it (-1 if it could not be waited for). */
+int waitFor(pid_t pid)
+{
+    int status = 0;
+    while (waitpid(pid, &status, 0) < 0)
+        if (errno != EINTR)
+            return -1;
+    return status;
+}
+
+/** What went wrong with a child process that ended with \e status: "" when it exited with 0. */
+std::string processFailure(const std::string &what, int status)
+{
+    if (status == -1)
+        return what + " could not be waited for";
+    if (WIFSIGNALED(status))
+        return what + " was killed by signal " + std::to_string(WTERMSIG(status)) + " (" +
+               strsignal(WTERMSIG(status)) + ")";
+    if (!WIFEXITED(status))
+        return what + " ended with status " + std::to_string(status);
+    if (WEXITSTATUS(status) != 0)
+        return what + " exited with status " + std::to_string(WEXITSTATUS(status));
+    return "";
 }
 
 /** Checks in a child process that every replanner of the scenario can be made and takes its parameters (done in
@@ -656,7 +839,10 @@ void validateReplanners(const tools::Scenario &scenario, const std::vector<tools
     if (pipe(fds) != 0)
         throw Exception("pipe failed");
     std::fflush(stdout);
+    std::fflush(stderr);
     const pid_t pid = fork();
+    if (pid < 0)
+        throw Exception("fork failed");
     if (pid == 0)
     {
         close(fds[0]);
@@ -664,7 +850,6 @@ void validateReplanners(const tools::Scenario &scenario, const std::vector<tools
         try
         {
             ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
-            auto config = scenario.episodeConfig(0, entries.front());
             auto snapshot = collision::SceneSnapshot::create(scenario.staticObstacles);
             auto space = collision::makeSpaceInformation(scenario.robot, snapshot, scenario.spaceOptions);
             for (const auto &entry : entries)
@@ -677,8 +862,12 @@ void validateReplanners(const tools::Scenario &scenario, const std::vector<tools
         {
             message = e.what();
         }
+        catch (...)
+        {
+            message = "unknown exception";
+        }
         if (!message.empty() && write(fds[1], message.data(), message.size()) < 0)
-            message.clear();
+            _exit(1);
         close(fds[1]);
         _exit(0);
     }
@@ -686,12 +875,15 @@ void validateReplanners(const tools::Scenario &scenario, const std::vector<tools
     std::string message;
     char buffer[4096];
     ssize_t n;
-    while ((n = read(fds[0], buffer, sizeof(buffer))) > 0)
-        message.append(buffer, static_cast<std::size_t>(n));
+    while ((n = read(fds[0], buffer, sizeof(buffer))) != 0)
+        if (n > 0)
+            message.append(buffer, static_cast<std::size_t>(n));
+        else if (errno != EINTR)
+            break;
     close(fds[0]);
-    waitpid(pid, nullptr, 0);
-    if (!message.empty())
-        throw Exception(scenario.file + ": " + message);
+    const std::string failure = processFailure("the process checking its replanners", waitFor(pid));
+    if (!message.empty() || !failure.empty())
+        throw Exception(scenario.file + ": " + (message.empty() ? failure : message));
 }
 
 std::string defaultRobotsDir()
@@ -700,14 +892,78 @@ std::string defaultRobotsDir()
     return dir ? dir : OMPL_REPLAN_DEFAULT_ROBOTS_DIR;
 }
 
+/** The replanner entries of a scenario, each label once. */
+std::vector<tools::ReplannerEntry> replannerEntries(const tools::Scenario &scenario, const Options &options)
+{
+    std::vector<tools::ReplannerEntry> list = scenario.replanners;
+    const std::string from = options.replanners.empty() ? scenario.file + ": 'replanners'" : "--replanners";
+    if (!options.replanners.empty())
+    {
+        list.clear();
+        for (const auto &text : options.replanners)
+        {
+            try
+            {
+                list.push_back(tools::parseReplannerEntry(text));
+            }
+            catch (const std::exception &e)
+            {
+                throw Exception("--replanners: " + std::string(e.what()));
+            }
+        }
+    }
+    if (list.empty())
+        throw Exception(from + ": no replanner to run");
+    std::set<std::string> labels;
+    for (const auto &entry : list)
+        if (!labels.insert(entry.label).second)
+            throw Exception(from + ": '" + entry.label + "' is given twice (its results would mix)");
+    return list;
+}
+
+/** Applies the command line's overrides to a loaded scenario and checks its episodes and seeds. */
+void applyOverrides(tools::Scenario &s, const Options &options)
+{
+    if (options.episodes > 0)
+        s.episodes = options.episodes;
+    if (options.seed > 0)
+        s.seed = options.seed;
+    if (!options.budget.empty())
+        s.settings.budget = options.budget == "work" ? manager::BudgetMode::WORK : manager::BudgetMode::MEASURED;
+    if (s.episodes < 1 || s.episodes > MAX_EPISODES)
+        throw Exception(s.file + ": 'episodes' " + std::to_string(s.episodes) + " is outside " +
+                        demos::rangeText(1, MAX_EPISODES) + " (--episodes overrides it)");
+    // Episode i is seeded with seed + i: every one must be an OMPL seed.
+    const std::string from = options.seed > 0 ? "--seed" : s.file + ": 'seed'";
+    if (s.seed < 1 || s.seed > demos::MAX_SEED)
+        throw Exception(from + " " + std::to_string(s.seed) + " is outside " + demos::rangeText(1, demos::MAX_SEED) +
+                        " (OMPL's seeds are 32-bit, and OMPL replaces 0 by 1)");
+    if (s.episodes - 1 > demos::MAX_SEED - s.seed)
+        throw Exception(from + " " + std::to_string(s.seed) + " with " + std::to_string(s.episodes) +
+                        " episodes: the last episode's seed (seed + episode) " +
+                        std::to_string(s.seed + s.episodes - 1) + " is outside " +
+                        demos::rangeText(1, demos::MAX_SEED) + " (OMPL's seeds are 32-bit)");
+}
+
+/** The rows of one scenario and one replanner, by episode. */
+using RunKey = std::tuple<std::string, std::string, std::string>;
+
 int runMerge(const Options &options)
 {
-    if (options.out.empty())
-        throw Exception("--merge needs --out DIR");
     std::vector<Record> all;
+    std::map<RunKey, std::string> seen;  // each episode's folder
     for (const auto &dir : options.merge)
     {
         auto records = readCsv(dir + "/results.csv");
+        for (const auto &r : records)
+        {
+            const RunKey key{field(r, "scenario"), field(r, "replanner"), field(r, "episode")};
+            const auto [it, added] = seen.emplace(key, dir);
+            if (!added)
+                throw Exception("--merge: episode " + field(r, "episode") + " of " + field(r, "scenario") + " with " +
+                                field(r, "replanner") + " is in " + it->second + " and in " + dir +
+                                " (the same shard twice?)");
+        }
         all.insert(all.end(), records.begin(), records.end());
     }
     std::stable_sort(all.begin(), all.end(), [](const Record &a, const Record &b) {
@@ -717,17 +973,106 @@ int runMerge(const Options &options)
     std::map<std::string, std::vector<Record>> byScenario;
     for (auto &r : all)
         byScenario[field(r, "scenario")].push_back(r);
-    makeDirectories(options.out);
+    // Check every output before writing any.
+    std::map<std::string, std::string> dirs, byFileName;
+    try
+    {
+        makeDirectories(options.out);
+        for (const auto &[scenario, records] : byScenario)
+        {
+            const std::string name = fileName(scenario);
+            if (name.empty())
+                throw Exception("a scenario without a name in the results");
+            if (!byFileName.emplace(name, scenario).second)
+                throw Exception("the scenarios '" + byFileName[name] + "' and '" + scenario +
+                                "' would write the same files (" + name + ")");
+            const std::string dir = byScenario.size() == 1 ? options.out : options.out + "/" + name;
+            makeDirectories(dir);
+            for (const auto &file : resultFiles(dir, name))
+                checkWritable(file);
+            dirs[scenario] = dir;
+        }
+    }
+    catch (const std::exception &e)
+    {
+        throw Exception("--out: " + std::string(e.what()));
+    }
+    std::string failed;
     for (const auto &[scenario, records] : byScenario)
     {
-        const std::string dir = byScenario.size() == 1 ? options.out : options.out + "/" + scenario;
-        makeDirectories(dir);
-        writeJson(dir + "/results.json", records);
-        writeCsv(dir + "/results.csv", records);
-        writeOmplLog(dir + "/" + scenario + ".log", scenario, records, 0.0, 0.0);
+        const std::string error = writeResults(dirs[scenario], scenario, records, 0.0, 0.0);
+        failed += error.empty() ? "" : (failed.empty() ? "" : "; ") + error;
         printSummary(scenario, records);
     }
+    if (!failed.empty())
+        throw Exception(failed);
     return 0;
+}
+
+/** Loads every scenario file, applies the overrides and checks the replanners, before any episode runs. */
+void loadScenarios(const Options &options, std::vector<tools::Scenario> &scenarios,
+                   std::vector<std::vector<tools::ReplannerEntry>> &entries)
+{
+    std::map<std::string, std::size_t> byFileName;  // the scenarios' file names, to find two that clash
+    for (const auto &file : options.scenarios)
+    {
+        tools::Scenario s = tools::loadScenario(file, defaultRobotsDir());
+        if (s.name.empty())
+            throw Exception(file + ": 'name' is empty");
+        const std::string name = fileName(s.name);
+        const auto [it, added] = byFileName.emplace(name, scenarios.size());
+        if (!added)
+        {
+            const tools::Scenario &other = scenarios[it->second];
+            throw Exception(file + ": the scenario name '" + s.name + "' is " +
+                            (other.name == s.name ? "that of " : "written " + name + " in file names, as '" +
+                                                                     other.name + "' of ") +
+                            other.file + " (their results would overwrite each other)");
+        }
+        applyOverrides(s, options);
+        std::vector<tools::ReplannerEntry> list = replannerEntries(s, options);
+        validateReplanners(s, list);
+        scenarios.push_back(std::move(s));
+        entries.push_back(std::move(list));
+    }
+}
+
+/** The output folder of each scenario, created and checked (with the files written at the end) before any
+    episode runs. */
+std::vector<std::string> prepareOutput(const Options &options, const std::vector<tools::Scenario> &scenarios)
+{
+    std::vector<std::string> outDirs;
+    for (const auto &s : scenarios)
+    {
+        const std::string name = fileName(s.name);
+        const std::string dir = options.out.empty()      ? "results/" + name
+                                : scenarios.size() == 1 ? options.out
+                                                        : options.out + "/" + name;
+        const std::string flag = options.out.empty() ? "the output folder (--out)" : "--out";
+        try
+        {
+            makeDirectories(dir);
+            for (const auto &file : resultFiles(dir, name))
+                checkWritable(file);
+        }
+        catch (const std::exception &e)
+        {
+            throw Exception(flag + ": " + e.what());
+        }
+        if (options.record)
+        {
+            try
+            {
+                makeDirectories(dir + "/replays");
+            }
+            catch (const std::exception &e)
+            {
+                throw Exception("--record: " + std::string(e.what()));
+            }
+        }
+        outDirs.push_back(dir);
+    }
+    return outDirs;
 }
 }  // namespace
 
@@ -742,46 +1087,17 @@ int main(int argc, char **argv)
         // Read and check everything before any episode runs.
         std::vector<tools::Scenario> scenarios;
         std::vector<std::vector<tools::ReplannerEntry>> entries;
-        for (const auto &file : options.scenarios)
-        {
-            tools::Scenario s = tools::loadScenario(file, defaultRobotsDir());
-            if (options.episodes >= 0)
-                s.episodes = static_cast<std::size_t>(options.episodes);
-            if (options.seed >= 0)
-                s.seed = static_cast<std::uint64_t>(options.seed);
-            if (!options.budget.empty())
-                s.settings.budget =
-                    options.budget == "work" ? manager::BudgetMode::WORK : manager::BudgetMode::MEASURED;
-            std::vector<tools::ReplannerEntry> list = s.replanners;
-            if (!options.replanners.empty())
-            {
-                list.clear();
-                for (const auto &text : options.replanners)
-                    list.push_back(tools::parseReplannerEntry(text));
-            }
-            validateReplanners(s, list);
-            scenarios.push_back(std::move(s));
-            entries.push_back(std::move(list));
-        }
+        loadScenarios(options, scenarios, entries);
 
         std::vector<Job> jobs;
         std::size_t k = 0;
         for (std::size_t s = 0; s < scenarios.size(); ++s)
-            for (const auto &entry : entries[s])
+            for (std::size_t r = 0; r < entries[s].size(); ++r)
                 for (std::size_t e = 0; e < scenarios[s].episodes; ++e, ++k)
                     if (k % options.shardCount == options.shardIndex - 1)
-                        jobs.push_back({s, entry, e});
+                        jobs.push_back({s, r, e});
 
-        std::vector<std::string> outDirs;
-        for (const auto &s : scenarios)
-        {
-            std::string dir = options.out.empty() ? "results/" + s.name
-                                                  : (scenarios.size() == 1 ? options.out : options.out + "/" + s.name);
-            makeDirectories(dir);
-            if (options.record)
-                makeDirectories(dir + "/replays");
-            outDirs.push_back(dir);
-        }
+        const std::vector<std::string> outDirs = prepareOutput(options, scenarios);
 
         // Episodes run in child processes, at most --jobs at a time; each sends one line back.
         struct Running
@@ -812,8 +1128,9 @@ int main(int argc, char **argv)
                 if (pid == 0)
                 {
                     close(fds[0]);
-                    runChild(scenarios[jobs[next].scenario], jobs[next], options, outDirs[jobs[next].scenario],
-                             fds[1]);
+                    const Job &job = jobs[next];
+                    runChild(scenarios[job.scenario], entries[job.scenario][job.entry], job, options,
+                             outDirs[job.scenario], fds[1]);
                 }
                 close(fds[1]);
                 running.push_back({pid, fds[0], next, ""});
@@ -822,8 +1139,12 @@ int main(int argc, char **argv)
             std::vector<pollfd> polls;
             for (const auto &r : running)
                 polls.push_back({r.fd, POLLIN, 0});
-            if (poll(polls.data(), polls.size(), -1) < 0 && errno != EINTR)
-                throw Exception("poll failed");
+            if (poll(polls.data(), polls.size(), -1) < 0)
+            {
+                if (errno != EINTR)
+                    throw Exception("poll failed");
+                continue;
+            }
             for (std::size_t i = 0; i < running.size();)
             {
                 if (!(polls[i].revents & (POLLIN | POLLHUP | POLLERR)))
@@ -833,25 +1154,28 @@ int main(int argc, char **argv)
                 }
                 char buffer[8192];
                 const ssize_t n = read(running[i].fd, buffer, sizeof(buffer));
-                if (n > 0)
+                if (n > 0 || (n < 0 && errno == EINTR))
                 {
-                    running[i].buffer.append(buffer, static_cast<std::size_t>(n));
+                    running[i].buffer.append(buffer, static_cast<std::size_t>(std::max<ssize_t>(n, 0)));
                     ++i;
                     continue;
                 }
                 close(running[i].fd);
-                int status = 0;
-                waitpid(running[i].pid, &status, 0);
                 const Job job = jobs[running[i].job];
+                const tools::Scenario &scenario = scenarios[job.scenario];
+                const std::string &label = entries[job.scenario][job.entry].label;
                 Record record = decode(running[i].buffer);
-                if (record.empty())
+                std::string failure = processFailure("the episode process", waitFor(running[i].pid));
+                if (failure.empty() &&
+                    (running[i].buffer.empty() || running[i].buffer.back() != '\n' || record.size() != COLUMNS.size()))
+                    failure = "the episode process sent no complete result";
+                if (!failure.empty())
                 {
                     tools::EpisodeMetrics crashed;
                     crashed.episode = job.episode;
-                    crashed.seed = scenarios[job.scenario].seed + job.episode;
+                    crashed.seed = scenario.seed + job.episode;
                     crashed.finalState = "crashed";
-                    record = toRecord(scenarios[job.scenario].name, job.replanner.label, crashed, 0.0,
-                                      "episode process ended with status " + std::to_string(status));
+                    record = toRecord(scenario.name, label, crashed, 0.0, failure);
                 }
                 const bool success = field(record, "success") == "1";
                 succeeded += success ? 1 : 0;
@@ -874,36 +1198,52 @@ int main(int argc, char **argv)
                 }
                 else if (!options.quiet)
                     std::printf("episode %zu/%zu: %s %s #%zu %s (%.0f s left)\n", done, jobs.size(),
-                                scenarios[job.scenario].name.c_str(), job.replanner.label.c_str(), job.episode,
-                                success ? "success" : "failure", left);
+                                scenario.name.c_str(), label.c_str(), job.episode, success ? "success" : "failure",
+                                left);
             }
         }
         if (tty)
             std::printf("\n");
         const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
 
+        // The episodes that did not run to their end, and the files that could not be written: exit status 1.
+        std::vector<std::string> failures, unwrittenFiles;
         for (std::size_t s = 0; s < scenarios.size(); ++s)
         {
             std::vector<Record> records;
             for (std::size_t j = 0; j < jobs.size(); ++j)
                 if (jobs[j].scenario == s)
                     records.push_back(results[j]);
-            writeJson(outDirs[s] + "/results.json", records);
-            writeCsv(outDirs[s] + "/results.csv", records);
-            writeOmplLog(outDirs[s] + "/" + scenarios[s].name + ".log", scenarios[s].name, records, total,
-                         scenarios[s].settings.timeLimit);
+            const std::string unwritten =
+                writeResults(outDirs[s], scenarios[s].name, records, total, scenarios[s].settings.timeLimit);
+            if (!unwritten.empty())
+                unwrittenFiles.push_back(unwritten);
             printSummary(scenarios[s].name, records);
             for (const auto &r : records)
                 if (!field(r, "error").empty())
+                {
                     std::printf("  %s #%s: %s\n", field(r, "replanner").c_str(), field(r, "episode").c_str(),
                                 field(r, "error").c_str());
+                    failures.push_back(scenarios[s].name + " " + field(r, "replanner") + " episode " +
+                                       field(r, "episode") + " (seed " + field(r, "seed") + "): " + field(r, "error"));
+                }
             std::printf("results in %s (%.1f s wall)\n", outDirs[s].c_str(), total);
         }
-        return 0;
+        std::fflush(stdout);
+        if (!failures.empty())
+        {
+            std::fprintf(stderr, "%s: %zu of %zu episodes did not run to their end:\n", PROGRAM, failures.size(),
+                         jobs.size());
+            for (const auto &f : failures)
+                std::fprintf(stderr, "  %s\n", f.c_str());
+        }
+        for (const auto &f : unwrittenFiles)
+            std::fprintf(stderr, "%s: %s\n", PROGRAM, f.c_str());
+        return failures.empty() && unwrittenFiles.empty() ? 0 : 1;
     }
     catch (const std::exception &e)
     {
-        std::fprintf(stderr, "ompl_replan_benchmark: %s\n", e.what());
+        std::fprintf(stderr, "%s: %s\n", PROGRAM, e.what());
         return 1;
     }
 }

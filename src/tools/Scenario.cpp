@@ -701,7 +701,7 @@ Scenario readScenario(const YamlReader &r, const YAML::Node &root, const std::st
     if (scenario.name.size() > 5 && scenario.name.substr(scenario.name.size() - 5) == ".yaml")
         scenario.name.resize(scenario.name.size() - 5);
     if (root["seed"])
-        scenario.seed = r.integer(root["seed"], "'seed'", 0, MAX_SEED);
+        scenario.seed = r.integer(root["seed"], "'seed'", 1, MAX_SEED);  // OMPL's RNG::setSeed(0) seeds with 1
     if (root["episodes"])
         scenario.episodes = r.integer(root["episodes"], "'episodes'", 1, MAX_EPISODES);
     if (scenario.seed + scenario.episodes - 1 > MAX_SEED)

@@ -399,10 +399,11 @@ TEST(Scenarios, IntegerKeysAreIntegersInRange)
         {"episodes_1e18", "episodes: 1e18\n", 5, {"'episodes'", "an integer in [1, 100000]", "1e18"}},
         {"episodes_0", "episodes: 0\n", 5, {"'episodes'", "an integer in [1, 100000]"}},
         {"episodes_fraction", "episodes: 2.5\n", 5, {"'episodes'", "an integer in [1, 100000]"}},
-        {"seed_1e30", "seed: 1e30\n", 5, {"'seed'", "an integer in [0, 4294967295]", "1e30"}},
-        {"seed_negative", "seed: -1\n", 5, {"'seed'", "an integer in [0, 4294967295]"}},
-        {"seed_2_32", "seed: 4294967296\n", 5, {"'seed'", "an integer in [0, 4294967295]"}},
-        {"seed_overflow", "seed: 18446744073709551617\n", 5, {"'seed'", "an integer in [0, 4294967295]"}},
+        {"seed_1e30", "seed: 1e30\n", 5, {"'seed'", "an integer in [1, 4294967295]", "1e30"}},
+        {"seed_negative", "seed: -1\n", 5, {"'seed'", "an integer in [1, 4294967295]"}},
+        {"seed_0", "seed: 0\n", 5, {"'seed'", "an integer in [1, 4294967295]"}},  // OMPL would take it as 1
+        {"seed_2_32", "seed: 4294967296\n", 5, {"'seed'", "an integer in [1, 4294967295]"}},
+        {"seed_overflow", "seed: 18446744073709551617\n", 5, {"'seed'", "an integer in [1, 4294967295]"}},
         {"seed_plus_episodes", "seed: 4294967295\nepisodes: 2\n", 5, {"'seed'", "'episodes'", "4294967295"}},
         {"dimension",
          "",
@@ -426,7 +427,7 @@ TEST(Scenarios, IntegerKeysAreIntegersInRange)
     EXPECT_EQ(s.seed, 4294967295u);
     EXPECT_EQ(s.episodes, 1u);
     EXPECT_EQ(s.dynamicObstacles.at(0).count, 1000u);
-    EXPECT_EQ(tools::loadScenario(writeLines("seed_0", "seed: 0\nepisodes: 100000\n")).episodes, 100000u);
+    EXPECT_EQ(tools::loadScenario(writeLines("seed_1", "seed: 1\nepisodes: 100000\n")).episodes, 100000u);
 }
 
 TEST(Scenarios, RatesIntervalsAndDelaysAreBoundedAndNegativesAreNoDefaults)
