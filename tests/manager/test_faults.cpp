@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <future>
 #include <thread>
 
@@ -28,15 +29,15 @@ namespace
     what happened, never how long it took. */
 constexpr std::chrono::seconds HANG_GUARD{120};
 
-/** A real-time manager whose replanner loops in replan() until its termination condition, with a budget (900 s)
-    and a time limit that nothing reaches: only the manager's preemption can end the call. */
+/** A real-time manager whose replanner loops in replan() until its termination condition, with a budget (2^64
+    evaluations) and a time limit that nothing reaches: only the manager's preemption can end the call. */
 std::unique_ptr<manager::ReplanManager> longReplanManager(World &world, std::shared_ptr<ScriptedReplanner> &replanner)
 {
     auto setup = world.setupWith(keepIn(replanner, Mode::LOOP_UNTIL_PTC, planners::ReplanTrigger::CONTINUOUS));
     setup.settings.clock = manager::ClockMode::REAL_TIME;
-    setup.settings.budget = manager::BudgetMode::MEASURED;
-    setup.settings.replanPeriod = 1000.0;
-    setup.settings.replanBudget = 900.0;
+    setup.settings.budget = manager::BudgetMode::WORK;
+    setup.settings.workBudget = std::numeric_limits<std::size_t>::max();
+    setup.settings.replanPeriod = 2.0;
     setup.settings.lookahead = 0.2;
     setup.settings.timeLimit = 1e4;
     return std::make_unique<manager::ReplanManager>(setup);
@@ -62,7 +63,7 @@ bool returns(std::function<void()> action)
 }
 }  // namespace
 
-// stop() in the middle of a replan() that would loop for 900 s: the manager's preemption ends the call, and stop()
+// stop() in the middle of a replan() that would loop for ever: the manager's preemption ends the call, and stop()
 // returns once every thread is joined.
 TEST(ManagerStop, StopDuringLongReplanPreemptsTheCall)
 {
