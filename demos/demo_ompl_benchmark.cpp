@@ -6,6 +6,8 @@
 //
 //   demo_ompl_benchmark --robot panda --runs 10 --time 1 --log panda.log
 //   ompl_benchmark_statistics panda.log -d panda.db
+#include "CommandLine.h"
+
 #include <ompl_replan/Exception.h>
 #include <ompl_replan/collision/Scene.h>
 #include <ompl_replan/collision/SpaceInformation.h>
@@ -24,7 +26,6 @@
 #include <ompl/util/RandomNumbers.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -54,110 +55,88 @@ struct Options
     std::string log{"demo_ompl_benchmark.log"};
 };
 
-[[noreturn]] void fail(const std::string &message)
-{
-    std::fprintf(stderr, "demo_ompl_benchmark: %s\n", message.c_str());
-    std::exit(2);
-}
-
-void usage()
-{
-    std::printf(
-        "usage: demo_ompl_benchmark [--robot arm|panda] [--replanner NAME[:param=value,...]]... "
-        "[--plugin FILE.so]... [--ompl-planner NAME]... [--runs N] [--time SECONDS] [--seed N] [--log FILE] "
-        "[--overrun]\n"
-        "  Each replanner solves the robot's problem N times (default 10) for at most SECONDS (default 1) in\n"
-        "  ompl::tools::Benchmark; the OMPL log goes to FILE (default demo_ompl_benchmark.log), for\n"
-        "  ompl_benchmark_statistics FILE -d FILE.db and Planner Arena. --ompl-planner adds one of OMPL's\n"
-        "  planners for reference; --overrun then times each solve() against a time limit evaluated in the\n"
-        "  planner's own thread (Benchmark's is evaluated every 0.1 s by a helper thread).\n"
-        "  replanners (default: all):");
-    for (const auto &name : planners::registeredReplanners())
-        std::printf(" %s", name.c_str());
-    std::printf("\n  OMPL planners:");
-    for (const auto &name : planners::geometricPlannerNames())
-        std::printf(" %s", name.c_str());
-    std::printf("\n  The Panda is read from $OMPL_REPLAN_ROBOTS_DIR (default %s).\n", OMPL_REPLAN_DEFAULT_ROBOTS_DIR);
-}
-
-unsigned long parseCount(const std::string &flag, const std::string &text, unsigned long low, unsigned long high)
-{
-    errno = 0;
-    char *end = nullptr;
-    const unsigned long value = std::strtoul(text.c_str(), &end, 10);
-    if (text.empty() || text[0] == '-' || *end != '\0' || errno == ERANGE || value < low || value > high)
-        fail(flag + " '" + text + "': expected a whole number in [" + std::to_string(low) + ", " +
-             std::to_string(high) + "]");
-    return value;
-}
-
-double parseSeconds(const std::string &flag, const std::string &text, double low, double high)
-{
-    char *end = nullptr;
-    const double value = std::strtod(text.c_str(), &end);
-    if (text.empty() || *end != '\0' || !std::isfinite(value) || value < low || value > high)
-        fail(flag + " '" + text + "': expected seconds in [" + std::to_string(low) + ", " + std::to_string(high) + "]");
-    return value;
-}
+constexpr const char *PROGRAM = "demo_ompl_benchmark";
+/** The most runs per planner, and the longest run (s). */
+constexpr std::uint64_t MAX_RUNS = 100000;
+constexpr double MAX_TIME = 3600.0;
 
 Options parse(int argc, char **argv)
 {
     Options o;
-    for (int i = 1; i < argc; ++i)
+    std::vector<std::string> plugins;
+    CLI::App app("Each replanner solves the robot's problem N times for at most SECONDS in ompl::tools::Benchmark;\n"
+                 "the OMPL log is for ompl_benchmark_statistics LOG -d LOG.db and Planner Arena (docs/omplTools.md).",
+                 PROGRAM);
+    app.set_help_flag();  // ours: the replanners are listed after the plugins are loaded
+    app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+    bool help = false;
+    app.add_flag("-h,--help", help, "this text (after --plugin: with the plugins' replanners)");
+    app.add_option("--robot", o.robot, "arm (the project's own, default) or panda (read from $OMPL_REPLAN_ROBOTS_DIR, "
+                                       "default " + std::string(OMPL_REPLAN_DEFAULT_ROBOTS_DIR) + ")")
+        ->type_name("arm|panda")
+        ->check(demos::oneOf({"arm", "panda"}));
+    app.add_option("--replanner", o.replanners, "a replanner, with parameters; repeatable (default: all registered)")
+        ->type_name("NAME[:param=value,...]")
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+        ->allow_extra_args(false);
+    app.add_option("--plugin", plugins, "load the replanners of a plugin first; repeatable")
+        ->type_name("FILE.so")
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+        ->allow_extra_args(false)
+        ->check(demos::notEmpty());
+    app.add_option("--ompl-planner", o.omplPlanners, "one of OMPL's planners beside them, for reference; repeatable")
+        ->type_name("NAME")
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+        ->allow_extra_args(false)
+        ->check(demos::oneOf(planners::geometricPlannerNames()));
+    app.add_option("--runs", o.runs, "runs per planner, " + demos::rangeText(1, MAX_RUNS) + " (default 10)")
+        ->type_name("N")
+        ->check(demos::wholeNumberIn(1, MAX_RUNS));
+    app.add_option("--time", o.time, "time limit of a run in seconds, " + demos::rangeText(1e-3, MAX_TIME) +
+                                         " (default 1)")
+        ->type_name("SECONDS")
+        ->check(demos::numberIn(1e-3, MAX_TIME));
+    app.add_option("--seed", o.seed, "OMPL's seed, " + demos::rangeText(1, demos::MAX_SEED) + " (default 1)")
+        ->type_name("N")
+        ->check(demos::wholeNumberIn(1, demos::MAX_SEED));
+    app.add_option("--log", o.log, "the OMPL log (default demo_ompl_benchmark.log)")
+        ->type_name("FILE")
+        ->check(demos::notEmpty());
+    app.add_flag("--overrun", o.overrun,
+                 "also time each solve() against a time limit evaluated in the planner's thread (Benchmark's is "
+                 "evaluated every 0.1 s by a helper thread)");
+    demos::parseOrRefuse(app, argc, argv);
+
+    for (const auto &plugin : plugins)
     {
-        const std::string a = argv[i];
-        auto value = [&]() -> std::string
+        try
         {
-            if (i + 1 >= argc)
-                fail(a + " needs a value");
-            return argv[++i];
-        };
-        if (a == "--robot")
-            o.robot = value();
-        else if (a == "--replanner")
-            o.replanners.push_back(value());
-        else if (a == "--plugin")
-        {
-            const std::string file = value();
-            try
-            {
-                planners::loadReplannerPlugin(file);
-            }
-            catch (const std::exception &e)
-            {
-                fail(e.what());
-            }
+            planners::loadReplannerPlugin(plugin);
         }
-        else if (a == "--ompl-planner")
+        catch (const std::exception &e)
         {
-            o.omplPlanners.push_back(value());
-            const auto known = planners::geometricPlannerNames();
-            if (std::find(known.begin(), known.end(), o.omplPlanners.back()) == known.end())
-                fail("--ompl-planner '" + o.omplPlanners.back() + "' is not one of OMPL's planners (see --help)");
-        }
-        else if (a == "--overrun")
-            o.overrun = true;
-        else if (a == "--runs")
-            o.runs = static_cast<unsigned int>(parseCount(a, value(), 1, 100000));
-        else if (a == "--time")
-            o.time = parseSeconds(a, value(), 1e-3, 3600.0);
-        else if (a == "--seed")
-            o.seed = parseCount(a, value(), 0, 4294967295UL);
-        else if (a == "--log")
-            o.log = value();
-        else if (a == "--help" || a == "-h")
-        {
-            usage();
-            std::exit(0);
-        }
-        else
-        {
-            usage();
-            fail("unknown argument '" + a + "'");
+            demos::refuse(PROGRAM, std::string("--plugin: ") + e.what());
         }
     }
-    if (o.robot != "arm" && o.robot != "panda")
-        fail("--robot '" + o.robot + "': expected arm or panda");
+    if (help)
+    {
+        std::printf("%sReplanners:", app.help().c_str());
+        for (const auto &name : planners::registeredReplanners())
+            std::printf(" %s", name.c_str());
+        std::printf("\n");
+        std::exit(0);
+    }
+    for (const auto &spec : o.replanners)
+    {
+        try
+        {
+            tools::parseReplannerEntry(spec);
+        }
+        catch (const std::exception &e)
+        {
+            demos::refuse(PROGRAM, std::string("--replanner: ") + e.what());
+        }
+    }
     return o;
 }
 

@@ -21,7 +21,7 @@ ompl_benchmark_statistics "$work/arm.log" -d "$work/arm.db" >"$work/stats.txt" 2
 query() { sqlite3 "$work/arm.db" "$1"; }
 
 # Every replanner (the registered ones, listed by --help, and the plugin's) has its runs, solved.
-planners=$("$demo" --plugin "$plugin" --help | sed -n 's/^  replanners (default: all)://p')
+planners=$("$demo" --plugin "$plugin" --help | sed -n 's/^Replanners://p')
 [ -n "$planners" ] || fail "--help lists no replanners"
 echo "$planners" | grep -qw "$plugin_replanner" || fail "--help does not list the plugin's replanner"
 for name in $planners; do
@@ -47,14 +47,14 @@ n=$(query "SELECT COUNT(*) FROM progress JOIN runs ON progress.runid = runs.id
 # A parameterised replanner is its own planner configuration; bad arguments are refused with the flag.
 "$demo" --replanner MPRRT:inner_planner=RRTConnect --runs 1 --time 0.1 --log "$work/p.log" >/dev/null
 grep -q "^geometric_MPRRT\[inner_planner=RRTConnect\]$" "$work/p.log" || fail "the configuration's name is not logged"
-for bad in "--runs 0" "--runs abc" "--time -1" "--seed 99999999999999999999" "--robot ur10" "--replanner Nope" \
-    "--plugin $work/missing.so" "--bogus"; do
+for bad in "--runs 0" "--runs abc" "--time -1" "--seed 0" "--seed 99999999999999999999" "--robot ur10" \
+    "--replanner Nope" "--ompl-planner Nope" "--plugin $work/missing.so" "--bogus"; do
     # shellcheck disable=SC2086
     if out=$("$demo" $bad --log "$work/bad.log" 2>&1); then fail "'$bad' was accepted"; fi
-    flag=${bad%% *}
-    [ "$flag" = --replanner ] && flag=Nope
-    [ "$flag" = --plugin ] && flag=missing.so
-    [ "$flag" = --bogus ] && flag="'--bogus'"
-    echo "$out" | grep -q -- "$flag" || fail "the error for '$bad' does not name $flag: $out"
+    status=0; "$demo" $bad --log "$work/bad.log" >/dev/null 2>&1 || status=$?
+    [ $status = 2 ] || fail "'$bad' exits with $status, not 2"
+    value=${bad#* }
+    echo "$out" | grep -q -- "${bad%% *}" || fail "the error for '$bad' does not name the flag: $out"
+    echo "$out" | grep -q -- "$value" || fail "the error for '$bad' does not name the value: $out"
 done
 echo "OK: $(echo "$planners" | wc -w) replanners through Benchmark and ompl_benchmark_statistics"
