@@ -155,28 +155,34 @@ for dir in afile/sub j r; do
         fail "an episode ran before the output $work/$dir was refused"
     fi
 done
-# Scenario names become file names: nothing outside the output folder, the OMPL log always written, two scenarios
-# with the same (file) name refused.
+# Scenario names become file names: a name that is a path is refused where it is written; other characters are
+# written _ (nothing outside the output folder), the OMPL log is always written, two scenarios with the same (file)
+# name are refused.
 named() { sed "s|^name: .*|name: \"$1\"|" "$scenario" >"$2"; }
 named "a/b" "$work/slash.yaml"
 named "../../x" "$work/dots.yaml"
+for bad in slash dots; do
+    refused "$work/$bad.yaml:2: 'name' must be a file name" "$tool" "$work/$bad.yaml" "${quick[@]}"
+done
+named "a:b c" "$work/odd.yaml"
+named ".hidden" "$work/hidden.yaml"
 named "$(printf 'n%.0s' $(seq 300))" "$work/long.yaml"
 mkdir -p "$work/deep/er"
-"$tool" "$work/slash.yaml" "$work/dots.yaml" --replanners FromScratch --episodes 1 --quiet --out "$work/deep/er/o" \
+"$tool" "$work/odd.yaml" "$work/hidden.yaml" --replanners FromScratch --episodes 1 --quiet --out "$work/deep/er/o" \
     >/dev/null
-[ ! -e "$work/x" ] && [ ! -e "$work/deep/x" ] && [ ! -e "$work/deep/er/o/a" ] || fail "a name wrote outside --out"
-for log in "$work/deep/er/o/a_b/a_b.log" "$work/deep/er/o/_._.._x/_._.._x.log"; do
+for log in "$work/deep/er/o/a_b_c/a_b_c.log" "$work/deep/er/o/_hidden/_hidden.log"; do
     [ -s "$log" ] || fail "missing $log: $(find "$work/deep")"
 done
+[ "$(find "$work/deep" -mindepth 1 -maxdepth 2 | wc -l)" = 2 ] || fail "a name wrote beside --out: $(find "$work/deep")"
 "$tool" "$work/long.yaml" --replanners FromScratch --episodes 1 --quiet --out "$work/long" >/dev/null
 [ -s "$work/long/$(printf 'n%.0s' $(seq 100)).log" ] || fail "no OMPL log for a 300-character name: $(ls "$work/long")"
 named dup "$work/dup1.yaml"
 named dup "$work/dup2.yaml"
 refused "$work/dup2.yaml: the scenario name 'dup' is that of $work/dup1.yaml" \
     "$tool" "$work/dup1.yaml" "$work/dup2.yaml" --replanners FromScratch --episodes 1 --out "$work/dup"
-named a_b "$work/underscore.yaml"
-refused "$work/underscore.yaml: the scenario name 'a_b' is written a_b in file names, as 'a/b' of $work/slash.yaml" \
-    "$tool" "$work/slash.yaml" "$work/underscore.yaml" --replanners FromScratch --episodes 1 --out "$work/dup"
+named a_b_c "$work/underscore.yaml"
+refused "$work/underscore.yaml: the scenario name 'a_b_c' is written a_b_c in file names, as 'a:b c' of $work/odd.yaml" \
+    "$tool" "$work/odd.yaml" "$work/underscore.yaml" --replanners FromScratch --episodes 1 --out "$work/dup"
 
 # The demos' command lines, when they were built beside the tool.
 demos=$(dirname "$tool")
