@@ -8,6 +8,7 @@
 #include "ompl_replan/planners/ReplannerPlugin.h"
 #include "ompl_replan/planners/ReplannerRegistry.h"
 #include "ompl_replan/robot/StateSpace.h"
+#include "robot/RegularFile.h"
 #include "tools/YamlReader.h"
 
 #include <ompl/base/SpaceInformation.h>
@@ -20,6 +21,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -823,24 +825,17 @@ Scenario loadScenario(const std::string &file, const std::string &robotsDir)
 {
     // Checked before it is opened: yaml-cpp would read a directory as a file and fail in the C++ library
     // (basic_filebuf::underflow), wait for ever on a pipe nobody writes to and read a device as long as it gives.
-    // The same rule as the robot layer's for URDF and mesh files.
-    std::error_code error;
-    const std::filesystem::file_status status = std::filesystem::status(file, error);
-    if (std::filesystem::is_directory(status))
-        throw Exception("cannot read scenario file '" + file + "': it is a directory");
-    if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
-        throw Exception("cannot read scenario file '" + file + "': not a regular file (a device, pipe or socket)");
+    robot::requireRegularFile(file, "scenario file", MAX_FILE_SIZE);
     if (!readable(file))
         throw Exception("cannot read scenario file '" + file + "'");
-    const std::uintmax_t size = std::filesystem::file_size(file, error);
-    if (!error && size > MAX_FILE_SIZE)
-        throw Exception("cannot read scenario file '" + file + "': larger than " + std::to_string(MAX_FILE_SIZE >> 20) +
-                        " MiB");
     const YamlReader r(file);
-    std::vector<YAML::Node> documents;  // yaml-cpp's LoadFile() would read the first one and drop the others
+    YAML::Node root;
     try
     {
-        documents = YAML::LoadAllFromFile(file);
+        root = YAML::LoadFile(file);  // the first document
+        if (const std::optional<int> line = secondDocumentLine(file))
+            throw Exception(file + ":" + std::to_string(*line) +
+                            ": a second YAML document (after '---'): a scenario file holds one");
     }
     catch (const YAML::ParserException &e)
     {
@@ -850,11 +845,9 @@ Scenario loadScenario(const std::string &file, const std::string &robotsDir)
     {
         throw Exception("cannot read scenario file '" + file + "': " + e.msg);
     }
-    if (documents.size() > 1)
-        r.fail(documents[1], "a second YAML document (after '---'): a scenario file holds one");
     try
     {
-        return readScenario(r, documents.empty() ? YAML::Node() : documents.front(), robotsDir);
+        return readScenario(r, root, robotsDir);
     }
     catch (const YAML::Exception &e)
     {

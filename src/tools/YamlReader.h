@@ -8,12 +8,15 @@
 #include "ompl_replan/Exception.h"
 
 #include <Eigen/Core>
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -284,6 +287,65 @@ private:
     std::string file_;
 };
 
+/** Counts YAML documents, and notes where the second one's first node is. */
+struct DocumentCounter : YAML::EventHandler
+{
+    int documents{0};
+    /** 1-based line of the second document's first node (of its start when it has none), 0 before. */
+    int line{0};
+
+    void OnDocumentStart(const YAML::Mark &mark) override
+    {
+        if (++documents == 2)
+            line = mark.line + 1;
+        firstNode = documents == 2;
+    }
+    void OnDocumentEnd() override {}
+    void OnNull(const YAML::Mark &mark, YAML::anchor_t) override
+    {
+        node(mark);
+    }
+    void OnAlias(const YAML::Mark &mark, YAML::anchor_t) override
+    {
+        node(mark);
+    }
+    void OnScalar(const YAML::Mark &mark, const std::string &, YAML::anchor_t, const std::string &) override
+    {
+        node(mark);
+    }
+    void OnSequenceStart(const YAML::Mark &mark, const std::string &, YAML::anchor_t, YAML::EmitterStyle::value) override
+    {
+        node(mark);
+    }
+    void OnSequenceEnd() override {}
+    void OnMapStart(const YAML::Mark &mark, const std::string &, YAML::anchor_t, YAML::EmitterStyle::value) override
+    {
+        node(mark);
+    }
+    void OnMapEnd() override {}
+
+private:
+    void node(const YAML::Mark &mark)
+    {
+        if (firstNode)
+            line = mark.line + 1;
+        firstNode = false;
+    }
+    bool firstNode{false};
+};
+
+/** The line of the second YAML document of \e file, if it has one (yaml-cpp's LoadFile() reads the first and drops
+    the others). The parser is asked for two documents at most: on some malformed input yaml-cpp 0.7 hands out empty
+    documents for ever, and LoadAllFromFile() then fills the memory. */
+inline std::optional<int> secondDocumentLine(const std::string &file)
+{
+    std::ifstream in(file);
+    YAML::Parser parser(in);
+    DocumentCounter counter;
+    if (!parser.HandleNextDocument(counter) || !parser.HandleNextDocument(counter))
+        return std::nullopt;
+    return counter.line;
+}
 }  // namespace ompl_replan::tools
 
 #endif

@@ -656,6 +656,17 @@ TEST(Scenarios, KeysWithoutEffectAndOtherSilentMistakesAreRefused)
               (std::map<std::string, std::string>{{"planner", "RRTConnect"}, {"range", "5,goal_bias=1"}}));
 }
 
+// A file that starts with a flow separator: yaml-cpp 0.7 hands out empty documents for ever from it, and reading all
+// documents filled the memory (found by fuzz_scenario). The loader asks for two at most.
+TEST(Scenarios, EndlessEmptyDocumentsAreRefused)
+{
+    const std::string file = testing::TempDir() + "/endless_documents.yaml";
+    std::ofstream(file) << "# a comment\n, a\n";
+    const std::string error = loadError(file);
+    EXPECT_NE(error.find(file + ":"), std::string::npos) << error;
+    EXPECT_NE(error.find("a second YAML document"), std::string::npos) << error;
+}
+
 TEST(Scenarios, TheScenarioFileIsARegularFileOfBoundedSize)
 {
     // A pipe nobody writes to would block the reader for ever, a device could be read for ever.
