@@ -11,6 +11,7 @@ option(OMPL_REPLAN_BUILD_DOCS "Build the Doxygen documentation (target docs; def
        ${DOXYGEN_FOUND})
 option(OMPL_REPLAN_WERROR "Treat compiler warnings as errors" OFF)
 set(OMPL_REPLAN_SANITIZE "" CACHE STRING "Sanitizers to build with: empty, 'address,undefined' or 'thread'")
+option(OMPL_REPLAN_BUILD_FUZZERS "Build the libFuzzer targets of fuzz/ (clang only; instruments the whole build)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
     set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -40,11 +41,20 @@ if(OMPL_REPLAN_SANITIZE)
     add_link_options(-fsanitize=${OMPL_REPLAN_SANITIZE})
 endif()
 
+if(OMPL_REPLAN_BUILD_FUZZERS)
+    if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+        message(FATAL_ERROR "OMPL_REPLAN_BUILD_FUZZERS needs clang (-DCMAKE_CXX_COMPILER=clang++; scripts/fuzz.sh)")
+    endif()
+    # Coverage for libFuzzer in everything the targets call; the targets link the fuzzer's main (fuzz/).
+    add_compile_options(-fsanitize=fuzzer-no-link)
+    add_link_options(-fsanitize=fuzzer-no-link)
+endif()
+
 # Compiler warnings for our own targets only.
 add_library(ompl_replan_warnings INTERFACE)
 # GCC 12 reports -Wfree-nonheap-object inside std::vector growth that it has inlined (a known false positive of that
 # release); it stays a warning even with -Werror.
-target_compile_options(ompl_replan_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow=local -Wnon-virtual-dtor
+target_compile_options(ompl_replan_warnings INTERFACE -Wall -Wextra -Wpedantic $<IF:$<CXX_COMPILER_ID:GNU>,-Wshadow=local,-Wshadow> -Wnon-virtual-dtor
                        $<$<BOOL:${OMPL_REPLAN_WERROR}>:-Werror -Wno-error=free-nonheap-object>)
 
 # Build-time data: the project's own arm model is embedded in the library so the default demo runs anywhere.
@@ -82,6 +92,9 @@ if(OMPL_REPLAN_BUILD_TESTS)
 endif()
 if(OMPL_REPLAN_BUILD_BENCHMARKS)
     add_subdirectory(bench)
+endif()
+if(OMPL_REPLAN_BUILD_FUZZERS)
+    add_subdirectory(fuzz)
 endif()
 if(OMPL_REPLAN_BUILD_DOCS)
     if(NOT DOXYGEN_FOUND)

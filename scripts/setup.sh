@@ -12,6 +12,7 @@ packages=(
     libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev
     ompl-demos sqlite3 python3 python3-matplotlib python3-numpy
     doxygen parallel
+    clang libclang-rt-dev
 )
 
 missing=()
