@@ -9,6 +9,9 @@
 #ifndef OMPL_REPLAN_DEMOS_COMMAND_LINE_
 #define OMPL_REPLAN_DEMOS_COMMAND_LINE_
 
+#include <ompl_replan/planners/ReplannerPlugin.h>
+#include <ompl_replan/planners/ReplannerRegistry.h>
+
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -129,6 +132,33 @@ inline void parseOrRefuse(CLI::App &app, int argc, char **argv)
     {
         refuse(app.get_name(), e.what());
     }
+}
+
+/** Loads the replanners of each plugin of --plugin (before any replanner name is resolved, and before --help lists
+    them); a plugin that cannot be loaded is refused with the loader's message. */
+inline void loadPluginsOrRefuse(const std::string &program, const std::vector<std::string> &plugins)
+{
+    for (const auto &plugin : plugins)
+    {
+        try
+        {
+            planners::loadReplannerPlugin(plugin);
+        }
+        catch (const std::exception &e)
+        {
+            refuse(program, std::string("--plugin: ") + e.what());
+        }
+    }
+}
+
+/** Prints \e app's help and then the registered replanners (the plugins' among them), and exits with 0. */
+[[noreturn]] inline void printHelpWithReplanners(const CLI::App &app)
+{
+    std::printf("%sReplanners:", app.help().c_str());
+    for (const auto &name : planners::registeredReplanners())
+        std::printf(" %s", name.c_str());
+    std::printf("\n");
+    std::exit(0);
 }
 }  // namespace ompl_replan::demos
 

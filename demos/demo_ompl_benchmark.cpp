@@ -107,25 +107,9 @@ Options parse(int argc, char **argv)
                  "evaluated every 0.1 s by a helper thread)");
     demos::parseOrRefuse(app, argc, argv);
 
-    for (const auto &plugin : plugins)
-    {
-        try
-        {
-            planners::loadReplannerPlugin(plugin);
-        }
-        catch (const std::exception &e)
-        {
-            demos::refuse(PROGRAM, std::string("--plugin: ") + e.what());
-        }
-    }
+    demos::loadPluginsOrRefuse(PROGRAM, plugins);
     if (help)
-    {
-        std::printf("%sReplanners:", app.help().c_str());
-        for (const auto &name : planners::registeredReplanners())
-            std::printf(" %s", name.c_str());
-        std::printf("\n");
-        std::exit(0);
-    }
+        demos::printHelpWithReplanners(app);
     for (const auto &spec : o.replanners)
     {
         try

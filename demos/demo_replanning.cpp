@@ -82,26 +82,10 @@ Options parse(int argc, char **argv)
         ->check(demos::notEmpty());
     demos::parseOrRefuse(app, argc, argv);
 
-    for (const auto &plugin : plugins)
-    {
-        try
-        {
-            planners::loadReplannerPlugin(plugin);
-        }
-        catch (const std::exception &e)
-        {
-            demos::refuse(PROGRAM, std::string("--plugin: ") + e.what());
-        }
-    }
+    demos::loadPluginsOrRefuse(PROGRAM, plugins);
     const auto names = planners::registeredReplanners();
     if (help)
-    {
-        std::printf("%sReplanners:", app.help().c_str());
-        for (const auto &name : names)
-            std::printf(" %s", name.c_str());
-        std::printf("\n");
-        std::exit(0);
-    }
+        demos::printHelpWithReplanners(app);
     if (std::find(names.begin(), names.end(), o.replanner) == names.end())
     {
         std::string list;

@@ -708,26 +708,9 @@ Options parse(int argc, char **argv)
         o.shardCount = std::stoul(shard.substr(slash + 1));
     }
     // Before any replanner name is resolved (and before --help lists them).
-    for (const auto &file : o.plugins)
-    {
-        try
-        {
-            planners::loadReplannerPlugin(file);
-        }
-        catch (const std::exception &e)
-        {
-            demos::refuse(PROGRAM, std::string("--plugin: ") + e.what());
-        }
-    }
+    demos::loadPluginsOrRefuse(PROGRAM, o.plugins);
     if (help)
-    {
-        std::printf("%s", app.help().c_str());
-        std::printf("Replanners:");
-        for (const auto &n : planners::registeredReplanners())
-            std::printf(" %s", n.c_str());
-        std::printf("\n");
-        std::exit(0);
-    }
+        demos::printHelpWithReplanners(app);
     if (o.scenarios.empty() && o.merge.empty())
         demos::refuse(PROGRAM, "no scenario file given");
     if (!o.merge.empty() && o.out.empty())
