@@ -109,6 +109,15 @@ inline CLI::Validator notEmpty()
                           "", "notEmpty");
 }
 
+/** The programs' conventions on \e app: their own --help (sets \e help; printed after the plugins are loaded, so that
+    it lists their replanners, printHelpWithReplanners()), and the last of a repeated option counts. */
+inline void useConventions(CLI::App &app, bool &help)
+{
+    app.set_help_flag();
+    app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+    app.add_flag("-h,--help", help, "this text (after --plugin: with the plugins' replanners)");
+}
+
 /** Reports a refused command line on stderr ("PROGRAM: WHAT (see --help)") and exits with EXIT_USAGE. */
 [[noreturn]] inline void refuse(const std::string &program, const std::string &what)
 {

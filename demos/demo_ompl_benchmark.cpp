@@ -67,10 +67,8 @@ Options parse(int argc, char **argv)
     CLI::App app("Each replanner solves the robot's problem N times for at most SECONDS in ompl::tools::Benchmark;\n"
                  "the OMPL log is for ompl_benchmark_statistics LOG -d LOG.db and Planner Arena (docs/omplTools.md).",
                  PROGRAM);
-    app.set_help_flag();  // ours: the replanners are listed after the plugins are loaded
-    app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
     bool help = false;
-    app.add_flag("-h,--help", help, "this text (after --plugin: with the plugins' replanners)");
+    demos::useConventions(app, help);
     app.add_option("--robot", o.robot, "arm (the project's own, default) or panda (read from $OMPL_REPLAN_ROBOTS_DIR, "
                                        "default " + std::string(OMPL_REPLAN_DEFAULT_ROBOTS_DIR) + ")")
         ->type_name("arm|panda")

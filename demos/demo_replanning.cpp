@@ -54,10 +54,8 @@ Options parse(int argc, char **argv)
     CLI::App app("The main demo: an arm moves to a goal while obstacles appear on its path and another one\n"
                  "crosses its workspace; prints a line per event and writes a replay of the episode.",
                  PROGRAM);
-    app.set_help_flag();  // ours: the replanners are listed after the plugins are loaded
-    app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);  // as before: the last counts
     bool help = false;
-    app.add_flag("-h,--help", help, "this text (after --plugin: with the plugins' replanners)");
+    demos::useConventions(app, help);
     app.add_option("--robot", o.robot, "arm (the project's own) or panda (read from $OMPL_REPLAN_ROBOTS_DIR, default " +
                                            std::string(OMPL_REPLAN_DEFAULT_ROBOTS_DIR) + ")")
         ->type_name("arm|panda")

@@ -735,10 +735,8 @@ Scenario readScenario(const YamlReader &r, const YAML::Node &root, const std::st
     std::vector<YAML::Node> dynamicNodes;
     if (root["static_obstacles"])
     {
-        if (!root["static_obstacles"].IsSequence())
-            r.fail(root["static_obstacles"], "'static_obstacles' must be a list");
         std::size_t index = 0;
-        for (const auto &o : root["static_obstacles"])
+        for (const auto &o : r.sequence(root["static_obstacles"], "'static_obstacles'"))
         {
             staticNodes.push_back(o);
             const std::string context = "static obstacle " + std::to_string(++index);
@@ -753,10 +751,8 @@ Scenario readScenario(const YamlReader &r, const YAML::Node &root, const std::st
     }
     if (root["dynamic_obstacles"])
     {
-        if (!root["dynamic_obstacles"].IsSequence())
-            r.fail(root["dynamic_obstacles"], "'dynamic_obstacles' must be a list");
         std::size_t index = 0;
-        for (const auto &o : root["dynamic_obstacles"])
+        for (const auto &o : r.sequence(root["dynamic_obstacles"], "'dynamic_obstacles'"))
         {
             dynamicNodes.push_back(o);
             scenario.dynamicObstacles.push_back(readDynamic(r, o, index++, dir));

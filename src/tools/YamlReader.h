@@ -155,6 +155,14 @@ public:
         }
     }
 
+    /** \e node, which must be a list; \e what names it in the error. */
+    YAML::Node sequence(const YAML::Node &node, const std::string &what) const
+    {
+        if (!node.IsSequence())
+            fail(node, what + " must be a list");
+        return node;
+    }
+
     YAML::Node required(const YAML::Node &map, const std::string &key, const std::string &context) const
     {
         if (!map.IsMap())  // yaml-cpp's operator[] throws on a scalar ("operator[] call on a scalar")
