@@ -197,9 +197,42 @@ std::string RobotModelBuilder::resolveMesh(const std::string &uri, const std::st
     throw Exception(where + " not found (tried " + list + ")");
 }
 
+namespace
+{
+/** The line (from 1) of the first '%' of \e xml outside a comment, 0 when there is none. */
+int percentLine(const std::string &xml)
+{
+    int line = 1;
+    for (std::size_t i = 0; i < xml.size(); ++i)
+    {
+        if (xml.compare(i, 4, "<!--") == 0)
+        {
+            const std::size_t end = xml.find("-->", i + 4);
+            line += static_cast<int>(
+                std::count(xml.begin() + static_cast<long>(i),
+                           end == std::string::npos ? xml.end() : xml.begin() + static_cast<long>(end), '\n'));
+            if (end == std::string::npos)
+                return 0;  // an unterminated comment: urdfdom's parser refuses the file
+            i = end + 2;
+        }
+        else if (xml[i] == '\n')
+            ++line;
+        else if (xml[i] == '%')
+            return line;
+    }
+    return 0;
+}
+}  // namespace
+
 RobotModelPtr RobotModelBuilder::fromUrdf(const std::string &xml, const RobotModelOptions &options,
                                           const std::string &baseDirectory, const std::string &source)
 {
+    // urdfdom 3.0 hands the text of a value it cannot read ("[%n] to a double") to printf as the format of its error
+    // message: a '%' there crashes the process, or worse (found by fuzz_urdf). No value of a model needs one.
+    if (const int line = percentLine(xml))
+        throw Exception("URDF '" + source + "', line " + std::to_string(line) +
+                        ": '%' is not allowed outside comments (urdfdom would print it as a printf format when it "
+                        "reports an error)");
     std::vector<std::string> messages;
     const urdf::ModelInterfaceSharedPtr urdfModel = parseCapturingErrors(xml, messages);
     if (!urdfModel)

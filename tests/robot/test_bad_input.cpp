@@ -104,6 +104,23 @@ TEST(RobotBadInput, DeviceInsteadOfFile)
                 AllOf(HasSubstr("'arm'"), HasSubstr("/dev/zero"), HasSubstr("not a regular file")));
 }
 
+// urdfdom prints a value it cannot read through printf as the format: "%n" there crashed the process (found by
+// fuzz_urdf). A '%' outside comments is refused before urdfdom sees the text; one in a comment is harmless.
+TEST(RobotBadInput, PercentOutsideComments)
+{
+    EXPECT_THAT(
+        errorOf(
+            [] {
+                load("<robot name=\"a\">\n<link name=\"b\"/>\n<joint name=\"j\"><origin xyz=\"%n\"/></joint></robot>");
+            }),
+        AllOf(HasSubstr("test.urdf"), HasSubstr("line 3"), HasSubstr("'%'")));
+    EXPECT_THAT(errorOf([] { load(R"(<robot name=><link/><joint name=><origin xyz=%n/></joint></robot>)"); }),
+                HasSubstr("'%'"));
+    // In a comment: read as usual (and refused for what it is, a model without a movable joint).
+    EXPECT_THAT(errorOf([] { load("<!-- 100% of the links -->\n<robot name=\"a\"><link name=\"b\"/></robot>"); }),
+                HasSubstr("no movable joint"));
+}
+
 TEST(RobotBadInput, MalformedXml)
 {
     EXPECT_THAT(errorOf([] { RobotModel::fromUrdfFile(resource("malformed.urdf")); }),
