@@ -33,6 +33,7 @@ find_package(fcl 0.7 REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(assimp REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)  # header-only, PRIVATE: results.json (tools/EpisodeResults.cpp)
 
 if(OMPL_REPLAN_SANITIZE)
     # -O1 and line tables only (they override the build type's -O2 -g): half the compile time of -O2 -g, as the
@@ -80,7 +81,7 @@ target_include_directories(ompl_replan PUBLIC
     PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(ompl_replan
     PUBLIC ompl::ompl Eigen3::Eigen Threads::Threads
-    PRIVATE fcl urdfdom::urdfdom_model assimp::assimp yaml-cpp ${CMAKE_DL_LIBS} $<BUILD_INTERFACE:ompl_replan_warnings>)
+    PRIVATE fcl urdfdom::urdfdom_model assimp::assimp yaml-cpp nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS} $<BUILD_INTERFACE:ompl_replan_warnings>)
 
 if(OMPL_REPLAN_BUILD_DEMOS)
     add_subdirectory(demos)

@@ -7,6 +7,7 @@
 #include <ompl_replan/planners/ReplannerPlugin.h>
 #include <ompl_replan/planners/ReplannerRegistry.h>
 #include <ompl_replan/tools/EpisodeRecorder.h>
+#include <ompl_replan/tools/EpisodeResults.h>
 #include <ompl_replan/tools/Scenario.h>
 
 #include <ompl/util/Console.h>
@@ -90,122 +91,9 @@ struct Options
     std::vector<std::string> merge;
 };
 
-/** One result row: the columns in order, as text. */
-using Record = std::vector<std::pair<std::string, std::string>>;
-
-std::string number(double v)
-{
-    if (std::isnan(v))
-        return "nan";
-    if (std::isinf(v))
-        return v > 0 ? "inf" : "-inf";
-    std::ostringstream os;
-    os << std::setprecision(9) << v;
-    return os.str();
-}
-
-/** What a result row is made from: an episode's metrics, its wall time, and the error that ended it (or ""). */
-struct Episode
-{
-    const std::string &scenario;
-    const std::string &replanner;
-    const tools::EpisodeMetrics &m;
-    double wall;
-    const std::string &error;
-};
-
-/** The length travelled relative to the first path (NaN without one). */
-double relativeLength(const tools::EpisodeMetrics &m)
-{
-    return m.initialPathLength > 0 ? m.jointLength / m.initialPathLength : std::nan("");
-}
-
-/** The share of the episode's wall time spent in replan() calls (NaN without a wall time). */
-double replanWallShare(const Episode &e)
-{
-    const double replanTotal = e.m.replanTimeMean * static_cast<double>(e.m.replanCalls);
-    return e.wall > 0 ? replanTotal / e.wall : std::nan("");
-}
-
-/** A column of the results: its name, its type in the OMPL log, and its text for an episode. */
-struct Column
-{
-    std::string name;
-    std::string type;
-    std::string (*value)(const Episode &);
-};
-
-/** The columns, in order. */
-const std::vector<Column> COLUMNS = {
-    {"scenario", "VARCHAR(128)", [](const Episode &e) { return e.scenario; }},
-    {"replanner", "VARCHAR(128)", [](const Episode &e) { return e.replanner; }},
-    {"episode", "INTEGER", [](const Episode &e) { return std::to_string(e.m.episode); }},
-    {"seed", "INTEGER", [](const Episode &e) { return std::to_string(e.m.seed); }},
-    {"success", "BOOLEAN", [](const Episode &e) { return std::string(e.m.success ? "1" : "0"); }},
-    {"goal_reached", "BOOLEAN", [](const Episode &e) { return std::string(e.m.goalReached ? "1" : "0"); }},
-    {"final_state", "VARCHAR(32)", [](const Episode &e) { return e.m.finalState; }},
-    {"collisions", "INTEGER", [](const Episode &e) { return std::to_string(e.m.collisions); }},
-    {"collisions_stopped", "INTEGER", [](const Episode &e) { return std::to_string(e.m.collisionsStopped); }},
-    {"obstacles", "INTEGER", [](const Episode &e) { return std::to_string(e.m.obstaclesSpawned); }},
-    {"execution_time", "REAL", [](const Episode &e) { return number(e.m.executionTime); }},
-    {"traversed_length", "REAL", [](const Episode &e) { return number(e.m.jointLength); }},
-    {"tool_path_length", "REAL", [](const Episode &e) { return number(e.m.toolLength); }},
-    {"initial_path_length", "REAL", [](const Episode &e) { return number(e.m.initialPathLength); }},
-    {"relative_length", "REAL", [](const Episode &e) { return number(relativeLength(e.m)); }},
-    {"replan_calls", "INTEGER", [](const Episode &e) { return std::to_string(e.m.replanCalls); }},
-    {"replan_time_mean", "REAL", [](const Episode &e) { return number(e.m.replanTimeMean); }},
-    {"replan_time_std", "REAL", [](const Episode &e) { return number(e.m.replanTimeStd); }},
-    {"replan_time_p95", "REAL", [](const Episode &e) { return number(e.m.replanTimeP95); }},
-    {"replan_time_max", "REAL", [](const Episode &e) { return number(e.m.replanTimeMax); }},
-    {"replan_time_max_cpu", "REAL", [](const Episode &e) { return number(e.m.replanTimeMaxCpu); }},
-    {"obstructed_replan_calls", "INTEGER", [](const Episode &e) { return std::to_string(e.m.obstructedReplanCalls); }},
-    {"obstructed_replan_time_p50", "REAL", [](const Episode &e) { return number(e.m.obstructedReplanTimeP50); }},
-    {"obstructed_replan_time_p95", "REAL", [](const Episode &e) { return number(e.m.obstructedReplanTimeP95); }},
-    {"obstructed_replan_time_max", "REAL", [](const Episode &e) { return number(e.m.obstructedReplanTimeMax); }},
-    {"obstruction_to_path_time_mean", "REAL", [](const Episode &e) { return number(e.m.obstructionToPathMean); }},
-    {"obstruction_to_path_time_max", "REAL", [](const Episode &e) { return number(e.m.obstructionToPathMax); }},
-    {"min_clearance", "REAL", [](const Episode &e) { return number(e.m.minimumClearance); }},
-    {"path_switches", "INTEGER", [](const Episode &e) { return std::to_string(e.m.pathSwitches); }},
-    {"stops", "INTEGER", [](const Episode &e) { return std::to_string(e.m.stops); }},
-    {"replanner_faults", "INTEGER", [](const Episode &e) { return std::to_string(e.m.replannerFaults); }},
-    {"missed_switches", "INTEGER", [](const Episode &e) { return std::to_string(e.m.missedSwitches); }},
-    {"min_separation", "REAL", [](const Episode &e) { return number(e.m.minSeparation); }},
-    {"ssm_violation_time", "REAL", [](const Episode &e) { return number(e.m.ssmViolationTime); }},
-    {"max_speed_near_human", "REAL", [](const Episode &e) { return number(e.m.maxSpeedNearHuman); }},
-    {"escapes", "INTEGER", [](const Episode &e) { return std::to_string(e.m.escapes); }},
-    {"separation_stops", "INTEGER", [](const Episode &e) { return std::to_string(e.m.separationStops); }},
-    {"wall_time", "REAL", [](const Episode &e) { return number(e.wall); }},
-    {"replan_wall_share", "REAL", [](const Episode &e) { return number(replanWallShare(e)); }},
-    {"error", "VARCHAR(512)", [](const Episode &e) { return e.error; }},
-};
-
-Record toRecord(const std::string &scenario, const std::string &replanner, const tools::EpisodeMetrics &m, double wall,
-                const std::string &error)
-{
-    const Episode episode{scenario, replanner, m, wall, error};
-    Record record;
-    for (const Column &c : COLUMNS)
-        record.emplace_back(c.name, c.value(episode));
-    return record;
-}
-
-std::string field(const Record &r, const std::string &name)
-{
-    for (const auto &[k, v] : r)
-        if (k == name)
-            return v;
-    return "";
-}
-
-double numberField(const Record &r, const std::string &name)
-{
-    const std::string v = field(r, name);
-    if (v.empty() || v == "nan")
-        return std::nan("");
-    if (v == "inf")
-        return INFINITY;
-    return std::strtod(v.c_str(), nullptr);
-}
+using tools::field;
+using tools::numberField;
+using Record = tools::ResultRecord;
 
 // ---- serialisation between the episode process and the parent: one line, tab-separated key=value ----
 std::string encode(const Record &r)
@@ -233,280 +121,6 @@ Record decode(const std::string &line)
             r.emplace_back(item.substr(0, eq), item.substr(eq + 1));
     }
     return r;
-}
-
-// ---- CSV ----
-std::string csvEscape(const std::string &v)
-{
-    if (v.find_first_of(",\"\n") == std::string::npos)
-        return v;
-    std::string out = "\"";
-    for (char c : v)
-        out += c == '"' ? std::string("\"\"") : std::string(1, c);
-    return out + "\"";
-}
-
-std::vector<std::string> csvSplit(const std::string &line)
-{
-    std::vector<std::string> cells;
-    std::string cell;
-    bool quoted = false;
-    for (std::size_t i = 0; i < line.size(); ++i)
-    {
-        const char c = line[i];
-        if (quoted && c == '"' && i + 1 < line.size() && line[i + 1] == '"')
-            cell += '"', ++i;
-        else if (c == '"')
-            quoted = !quoted;
-        else if (c == ',' && !quoted)
-            cells.push_back(cell), cell.clear();
-        else
-            cell += c;
-    }
-    cells.push_back(cell);
-    return cells;
-}
-
-void writeCsv(const std::string &file, const std::vector<Record> &records)
-{
-    std::ofstream out(file);
-    for (std::size_t i = 0; i < COLUMNS.size(); ++i)
-        out << (i ? "," : "") << COLUMNS[i].name;
-    out << "\n";
-    for (const auto &r : records)
-    {
-        for (std::size_t i = 0; i < COLUMNS.size(); ++i)
-            out << (i ? "," : "") << csvEscape(field(r, COLUMNS[i].name));
-        out << "\n";
-    }
-    out.close();  // the last buffered bytes are written here
-    if (!out)
-        throw Exception("cannot write " + file);
-}
-
-std::vector<Record> readCsv(const std::string &file)
-{
-    std::ifstream in(file);
-    if (!in)
-        throw Exception("cannot read " + file);
-    std::string line;
-    std::getline(in, line);
-    const auto header = csvSplit(line);
-    std::vector<Record> records;
-    while (std::getline(in, line))
-    {
-        if (line.empty())
-            continue;
-        const auto cells = csvSplit(line);
-        if (cells.size() != header.size())
-            throw Exception(file + ": a row has " + std::to_string(cells.size()) + " cells, the header " +
-                            std::to_string(header.size()));
-        Record r;
-        for (std::size_t i = 0; i < header.size(); ++i)
-            r.emplace_back(header[i], cells[i]);
-        records.push_back(std::move(r));
-    }
-    return records;
-}
-
-// ---- JSON ----
-std::string jsonString(const std::string &v)
-{
-    std::string out = "\"";
-    for (char c : v)
-    {
-        if (c == '"' || c == '\\')
-            out += '\\', out += c;
-        else if (static_cast<unsigned char>(c) < 0x20)
-            out += ' ';
-        else
-            out += c;
-    }
-    return out + "\"";
-}
-
-void writeJson(const std::string &file, const std::vector<Record> &records)
-{
-    std::ofstream out(file);
-    out << "[\n";
-    for (std::size_t n = 0; n < records.size(); ++n)
-    {
-        out << "  {";
-        for (std::size_t i = 0; i < COLUMNS.size(); ++i)
-        {
-            const Column &c = COLUMNS[i];
-            const std::string v = field(records[n], c.name);
-            out << (i ? ", " : "") << jsonString(c.name) << ": ";
-            if (c.type.rfind("VARCHAR", 0) == 0)
-                out << jsonString(v);
-            else if (c.type == "BOOLEAN")
-                out << (v == "1" ? "true" : "false");
-            else if (v.empty() || v == "nan" || v == "inf" || v == "-inf")
-                out << "null";  // JSON has no infinity: an infinite clearance (no obstacle) is null
-            else
-                out << v;
-        }
-        out << "}" << (n + 1 < records.size() ? "," : "") << "\n";
-    }
-    out << "]\n";
-    out.close();  // the last buffered bytes are written here
-    if (!out)
-        throw Exception("cannot write " + file);
-}
-
-// ---- OMPL benchmark log (doc/markdown/benchmark.md; read by ompl_benchmark_statistics) ----
-void writeOmplLog(const std::string &file, const std::string &scenario, const std::vector<Record> &records,
-                  double totalTime, double timeLimit)
-{
-    std::vector<std::string> planners;
-    for (const auto &r : records)
-        if (std::find(planners.begin(), planners.end(), field(r, "replanner")) == planners.end())
-            planners.push_back(field(r, "replanner"));
-    char host[256] = "unknown";
-    gethostname(host, sizeof(host) - 1);
-    const std::time_t now = std::time(nullptr);
-    char date[64];
-    std::strftime(date, sizeof(date), "%Y-%m-%d %H:%M:%S", std::localtime(&now));
-    std::string experiment = scenario;  // one line of the log
-    std::replace_if(
-        experiment.begin(), experiment.end(), [](char c) { return std::iscntrl(static_cast<unsigned char>(c)); }, ' ');
-    std::ofstream out(file);
-    if (!out)
-        throw Exception("cannot write " + file + ": " + std::strerror(errno));
-    out << "ompl_replan version 0.1.0\n";
-    out << "Experiment " << experiment << "\n";
-    out << "0 experiment properties\n";
-    out << "Running on " << host << "\n";
-    out << "Starting at " << date << "\n";
-    out << "<<<|\nompl_replan_benchmark scenario " << experiment << "\n|>>>\n";
-    std::ifstream cpu("/proc/cpuinfo");
-    std::string line, model;
-    while (std::getline(cpu, line))
-        if (line.rfind("model name", 0) == 0)
-        {
-            model = line.substr(line.find(':') + 2);
-            break;
-        }
-    out << "<<<|\n" << model << "\n|>>>\n";
-    out << (records.empty() ? "0" : field(records.front(), "seed")) << " is the random seed\n";
-    out << timeLimit << " seconds per run\n";
-    out << "0 MB per run\n";
-    out << "0 seconds spent to collect the data\n";
-    (void)totalTime;
-    out << "0 enum types\n";
-    out << planners.size() << " planners\n";
-    // Properties written per run: every numeric column except the identifying text ones, plus OMPL's own "time"
-    // and "solved" so that Planner Arena's default plots work.
-    std::vector<std::pair<std::string, std::string>> properties = {{"time", "REAL"}, {"solved", "BOOLEAN"}};
-    for (const Column &c : COLUMNS)
-        if (c.type.rfind("VARCHAR", 0) != 0)
-            properties.emplace_back(c.name, c.type);
-    for (const auto &planner : planners)
-    {
-        out << planner << "\n0 common properties\n";
-        out << properties.size() << " properties for each run\n";
-        for (const auto &[name, type] : properties)
-        {
-            std::string spaced = name;
-            std::replace(spaced.begin(), spaced.end(), '_', ' ');
-            out << spaced << " " << type << "\n";
-        }
-        std::vector<const Record *> runs;
-        for (const auto &r : records)
-            if (field(r, "replanner") == planner)
-                runs.push_back(&r);
-        out << runs.size() << " runs\n";
-        for (const Record *r : runs)
-        {
-            for (const auto &[name, type] : properties)
-            {
-                std::string v = name == "time" ? field(*r, "execution_time")
-                                               : name == "solved" ? field(*r, "success") : field(*r, name);
-                if (v == "-inf")
-                    v = "nan";
-                out << v << "; ";
-            }
-            out << "\n";
-        }
-        out << ".\n";
-    }
-    out.close();  // the last buffered bytes are written here
-    if (!out)
-        throw Exception("cannot write " + file);
-}
-
-// ---- summary ----
-double median(std::vector<double> v)
-{
-    v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return std::isnan(x); }), v.end());
-    if (v.empty())
-        return std::nan("");
-    std::sort(v.begin(), v.end());
-    const std::size_t n = v.size();
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-double p95(std::vector<double> v)
-{
-    v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return std::isnan(x); }), v.end());
-    if (v.empty())
-        return std::nan("");
-    std::sort(v.begin(), v.end());
-    const double pos = 0.95 * static_cast<double>(v.size() - 1);
-    const auto lo = static_cast<std::size_t>(pos);
-    const std::size_t hi = std::min(lo + 1, v.size() - 1);
-    return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
-
-void printSummary(const std::string &scenario, const std::vector<Record> &records)
-{
-    std::vector<std::string> planners;
-    bool people = false;  // a person was in some episode: the separation columns
-    for (const auto &r : records)
-    {
-        if (std::find(planners.begin(), planners.end(), field(r, "replanner")) == planners.end())
-            planners.push_back(field(r, "replanner"));
-        people = people || std::isfinite(numberField(r, "min_separation"));
-    }
-    std::printf("\n%s\n%-32s %9s %8s %10s %8s %12s %12s %12s %12s %10s %9s", scenario.c_str(), "replanner", "episodes",
-                "success", "coll. mov.", "escapes", "replan p50", "replan p95", "obstr. p95", "length p50", "rel. len",
-                "exec p50");
-    if (people)
-        std::printf(" %10s %10s %12s", "min sep.", "SSM max", "v near pers.");
-    std::printf("\n");
-    for (const auto &planner : planners)
-    {
-        std::vector<double> successes, replanMean, replanP95, obstructedP95, length, relative, exec;
-        double collisions = 0.0, escapes = 0.0, separation = INFINITY, violation = 0.0, nearSpeed = 0.0;
-        for (const auto &r : records)
-            if (field(r, "replanner") == planner)
-            {
-                successes.push_back(field(r, "success") == "1" ? 1.0 : 0.0);
-                replanMean.push_back(numberField(r, "replan_time_mean"));
-                replanP95.push_back(numberField(r, "replan_time_p95"));
-                if (numberField(r, "obstructed_replan_calls") > 0)
-                    obstructedP95.push_back(numberField(r, "obstructed_replan_time_p95"));
-                length.push_back(numberField(r, "traversed_length"));
-                relative.push_back(numberField(r, "relative_length"));
-                exec.push_back(numberField(r, "execution_time"));
-                // Sums and worst episodes (fmax/fmin skip the NaN of an errored episode).
-                collisions += std::isnan(numberField(r, "collisions")) ? 0.0 : numberField(r, "collisions");
-                escapes += std::isnan(numberField(r, "escapes")) ? 0.0 : numberField(r, "escapes");
-                separation = std::fmin(separation, numberField(r, "min_separation"));
-                violation = std::fmax(violation, numberField(r, "ssm_violation_time"));
-                nearSpeed = std::fmax(nearSpeed, numberField(r, "max_speed_near_human"));
-            }
-        double rate = 0.0;
-        for (double s : successes)
-            rate += s;
-        rate = successes.empty() ? 0.0 : 100.0 * rate / static_cast<double>(successes.size());
-        std::printf("%-32s %9zu %7.1f%% %10.0f %8.0f %9.2f ms %9.2f ms %9.2f ms %12.3f %10.3f %7.2f s", planner.c_str(),
-                    successes.size(), rate, collisions, escapes, 1e3 * median(replanMean), 1e3 * p95(replanP95),
-                    1e3 * median(obstructedP95), median(length), median(relative), median(exec));
-        if (people)
-            std::printf(" %8.3f m %8.2f s %8.2f m/s", separation, violation, nearSpeed);
-        std::printf("\n");
-    }
 }
 
 /** Creates the folder \e path and its parents, and checks that this process can create files in it. */
@@ -571,14 +185,14 @@ std::string fileName(const std::string &name)
 
 /** Writes a scenario's results.json, results.csv and OMPL log; returns what could not be written ("" if all). */
 std::string writeResults(const std::string &dir, const std::string &scenario, const std::vector<Record> &records,
-                         double totalTime, double timeLimit)
+                         double timeLimit)
 {
     std::string failed;
     const auto files = resultFiles(dir, fileName(scenario));
     const std::vector<std::function<void()>> writers = {
-        [&] { writeJson(files[0], records); },
-        [&] { writeCsv(files[1], records); },
-        [&] { writeOmplLog(files[2], scenario, records, totalTime, timeLimit); },
+        [&] { tools::writeJson(files[0], records); },
+        [&] { tools::writeCsv(files[1], records); },
+        [&] { tools::writeOmplLog(files[2], scenario, records, timeLimit); },
     };
     for (const auto &write : writers)
     {
@@ -752,7 +366,7 @@ struct Job
                 [](char c) { return !std::isalnum(static_cast<unsigned char>(c)) && c != '_'; }, '_');
             recorder.write(outDir + "/replays/" + label + "_" + std::to_string(job.episode) + ".csv");
         }
-        line = encode(toRecord(scenario.name, entry.label, metrics, wall, ""));
+        line = encode(tools::toRecord(scenario.name, entry.label, metrics, wall, ""));
     }
     catch (...)
     {
@@ -773,7 +387,7 @@ struct Job
         failed.seed = scenario.seed + job.episode;
         failed.episode = job.episode;
         failed.finalState = "error";
-        line = encode(toRecord(scenario.name, entry.label, failed, 0.0, what));
+        line = encode(tools::toRecord(scenario.name, entry.label, failed, 0.0, what));
     }
     std::size_t written = 0;
     while (written < line.size())
@@ -937,7 +551,7 @@ int runMerge(const Options &options)
     std::map<RunKey, std::string> seen;  // each episode's folder
     for (const auto &dir : options.merge)
     {
-        auto records = readCsv(dir + "/results.csv");
+        auto records = tools::readCsv(dir + "/results.csv");
         for (const auto &r : records)
         {
             const RunKey key{field(r, "scenario"), field(r, "replanner"), field(r, "episode")};
@@ -983,9 +597,9 @@ int runMerge(const Options &options)
     std::string failed;
     for (const auto &[scenario, records] : byScenario)
     {
-        const std::string error = writeResults(dirs[scenario], scenario, records, 0.0, 0.0);
+        const std::string error = writeResults(dirs[scenario], scenario, records, 0.0);
         failed += error.empty() ? "" : (failed.empty() ? "" : "; ") + error;
-        printSummary(scenario, records);
+        tools::printSummary(scenario, records);
     }
     if (!failed.empty())
         throw Exception(failed);
@@ -1150,7 +764,7 @@ int main(int argc, char **argv)
                 Record record = decode(running[i].buffer);
                 std::string failure = processFailure("the episode process", waitFor(running[i].pid));
                 if (failure.empty() &&
-                    (running[i].buffer.empty() || running[i].buffer.back() != '\n' || record.size() != COLUMNS.size()))
+                    (running[i].buffer.empty() || running[i].buffer.back() != '\n' || record.size() != tools::resultColumns().size()))
                     failure = "the episode process sent no complete result";
                 if (!failure.empty())
                 {
@@ -1158,7 +772,7 @@ int main(int argc, char **argv)
                     crashed.episode = job.episode;
                     crashed.seed = scenario.seed + job.episode;
                     crashed.finalState = "crashed";
-                    record = toRecord(scenario.name, label, crashed, 0.0, failure);
+                    record = tools::toRecord(scenario.name, label, crashed, 0.0, failure);
                 }
                 const bool success = field(record, "success") == "1";
                 succeeded += success ? 1 : 0;
@@ -1198,10 +812,10 @@ int main(int argc, char **argv)
                 if (jobs[j].scenario == s)
                     records.push_back(results[j]);
             const std::string unwritten =
-                writeResults(outDirs[s], scenarios[s].name, records, total, scenarios[s].settings.timeLimit);
+                writeResults(outDirs[s], scenarios[s].name, records, scenarios[s].settings.timeLimit);
             if (!unwritten.empty())
                 unwrittenFiles.push_back(unwritten);
-            printSummary(scenarios[s].name, records);
+            tools::printSummary(scenarios[s].name, records);
             for (const auto &r : records)
                 if (!field(r, "error").empty())
                 {
