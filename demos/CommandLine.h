@@ -118,6 +118,17 @@ inline void useConventions(CLI::App &app, bool &help)
     app.add_flag("-h,--help", help, "this text (after --plugin: with the plugins' replanners)");
 }
 
+/** --robot: arm (the project's embedded arm, the default) or panda (read from $OMPL_REPLAN_ROBOTS_DIR, default
+    \e robotsDir). */
+inline void addRobotOption(CLI::App &app, std::string &robot, const std::string &robotsDir)
+{
+    app.add_option("--robot", robot,
+                   "arm (the project's own, default) or panda (read from $OMPL_REPLAN_ROBOTS_DIR, default " + robotsDir +
+                       ")")
+        ->type_name("arm|panda")
+        ->check(oneOf({"arm", "panda"}));
+}
+
 /** Reports a refused command line on stderr ("PROGRAM: WHAT (see --help)") and exits with EXIT_USAGE. */
 [[noreturn]] inline void refuse(const std::string &program, const std::string &what)
 {

@@ -69,10 +69,7 @@ Options parse(int argc, char **argv)
                  PROGRAM);
     bool help = false;
     demos::useConventions(app, help);
-    app.add_option("--robot", o.robot, "arm (the project's own, default) or panda (read from $OMPL_REPLAN_ROBOTS_DIR, "
-                                       "default " + std::string(OMPL_REPLAN_DEFAULT_ROBOTS_DIR) + ")")
-        ->type_name("arm|panda")
-        ->check(demos::oneOf({"arm", "panda"}));
+    demos::addRobotOption(app, o.robot, OMPL_REPLAN_DEFAULT_ROBOTS_DIR);
     app.add_option("--replanner", o.replanners, "a replanner, with parameters; repeatable (default: all registered)")
         ->type_name("NAME[:param=value,...]")
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)

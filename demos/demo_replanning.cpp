@@ -56,10 +56,7 @@ Options parse(int argc, char **argv)
                  PROGRAM);
     bool help = false;
     demos::useConventions(app, help);
-    app.add_option("--robot", o.robot, "arm (the project's own) or panda (read from $OMPL_REPLAN_ROBOTS_DIR, default " +
-                                           std::string(OMPL_REPLAN_DEFAULT_ROBOTS_DIR) + ")")
-        ->type_name("arm|panda")
-        ->check(demos::oneOf({"arm", "panda"}));
+    demos::addRobotOption(app, o.robot, OMPL_REPLAN_DEFAULT_ROBOTS_DIR);
     app.add_option("--replanner", o.replanner, "the replanner (default FromScratch)")->type_name("NAME");
     app.add_option("--plugin", plugins,
                    "load the replanners of a plugin (docs/newReplanner.md) before --replanner is resolved; repeatable")
