@@ -48,6 +48,7 @@ struct Options
     std::string robot{"arm"};
     std::vector<std::string> replanners;    // NAME or NAME:param=value,...; empty: every registered one
     std::vector<std::string> omplPlanners;  // OMPL's own planners beside them, for reference
+    std::vector<std::string> plugins;
     bool overrun{false};
     unsigned int runs{10};
     double time{1.0};
@@ -56,6 +57,9 @@ struct Options
 };
 
 constexpr const char *PROGRAM = "demo_ompl_benchmark";
+constexpr const char *DESCRIPTION =
+    "Each replanner solves the robot's problem N times for at most SECONDS in ompl::tools::Benchmark;\n"
+    "the OMPL log is for ompl_benchmark_statistics LOG -d LOG.db and Planner Arena (docs/omplTools.md).";
 /** The most runs per planner, and the longest run (s). */
 constexpr std::uint64_t MAX_RUNS = 100000;
 constexpr double MAX_TIME = 3600.0;
@@ -63,10 +67,7 @@ constexpr double MAX_TIME = 3600.0;
 Options parse(int argc, char **argv)
 {
     Options o;
-    std::vector<std::string> plugins;
-    CLI::App app("Each replanner solves the robot's problem N times for at most SECONDS in ompl::tools::Benchmark;\n"
-                 "the OMPL log is for ompl_benchmark_statistics LOG -d LOG.db and Planner Arena (docs/omplTools.md).",
-                 PROGRAM);
+    CLI::App app(DESCRIPTION, PROGRAM);
     bool help = false;
     demos::useConventions(app, help);
     demos::addRobotOption(app, o.robot, OMPL_REPLAN_DEFAULT_ROBOTS_DIR);
@@ -74,7 +75,7 @@ Options parse(int argc, char **argv)
         ->type_name("NAME[:param=value,...]")
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
         ->allow_extra_args(false);
-    app.add_option("--plugin", plugins, "load the replanners of a plugin first; repeatable")
+    app.add_option("--plugin", o.plugins, "load the replanners of a plugin first; repeatable")
         ->type_name("FILE.so")
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
         ->allow_extra_args(false)
@@ -102,7 +103,7 @@ Options parse(int argc, char **argv)
                  "evaluated every 0.1 s by a helper thread)");
     demos::parseOrRefuse(app, argc, argv);
 
-    demos::loadPluginsOrRefuse(PROGRAM, plugins);
+    demos::loadPluginsOrRefuse(PROGRAM, o.plugins);
     if (help)
         demos::printHelpWithReplanners(app);
     for (const auto &spec : o.replanners)

@@ -38,11 +38,16 @@ struct Options
 {
     std::string robot{"arm"};
     std::string replanner{"FromScratch"};
+    std::vector<std::string> plugins;
     std::string record{"demo_replanning.csv"};
     unsigned int seed{1};
     bool realTime{false};
     double delay{0.0};
 };
+
+constexpr const char *DESCRIPTION =
+    "The main demo: an arm moves to a goal while obstacles appear on its path and another one\n"
+    "crosses its workspace; prints a line per event and writes a replay of the episode.";
 
 /** The longest perception delay (s): the episode's time limit. */
 constexpr double MAX_DELAY = 30.0;
@@ -50,15 +55,12 @@ constexpr double MAX_DELAY = 30.0;
 Options parse(int argc, char **argv)
 {
     Options o;
-    std::vector<std::string> plugins;
-    CLI::App app("The main demo: an arm moves to a goal while obstacles appear on its path and another one\n"
-                 "crosses its workspace; prints a line per event and writes a replay of the episode.",
-                 PROGRAM);
+    CLI::App app(DESCRIPTION, PROGRAM);
     bool help = false;
     demos::useConventions(app, help);
     demos::addRobotOption(app, o.robot, OMPL_REPLAN_DEFAULT_ROBOTS_DIR);
     app.add_option("--replanner", o.replanner, "the replanner (default FromScratch)")->type_name("NAME");
-    app.add_option("--plugin", plugins,
+    app.add_option("--plugin", o.plugins,
                    "load the replanners of a plugin (docs/newReplanner.md) before --replanner is resolved; repeatable")
         ->type_name("FILE.so")
         ->allow_extra_args(false)
@@ -77,7 +79,7 @@ Options parse(int argc, char **argv)
         ->check(demos::notEmpty());
     demos::parseOrRefuse(app, argc, argv);
 
-    demos::loadPluginsOrRefuse(PROGRAM, plugins);
+    demos::loadPluginsOrRefuse(PROGRAM, o.plugins);
     const auto names = planners::registeredReplanners();
     if (help)
         demos::printHelpWithReplanners(app);

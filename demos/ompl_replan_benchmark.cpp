@@ -403,6 +403,23 @@ struct Job
     _exit(0);
 }
 
+/** Forks a child with a pipe to the parent: the child writes to fds[1], the parent reads fds[0] (each end is closed
+    on the side that does not use it in the child). stdout and stderr are flushed first, or the child would print the
+    parent's buffered lines again. Returns the child's pid, 0 in the child. */
+pid_t forkWithPipe(int fds[2])
+{
+    if (pipe(fds) != 0)
+        throw Exception("pipe failed");
+    std::fflush(stdout);
+    std::fflush(stderr);
+    const pid_t pid = fork();
+    if (pid < 0)
+        throw Exception("fork failed");
+    if (pid == 0)
+        close(fds[0]);
+    return pid;
+}
+
 /** Waits for the child \e pid; its status as waitpid() gives it (-1 if it could not be waited for). */
 int waitFor(pid_t pid)
 {
@@ -433,16 +450,9 @@ std::string processFailure(const std::string &what, int status)
 void validateReplanners(const tools::Scenario &scenario, const std::vector<tools::ReplannerEntry> &entries)
 {
     int fds[2];
-    if (pipe(fds) != 0)
-        throw Exception("pipe failed");
-    std::fflush(stdout);
-    std::fflush(stderr);
-    const pid_t pid = fork();
-    if (pid < 0)
-        throw Exception("fork failed");
+    const pid_t pid = forkWithPipe(fds);
     if (pid == 0)
     {
-        close(fds[0]);
         std::string message;
         try
         {
@@ -715,16 +725,9 @@ int main(int argc, char **argv)
             while (running.size() < options.jobs && next < jobs.size())
             {
                 int fds[2];
-                if (pipe(fds) != 0)
-                    throw Exception("pipe failed");
-                std::fflush(stdout);  // or the child would print the parent's buffered lines again
-                std::fflush(stderr);
-                const pid_t pid = fork();
-                if (pid < 0)
-                    throw Exception("fork failed");
+                const pid_t pid = forkWithPipe(fds);
                 if (pid == 0)
                 {
-                    close(fds[0]);
                     const Job &job = jobs[next];
                     runChild(scenarios[job.scenario], entries[job.scenario][job.entry], job, options,
                              outDirs[job.scenario], fds[1]);
