@@ -109,15 +109,6 @@ inline CLI::Validator notEmpty()
                           "", "notEmpty");
 }
 
-/** The programs' conventions on \e app: their own --help (sets \e help; printed after the plugins are loaded, so that
-    it lists their replanners, printHelpWithReplanners()), and the last of a repeated option counts. */
-inline void useConventions(CLI::App &app, bool &help)
-{
-    app.set_help_flag();
-    app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
-    app.add_flag("-h,--help", help, "this text (after --plugin: with the plugins' replanners)");
-}
-
 /** --robot: arm (the project's embedded arm, the default) or panda (read from $OMPL_REPLAN_ROBOTS_DIR, default
     \e robotsDir). */
 inline void addRobotOption(CLI::App &app, std::string &robot, const std::string &robotsDir)
@@ -127,6 +118,18 @@ inline void addRobotOption(CLI::App &app, std::string &robot, const std::string 
                        ")")
         ->type_name("arm|panda")
         ->check(oneOf({"arm", "panda"}));
+}
+
+/** The programs' conventions on \e app: their own --help (sets \e help; printed after the plugins are loaded, so that
+    it lists their replanners, printHelpWithReplanners()), and the last of a repeated option counts. With \e robot,
+    the demos' --robot option too (addRobotOption(), the Panda read from \e robotsDir by default). */
+inline void useConventions(CLI::App &app, bool &help, std::string *robot = nullptr, const std::string &robotsDir = "")
+{
+    app.set_help_flag();
+    app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+    app.add_flag("-h,--help", help, "this text (after --plugin: with the plugins' replanners)");
+    if (robot != nullptr)
+        addRobotOption(app, *robot, robotsDir);
 }
 
 /** Reports a refused command line on stderr ("PROGRAM: WHAT (see --help)") and exits with EXIT_USAGE. */

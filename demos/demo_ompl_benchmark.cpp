@@ -45,6 +45,7 @@ namespace
 {
 struct Options
 {
+    bool help{false};
     std::string robot{"arm"};
     std::vector<std::string> replanners;    // NAME or NAME:param=value,...; empty: every registered one
     std::vector<std::string> omplPlanners;  // OMPL's own planners beside them, for reference
@@ -68,9 +69,7 @@ Options parse(int argc, char **argv)
 {
     Options o;
     CLI::App app(DESCRIPTION, PROGRAM);
-    bool help = false;
-    demos::useConventions(app, help);
-    demos::addRobotOption(app, o.robot, OMPL_REPLAN_DEFAULT_ROBOTS_DIR);
+    demos::useConventions(app, o.help, &o.robot, OMPL_REPLAN_DEFAULT_ROBOTS_DIR);
     app.add_option("--replanner", o.replanners, "a replanner, with parameters; repeatable (default: all registered)")
         ->type_name("NAME[:param=value,...]")
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
@@ -104,7 +103,7 @@ Options parse(int argc, char **argv)
     demos::parseOrRefuse(app, argc, argv);
 
     demos::loadPluginsOrRefuse(PROGRAM, o.plugins);
-    if (help)
+    if (o.help)
         demos::printHelpWithReplanners(app);
     for (const auto &spec : o.replanners)
     {

@@ -36,6 +36,7 @@ const char *PROGRAM = "demo_replanning";
 
 struct Options
 {
+    bool help{false};
     std::string robot{"arm"};
     std::string replanner{"FromScratch"};
     std::vector<std::string> plugins;
@@ -56,9 +57,7 @@ Options parse(int argc, char **argv)
 {
     Options o;
     CLI::App app(DESCRIPTION, PROGRAM);
-    bool help = false;
-    demos::useConventions(app, help);
-    demos::addRobotOption(app, o.robot, OMPL_REPLAN_DEFAULT_ROBOTS_DIR);
+    demos::useConventions(app, o.help, &o.robot, OMPL_REPLAN_DEFAULT_ROBOTS_DIR);
     app.add_option("--replanner", o.replanner, "the replanner (default FromScratch)")->type_name("NAME");
     app.add_option("--plugin", o.plugins,
                    "load the replanners of a plugin (docs/newReplanner.md) before --replanner is resolved; repeatable")
@@ -81,7 +80,7 @@ Options parse(int argc, char **argv)
 
     demos::loadPluginsOrRefuse(PROGRAM, o.plugins);
     const auto names = planners::registeredReplanners();
-    if (help)
+    if (o.help)
         demos::printHelpWithReplanners(app);
     if (std::find(names.begin(), names.end(), o.replanner) == names.end())
     {

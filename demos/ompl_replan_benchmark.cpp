@@ -248,10 +248,8 @@ Options parse(int argc, char **argv)
 {
     Options o;
     CLI::App app(DESCRIPTION, PROGRAM);
-    app.set_help_flag();  // ours: the replanners are listed after the plugins are loaded
-    app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);  // as before: the last counts
     bool help = false;
-    app.add_flag("-h,--help", help, "this text (after --plugin: with the plugins' replanners)");
+    demos::useConventions(app, help);
     auto *scenarios = app.add_option("scenarios", o.scenarios, "scenario files (docs/scenarios.md)")
                           ->type_name("SCENARIO.yaml")
                           ->check(demos::notEmpty());
