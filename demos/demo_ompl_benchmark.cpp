@@ -17,6 +17,7 @@
 #include <ompl_replan/planners/ReplannerRegistry.h>
 #include <ompl_replan/robot/RobotModel.h>
 #include <ompl_replan/robot/StateSpace.h>
+#include <ompl_replan/tools/EpisodeMetrics.h>
 #include <ompl_replan/tools/Scenario.h>
 
 #include <ompl/base/ScopedState.h>
@@ -141,15 +142,6 @@ robot::RobotModelPtr loadRobot(const std::string &which, Eigen::VectorXd &start,
     goal << 1.2, -1.2, 1.0, -1.4, -1.57, 0.0;
     return robot::RobotModel::makeDefaultArm();
 }
-double median(std::vector<double> values)
-{
-    if (values.empty())
-        return 0.0;
-    std::sort(values.begin(), values.end());
-    const std::size_t n = values.size();
-    return 0.5 * (values[(n - 1) / 2] + values[n / 2]);
-}
-
 /** How long after a time limit of \e seconds each of \e runs solve() calls returns, when the limit is evaluated in
     the planner's thread at every check (ompl::base::timedPlannerTerminationCondition(seconds)). */
 std::vector<double> overruns(const ob::PlannerPtr &planner, og::SimpleSetup &setup, unsigned int runs, double seconds)
@@ -228,7 +220,7 @@ int main(int argc, char **argv)
                 solved += run.at("solved BOOLEAN") == "1" ? 1 : 0;
             }
             std::printf("  %-40s solved %u/%zu, solve() median %.4f s, max %.4f s\n", planner.name.c_str(), solved,
-                        planner.runs.size(), median(times),
+                        planner.runs.size(), tools::percentile(times, 50.0),
                         times.empty() ? 0.0 : *std::max_element(times.begin(), times.end()));
         }
         if (options.overrun)
@@ -240,7 +232,7 @@ int main(int argc, char **argv)
             for (const auto &planner : all)
             {
                 const std::vector<double> late = overruns(planner, setup, options.runs, options.time);
-                std::printf("  %-40s median %+.2f ms, max %+.2f ms\n", planner->getName().c_str(), 1e3 * median(late),
+                std::printf("  %-40s median %+.2f ms, max %+.2f ms\n", planner->getName().c_str(), 1e3 * tools::percentile(late, 50.0),
                             1e3 * *std::max_element(late.begin(), late.end()));
             }
         }
