@@ -2,6 +2,7 @@
 # The replanners, relative to the project root; add one line per new source file.
 list(APPEND OMPL_REPLAN_SOURCES
     planners/Replanner.cpp
+    planners/IntermediatePaths.cpp
     planners/ReplannerRegistry.cpp
     planners/PlannerParameters.cpp
     planners/GeometricPlanners.cpp

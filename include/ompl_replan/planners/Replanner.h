@@ -121,6 +121,10 @@ OMPL_CLASS_FORWARD(Replanner);
     needs between calls (trees, alternative paths) stays inside it and is exported by getPlannerData(). The
     goal is the one of the ProblemDefinition given for solve().
 
+    While a call goes on, a replanner hands each better path it has to the problem definition's
+    intermediate-solution callback (IntermediatePaths, OMPL's convention): the manager checks it and switches to it
+    at once, and the robot need not wait for the end of the call. What the call returns is its last word.
+
     A replan() call must return soon after \e ptc becomes true (within a few milliseconds), must not keep
     pointers to the request's states after it returns, and must return a path whose first state equals the
     request's configuration and whose last state satisfies the goal. The manager re-checks every returned path

@@ -1,0 +1,49 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Author: the ompl_replan developers
+#include "ompl_replan/planners/IntermediatePaths.h"
+
+#include <ompl/base/OptimizationObjective.h>
+#include <ompl/geometric/PathGeometric.h>
+
+namespace ompl_replan::planners
+{
+IntermediatePaths::IntermediatePaths(const ompl::base::Planner &planner) : planner_(planner)
+{
+    const ompl::base::ProblemDefinitionPtr &pdef = planner.getProblemDefinition();
+    if (!pdef)
+        return;
+    callback_ = pdef->getIntermediateSolutionCallback();
+    if (pdef->hasOptimizationObjective())
+        objective_ = pdef->getOptimizationObjective();
+}
+
+ompl::base::Cost IntermediatePaths::costOf(const ompl::geometric::PathGeometric &path) const
+{
+    return objective_ ? path.cost(objective_) : ompl::base::Cost(path.length());
+}
+
+bool IntermediatePaths::improves(ompl::base::Cost cost) const
+{
+    if (!reported_)
+        return true;
+    return objective_ ? objective_->isCostBetterThan(cost, best_) : cost.value() < best_.value();
+}
+
+bool IntermediatePaths::report(const ompl::geometric::PathGeometric &path)
+{
+    const std::vector<const ompl::base::State *> states(path.getStates().begin(), path.getStates().end());
+    return report(states, costOf(path));
+}
+
+bool IntermediatePaths::report(const std::vector<const ompl::base::State *> &states, ompl::base::Cost cost)
+{
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!improves(cost))
+        return false;
+    reported_ = true;
+    best_ = cost;
+    if (callback_)
+        callback_(&planner_, states, cost);
+    return true;
+}
+}  // namespace ompl_replan::planners
