@@ -31,7 +31,9 @@ bool IntermediatePaths::improves(ompl::base::Cost cost) const
 
 bool IntermediatePaths::report(const ompl::geometric::PathGeometric &path)
 {
-    const std::vector<const ompl::base::State *> states(path.getStates().begin(), path.getStates().end());
+    std::vector<const ompl::base::State *> states(path.getStateCount());
+    for (std::size_t i = 0; i < states.size(); ++i)
+        states[i] = path.getState(i);
     return report(states, costOf(path));
 }
 
