@@ -446,6 +446,7 @@ bool CheckerCore::inBounds(const double *q) const
 
 void CheckerCore::computePoses(const double *q, Context &c) const
 {
+    ++c.posed;
     model_->computeLinkTransforms(q, c.linkPoses.data());
     for (std::size_t e = 0; e < elements_.size(); ++e)
     {

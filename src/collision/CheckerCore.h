@@ -49,6 +49,28 @@ struct alignas(64) Context
     /** Safe times of the continuous check (elements, then self pairs), and the swept bounds. */
     std::vector<double> safeUntil;
     std::vector<double> sweep;
+    /** States posed with this context (one per computePoses()): what a check costs, counted for check budgets. */
+    std::size_t posed{0};
+};
+
+/** Adds the states a context posed during its lifetime to a count (the motion validators' checkSegment()). */
+class PosedCount
+{
+public:
+    PosedCount(const Context &c, std::size_t &count) : c_(c), before_(c.posed), count_(count)
+    {
+    }
+    ~PosedCount()
+    {
+        count_ += c_.posed - before_;
+    }
+    PosedCount(const PosedCount &) = delete;
+    PosedCount &operator=(const PosedCount &) = delete;
+
+private:
+    const Context &c_;
+    std::size_t before_;
+    std::size_t &count_;
 };
 
 /** The robot in FCL form plus the kernels. Immutable after construction except for the context flags. */

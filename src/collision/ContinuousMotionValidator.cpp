@@ -39,12 +39,13 @@ void ContinuousMotionValidator::setTolerance(double tolerance)
 }
 
 bool ContinuousMotionValidator::checkSegment(const double *a, const double *b, const SceneSnapshot &snapshot,
-                                             double *lastValidTime) const
+                                             double *lastValidTime, std::size_t &posed) const
 {
     constexpr double inf = std::numeric_limits<double>::infinity();
     const detail::CheckerCore &core = checker_->getCore();
     const detail::SnapshotData &scene = snapshot.getData();
     detail::CheckerCore::Lease c(core);
+    const detail::PosedCount count(*c, posed);
     double *q = c->q.data();
     auto fail = [lastValidTime](double t)
     {

@@ -32,11 +32,12 @@ unsigned int DiscreteMotionValidator::segmentCount(const double *a, const double
 }
 
 bool DiscreteMotionValidator::checkSegment(const double *a, const double *b, const SceneSnapshot &snapshot,
-                                           double *lastValidTime) const
+                                           double *lastValidTime, std::size_t &posed) const
 {
     const detail::CheckerCore &core = checker_->getCore();
     const detail::SnapshotData &scene = snapshot.getData();
     detail::CheckerCore::Lease c(core);
+    const detail::PosedCount count(*c, posed);
     double *q = c->q.data();
     const unsigned int n = segmentCount(a, b);
     auto validAt = [&](unsigned int j)

@@ -48,14 +48,61 @@ SceneSnapshotPtr FCLStateValidityChecker::getSnapshot() const
     return std::atomic_load(&snapshot_);
 }
 
+void FCLStateValidityChecker::setCheckBudget(std::size_t checks)
+{
+    checkBudget_.store(checks, std::memory_order_relaxed);
+    checkCount_.store(0, std::memory_order_relaxed);
+    refusedChecks_.store(0, std::memory_order_relaxed);
+}
+
+void FCLStateValidityChecker::resetCheckCount()
+{
+    setCheckBudget(std::numeric_limits<std::size_t>::max());
+}
+
+std::size_t FCLStateValidityChecker::getCheckCount() const
+{
+    return checkCount_.load(std::memory_order_relaxed);
+}
+
+std::size_t FCLStateValidityChecker::getRefusedCheckCount() const
+{
+    return refusedChecks_.load(std::memory_order_relaxed);
+}
+
+bool FCLStateValidityChecker::checkBudgetSpent() const
+{
+    return checkCount_.load(std::memory_order_relaxed) >= checkBudget_.load(std::memory_order_relaxed);
+}
+
+bool FCLStateValidityChecker::admitCheck() const
+{
+    if (!checkBudgetSpent())
+        return true;
+    refusedChecks_.fetch_add(1, std::memory_order_relaxed);
+    return false;
+}
+
+void FCLStateValidityChecker::countChecks(std::size_t states) const
+{
+    checkCount_.fetch_add(states, std::memory_order_relaxed);
+}
+
 bool FCLStateValidityChecker::isValid(const ob::State *state) const
 {
+    if (!admitCheck())
+        return false;
+    countChecks(1);
     const SceneSnapshotPtr snapshot = std::atomic_load(&snapshot_);
     return isValid(values(state), *snapshot);
 }
 
 bool FCLStateValidityChecker::isValid(const ob::State *state, double &dist) const
 {
+    dist = 0.0;
+    if (!admitCheck())
+        return false;
+    countChecks(1);
     const SceneSnapshotPtr snapshot = std::atomic_load(&snapshot_);
     const double *q = values(state);
     detail::CheckerCore::Lease c(*core_);
@@ -67,6 +114,9 @@ bool FCLStateValidityChecker::isValid(const ob::State *state, double &dist) cons
 
 double FCLStateValidityChecker::clearance(const ob::State *state) const
 {
+    if (!admitCheck())
+        return 0.0;
+    countChecks(1);
     const SceneSnapshotPtr snapshot = std::atomic_load(&snapshot_);
     return clearance(values(state), *snapshot);
 }
@@ -96,6 +146,9 @@ void checkSize(const Eigen::Ref<const Eigen::VectorXd> &q, const detail::Checker
 bool FCLStateValidityChecker::isValid(const Eigen::Ref<const Eigen::VectorXd> &q) const
 {
     checkSize(q, *core_, "isValid");
+    if (!admitCheck())
+        return false;
+    countChecks(1);
     const SceneSnapshotPtr snapshot = std::atomic_load(&snapshot_);
     return isValid(q.data(), *snapshot);
 }
@@ -116,6 +169,9 @@ double FCLStateValidityChecker::clearance(const double *q, const SceneSnapshot &
 double FCLStateValidityChecker::clearance(const Eigen::Ref<const Eigen::VectorXd> &q) const
 {
     checkSize(q, *core_, "clearance");
+    if (!admitCheck())
+        return 0.0;
+    countChecks(1);
     const SceneSnapshotPtr snapshot = std::atomic_load(&snapshot_);
     return clearance(q.data(), *snapshot);
 }

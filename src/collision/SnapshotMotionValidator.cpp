@@ -57,28 +57,52 @@ void SnapshotMotionValidator::resetMotionCounter()
 
 bool SnapshotMotionValidator::checkMotion(const ob::State *s1, const ob::State *s2) const
 {
+    if (!checker_->admitCheck())
+        return count(false);
     const SceneSnapshotPtr snapshot = checker_->getSnapshot();
-    return checkMotion(s1, s2, *snapshot);
+    std::size_t posed = 0;
+    const bool valid = checkSegment(values(s1), values(s2), *snapshot, nullptr, posed);
+    checker_->countChecks(posed);
+    return count(valid);
 }
 
 bool SnapshotMotionValidator::checkMotion(const ob::State *s1, const ob::State *s2,
                                           std::pair<ob::State *, double> &lastValid) const
 {
+    if (!checker_->admitCheck())
+    {
+        lastValid.second = 0.0;
+        if (lastValid.first != nullptr)
+            si_->copyState(lastValid.first, s1);
+        return count(false);
+    }
     const SceneSnapshotPtr snapshot = checker_->getSnapshot();
-    return checkMotion(s1, s2, lastValid, *snapshot);
+    std::size_t posed = 0;
+    const bool valid = checkWithLastValid(s1, s2, lastValid, *snapshot, posed);
+    checker_->countChecks(posed);
+    return valid;
 }
 
 bool SnapshotMotionValidator::checkMotion(const ob::State *s1, const ob::State *s2, const SceneSnapshot &snapshot) const
 {
-    return count(checkSegment(values(s1), values(s2), snapshot, nullptr));
+    std::size_t posed = 0;
+    return count(checkSegment(values(s1), values(s2), snapshot, nullptr, posed));
 }
 
 bool SnapshotMotionValidator::checkMotion(const ob::State *s1, const ob::State *s2,
                                           std::pair<ob::State *, double> &lastValid,
                                           const SceneSnapshot &snapshot) const
 {
+    std::size_t posed = 0;
+    return checkWithLastValid(s1, s2, lastValid, snapshot, posed);
+}
+
+bool SnapshotMotionValidator::checkWithLastValid(const ob::State *s1, const ob::State *s2,
+                                                 std::pair<ob::State *, double> &lastValid,
+                                                 const SceneSnapshot &snapshot, std::size_t &posed) const
+{
     double time = 0.0;
-    const bool valid = checkSegment(values(s1), values(s2), snapshot, &time);
+    const bool valid = checkSegment(values(s1), values(s2), snapshot, &time, posed);
     if (!valid)
     {
         lastValid.second = time;
@@ -97,7 +121,8 @@ bool SnapshotMotionValidator::checkMotion(const Eigen::Ref<const Eigen::VectorXd
                         " and " + std::to_string(q2.size()) + " for robot '" + checker_->getRobotModel()->getName() +
                         "' with " + std::to_string(dimension_) + " planning joints");
     double time = 0.0;
-    const bool valid = checkSegment(q1.data(), q2.data(), snapshot, lastValidTime ? &time : nullptr);
+    std::size_t posed = 0;
+    const bool valid = checkSegment(q1.data(), q2.data(), snapshot, lastValidTime ? &time : nullptr, posed);
     if (!valid && lastValidTime)
         *lastValidTime = time;
     return count(valid);

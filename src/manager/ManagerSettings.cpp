@@ -52,6 +52,8 @@ void ManagerSettings::validate() const
     if (1.0 / checkRate > replanPeriod)
         throw Exception("manager settings: the scene check (" + std::to_string(checkRate) +
                         " Hz) must run at least once per replan_period (" + std::to_string(replanPeriod) + " s)");
+    if (!(switchMargin >= 0.0 && switchMargin < 1.0))
+        throw Exception("ManagerSettings: switchMargin must be in [0, 1), got " + std::to_string(switchMargin));
     if (budget == BudgetMode::WORK && workBudget == 0)
         throw Exception("manager settings: work_budget must be positive with the work-based budget");
 }

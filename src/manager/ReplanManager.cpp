@@ -112,9 +112,9 @@ public:
         reporter_.deliver(observers_);
     }
     std::optional<detail::PendingReplan> replan(double time) override;
-    void deliver(const detail::PendingReplan &pending, double time) override
+    bool deliver(detail::PendingReplan &pending, double time, bool all) override
     {
-        replanStep_->deliver(pending, time, *scene_);
+        return replanStep_->deliver(pending, time, all);
     }
 
     /** Plans the first path with solve() and times it. */
@@ -180,7 +180,7 @@ ReplanManager::Impl::Impl(ManagerSetup setup)
     pathCheck_ = std::make_unique<detail::PathCheck>(settings_, *validation_, plans_, reporter_, safetyLimit_);
     pathCheck_->enableSeparationMonitoring(space_.checker);
     replanStep_ = std::make_unique<detail::ReplanStep>(settings_, *validation_, *replanner_, plans_, robotState_,
-                                                       reporter_, run_);
+                                                       *scene_, reporter_, run_);
 }
 
 detail::PlanPtr ReplanManager::Impl::planFirstPath()
@@ -196,15 +196,11 @@ detail::PlanPtr ReplanManager::Impl::planFirstPath()
     if (!replanner_->isSetup())
         replanner_->setup();
 
-    ob::PlannerStatus status;
-    if (settings_.budget == BudgetMode::WORK)
-    {
-        auto count = std::make_shared<std::atomic<std::size_t>>(0);
-        const std::size_t limit = 10 * settings_.workBudget;
-        status = replanner_->solve(ob::PlannerTerminationCondition([count, limit] { return ++*count > limit; }));
-    }
-    else
-        status = replanner_->solve(initialPlanningTime_);
+    const ob::PlannerStatus status =
+        settings_.budget == BudgetMode::WORK
+            ? replanner_->solve(detail::CheckBudget(*space_.checker, 10 * settings_.workBudget).condition())
+            : replanner_->solve(initialPlanningTime_);
+    space_.checker->resetCheckCount();  // no budget outside a call
     if (status != ob::PlannerStatus::EXACT_SOLUTION || !pdef->getSolutionPath())
         throw Exception("ReplanManager: no path from start to goal found by " + replanner_->getName() + " (" +
                         status.asString() + ")");
@@ -416,6 +412,6 @@ void ReplanManager::checkStep(double time)
 void ReplanManager::replanStep(double time)
 {
     if (auto pending = impl_->replan(time))
-        impl_->deliver(*pending, time);
+        impl_->deliver(*pending, time, true);
 }
 }  // namespace ompl_replan::manager

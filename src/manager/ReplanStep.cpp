@@ -7,10 +7,13 @@
 #include "ompl_replan/planners/FromScratch.h"
 #include "ompl_replan/robot/StateSpace.h"
 
+#include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/ScopedState.h>
 #include <ompl/util/Console.h>
 
 #include <algorithm>
+#include <limits>
+#include <atomic>
 #include <ctime>  // clock_gettime (POSIX)
 
 namespace ob = ompl::base;
@@ -28,13 +31,36 @@ double threadCpuTime()
 }
 }  // namespace
 
+CheckBudget::CheckBudget(collision::FCLStateValidityChecker &checker, std::size_t checks)
+  : checker_(checker)
+  , checks_(checks)
+  , evaluations_(std::make_shared<std::atomic<std::size_t>>(0))
+  , condition_(ob::plannerNonTerminatingCondition())
+{
+    checker.setCheckBudget(checks);
+    const std::size_t most = std::numeric_limits<std::size_t>::max();
+    const std::size_t guard = checks > most / EVALUATIONS_PER_CHECK ? most : EVALUATIONS_PER_CHECK * checks;
+    condition_ = ob::PlannerTerminationCondition([&checker, evaluations = evaluations_, guard]
+                                                 { return checker.checkBudgetSpent() || ++*evaluations > guard; });
+}
+
+double CheckBudget::used() const
+{
+    const double budget = static_cast<double>(checks_);
+    const double checks = static_cast<double>(checker_.getCheckCount()) / budget;
+    const double evaluations = static_cast<double>(evaluations_->load()) / (EVALUATIONS_PER_CHECK * budget);
+    return std::min(1.0, std::max(checks, evaluations));
+}
+
 ReplanStep::ReplanStep(const ManagerSettings &settings, const Validation &validation, planners::Replanner &replanner,
-                       PlanExchange &plans, const RobotStateChannel &robotState, Reporter &reporter, RunControl &run)
+                       PlanExchange &plans, const RobotStateChannel &robotState, const collision::Scene &scene,
+                       Reporter &reporter, RunControl &run)
   : settings_(settings)
   , validation_(validation)
   , replanner_(replanner)
   , plans_(plans)
   , robotState_(robotState)
+  , scene_(scene)
   , reporter_(reporter)
   , run_(run)
 {
@@ -203,12 +229,14 @@ PendingReplan ReplanStep::call(PreparedReplan prepared, double time)
     PendingReplan pending;
     pending.startTime = time;
     pending.prepared = std::move(prepared);
+    pending.bestLength = pending.prepared.request.cost();
     const CheckResult &check = *pending.prepared.check;
     const std::optional<Eigen::VectorXd> &escape = pending.prepared.escapeGoal;
     const Eigen::VectorXd &goal = escape ? *escape : validation_.goal();
     const collision::SceneSnapshotPtr planning =
         validation_.planningSnapshot(check.snapshot, pending.prepared.configuration, goal, check.timing.time);
-    validation_.space().checker->setSnapshot(planning);
+    collision::FCLStateValidityChecker &checker = *validation_.space().checker;
+    checker.setSnapshot(planning);
     // With the goal in collision there is no path: the replanner is not called (OMPL's planners would spend the
     // whole budget waiting for a valid goal sample, 10 ms per termination check).
     const bool goalBlocked = !validation_.isValid(goal, *planning);
@@ -218,25 +246,74 @@ PendingReplan ReplanStep::call(PreparedReplan prepared, double time)
     reporter_.emit({EventType::REPLAN_STARTED, time, 0.0, check.revision, check.pathVersion});
     const auto wallStart = Clock::now();
     const double cpuStart = threadCpuTime();
+    std::optional<CheckBudget> work;
     ob::PlannerTerminationCondition ptc = ob::plannerNonTerminatingCondition();
     if (settings_.budget == BudgetMode::WORK)
-    {
-        auto count = std::make_shared<std::atomic<std::size_t>>(0);
-        const std::size_t limit = settings_.workBudget;
-        ptc = ob::PlannerTerminationCondition([count, limit] { return ++*count > limit; });
-    }
+        ptc = work.emplace(checker, settings_.workBudget).condition();
     else
+    {
+        checker.resetCheckCount();
         ptc = ob::timedPlannerTerminationCondition(settings_.effectiveReplanBudget());
+    }
+    const CheckBudget *budget = work ? &*work : nullptr;
+    const ob::ProblemDefinitionPtr &problem = planner.getProblemDefinition();
+    problem->setIntermediateSolutionCallback(
+        [this, &pending, budget, wallStart](const ob::Planner *, const std::vector<const ob::State *> &states,
+                                            const ob::Cost)
+        { takeReport(pending, states, elapsedInCall(budget, wallStart)); });
     run_.setRunningCondition(&ptc);
     const bool fault = !goalBlocked && !runReplanner(planner, pending.prepared.request, ptc, pending.result);
     run_.setRunningCondition(nullptr);  // with the goal blocked the result stays FAILED, its default
+    problem->setIntermediateSolutionCallback(nullptr);
     const double wall = std::chrono::duration<double>(Clock::now() - wallStart).count();
     const double cpu = threadCpuTime() - cpuStart;
-    pending.duration = settings_.clock == ClockMode::SIMULATED && settings_.budget == BudgetMode::WORK
-                           ? settings_.effectiveReplanBudget()
-                           : wall;
+    pending.duration = settings_.clock == ClockMode::SIMULATED ? elapsedInCall(budget, wallStart) : wall;
+    pending.checks = checker.getCheckCount();
+    const std::size_t refused = checker.getRefusedCheckCount();
+    checker.resetCheckCount();  // no budget outside the call
+    const planners::ReplanResult &result = pending.result;
+    if (result.status == planners::ReplanStatus::NEW_PATH && result.path)
+    {
+        pending.resultShorter = shorter(result.path->length(), pending.bestLength);
+        if (!pending.resultShorter)
+            reporter_.update([](ManagerStatistics &stats) { ++stats.pathsWithinMargin; });
+    }
+    reporter_.update([&](ManagerStatistics &stats) { stats.refusedChecks += refused; });
     countCall(pending, wall, cpu, fault, time);
     return pending;
+}
+
+double ReplanStep::elapsedInCall(const CheckBudget *work, Clock::time_point wallStart) const
+{
+    if (work && settings_.clock == ClockMode::SIMULATED)
+        return settings_.effectiveReplanBudget() * work->used();
+    return std::chrono::duration<double>(Clock::now() - wallStart).count();
+}
+
+bool ReplanStep::shorter(double length, double best) const
+{
+    return best == INF || length < (1.0 - settings_.switchMargin) * best;
+}
+
+void ReplanStep::takeReport(PendingReplan &pending, const std::vector<const ob::State *> &states, double elapsed)
+{
+    if (states.size() < 2)
+        return;
+    const ob::SpaceInformationPtr &si = validation_.space().si;
+    auto path = std::make_shared<ompl::geometric::PathGeometric>(si);
+    for (const ob::State *state : states)
+        path->append(state);
+    const std::lock_guard<std::mutex> lock(reportMutex_);
+    const double length = path->length();
+    const double time = pending.startTime + elapsed;
+    if (!shorter(length, pending.bestLength) || !validPath(pending, *path, time))
+        return;
+    pending.bestLength = length;
+    pending.reported.push_back({elapsed, path});
+    if (settings_.clock != ClockMode::REAL_TIME)
+        return;  // deliver() publishes it when it is due
+    pending.delivered = pending.reported.size();
+    publish(pending, *path, time, &pending.reported.back());
 }
 
 void ReplanStep::countCall(const PendingReplan &pending, double wall, double cpu, bool fault, double time)
@@ -250,6 +327,7 @@ void ReplanStep::countCall(const PendingReplan &pending, double wall, double cpu
             ++stats.replanCalls;
             stats.replanTimes.push_back(wall);
             stats.replanCpuTimes.push_back(cpu);
+            stats.replanChecks.push_back(pending.checks);
             if (obstructed)
             {
                 ++stats.obstructedReplanCalls;
@@ -274,13 +352,13 @@ void ReplanStep::countCall(const PendingReplan &pending, double wall, double cpu
     }
 }
 
-trajectory::Path ReplanStep::join(const PendingReplan &pending, const Plan &base,
-                                  const trajectory::JointState &from) const
+trajectory::Path ReplanStep::join(const PendingReplan &pending, const ompl::geometric::PathGeometric &path,
+                                  const Plan &base, const trajectory::JointState &from) const
 {
     const PreparedReplan &prepared = pending.prepared;
     const trajectory::Path &checked = *prepared.check->path;
     std::vector<Eigen::VectorXd> joined;
-    if (base.pathVersion == prepared.check->pathVersion)
+    if (base.pathVersion == prepared.check->pathVersion || base.pathVersion == pending.publishedPathVersion)
     {
         const auto projection = checked.project(from.position);
         if (projection.abscissa <= prepared.abscissa)
@@ -288,42 +366,68 @@ trajectory::Path ReplanStep::join(const PendingReplan &pending, const Plan &base
                 if (checked.abscissa(k) < prepared.abscissa - trajectory::Path::DUPLICATE_TOLERANCE)
                     joined.push_back(checked.waypoint(k));
     }
-    const std::vector<Eigen::VectorXd> waypoints = validation_.toWaypoints(*pending.result.path);
+    const std::vector<Eigen::VectorXd> waypoints = validation_.toWaypoints(path);
     joined.insert(joined.end(), waypoints.begin(), waypoints.end());
     return trajectory::Path(std::move(joined)).startFrom(from.position);
 }
 
-void ReplanStep::deliver(const PendingReplan &pending, double time, const collision::Scene &scene)
+bool ReplanStep::validPath(const PendingReplan &pending, const ompl::geometric::PathGeometric &path, double time) const
 {
-    const auto status = pending.result.status;
     const CheckResult &check = *pending.prepared.check;
-    reporter_.emit({EventType::REPLAN_FINISHED, time, pending.duration, check.revision, check.pathVersion, status});
-    if (status != planners::ReplanStatus::NEW_PATH || !pending.result.path || !run_.running())
-        return;
-    std::string why;
     const std::optional<Eigen::VectorXd> &escape = pending.prepared.escapeGoal;
-    if (!validation_.validateReplannedPath(*pending.result.path, pending.prepared.configuration,
-                                           escape ? *escape : validation_.goal(), *check.snapshot, why))
-    {
-        OMPL_WARN("ReplanManager: dropped the path of %s: %s", replanner_.getName().c_str(), why.c_str());
-        reporter_.update([](ManagerStatistics &stats) { ++stats.replannerFaults; });
-        reporter_.emit({EventType::REPLANNER_FAULT, time, 0.0, check.revision, check.pathVersion});
-        return;
-    }
-    reporter_.update([](ManagerStatistics &stats) { ++stats.newPaths; });
+    std::string why;
+    if (validation_.validateReplannedPath(path, pending.prepared.configuration, escape ? *escape : validation_.goal(),
+                                          *check.snapshot, why))
+        return true;
+    OMPL_WARN("ReplanManager: dropped the path of %s: %s", replanner_.getName().c_str(), why.c_str());
+    reporter_.update([](ManagerStatistics &stats) { ++stats.replannerFaults; });
+    reporter_.emit({EventType::REPLANNER_FAULT, time, 0.0, check.revision, check.pathVersion});
+    return false;
+}
 
+bool ReplanStep::deliver(PendingReplan &pending, double time, bool all)
+{
+    const double elapsed = time - pending.startTime;
+    const bool finished = all || elapsed >= pending.duration;
+    std::size_t due = pending.delivered;
+    while (due < pending.reported.size() && (finished || pending.reported[due].elapsed <= elapsed))
+        ++due;
+    const planners::ReplanResult &result = pending.result;
+    const bool useResult = finished && result.status == planners::ReplanStatus::NEW_PATH && result.path &&
+                           pending.resultShorter && run_.running();
+    // The latest report due, unless the result, shorter still, replaces it at once.
+    if (due > pending.delivered && !useResult && run_.running())
+        publish(pending, *pending.reported[due - 1].path, time, &pending.reported[due - 1]);
+    pending.delivered = due;
+    if (!finished)
+        return false;
+    const CheckResult &check = *pending.prepared.check;
+    reporter_.emit(
+        {EventType::REPLAN_FINISHED, time, pending.duration, check.revision, check.pathVersion, result.status});
+    if (useResult && validPath(pending, *result.path, time))
+    {
+        reporter_.update([](ManagerStatistics &stats) { ++stats.newPaths; });
+        publish(pending, *result.path, time, nullptr);
+    }
+    return true;
+}
+
+void ReplanStep::publish(PendingReplan &pending, const ompl::geometric::PathGeometric &path, double time,
+                         const ReportedPath *reported)
+{
+    const CheckResult &check = *pending.prepared.check;
     // Join: from the robot's state a little ahead (where the switch will happen) along the checked path up to the
     // replanning configuration, then the new path; re-timed from that state. The motion the robot will execute is
     // checked on the newest snapshot, not only on the one the request cited (and the scene check checks it again on
     // newer ones until the switch).
-    const collision::SceneSnapshotPtr newestSnapshot = scene.snapshot();
+    const collision::SceneSnapshotPtr newestSnapshot = scene_.snapshot();
     const collision::SceneSnapshot &newest = *newestSnapshot;
     const PlanPtr base = plans_.active();
     const ExecutionState state = robotState_.copy();
     const auto predicted = validation_.predict(newestSnapshot, state.time);
     const double tauSwitch = state.tau + settings_.spliceLead() * state.scaling;
     const trajectory::JointState from = base->trajectory->stateAt(tauSwitch - base->switchTime);
-    const trajectory::Path startingHere = join(pending, *base, from);
+    const trajectory::Path startingHere = join(pending, path, *base, from);
     // A connecting edge (the robot passed the replanning configuration) must be free too.
     const Eigen::VectorXd &next = startingHere.waypoint(std::min<std::size_t>(1, startingHere.waypointCount() - 1));
     if ((startingHere.waypoint(0) - next).norm() > 0.0 &&
@@ -350,7 +454,11 @@ void ReplanStep::deliver(const PendingReplan &pending, double time, const collis
     }
     plan->path = std::make_shared<trajectory::Path>(plan->trajectory->path());
     plans_.publish(plan);
-    if (escape)
+    const bool first = pending.publishedPathVersion == 0;
+    pending.publishedPathVersion = plan->pathVersion;
+    if (reported)
+        reporter_.emit({EventType::REPORTED_PATH, time, reported->elapsed, check.revision, plan->pathVersion});
+    if (pending.prepared.escapeGoal && first)
         reporter_.emit({EventType::ESCAPE_STARTED, time, 0.0, check.revision, plan->pathVersion});
 }
 }  // namespace ompl_replan::manager::detail

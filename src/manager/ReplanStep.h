@@ -13,8 +13,13 @@
 #include "ompl_replan/manager/ManagerSettings.h"
 #include "ompl_replan/planners/Replanner.h"
 
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <mutex>
 #include <optional>
 #include <random>
+#include <vector>
 
 namespace ompl_replan::manager::detail
 {
@@ -32,15 +37,60 @@ struct PreparedReplan
     std::optional<Eigen::VectorXd> escapeGoal;
 };
 
-/** A replan() outcome waiting to be joined to the robot's trajectory. */
+/** A path the replanner reported during its call (planners::IntermediatePaths), checked on the snapshot the
+    request cites and shorter than the ones before by the switch margin. */
+struct ReportedPath
+{
+    /** How far into the call it was reported (s; virtual with BudgetMode::WORK in the simulated clock). */
+    double elapsed{0.0};
+    std::shared_ptr<ompl::geometric::PathGeometric> path;
+};
+
+/** A replan() call and what came of it, waiting to be joined to the robot's trajectory: the paths it reported on
+    the way, then its result. */
 struct PendingReplan
 {
     PreparedReplan prepared;
     planners::ReplanResult result;
     double startTime{0.0};
-    /** How long the call counts as having taken (s): its wall time, or the budget with BudgetMode::WORK in the
-        simulated clock. */
+    /** How long the call counts as having taken (s): its wall time, or its share of the budget with
+        BudgetMode::WORK in the simulated clock. */
     double duration{0.0};
+    /** Collision checks the call made. */
+    std::size_t checks{0};
+    /** Accepted reports, in order; those before \e delivered are published (or superseded). */
+    std::vector<ReportedPath> reported;
+    std::size_t delivered{0};
+    /** The length of the shortest path of the call so far: the request's cost, then each accepted report's. */
+    double bestLength{INF};
+    /** Whether the result's new path is shorter than bestLength by the switch margin (else it is not used). */
+    bool resultShorter{false};
+    /** The path version of the plan last published from this call (0: none), which follows the checked path up to
+        the replanning configuration as the checked path itself does. */
+    std::uint64_t publishedPathVersion{0};
+};
+
+/** BudgetMode::WORK for one call: a budget of collision checks on the planning space's checker (set when made,
+    counting from zero), with a guard for a planner that stops checking: 100 evaluations of the termination
+    condition per check of budget. */
+class CheckBudget
+{
+public:
+    CheckBudget(collision::FCLStateValidityChecker &checker, std::size_t checks);
+    /** True once the checks are spent, or the guard's evaluations. */
+    const ompl::base::PlannerTerminationCondition &condition() const
+    {
+        return condition_;
+    }
+    /** The share of the budget used so far, in [0, 1]: of the checks, or of the guard's evaluations when more. */
+    double used() const;
+
+private:
+    static constexpr std::size_t EVALUATIONS_PER_CHECK = 100;
+    const collision::FCLStateValidityChecker &checker_;
+    std::size_t checks_;
+    std::shared_ptr<std::atomic<std::size_t>> evaluations_;
+    ompl::base::PlannerTerminationCondition condition_;
 };
 
 /** The replan step (every replanning period): builds the request from the latest check (the replanning
@@ -51,17 +101,23 @@ class ReplanStep
 {
 public:
     ReplanStep(const ManagerSettings &settings, const Validation &validation, planners::Replanner &replanner,
-               PlanExchange &plans, const RobotStateChannel &robotState, Reporter &reporter, RunControl &run);
+               PlanExchange &plans, const RobotStateChannel &robotState, const collision::Scene &scene,
+               Reporter &reporter, RunControl &run);
 
     /** The request for \e check (the latest check of the active plan \e plan), or nothing when the replanner has
         nothing to do (another path version, a free path for an ON_OBSTRUCTION replanner, no free configuration,
         at the goal). */
     std::optional<PreparedReplan> prepare(const CheckResultPtr &check, const Plan &plan) const;
-    /** Calls the replanner on \e prepared (this thread, within the budget) and counts the call. */
+    /** Calls the replanner on \e prepared (this thread, within the budget) and counts the call. The paths it
+        reports on the way are checked at once; in the real-time clock they are also published at once (from the
+        reporting thread), otherwise deliver() publishes them when they are due. */
     PendingReplan call(PreparedReplan prepared, double time);
-    /** Publishes a plan onto the path in \e pending if it passes the checks, re-timed on the newest snapshot of
-        \e scene (it may have changed while the replanner ran). */
-    void deliver(const PendingReplan &pending, double time, const collision::Scene &scene);
+    /** Publishes what of \e pending is due at manager time \e time (everything when \e all): the latest report
+        due, then, once the call's duration has passed, its result, when it is a new path shorter by the switch
+        margin than what the call reported. A published path is joined to the robot's trajectory and re-timed on the
+        newest snapshot of the scene (it may have changed while the replanner ran). Returns whether the call is
+        done with (its result handled). */
+    bool deliver(PendingReplan &pending, double time, bool all);
 
 private:
     /** The request for an escape from \e check's threat (the robot on the brake \e plan), or nothing when there is
@@ -76,15 +132,31 @@ private:
     /** The planner of escapes, set to plan from \e from to \e goal. */
     planners::Replanner &escapePlanner(const Eigen::VectorXd &from, const Eigen::VectorXd &goal);
     void countCall(const PendingReplan &pending, double wall, double cpu, bool fault, double time);
-    /** The new path joined to the robot at its state \e from (on plan \e base): the rest of the checked path up to
-        the replanning configuration when the robot is still before it, then the new path. */
-    trajectory::Path join(const PendingReplan &pending, const Plan &base, const trajectory::JointState &from) const;
+    /** A path reported during the call of \e pending, \e elapsed into it: kept when shorter by the switch margin
+        and valid on the cited snapshot; published at once in the real-time clock. Any thread, one at a time. */
+    void takeReport(PendingReplan &pending, const std::vector<const ompl::base::State *> &states, double elapsed);
+    /** How far into a call it is (s): in the simulated clock with a \e work budget, its share used times the replan
+        budget; else the wall time since \e wallStart. */
+    double elapsedInCall(const CheckBudget *work, Clock::time_point wallStart) const;
+    /** Whether \e length is shorter than \e best by the switch margin. */
+    bool shorter(double length, double best) const;
+    /** Whether \e path can be used for \e pending (Validation::validateReplannedPath()); counts a fault if not. */
+    bool validPath(const PendingReplan &pending, const ompl::geometric::PathGeometric &path, double time) const;
+    /** Joins \e path (checked, from the replanning configuration of \e pending) to the robot's trajectory,
+        re-times it and publishes it; \e reported is the report it comes from (null: the call's result). */
+    void publish(PendingReplan &pending, const ompl::geometric::PathGeometric &path, double time,
+                 const ReportedPath *reported);
+    /** \e path joined to the robot at its state \e from (on plan \e base): the rest of the checked path up to the
+        replanning configuration when the robot is still before it, then \e path. */
+    trajectory::Path join(const PendingReplan &pending, const ompl::geometric::PathGeometric &path, const Plan &base,
+                          const trajectory::JointState &from) const;
 
     const ManagerSettings &settings_;
     const Validation &validation_;
     planners::Replanner &replanner_;
     PlanExchange &plans_;
     const RobotStateChannel &robotState_;
+    const collision::Scene &scene_;
     Reporter &reporter_;
     RunControl &run_;
     /** Plans escapes (made at the first one: making it earlier would draw from OMPL's seeds and change the episodes
@@ -92,6 +164,8 @@ private:
     planners::ReplannerPtr escapePlanner_;
     /** Draws escape configurations; seeded once, so that a seeded episode stays reproducible. */
     mutable std::mt19937_64 escapeRng_{0x5eed};
+    /** Serialises the reports of a call (a multi-threaded replanner reports from its threads). */
+    std::mutex reportMutex_;
 };
 }  // namespace ompl_replan::manager::detail
 

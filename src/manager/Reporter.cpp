@@ -61,7 +61,8 @@ void Reporter::count(const Event &event)
         {EventType::CYCLE_OVERRUN, &ManagerStatistics::cycleOverruns},
         {EventType::SWITCH_MISSED, &ManagerStatistics::missedSwitches},
         {EventType::ESCAPE_STARTED, &ManagerStatistics::escapes},
-        {EventType::SEPARATION_STOP, &ManagerStatistics::separationStops}};
+        {EventType::SEPARATION_STOP, &ManagerStatistics::separationStops},
+        {EventType::REPORTED_PATH, &ManagerStatistics::reportedPaths}};
     std::scoped_lock lock(statsMutex_);
     for (const auto &[type, counter] : COUNTERS)
         if (event.type == type)

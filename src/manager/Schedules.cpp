@@ -42,7 +42,7 @@ void startRealTime(Steps &steps, const ManagerSettings &settings, RunControl &ru
             for (std::size_t cycle = 0; !run.stopRequested();)
             {
                 if (auto pending = steps.replan(elapsed()))
-                    steps.deliver(*pending, elapsed());
+                    steps.deliver(*pending, elapsed(), true);  // its reports were published as they came
                 ++cycle;
                 run.sleepUntil(at(static_cast<double>(cycle) * period));
             }
@@ -58,18 +58,14 @@ void runSimulated(Steps &steps, const ManagerSettings &settings, RunControl &run
     const auto replanEvery =
         std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(settings.replanPeriod / dt)));
     std::optional<PendingReplan> inFlight;
-    double deliverAt = 0.0;
     std::size_t nextReplanTick = replanEvery;
     try
     {
         for (std::size_t tick = 0; !run.stopRequested(); ++tick)
         {
             const double t = static_cast<double>(tick) * dt;
-            if (inFlight && t >= deliverAt)
-            {
-                steps.deliver(*inFlight, t);
+            if (inFlight && steps.deliver(*inFlight, t, false))
                 inFlight.reset();
-            }
             if (tick % checkEvery == 0)
                 steps.check(t);
             if (!inFlight && tick >= nextReplanTick)
@@ -78,7 +74,7 @@ void runSimulated(Steps &steps, const ManagerSettings &settings, RunControl &run
                 nextReplanTick = tick + replanEvery;
                 if (inFlight)
                 {
-                    deliverAt = t + inFlight->duration;
+                    const double deliverAt = t + inFlight->duration;
                     nextReplanTick =
                         std::max(nextReplanTick, static_cast<std::size_t>(std::ceil(deliverAt / dt - 1e-9)));
                 }

@@ -25,8 +25,9 @@ public:
     virtual void deliverEvents() = 0;
     /** Prepares and makes a replan() call; nothing when there is nothing to replan. */
     virtual std::optional<PendingReplan> replan(double time) = 0;
-    /** Delivers the outcome of a call made by replan(). */
-    virtual void deliver(const PendingReplan &pending, double time) = 0;
+    /** Delivers what of a call made by replan() is due at \e time (everything when \e all): ReplanStep::deliver().
+        Returns whether the call is done with. */
+    virtual bool deliver(PendingReplan &pending, double time, bool all) = 0;
 };
 
 /** ClockMode::REAL_TIME: one thread per loop on the wall clock, each at its own rate, appended to \e threads (the
@@ -34,8 +35,9 @@ public:
 void startRealTime(Steps &steps, const ManagerSettings &settings, RunControl &run, std::vector<std::thread> &threads);
 
 /** ClockMode::SIMULATED: the same steps in this thread on a virtual clock, in a fixed order per execution tick
-    (deliver a finished replan, world update + check, start a replan, execute, deliver events). A replan result is
-    delivered after its PendingReplan::duration. Returns when \e run has a stop request; an exception from a step
+    (deliver what a replan has due, world update + check, start a replan, execute, deliver events). A path a
+    replanner reported is delivered after the time into the call it was reported, the result after the call's
+    PendingReplan::duration. Returns when \e run has a stop request; an exception from a step
     ends the run as FAILED. */
 void runSimulated(Steps &steps, const ManagerSettings &settings, RunControl &run);
 }  // namespace ompl_replan::manager::detail

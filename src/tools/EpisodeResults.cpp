@@ -81,6 +81,10 @@ const std::vector<Column> COLUMNS = {
     {{"replan_time_p95", "REAL"}, [](const Episode &e) { return number(e.m.replanTimeP95); }},
     {{"replan_time_max", "REAL"}, [](const Episode &e) { return number(e.m.replanTimeMax); }},
     {{"replan_time_max_cpu", "REAL"}, [](const Episode &e) { return number(e.m.replanTimeMaxCpu); }},
+    {{"replan_checks_p50", "REAL"}, [](const Episode &e) { return number(e.m.replanChecksP50); }},
+    {{"replan_checks_max", "INTEGER"}, [](const Episode &e) { return std::to_string(e.m.replanChecksMax); }},
+    {{"refused_checks", "INTEGER"}, [](const Episode &e) { return std::to_string(e.m.refusedChecks); }},
+    {{"reported_paths", "INTEGER"}, [](const Episode &e) { return std::to_string(e.m.reportedPaths); }},
     {{"obstructed_replan_calls", "INTEGER"},
      [](const Episode &e) { return std::to_string(e.m.obstructedReplanCalls); }},
     {{"obstructed_replan_time_p50", "REAL"}, [](const Episode &e) { return number(e.m.obstructedReplanTimeP50); }},
@@ -394,15 +398,15 @@ void printSummary(const std::string &scenario, const std::vector<ResultRecord> &
             planners.push_back(field(r, "replanner"));
         people = people || std::isfinite(numberField(r, "min_separation"));
     }
-    std::fprintf(out, "\n%s\n%-32s %9s %8s %10s %8s %12s %12s %12s %12s %10s %9s", scenario.c_str(), "replanner",
+    std::fprintf(out, "\n%s\n%-32s %9s %8s %10s %8s %12s %12s %12s %12s %12s %10s %9s", scenario.c_str(), "replanner",
                  "episodes", "success", "coll. mov.", "escapes", "replan p50", "replan p95", "obstr. p95",
-                 "length p50", "rel. len", "exec p50");
+                 "to path max", "checks p50", "rel. len", "exec p50");
     if (people)
         std::fprintf(out, " %10s %10s %12s", "min sep.", "SSM max", "v near pers.");
     std::fprintf(out, "\n");
     for (const auto &planner : planners)
     {
-        std::vector<double> successes, replanMean, replanP95, obstructedP95, length, relative, exec;
+        std::vector<double> successes, replanMean, replanP95, obstructedP95, toPath, checks, relative, exec;
         double collisions = 0.0, escapes = 0.0, separation = INFINITY, violation = 0.0, nearSpeed = 0.0;
         for (const auto &r : records)
             if (field(r, "replanner") == planner)
@@ -412,7 +416,9 @@ void printSummary(const std::string &scenario, const std::vector<ResultRecord> &
                 replanP95.push_back(numberField(r, "replan_time_p95"));
                 if (numberField(r, "obstructed_replan_calls") > 0)
                     obstructedP95.push_back(numberField(r, "obstructed_replan_time_p95"));
-                length.push_back(numberField(r, "traversed_length"));
+                if (numberField(r, "obstructed_replan_calls") > 0)
+                    toPath.push_back(numberField(r, "obstruction_to_path_time_max"));
+                checks.push_back(numberField(r, "replan_checks_p50"));
                 relative.push_back(numberField(r, "relative_length"));
                 exec.push_back(numberField(r, "execution_time"));
                 // Sums and worst episodes (fmax/fmin skip the NaN of an errored episode).
@@ -426,10 +432,10 @@ void printSummary(const std::string &scenario, const std::vector<ResultRecord> &
         for (double s : successes)
             rate += s;
         rate = successes.empty() ? 0.0 : 100.0 * rate / static_cast<double>(successes.size());
-        std::fprintf(out, "%-32s %9zu %7.1f%% %10.0f %8.0f %9.2f ms %9.2f ms %9.2f ms %12.3f %10.3f %7.2f s",
+        std::fprintf(out, "%-32s %9zu %7.1f%% %10.0f %8.0f %9.2f ms %9.2f ms %9.2f ms %9.1f ms %12.0f %10.3f %7.2f s",
                      planner.c_str(), successes.size(), rate, collisions, escapes, 1e3 * median(replanMean),
-                     1e3 * p95(replanP95), 1e3 * median(obstructedP95), median(length), median(relative),
-                     median(exec));
+                     1e3 * p95(replanP95), 1e3 * median(obstructedP95), 1e3 * median(toPath), median(checks),
+                     median(relative), median(exec));
         if (people)
             std::fprintf(out, " %8.3f m %8.2f s %8.2f m/s", separation, violation, nearSpeed);
         std::fprintf(out, "\n");

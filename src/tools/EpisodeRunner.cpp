@@ -26,6 +26,14 @@ void fillMetrics(EpisodeMetrics &m, const manager::ManagerStatistics &stats)
         const auto longest = std::max_element(stats.replanTimes.begin(), stats.replanTimes.end());
         m.replanTimeMaxCpu = stats.replanCpuTimes[static_cast<std::size_t>(longest - stats.replanTimes.begin())];
     }
+    if (!stats.replanChecks.empty())
+    {
+        const std::vector<double> checks(stats.replanChecks.begin(), stats.replanChecks.end());
+        m.replanChecksP50 = percentile(checks, 50.0);
+        m.replanChecksMax = *std::max_element(stats.replanChecks.begin(), stats.replanChecks.end());
+    }
+    m.refusedChecks = stats.refusedChecks;
+    m.reportedPaths = stats.reportedPaths;
     const SampleSummary obstructed = summarize(stats.obstructedReplanTimes);
     m.obstructedReplanCalls = stats.obstructedReplanCalls;
     m.obstructedReplanTimeP50 = obstructed.p50;

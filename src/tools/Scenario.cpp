@@ -507,7 +507,7 @@ void readManager(const YamlReader &r, const YAML::Node &node, Scenario &scenario
     // clang-format off
     r.keys(node,
            {"execution_rate", "check_rate", "replan_period", "replan_budget", "lookahead", "clock", "budget",
-            "work_budget", "time_limit", "goal_tolerance", "stop_margin", "planning_padding", "speed_scaling_rate",
+            "work_budget", "switch_margin", "time_limit", "goal_tolerance", "stop_margin", "planning_padding", "speed_scaling_rate",
             "speed_scaling_reserve", "blend_tolerance", "initial_planning_time", "perception_delay",
             "perception_padding", "velocities", "position_noise", "resolution", "max_step", "check_horizon",
             "prediction_slab", "escape", "separation", "separation_from_moving_obstacles"},
@@ -540,6 +540,7 @@ void readManager(const YamlReader &r, const YAML::Node &node, Scenario &scenario
     }
     if (node["work_budget"])
         s.workBudget = r.integer(node["work_budget"], "'work_budget'", 1, MAX_WORK_BUDGET);
+    s.switchMargin = r.number(node, "switch_margin", s.switchMargin, Range{0.0, 1.0, false, true, "(a fraction)"});
     s.timeLimit = r.number(node, "time_limit", s.timeLimit, positive(MAX_TIME, "s"));
     s.goalTolerance = r.number(node, "goal_tolerance", s.goalTolerance, positive(10.0));
     s.stopMargin = r.number(node, "stop_margin", s.stopMargin, closed(0.0, 10.0));

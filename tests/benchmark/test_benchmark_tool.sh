@@ -34,7 +34,7 @@ sqlite3 "$work/a.db" "SELECT replan_calls, execution_time, traversed_length FROM
     fail "metric columns missing from the runs table"
 
 # Same episodes with --jobs 2, and as two shards merged (wall-clock columns left out of the comparison).
-strip() { cut -d, -f1-16,26-37 "$1"; }  # replanning times and wall time are wall-clock: left out
+strip() { python3 "$(dirname "$0")/exact_columns.py" "$1"; }
 "$tool" "$scenario" --replanners FromScratch --episodes 4 --jobs 2 --out "$work/b" --quiet >/dev/null
 diff <(strip "$work/a/results.csv") <(strip "$work/b/results.csv") || fail "--jobs 2 differs from --jobs 1"
 "$tool" "$scenario" --replanners FromScratch --episodes 4 --shard 1/2 --out "$work/s1" --quiet >/dev/null

@@ -15,19 +15,7 @@ parallel --will-cite --jobs 3 --halt now,fail=1 "$tool" "$scenario" "${common[@]
     ::: 1 2 3 >/dev/null || fail "a shard failed"
 "$tool" --merge "$work/shard1" "$work/shard2" "$work/shard3" --out "$work/merged" >/dev/null
 
-# Columns by name, so that the comparison survives new columns: the episode's identity and every outcome measured on
-# the simulated clock; the replanning times and the wall time are wall-clock measurements and differ run to run.
-exact() {
-    python3 - "$1" <<'PY'
-import csv, sys
-wall = ('replan_time', 'obstructed_replan_time', 'obstruction_to_path_time', 'wall_time', 'replan_wall_share')
-with open(sys.argv[1]) as f:
-    rows = list(csv.DictReader(f))
-keep = [k for k in rows[0] if not k.startswith(wall)]
-for row in sorted(rows, key=lambda r: (r['replanner'], int(r['episode']))):
-    print(','.join(row[k] for k in keep))
-PY
-}
+exact() { python3 "$(dirname "$0")/exact_columns.py" "$1"; }
 [ "$(tail -n +2 "$work/single/results.csv" | wc -l)" = 10 ] || fail "the single run has not 10 episodes"
 diff <(exact "$work/single/results.csv") <(exact "$work/merged/results.csv") ||
     fail "three shards through GNU parallel, merged, differ from one run"

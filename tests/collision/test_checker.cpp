@@ -490,3 +490,61 @@ TEST(Checker, PandaMeshes)
     EXPECT_GE(approx, exact - 1e-9);
     EXPECT_LE(approx, exact * (1.0 + approximate.checker.approximateRelativeError) + 1e-9);
 }
+
+// BudgetMode::WORK's unit: the planner's checks (those on the current snapshot) are counted one per state checked,
+// refused once a budget is spent; the checks against an explicit snapshot (the manager's) are neither.
+TEST(Checker, CountsThePlannersChecksAndRefusesThoseOverBudget)
+{
+    auto snapshot = SceneSnapshot::create({{"box", Shape::box(0.2, 0.2, 0.2), at(0, 0, 0)}});
+    auto cs = makeSpaceInformation(pointRobot(0.1), snapshot);
+    auto &checker = *cs.checker;
+    const Eigen::VectorXd free = vec({1.0, 1.0, 1.0});
+    ob::ScopedState<> state(cs.si);
+    robot::fromEigen(*cs.si->getStateSpace(), free, state.get());
+
+    checker.setCheckBudget(3);
+    EXPECT_TRUE(checker.isValid(free, *snapshot)) << "an explicit snapshot: not counted";
+    EXPECT_EQ(checker.getCheckCount(), 0u);
+    EXPECT_TRUE(checker.isValid(state.get()));
+    EXPECT_TRUE(cs.si->isValid(state.get()));
+    EXPECT_GT(checker.clearance(state.get()), 0.0);
+    EXPECT_EQ(checker.getCheckCount(), 3u);
+    EXPECT_TRUE(checker.checkBudgetSpent());
+    EXPECT_FALSE(checker.isValid(state.get())) << "refused: reported invalid without being checked";
+    EXPECT_EQ(checker.clearance(state.get()), 0.0);
+    EXPECT_EQ(checker.getRefusedCheckCount(), 2u);
+    EXPECT_EQ(checker.getCheckCount(), 3u);
+    EXPECT_TRUE(checker.isValid(free, *snapshot)) << "the manager's checks are never refused";
+
+    // A motion counts the states of it that were checked: a free segment all of them.
+    ob::ScopedState<> other(cs.si);
+    robot::fromEigen(*cs.si->getStateSpace(), vec({1.0, -1.0, 1.0}), other.get());
+    const unsigned int states = cs.si->getStateSpace()->validSegmentCount(state.get(), other.get());
+    ASSERT_GT(states, 4u);
+    checker.resetCheckCount();
+    EXPECT_FALSE(checker.checkBudgetSpent()) << "no budget";
+    EXPECT_TRUE(cs.si->checkMotion(state.get(), other.get()));
+    EXPECT_EQ(checker.getCheckCount(), states);
+    EXPECT_TRUE(cs.motionValidator->checkMotion(state.get(), other.get(), *snapshot)) << "explicit: not counted";
+    EXPECT_EQ(checker.getCheckCount(), states);
+
+    // A motion that starts within the budget runs to its end; the next one is refused.
+    checker.setCheckBudget(2);
+    EXPECT_TRUE(cs.si->checkMotion(state.get(), other.get()));
+    EXPECT_EQ(checker.getCheckCount(), states) << "the budget plus at most one motion's states";
+    std::pair<ob::State *, double> lastValid{nullptr, 1.0};
+    EXPECT_FALSE(cs.si->checkMotion(state.get(), other.get()));
+    EXPECT_FALSE(cs.si->checkMotion(state.get(), other.get(), lastValid));
+    EXPECT_EQ(lastValid.second, 0.0);
+    EXPECT_EQ(checker.getRefusedCheckCount(), 2u);
+
+    // A blocked motion stops at its first collision and counts only what it checked.
+    ob::ScopedState<> across(cs.si);
+    robot::fromEigen(*cs.si->getStateSpace(), vec({-1.0, 0.0, 0.0}), across.get());
+    ob::ScopedState<> before(cs.si);
+    robot::fromEigen(*cs.si->getStateSpace(), vec({1.0, 0.0, 0.0}), before.get());
+    checker.resetCheckCount();
+    EXPECT_FALSE(cs.si->checkMotion(before.get(), across.get()));
+    EXPECT_GT(checker.getCheckCount(), 0u);
+    EXPECT_LT(checker.getCheckCount(), cs.si->getStateSpace()->validSegmentCount(before.get(), across.get()));
+}

@@ -30,7 +30,7 @@ namespace
 constexpr std::chrono::seconds HANG_GUARD{120};
 
 /** A real-time manager whose replanner loops in replan() until its termination condition, with a budget (2^64
-    evaluations) and a time limit that nothing reaches: only the manager's preemption can end the call. */
+    checks) and a time limit that nothing reaches: only the manager's preemption can end the call. */
 std::unique_ptr<manager::ReplanManager> longReplanManager(World &world, std::shared_ptr<ScriptedReplanner> &replanner)
 {
     auto setup = world.setupWith(keepIn(replanner, Mode::LOOP_UNTIL_PTC, planners::ReplanTrigger::CONTINUOUS));
@@ -337,6 +337,18 @@ manager::ManagerSetup manualDetourSetup(World &world, std::shared_ptr<ScriptedRe
     setup.settings.clock = manager::ClockMode::MANUAL;
     return setup;
 }
+
+/** A replan step at \e time whose DETOUR the manager takes though the straight path is free: the manager keeps a
+    free path unless the new one is shorter (ManagerSettings::switchMargin), and a detour is longer. A ball on the
+    straight path at x = 2.6, past the replanning configuration and clear of the detour, seen by a scene check now
+    and gone once the call returns, makes the path obstructed for the call. */
+void replanTakingTheDetour(manager::ReplanManager &mgr, World &world, double time)
+{
+    world.scene->addObstacle("ahead", robot::Shape::sphere(0.05), at(2.6, 2.0, 2.0));
+    mgr.checkStep(time);
+    mgr.replanStep(time);
+    world.scene->removeObstacle("ahead");
+}
 }  // namespace
 
 TEST(ManagerFaults, APlanBlockedBeforeItsSwitchIsWithdrawn)
@@ -356,7 +368,7 @@ TEST(ManagerFaults, APlanBlockedBeforeItsSwitchIsWithdrawn)
     {
         if (schedule.tick() == 250 && replanner->calls == 0)  // t = 0.5 s: the robot is at full speed
         {
-            mgr.replanStep(schedule.time());
+            replanTakingTheDetour(mgr, world, schedule.time());
             ASSERT_EQ(replanner->calls, 1u);
             ASSERT_EQ(replanner->detourCorner.size(), 3);
             const Eigen::VectorXd &c = replanner->detourCorner;
@@ -408,7 +420,7 @@ std::vector<Sample> runTransitionEpisode(World &world, const std::function<void(
     while (schedule.tick() < 15000 && schedule.running())
     {
         if (schedule.tick() == 300 && replanner->calls == 0)
-            mgr.replanStep(schedule.time());
+            replanTakingTheDetour(mgr, world, schedule.time());
         else if (secondReplanTick > 0 && schedule.tick() == secondReplanTick && replanner->calls == 1)
         {
             if (pathThen)

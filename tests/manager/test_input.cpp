@@ -113,6 +113,10 @@ TEST(ManagerInput, BadSettingsThrow)
         world, [](S &s) { s.settings.blendTolerance = NaN; }, "NaN blend tolerance");
     expectRejected(
         world, [](S &s) { s.settings.workBudget = 0; }, "zero work budget");
+    expectRejected(
+        world, [](S &s) { s.settings.switchMargin = 1.0; }, "switch margin of 1");
+    expectRejected(
+        world, [](S &s) { s.settings.switchMargin = -0.1; }, "negative switch margin");
 
     manager::ManagerSettings settings;
     settings.replanBudget = 0.2;

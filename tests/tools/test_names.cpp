@@ -66,7 +66,8 @@ TEST(Names, ManagerEnums)
                             {EventType::SPEED_SCALING_CLAMPED, "speed scaling clamped"},
                             {EventType::SWITCH_MISSED, "switch missed"},
                             {EventType::ESCAPE_STARTED, "escape started"},
-                            {EventType::SEPARATION_STOP, "separation stop"}});
+                            {EventType::SEPARATION_STOP, "separation stop"},
+                            {EventType::REPORTED_PATH, "reported path"}});
 }
 
 TEST(Names, ReplannerEnums)

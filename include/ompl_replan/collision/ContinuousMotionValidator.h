@@ -53,8 +53,8 @@ public:
     }
 
 protected:
-    bool checkSegment(const double *a, const double *b, const SceneSnapshot &snapshot,
-                      double *lastValidTime) const override;
+    bool checkSegment(const double *a, const double *b, const SceneSnapshot &snapshot, double *lastValidTime,
+                      std::size_t &posed) const override;
 
 private:
     double tolerance_{1e-4};

@@ -23,8 +23,8 @@ public:
     unsigned int segmentCount(const double *a, const double *b) const;
 
 protected:
-    bool checkSegment(const double *a, const double *b, const SceneSnapshot &snapshot,
-                      double *lastValidTime) const override;
+    bool checkSegment(const double *a, const double *b, const SceneSnapshot &snapshot, double *lastValidTime,
+                      std::size_t &posed) const override;
 };
 }  // namespace ompl_replan::collision
 

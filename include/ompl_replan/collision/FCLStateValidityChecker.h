@@ -10,6 +10,9 @@
 
 #include <Eigen/Core>
 
+#include <atomic>
+#include <cstddef>
+#include <limits>
 #include <memory>
 #include <string>
 #include <utility>
@@ -145,6 +148,33 @@ public:
     /** \brief Link pairs dropped because they touch at the reference configuration. */
     const std::vector<std::pair<int, int>> &getReferenceContactPairs() const;
 
+    /** \name Counted checks and check budgets
+        The checks made through the planner's methods, those that use the current snapshot (isValid(state),
+        clearance(state), isValid(q), clearance(q), and the snapshot-less checkMotion() of the motion validators),
+        are counted: one per state posed and checked (a motion counts the states of it that were checked, which an
+        early collision makes fewer). With a budget set, a check that would start once the budget is spent is
+        refused: reported invalid (a clearance of 0) without being made, and counted as refused. A motion check
+        that started before runs to its end, so the count stays below the budget plus one motion's states. Checks
+        against an explicit snapshot (the manager's own) are never counted or refused. This is the unit of
+        manager::BudgetMode::WORK: the same for every planner, and what planning mostly costs.
+        @{ */
+    /** \brief Sets a budget of \e checks and starts counting from zero. */
+    void setCheckBudget(std::size_t checks);
+    /** \brief Counts from zero with no budget (nothing refused). */
+    void resetCheckCount();
+    /** \brief Checks counted since setCheckBudget() or resetCheckCount(). */
+    std::size_t getCheckCount() const;
+    /** \brief Checks refused since then (none without a budget). */
+    std::size_t getRefusedCheckCount() const;
+    /** \brief Whether a budget is set and spent: the next check would be refused. */
+    bool checkBudgetSpent() const;
+    /** \brief For the motion validators: whether a check may start (false, counted as refused, when the budget
+        is spent). */
+    bool admitCheck() const;
+    /** \brief For the motion validators: adds the states a check posed to the count. */
+    void countChecks(std::size_t states) const;
+    /** @} */
+
     /** \brief The collision engine, for the motion validators (an incomplete type outside the library). */
     const detail::CheckerCore &getCore() const
     {
@@ -154,6 +184,10 @@ public:
 private:
     std::unique_ptr<detail::CheckerCore> core_;
     SceneSnapshotPtr snapshot_;  // accessed only with std::atomic_load / std::atomic_store
+    // Counted checks (relaxed atomics: the counts are read after the planners' threads are done).
+    std::atomic<std::size_t> checkBudget_{std::numeric_limits<std::size_t>::max()};
+    mutable std::atomic<std::size_t> checkCount_{0};
+    mutable std::atomic<std::size_t> refusedChecks_{0};
 };
 
 using FCLStateValidityCheckerPtr = std::shared_ptr<FCLStateValidityChecker>;

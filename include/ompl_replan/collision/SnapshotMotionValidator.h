@@ -19,7 +19,9 @@ namespace ompl_replan::collision
     FCLStateValidityChecker against one snapshot.
 
     Each checkMotion() without a snapshot argument loads the checker's snapshot once and checks the whole segment
-    against it; the overloads with a snapshot check against that one (the snapshot a plan or edge validity cites).
+    against it, counted in the checker's check count and refused (invalid) when its check budget is spent
+    (FCLStateValidityChecker::setCheckBudget()); the overloads with a snapshot check against that one (the snapshot a
+    plan or edge validity cites), uncounted.
     Like OMPL's, these validators assume that \e s1 is valid; \e s2 and the interior are checked.
 
     @par Counters
@@ -73,15 +75,19 @@ public:
 
 protected:
     /** \brief Checks the segment \e a -> \e b (both getDimension() values; \e a assumed valid). When
-        \e lastValidTime is not null and the segment is invalid, stores the time of the last valid state. */
-    virtual bool checkSegment(const double *a, const double *b, const SceneSnapshot &snapshot,
-                              double *lastValidTime) const = 0;
+        \e lastValidTime is not null and the segment is invalid, stores the time of the last valid state. Adds the
+        number of states it posed to \e posed. */
+    virtual bool checkSegment(const double *a, const double *b, const SceneSnapshot &snapshot, double *lastValidTime,
+                              std::size_t &posed) const = 0;
 
     FCLStateValidityCheckerConstPtr checker_;
     unsigned int dimension_;
 
 private:
     bool count(bool valid) const;
+    bool checkWithLastValid(const ompl::base::State *s1, const ompl::base::State *s2,
+                            std::pair<ompl::base::State *, double> &lastValid, const SceneSnapshot &snapshot,
+                            std::size_t &posed) const;
 
     mutable std::atomic<unsigned int> validCount_{0};
     mutable std::atomic<unsigned int> invalidCount_{0};

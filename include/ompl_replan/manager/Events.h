@@ -52,17 +52,21 @@ enum class EventType
     ESCAPE_STARTED,
     /** The robot brakes to a protective stop because a person is closer than the protective separation distance
         (speed and separation monitoring; value: the separation, m). */
-    SEPARATION_STOP
+    SEPARATION_STOP,
+    /** A path the replanner reported during its call was checked, timed and published before the call ended
+        (value: how long into the call it was reported, s, virtual with BudgetMode::WORK in the simulated clock;
+        pathVersion: the published path). */
+    REPORTED_PATH
 };
 
 constexpr const char *toString(EventType t)
 {
     constexpr const char *names[] = {
-        "obstruction",     "path cleared",   "replan started", "replan finished",       "path switched",
-        "stopping",        "stopped",        "resumed",        "goal reached",          "failed",
-        "replanner fault", "replan overrun", "cycle overrun",  "speed scaling clamped", "switch missed",
-        "escape started",  "separation stop"};
-    return ompl_replan::detail::enumName<EventType::SEPARATION_STOP>(t, names);
+        "obstruction",     "path cleared",    "replan started", "replan finished",       "path switched",
+        "stopping",        "stopped",         "resumed",        "goal reached",          "failed",
+        "replanner fault", "replan overrun",  "cycle overrun",  "speed scaling clamped", "switch missed",
+        "escape started",  "separation stop", "reported path"};
+    return ompl_replan::detail::enumName<EventType::REPORTED_PATH>(t, names);
 }
 
 /** \brief One event, a small value type (events are queued without allocation). Each carries only its own

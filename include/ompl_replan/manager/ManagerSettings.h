@@ -30,9 +30,14 @@ enum class BudgetMode
     /** Wall-clock seconds (replanBudget). In the simulated clock the virtual time advances by the call's
         measured wall time, so latencies stay honest. */
     MEASURED,
-    /** A number of evaluations of the termination condition (workBudget; the replanners evaluate it about once per
-        collision check); the call then counts as lasting replanBudget of virtual time. With a fixed seed an
-        episode is exactly reproducible. */
+    /** A number of collision checks (workBudget): the checks the replanner makes through its SpaceInformation,
+        one per state checked, motions by the states of them that were checked (collision::FCLStateValidityChecker,
+        "Counted checks"). The same unit for every replanner, and what planning mostly costs. Once the budget is
+        spent the termination condition is true and further checks are refused (reported invalid), so a call makes
+        at most the budget plus one motion's checks. In the simulated clock a call, and each path it reports on the
+        way, counts as lasting replanBudget x checks made / workBudget of virtual time: work other than checks is
+        not charged (the benchmark reports wall and CPU time per call beside it). With a fixed seed an episode is
+        exactly reproducible (except with a multi-threaded replanner). */
     WORK
 };
 
@@ -57,9 +62,14 @@ struct ManagerSettings
     double lookahead{-1.0};
     ClockMode clock{ClockMode::REAL_TIME};
     BudgetMode budget{BudgetMode::MEASURED};
-    /** Termination-condition evaluations allowed per replan() call with BudgetMode::WORK (ten times as many for
-        the first plan). */
+    /** Collision checks allowed per replan() call with BudgetMode::WORK (ten times as many for the first plan). */
     std::size_t workBudget{20000};
+    /** A new path replaces the current one only when it is shorter by this fraction (joint-space length from the
+        replanning configuration to the goal), so that a replanner improving its path by small steps, or reporting
+        the paths it finds on the way (planners::IntermediatePaths), does not make the robot switch all the time.
+        Within one call, each path reported must be this much shorter than the one before. An obstructed current path
+        is replaced by any valid one. In [0, 1). */
+    double switchMargin{0.02};
     /** The goal is reached when the commanded configuration is this close to it (Euclidean, joint space). */
     double goalTolerance{1e-3};
     /** An episode fails when the goal is not reached within this time (s). */

@@ -69,6 +69,15 @@ struct ManagerStatistics
         longer than its CPU time waited for a core (other workers of a multi-threaded replanner are not counted; on a
         virtual machine that reports no steal time, a vCPU the host takes away still counts as CPU time). */
     std::vector<double> replanCpuTimes;
+    /** Collision checks each call made through the replanner's SpaceInformation (BudgetMode::WORK's unit), in the
+        order of replanTimes, whatever the budget mode; and the checks refused because the work budget was spent. */
+    std::vector<std::size_t> replanChecks;
+    std::size_t refusedChecks{0};
+    /** Paths reported during calls (planners::IntermediatePaths) and published before their call ended
+        (EventType::REPORTED_PATH). */
+    std::size_t reportedPaths{0};
+    /** Valid new paths not switched to: not shorter than the current one by ManagerSettings::switchMargin. */
+    std::size_t pathsWithinMargin{0};
     std::size_t newPaths{0};
     std::size_t pathSwitches{0};
     std::size_t stops{0};
@@ -105,7 +114,7 @@ struct ManagerStatistics
 
     Schedules: ClockMode::REAL_TIME runs one thread per loop on the wall clock; ClockMode::SIMULATED runs the same
     steps in one thread on a virtual clock (replan results arrive after the call's measured wall time, or after
-    the budget with BudgetMode::WORK). */
+    its share of the budget with BudgetMode::WORK, and so do the paths a replanner reports on the way). */
 class ReplanManager
 {
 public:

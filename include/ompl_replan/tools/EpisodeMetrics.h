@@ -76,6 +76,14 @@ struct EpisodeMetrics
     /** CPU time of the calling thread in the longest call (much less than replanTimeMax: it waited for a core; on a
         virtual machine that reports no steal time, a vCPU the host takes away still counts as CPU time). */
     double replanTimeMaxCpu{0.0};
+    /** Collision checks per call (manager::BudgetMode::WORK's unit, counted whatever the budget): median and
+        largest; the checks refused because the work budget was spent. */
+    double replanChecksP50{0.0};
+    std::size_t replanChecksMax{0};
+    std::size_t refusedChecks{0};
+    /** Paths the replanner reported during its calls that the manager published before the call ended
+        (manager::ManagerStatistics::reportedPaths). */
+    std::size_t reportedPaths{0};
     /** The calls made while the path was obstructed. */
     std::size_t obstructedReplanCalls{0};
     double obstructedReplanTimeP50{0.0};
