@@ -4,12 +4,112 @@
 
 #include "ompl_replan/Exception.h"
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <ostream>
+#include <set>
+#include <system_error>
 
 namespace ompl_replan::tools
 {
+namespace
+{
+/** An absolute, normalised path (canonical where the file exists), for the viewer that runs elsewhere. */
+std::string absolutePath(const std::string &file)
+{
+    std::error_code error;
+    const auto canonical = std::filesystem::canonical(file, error);
+    if (!error)
+        return canonical.string();
+    return std::filesystem::absolute(file, error).lexically_normal().string();
+}
+
+bool isFile(const std::string &file)
+{
+    std::error_code error;
+    return !file.empty() && std::filesystem::is_regular_file(file, error);
+}
+
+/** Percent-encodes the characters that would break a CSV row (and '%' itself), as JavaScript's
+    decodeURIComponent() reads them back. */
+std::string percentEncode(const std::string &text)
+{
+    static const char *hex = "0123456789ABCDEF";
+    std::string out;
+    out.reserve(text.size());
+    for (const char ch : text)
+    {
+        const auto c = static_cast<unsigned char>(ch);
+        if (c == '%' || c == ',' || c == '\n' || c == '\r' || c < 0x20)
+        {
+            out += '%';
+            out += hex[c >> 4];
+            out += hex[c & 15];
+        }
+        else
+            out += ch;
+    }
+    return out;
+}
+
+bool sameShape(const robot::Shape &a, const robot::Shape &b)
+{
+    return a.type == b.type && a.radius == b.radius && a.length == b.length && a.size == b.size && a.mesh == b.mesh;
+}
+
+void writeRobot(std::ostream &out, const robot::RobotModel &robot)
+{
+    const std::string &source = robot.getSource();
+    const auto &links = robot.getLinks();
+    if (isFile(source))
+        out << "robot,urdf," << absolutePath(source) << '\n';
+    else if (source == "built-in ompl_replan_arm.urdf")
+        out << "robot,urdf_inline," << percentEncode(robot::RobotModel::defaultArmUrdf()) << '\n';
+    else if (source == "built-in point robot" && !links.empty() && !links.front().collision.empty())
+        out << "robot,point," << robot.getDimension() << ',' << links.front().collision.front().shape.radius << '\n';
+    else
+        out << "robot,none," << percentEncode(source) << '\n';
+    out << "robot_name," << robot.getName() << '\n';
+    if (!links.empty())
+        out << "base_link," << links.front().name << '\n';
+    if (robot.getTipLink() >= 0)
+        out << "tip_link," << links[robot.getTipLink()].name << '\n';
+    out << "joints";
+    for (const auto &name : robot.getVariableNames())
+        out << ',' << name;
+    out << '\n';
+    for (const auto &j : robot.getJoints())
+        if (j.type != robot::JointType::FIXED && j.variable < 0 && j.mimicJoint < 0)
+            out << "fixed_joint," << j.name << ',' << j.fixedPosition << '\n';
+    for (const auto &link : links)
+    {
+        std::set<std::string> files;
+        for (const auto &element : link.collision)
+            if (element.shape.type == robot::ShapeType::MESH && element.shape.mesh &&
+                isFile(element.shape.mesh->source) && files.insert(element.shape.mesh->source).second)
+                out << "mesh," << link.name << ',' << absolutePath(element.shape.mesh->source) << '\n';
+    }
+}
+
+void writeShape(std::ostream &out, const EpisodeRecorder::ShapeRecord &r)
+{
+    const robot::Shape &s = r.shape;
+    Eigen::Vector3d size = s.size;
+    std::string file;
+    if (s.type == robot::ShapeType::MESH)
+    {
+        size = s.localBounds().sizes();
+        if (s.mesh && isFile(s.mesh->source))
+            file = absolutePath(s.mesh->source);
+    }
+    out << "shape," << r.time << ',' << (r.perceived ? "perceived" : "true") << ',' << r.id << ',' << toString(s.type)
+        << ',' << s.radius << ',' << s.length << ',' << size.x() << ',' << size.y() << ',' << size.z() << ',' << file
+        << '\n';
+}
+}  // namespace
+
 EpisodeRecorder::EpisodeRecorder(double rate) : rate_(rate)
 {
     if (!std::isfinite(rate) || rate <= 0.0)
@@ -19,6 +119,7 @@ EpisodeRecorder::EpisodeRecorder(double rate) : rate_(rate)
 void EpisodeRecorder::onStart(const EpisodeContext &context)
 {
     context_ = &context;
+    robot_ = context.config.robot;
     nextFrame_ = 0.0;
     initialPathRecorded_ = false;
     finished_ = false;
@@ -26,6 +127,7 @@ void EpisodeRecorder::onStart(const EpisodeContext &context)
     paths_.clear();
     events_.clear();
     spawns_.clear();
+    shapes_.clear();
     collisions_.clear();
 }
 
@@ -48,11 +150,31 @@ void EpisodeRecorder::onWorldUpdate(double t)
     frame.q = command.position;
     frame.speed = command.velocity.size() == command.position.size() ? command.velocity.norm() : 0.0;
     frame.speedScaling = context_->manager.getSpeedScaling();
+    if (robot_ && frame.q.size() == robot_->getDimension() && robot_->getTipLink() >= 0)
+        frame.tool = robot_->computeLinkTransform(frame.q, robot_->getTipLink()).translation();
     for (const bool perceived : {false, true})
     {
         const auto &scene = perceived ? context_->world.getPerceivedScene() : context_->world.getTrueScene();
-        for (const auto &o : scene->snapshot()->getObstacles())
+        const auto snapshot = scene->snapshot();
+        const auto &obstacles = snapshot->getObstacles();
+        for (std::size_t k = 0; k < obstacles.size(); ++k)
+        {
+            const auto &o = obstacles[k];
             frame.obstacles.push_back({o.id, perceived, o.pose, o.linearVelocity, o.angularVelocity, o.stamp, o.human});
+            // The latest shape of this obstacle in this scene.
+            const auto last = std::find_if(shapes_.rbegin(), shapes_.rend(), [&](const ShapeRecord &r)
+                                           { return r.perceived == perceived && r.id == o.id; });
+            if (last == shapes_.rend() || !sameShape(last->shape, o.shape))
+                shapes_.push_back({frame.time, o.id, perceived, o.shape});
+            if (!perceived && o.human && robot_ && frame.q.size() == robot_->getDimension())
+            {
+                // What the episode monitor takes the minimum of (getMinimumSeparation()), at this frame.
+                context_->manager.getSpaceInformation().checker->linkClearances(
+                    frame.q, *snapshot, k, std::numeric_limits<double>::infinity(), clearances_);
+                const double d = *std::min_element(clearances_.begin(), clearances_.end());
+                frame.separation = std::isnan(frame.separation) ? d : std::min(frame.separation, d);
+            }
+        }
     }
     frames_.push_back(std::move(frame));
 }
@@ -85,17 +207,30 @@ void EpisodeRecorder::write(std::ostream &out) const
         for (Eigen::Index j = 0; j < v.size(); ++j)
             out << ',' << v[j];
     };
+    auto point = [&out](const Eigen::Vector3d &p) { out << ',' << p.x() << ',' << p.y() << ',' << p.z(); };
     out.precision(9);
-    out << "# ompl_replan episode replay: q,t,q...; speed,t,joint_speed,scaling; "
-           "obstacle,t,scene,id,x,y,z,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,stamp,human; path,t,k,q...; "
+    out << "format,ompl_replan_replay," << REPLAY_FORMAT_VERSION << '\n';
+    out << "# ompl_replan episode replay (docs/replay.md): robot,...; joints,...; mesh,link,file; q,t,q...; "
+           "speed,t,joint_speed,scaling; tool,t,x,y,z; separation,t,d; shape,t,scene,id,type,radius,length,sx,sy,sz,file; "
+           "obstacle,t,scene,id,x,y,z,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,stamp,human; path,t,k,q...; path_tool,t,k,x,y,z; "
            "event,t,type,value; spawn,t,id,x,y,z; collision,t,obstacle,speed,stopped,link;link...; "
            "metrics,name,value\n";
+    if (robot_)
+        writeRobot(out, *robot_);
+    auto shape = shapes_.begin();
     for (const auto &f : frames_)
     {
         out << "q," << f.time;
         vector(f.q);
         out << '\n';
         out << "speed," << f.time << ',' << f.speed << ',' << f.speedScaling << '\n';
+        out << "tool," << f.time;
+        point(f.tool);
+        out << '\n';
+        if (!std::isnan(f.separation))
+            out << "separation," << f.time << ',' << f.separation << '\n';
+        for (; shape != shapes_.end() && shape->time <= f.time; ++shape)
+            writeShape(out, *shape);
         for (const auto &o : f.obstacles)
         {
             const Eigen::Quaterniond r(o.pose.linear());
@@ -114,6 +249,27 @@ void EpisodeRecorder::write(std::ostream &out) const
             vector(path.waypoints[k]);
             out << '\n';
         }
+    for (const auto &path : paths_)
+    {
+        if (!robot_ || robot_->getTipLink() < 0)
+            break;
+        std::size_t k = 0;
+        for (std::size_t w = 0; w < path.waypoints.size(); ++w)
+        {
+            if (path.waypoints[w].size() != robot_->getDimension())
+                break;
+            const int steps = w + 1 < path.waypoints.size() ? PATH_TOOL_STEPS : 1;
+            for (int i = 0; i < steps; ++i)
+            {
+                const double a = static_cast<double>(i) / PATH_TOOL_STEPS;
+                const Eigen::VectorXd q =
+                    i == 0 ? path.waypoints[w] : Eigen::VectorXd((1.0 - a) * path.waypoints[w] + a * path.waypoints[w + 1]);
+                out << "path_tool," << path.time << ',' << k++;
+                point(robot_->computeLinkTransform(q, robot_->getTipLink()).translation());
+                out << '\n';
+            }
+        }
+    }
     for (const auto &e : events_)
         out << "event," << e.time << ',' << manager::toString(e.type) << ',' << e.value << '\n';
     for (const auto &s : spawns_)
