@@ -67,8 +67,10 @@ void writeRobot(std::ostream &out, const robot::RobotModel &robot)
         out << "robot,urdf," << absolutePath(source) << '\n';
     else if (source == "built-in ompl_replan_arm.urdf")
         out << "robot,urdf_inline," << percentEncode(robot::RobotModel::defaultArmUrdf()) << '\n';
-    else if (source == "built-in point robot" && !links.empty() && !links.front().collision.empty())
-        out << "robot,point," << robot.getDimension() << ',' << links.front().collision.front().shape.radius << '\n';
+    else if (source == "built-in point robot" && robot.getTipLink() >= 0 &&
+             !links[robot.getTipLink()].collision.empty())
+        out << "robot,point," << robot.getDimension() << ','
+            << links[robot.getTipLink()].collision.front().shape.radius << '\n';
     else
         out << "robot,none," << percentEncode(source) << '\n';
     out << "robot_name," << robot.getName() << '\n';

@@ -2,16 +2,21 @@
 // Author: the ompl_replan developers
 // Whole episodes on the simulated clock: FromScratch on a 3D point robot with obstacles spawned on its path reaches
 // the goal without collision, its metrics are sane, the observer hooks and the recorder see it all; no first path;
-// replanner parameters; the percentile helpers; the replay's collision onsets.
+// replanner parameters; the percentile helpers; the replay's collision onsets; the replay's robot, shapes, tool
+// positions and separation (format version 2, docs/replay.md).
 #include <ompl_replan/Exception.h>
 #include <ompl_replan/planners/FromScratch.h>
 #include <ompl_replan/planners/PlannerParameters.h>
 #include <ompl_replan/tools/EpisodeRecorder.h>
 #include <ompl_replan/tools/EpisodeRunner.h>
 
+#include "../TestUtils.h"
+
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <limits>
 #include <sstream>
@@ -168,6 +173,14 @@ TEST(Episode, FromScratchAvoidsObstaclesSpawnedOnItsPath)
     EXPECT_NE(text.find("\nobstacle,"), std::string::npos);
     EXPECT_NE(text.find("\nspawn,"), std::string::npos);
     EXPECT_NE(text.find("\npath,"), std::string::npos);
+    // Format version 2: the format row first, the point robot's dimension and radius, the tool (its centre) per frame.
+    EXPECT_EQ(text.rfind("format,ompl_replan_replay,2\n", 0), 0u);
+    EXPECT_NE(text.find("\nrobot,point,3,0.05\n"), std::string::npos);
+    EXPECT_NE(text.find("\njoints,"), std::string::npos);
+    for (const auto &f : frames)
+        EXPECT_EQ((f.tool - f.q).norm(), 0.0) << f.time;
+    EXPECT_NE(text.find("\nshape,"), std::string::npos);
+    EXPECT_EQ(text.find("\nseparation,"), std::string::npos);  // no person
 }
 
 TEST(Episode, TheReplayListsTheCollisionOnsets)
@@ -349,4 +362,72 @@ TEST(Statistics, Percentiles)
     EXPECT_EQ(none.count, 0u);
     EXPECT_EQ(none.mean, 0.0);
     EXPECT_EQ(none.max, 0.0);
+}
+
+TEST(Episode, TheReplayDescribesTheRobotTheShapesAndTheSeparation)
+{
+    OMPL_REPLAN_REQUIRE_ROBOTS();
+    // A Panda moving past a person who stands 1 m away (a capsule marked human).
+    EpisodeConfig config = pointRobotEpisode();
+    config.robot = test::loadPanda();
+    config.start = (Eigen::VectorXd(7) << 0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785).finished();
+    config.goal = (Eigen::VectorXd(7) << 1.5, 0.3, 0.5, -1.5, 0.3, 2.0, 0.0).finished();
+    auto person = DynamicObstacleSpec::linear(robot::Shape::capsule(0.2, 1.1), Eigen::Vector3d(1.0, -1.0, 0.8),
+                                              Eigen::Vector3d(1.0, -0.9, 0.8), 0.05, 0.0, false, "person");
+    person.human = true;
+    config.dynamicObstacles = {person};
+    config.settings.timeLimit = 10.0;
+    tools::EpisodeRecorder recorder(50.0);
+    const tools::EpisodeMetrics m = tools::runEpisode(config, {&recorder});
+    ASSERT_TRUE(m.initialPathFound);
+    std::ostringstream out;
+    recorder.write(out);
+    const std::string text = out.str();
+    auto count = [&text](const std::string &prefix)
+    {
+        std::size_t n = 0;
+        for (std::size_t at = text.find("\n" + prefix); at != std::string::npos; at = text.find("\n" + prefix, at + 1))
+            ++n;
+        return n;
+    };
+    EXPECT_EQ(text.rfind("format,ompl_replan_replay,2\n", 0), 0u);
+    const std::string urdf = std::filesystem::canonical(test::robotsDir() + "/panda/panda.urdf").string();
+    EXPECT_NE(text.find("\nrobot,urdf," + urdf + "\n"), std::string::npos);
+    EXPECT_NE(text.find("\nbase_link,panda_link0\ntip_link,panda_link8\n"), std::string::npos);
+    EXPECT_NE(text.find("\njoints,panda_joint1,panda_joint2,panda_joint3,panda_joint4,panda_joint5,panda_joint6,"
+                        "panda_joint7\n"),
+              std::string::npos);
+    // Links 0 to 7 have a mesh each, named by its absolute path.
+    EXPECT_EQ(count("mesh,"), 8u);
+    EXPECT_NE(text.find("\nmesh,panda_link3," +
+                        std::filesystem::canonical(test::robotsDir() + "/panda/meshes/link3.stl").string() + "\n"),
+              std::string::npos);
+    // The person's shape once per scene (it does not change); the perceived one is padded.
+    EXPECT_EQ(count("shape,0,true,person,capsule,0.2,1.1,"), 1u);
+    EXPECT_EQ(count("shape,0,perceived,person,capsule,"), 1u);
+    std::ostringstream padded;
+    padded << "\nshape,0,perceived,person,capsule," << 0.2 + config.perceptionPadding << ",1.1,";
+    EXPECT_NE(text.find(padded.str()), std::string::npos) << padded.str();
+    // The tool at every frame, the separation at every frame (the person is always there); the frames' smallest
+    // separation is the monitor's minimum, seen at 50 Hz instead of at every command.
+    const auto &frames = recorder.getFrames();
+    ASSERT_GT(frames.size(), 10u);
+    EXPECT_EQ(count("tool,"), frames.size());
+    EXPECT_EQ(count("separation,"), frames.size());
+    double smallest = std::numeric_limits<double>::infinity();
+    for (const auto &f : frames)
+    {
+        const Eigen::Vector3d tool = config.robot->computeLinkTransform(f.q, config.robot->getTipLink()).translation();
+        EXPECT_NEAR((f.tool - tool).norm(), 0.0, 1e-12);
+        ASSERT_FALSE(std::isnan(f.separation));
+        smallest = std::min(smallest, f.separation);
+    }
+    // The monitor checks each command against the scene it was executed in, a frame the latest command against
+    // the scene just moved to: the two differ by at most the motion of one check period.
+    EXPECT_NEAR(smallest, m.minSeparation, 0.05);
+    // Tool positions along every path: PATH_TOOL_STEPS per segment and the last waypoint.
+    std::size_t toolPoints = 0;
+    for (const auto &p : recorder.getPaths())
+        toolPoints += (p.waypoints.size() - 1) * tools::EpisodeRecorder::PATH_TOOL_STEPS + 1;
+    EXPECT_EQ(count("path_tool,"), toolPoints);
 }
