@@ -68,7 +68,14 @@ class EpisodeView {
         this.chart.setTime(t);
         const current = currentEventIndex(this.events, t);
         this.items.forEach((li, k) => li.classList.toggle('current', k === current));
-        if (current >= 0 && this.autoScroll) this.items[current].scrollIntoView({block: 'nearest'});
+        if (current >= 0) {
+            // Keeps the current entry in the list's view without scrolling the page.
+            const li = this.items[current];
+            const top = li.offsetTop - this.list.offsetTop;
+            if (top < this.list.scrollTop || top + li.offsetHeight > this.list.scrollTop + this.list.clientHeight) {
+                this.list.scrollTop = Math.max(0, top - this.list.clientHeight / 2);
+            }
+        }
         const motion = motionAt(this.replay, t);
         this.status.textContent = motion;
         this.status.dataset.motion = motion.replace(/ /g, '-');
@@ -176,7 +183,6 @@ async function main() {
         for (const error of v.pane.errors) showError(`${v.entry.name}: ${error}`);
     }
     seek(params.has('at') ? Number(params.get('at')) : timeline.start);
-    for (const v of views) v.autoScroll = true;
     if (params.get('play') === '1') timeline.play();
     let last = performance.now();
     const frame = (now) => {

@@ -8,6 +8,9 @@ import {OrbitControls} from 'three/examples/jsm/controls/OrbitControls.js';
 import {STLLoader} from 'three/examples/jsm/loaders/STLLoader.js';
 import {ColladaLoader} from 'three/examples/jsm/loaders/ColladaLoader.js';
 import {OBJLoader} from 'three/examples/jsm/loaders/OBJLoader.js';
+import {Line2} from 'three/examples/jsm/lines/Line2.js';
+import {LineGeometry} from 'three/examples/jsm/lines/LineGeometry.js';
+import {LineMaterial} from 'three/examples/jsm/lines/LineMaterial.js';
 import URDFLoader from 'urdf-loader';
 
 import {shapeAt} from './replay.js';
@@ -54,9 +57,15 @@ function shapeGeometry(shape) {
     }
 }
 
-function line(points, colour, opacity = 1) {
-    const geometry = new THREE.BufferGeometry().setFromPoints(points.map((p) => new THREE.Vector3(p[0], p[1], p[2] ?? 0)));
-    return new THREE.Line(geometry, new THREE.LineBasicMaterial({color: colour, transparent: opacity < 1, opacity}));
+/** A polyline \e width pixels wide (WebGL's own lines are one pixel wide). */
+function line(points, colour, width, resolution) {
+    const geometry = new LineGeometry();
+    const flat = [];
+    for (const p of points.length > 1 ? points : [points[0], points[0]]) flat.push(p[0], p[1], p[2] ?? 0);
+    geometry.setPositions(flat);
+    const material = new LineMaterial({color: colour, linewidth: width, transparent: true, opacity: 1});
+    material.resolution.copy(resolution);
+    return new Line2(geometry, material);
 }
 
 export class Pane {
@@ -72,6 +81,7 @@ export class Pane {
         this.renderer = new THREE.WebGLRenderer({antialias: true, preserveDrawingBuffer: true});
         this.renderer.setPixelRatio(1);
         this.renderer.setSize(width, height);
+        this.resolution = new THREE.Vector2(width, height);
         container.appendChild(this.renderer.domElement);
         this.scene = new THREE.Scene();
         this.scene.background = new THREE.Color(COLOURS.background);
@@ -85,9 +95,15 @@ export class Pane {
         sun.position.set(2, -3, 5);
         this.scene.add(sun);
 
+        // A grid of 0.1 m squares under the frames' tool positions (the workspace), and the base frame's axes.
         this.grid = new THREE.Group();
-        const grid = new THREE.GridHelper(4, 40, COLOURS.grid, COLOURS.grid);
+        const reach = new THREE.Box3(new THREE.Vector3(-1, -1, 0), new THREE.Vector3(1, 1, 0));
+        for (const f of replay.frames) if (f.tool) reach.expandByPoint(new THREE.Vector3(f.tool[0], f.tool[1], 0));
+        const centre = reach.getCenter(new THREE.Vector3()).round();
+        const size = 2 * Math.ceil(Math.max(...reach.getSize(new THREE.Vector3()).toArray()) / 2 + 0.5);
+        const grid = new THREE.GridHelper(size, size * 10, COLOURS.grid, COLOURS.grid);
         grid.rotateX(Math.PI / 2);
+        grid.position.set(centre.x, centre.y, 0);
         this.grid.add(grid, new THREE.AxesHelper(0.3));
         this.scene.add(this.grid);
 
@@ -194,25 +210,31 @@ export class Pane {
     buildPaths() {
         const tool = this.replay.frames.map((f) => f.tool || [f.q[0], f.q[1] ?? 0, f.q[2] ?? 0]);
         this.toolPoints = tool;
+        this.trace = line(tool, COLOURS.trace, 2, this.resolution);
+        this.traceGroup.add(this.trace);
         this.pathLines = this.replay.paths.map((p) => {
             const points = p.tool.length ? p.tool : p.waypoints.map((w) => [w[0], w[1] ?? 0, w[2] ?? 0]);
-            const l = line(points, COLOURS.path);
+            const l = line(points, COLOURS.path, 3, this.resolution);
             l.visible = false;
             this.pathGroup.add(l);
             return l;
         });
     }
 
-    /** Points the camera at the robot and the obstacles of the first frame. */
+    /** Points the camera at the robot, its tool path and the spawned obstacles, from the front right and above. */
     frameView() {
         const box = new THREE.Box3();
         box.expandByObject(this.robotGroup);
         for (const p of this.toolPoints) box.expandByPoint(new THREE.Vector3(...p));
+        for (const s of this.replay.spawns) box.expandByPoint(new THREE.Vector3(...s.position));
         if (box.isEmpty()) box.set(new THREE.Vector3(-1, -1, 0), new THREE.Vector3(1, 1, 1));
-        const centre = box.getCenter(new THREE.Vector3());
-        const size = Math.max(0.6, box.getSize(new THREE.Vector3()).length());
-        this.camera.position.set(centre.x + 1.1 * size, centre.y - 1.3 * size, centre.z + 0.8 * size);
-        this.controls.target.copy(centre);
+        const sphere = box.getBoundingSphere(new THREE.Sphere());
+        const radius = Math.max(0.3, sphere.radius);
+        const fov = THREE.MathUtils.degToRad(this.camera.fov) / 2;
+        const distance = 1.15 * radius / Math.sin(Math.min(fov, fov * this.camera.aspect));
+        const direction = new THREE.Vector3(1.0, -1.25, 0.75).normalize();
+        this.camera.position.copy(sphere.center).addScaledVector(direction, distance);
+        this.controls.target.copy(sphere.center);
         this.controls.update();
     }
 
@@ -262,13 +284,12 @@ export class Pane {
             l.visible = k <= current && this.replay.paths[k].t <= t + 1e-9 || k === 0;
             const fresh = k === current && k > 0 && t - this.replay.paths[k].t < NEW_PATH_TIME;
             l.material.color.set(k === current ? (fresh ? COLOURS.newPath : COLOURS.path) : COLOURS.oldPath);
-            l.material.opacity = k === current ? 1 : 0.45;
-            l.material.transparent = k !== current;
+            l.material.opacity = k === current ? 1 : 0.5;
+            l.material.linewidth = k === current ? 3.5 : 1.5;
         });
 
-        this.traceGroup.clear();
-        const end = this.replay.frames.indexOf(frame);
-        if (end > 0) this.traceGroup.add(line(this.toolPoints.slice(0, end + 1), COLOURS.trace));
+        // The executed tool path up to this frame: the first (index) segments of the whole trace.
+        this.trace.geometry.instanceCount = Math.max(0, this.replay.frames.indexOf(frame));
 
         this.highlighted = collidingLinksAt(this.replay, t);
         for (const [name, materials] of this.linkMaterials) {
@@ -297,6 +318,7 @@ export class Pane {
 
     resize(width, height) {
         this.renderer.setSize(width, height);
+        this.resolution.set(width, height);
         this.camera.aspect = width / height;
         this.camera.updateProjectionMatrix();
         this.render();
