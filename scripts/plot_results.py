@@ -6,11 +6,14 @@
     scripts/plot_results.py --replay results/point3d_simple/replays/FromScratch_0.csv [--out DIR]
 
 The first form writes, per results file, <scenario>_success.png, <scenario>_replan_time.png and
-<scenario>_length_time.png; the second a 3-D picture of a point-robot episode (initial path, executed path,
-obstacles), as in the OpenMORE paper's figure. With --table, the first form also prints a Markdown table per
-results file (the one docs/benchmarks.md shows).
+<scenario>_length_time.png; the second a 3-D picture of an episode (docs/replay.md), as in the OpenMORE paper's
+figure: for a point robot its initial and executed path, for an arm the tool path (initial path, executed path,
+collision onsets) with the obstacles' tracks and their final shapes. With --table, the first form also prints a
+Markdown table per results file (the one docs/benchmarks.md shows). For watching an episode, see
+scripts/ompl_replan_view.
 """
 import argparse
+import bisect
 import json
 import math
 import os
@@ -160,31 +163,84 @@ def table(path):
     return "\n".join(lines) + "\n"
 
 
-def plot_replay(path, out):
-    executed, paths, obstacles, people = [], [], {}, set()
+def read_replay(path):
+    """The rows of a replay that the picture needs. Replays of format version 2 (docs/replay.md) and of before it
+    (no format row, point robots only) are read; a later version is refused."""
+    replay = {"version": 1, "robot": None, "times": [], "executed": [], "tool": [], "paths": [], "path_tools": [], "obstacles": {},
+              "people": set(), "shapes": {}, "collisions": []}
     with open(path) as f:
         for line in f:
             if line.startswith("#"):
                 continue
-            cells = line.strip().split(",")
+            cells = line.rstrip("\n").split(",")
             kind = cells[0]
-            if kind == "q":
-                executed.append([float(c) for c in cells[2:]])
+            if kind == "format":
+                if cells[1:2] != ["ompl_replan_replay"] or cells[2:3] != ["2"]:
+                    raise ValueError(f"{path}: replay format {','.join(cells[1:])} is not supported (this script reads "
+                                     "version 2 and the unversioned replays before it)")
+                replay["version"] = 2
+            elif kind == "robot":
+                replay["robot"] = cells[1]
+            elif kind == "q":
+                replay["times"].append(float(cells[1]))
+                replay["executed"].append([float(c) for c in cells[2:]])
+            elif kind == "tool":
+                replay["tool"].append([float(c) for c in cells[2:5]])
             elif kind == "path":
                 t, k = float(cells[1]), int(cells[2])
                 if k == 0:
-                    paths.append((t, []))
-                paths[-1][1].append([float(c) for c in cells[3:]])
+                    replay["paths"].append((t, []))
+                replay["paths"][-1][1].append([float(c) for c in cells[3:]])
+            elif kind == "path_tool":
+                if int(cells[2]) == 0:
+                    replay["path_tools"].append([])
+                replay["path_tools"][-1].append([float(c) for c in cells[3:6]])
+            elif kind == "shape" and cells[2] == "true":
+                replay["shapes"][cells[3]] = (cells[4], float(cells[5]), float(cells[6]),
+                                              [float(c) for c in cells[7:10]])
             elif kind == "obstacle" and cells[2] == "true":
                 # x, y, z at 4..6; replays since the velocities were added go on with the quaternion, the linear and
                 # angular velocity, the stamp and the person flag (cells[18]).
-                obstacles.setdefault(cells[3], []).append([float(c) for c in cells[4:7]])
+                replay["obstacles"].setdefault(cells[3], []).append([float(c) for c in cells[4:7]])
                 if len(cells) > 18 and cells[18] == "1":
-                    people.add(cells[3])
-    if not executed or len(executed[0]) not in (2, 3):
-        print(f"{path}: not a 2-D or 3-D point-robot replay", file=sys.stderr)
+                    replay["people"].add(cells[3])
+            elif kind == "collision":
+                replay["collisions"].append((float(cells[1]), cells[2], cells[5].split(";") if cells[5:] else []))
+    return replay
+
+
+def draw_shape(ax, shape, centre, colour):
+    """A wireframe of an obstacle's shape at its last position (spheres and capsules as spheres or a vertical
+    capsule outline, boxes as their edges; orientation is not drawn)."""
+    import numpy as np
+    kind, radius, length, size = shape
+    if kind == "box" or kind == "mesh":
+        half = [s / 2 for s in size]
+        corners = [[centre[i] + (half[i] if (c >> i) & 1 else -half[i]) for i in range(3)] for c in range(8)]
+        for a in range(8):
+            for i in range(3):
+                b = a | (1 << i)
+                if b != a:
+                    ax.plot(*zip(corners[a], corners[b]), color=colour, linewidth=0.6)
+        return
+    u, v = np.mgrid[0:2 * np.pi:16j, 0:np.pi:9j]
+    x, y, z = np.cos(u) * np.sin(v), np.sin(u) * np.sin(v), np.cos(v)
+    stretch = length / 2 if kind in ("capsule", "cylinder") else 0.0
+    z = radius * z + np.sign(z) * stretch
+    ax.plot_wireframe(centre[0] + radius * x, centre[1] + radius * y, centre[2] + z, color=colour, linewidth=0.4)
+
+
+def plot_replay(path, out):
+    replay = read_replay(path)
+    executed = replay["executed"]
+    arm = replay["version"] >= 2 and replay["robot"] != "point"
+    if arm and not replay["tool"]:
+        print(f"{path}: an arm replay without tool positions", file=sys.stderr)
         return []
-    three = len(executed[0]) == 3
+    if not arm and (not executed or len(executed[0]) not in (2, 3)):
+        print(f"{path}: not a 2-D or 3-D point-robot replay, and no arm replay (format version 2)", file=sys.stderr)
+        return []
+    three = arm or len(executed[0]) == 3
     fig = plt.figure(figsize=(6.5, 5.5))
     ax = fig.add_subplot(111, projection="3d" if three else None)
 
@@ -192,25 +248,51 @@ def plot_replay(path, out):
         cols = list(zip(*points))
         ax.plot(*cols, **kw)
 
-    if paths:
-        draw(paths[0][1], color="tab:blue", linestyle="--", label="initial path")
-    draw(executed, color="tab:red", linewidth=2, label="executed path")
-    for name, track in obstacles.items():
+    if arm:
+        trace = replay["tool"]
+        if replay["path_tools"]:
+            draw(replay["path_tools"][0], color="tab:blue", linestyle="--", label="initial path (tool)")
+        for later in replay["path_tools"][1:]:
+            draw(later, color="tab:blue", linewidth=0.5, alpha=0.35)
+        draw(trace, color="tab:red", linewidth=2, label="executed path (tool)")
+        for k, (t, obstacle, links) in enumerate(replay["collisions"]):
+            # The tool at the last frame at or before the onset.
+            index = max(0, bisect.bisect_right(replay["times"], t) - 1)
+            ax.scatter(*[[c] for c in trace[index]], color="black", marker="x", s=60,
+                       label="collision onset" if k == 0 else None)
+        points = trace
+    else:
+        if replay["paths"]:
+            draw(replay["paths"][0][1], color="tab:blue", linestyle="--", label="initial path")
+        draw(executed, color="tab:red", linewidth=2, label="executed path")
+        points = executed
+    for name, track in replay["obstacles"].items():
         cols = list(zip(*track))
         if not three:
             cols = cols[:2]
-        colour = ("tab:orange", "tab:orange") if name in people else ("0.4", "0.3")
+        colour = ("tab:orange", "tab:orange") if name in replay["people"] else ("0.4", "0.3")
         ax.plot(*cols, color=colour[0], linewidth=0.8)
-        ax.scatter(*[[c[-1]] for c in cols], color=colour[1], s=60, marker="s")
-    ax.scatter(*[[c] for c in executed[0]], color="tab:green", s=40, label="start")
-    ax.scatter(*[[c] for c in executed[-1]], color="black", s=40, marker="*", label="end")
-    ax.set_xlabel("x")
-    ax.set_ylabel("y")
+        if arm and name in replay["shapes"]:
+            draw_shape(ax, replay["shapes"][name], track[-1], colour[1])
+        else:
+            ax.scatter(*[[c[-1]] for c in cols], color=colour[1], s=60, marker="s")
+    ax.scatter(*[[c] for c in points[0]], color="tab:green", s=40, label="start")
+    ax.scatter(*[[c] for c in points[-1]], color="black", s=40, marker="*", label="end")
+    ax.set_xlabel("x [m]" if arm else "x")
+    ax.set_ylabel("y [m]" if arm else "y")
     if three:
-        ax.set_zlabel("z")
+        ax.set_zlabel("z [m]" if arm else "z")
+    if arm:
+        # Equal scales, so that the workspace is not distorted.
+        everything = points + [p for track in replay["obstacles"].values() for p in track[-1:]]
+        lows = [min(p[i] for p in everything) for i in range(3)]
+        highs = [max(p[i] for p in everything) for i in range(3)]
+        half = max(h - lo for lo, h in zip(lows, highs)) / 2 + 0.1
+        for setter, lo, h in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), lows, highs):
+            setter((lo + h) / 2 - half, (lo + h) / 2 + half)
     ax.legend(loc="upper left", fontsize=8)
-    ax.set_title(os.path.basename(path) + " (grey: obstacle tracks, orange: people, squares: final positions)",
-                 fontsize=9)
+    what = "obstacle tracks and final shapes" if arm else "obstacle tracks, squares: final positions"
+    ax.set_title(f"{os.path.basename(path)} (grey: {what}, orange: people)", fontsize=9)
     fig.tight_layout()
     name = os.path.splitext(os.path.basename(path))[0]
     target = os.path.join(out, f"replay_{name}.png")
@@ -222,7 +304,7 @@ def plot_replay(path, out):
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("results", nargs="*", help="results.json files")
-    parser.add_argument("--replay", action="append", default=[], help="a replay CSV of a point-robot episode")
+    parser.add_argument("--replay", action="append", default=[], help="a replay CSV of an episode (docs/replay.md)")
     parser.add_argument("--out", help="folder for the PNG files (default: next to each input)")
     parser.add_argument("--table", action="store_true", help="also print a Markdown table per results file")
     args = parser.parse_args()
@@ -238,7 +320,11 @@ def main():
     for path in args.replay:
         out = args.out or os.path.dirname(os.path.abspath(path))
         os.makedirs(out, exist_ok=True)
-        for p in plot_replay(path, out):
+        try:
+            written = plot_replay(path, out)
+        except (OSError, ValueError) as e:
+            sys.exit(f"plot_results.py: {e}")
+        for p in written:
             print(p)
 
 

@@ -4,7 +4,8 @@
 // collision (panda_collision.yaml) with the built benchmark tool, serves it with ompl_replan_view, clicks the first
 // collision in the event list and checks that the page shows that instant (the time, the current event, the contact
 // label, the touching link coloured), that the robot is drawn (the canvas differs with and without the robot layer),
-// and that `ompl_replan_view --screenshot` writes a PNG with the robot in it.
+// that `ompl_replan_view --screenshot` writes a PNG with the robot in it, that bad input is refused, and that
+// scripts/plot_results.py --replay draws the arm replay.
 //
 //   node --test tests/viewer/      (from the project root; $OMPL_REPLAN_BUILD_DIR, $OMPL_REPLAN_ROBOTS_DIR, $CHROMIUM)
 import {test, before, after} from 'node:test';
@@ -175,4 +176,19 @@ test('ompl_replan_view refuses a replay of an unknown version, a missing file an
     assert.equal(r.status, 2);
     assert.match(r.stderr, /the robot's URDF \/nonexistent\/panda\.urdf cannot be found/);
     assert.ok(text.startsWith('format,ompl_replan_replay,2\n'));
+});
+
+test('plot_results.py --replay draws the arm replay (the tool path with the obstacles) and refuses a later format', () => {
+    const plot = join(root, 'scripts', 'plot_results.py');
+    const out = execFileSync(plot, ['--replay', replayFile, '--out', work], {encoding: 'utf8'});
+    const file = out.trim().split('\n').pop();
+    assert.match(file, /replay_.*\.png$/);
+    const image = decodePng(readFileSync(file));
+    assert.ok(image.width > 300 && image.height > 300);
+    // The executed tool path is drawn in matplotlib's tab:red (214, 39, 40).
+    assert.ok(countPixels(image, (r, g, b) => r > 190 && g < 70 && b < 70) > 50, 'no executed tool path in the picture');
+    const future = join(work, 'future_plot.csv');
+    execFileSync('sh', ['-c', `sed 's/^format,ompl_replan_replay,2$/format,ompl_replan_replay,99/' "$0" > "$1"`, replayFile, future]);
+    assert.throws(() => execFileSync(plot, ['--replay', future, '--out', work], {stdio: ['ignore', 'pipe', 'pipe']}),
+                  (e) => e.status === 1 && /replay format ompl_replan_replay,99 is not supported/.test(String(e.stderr)));
 });

@@ -23,6 +23,12 @@ function element(tag, attributes = {}, ...children) {
     return e;
 }
 
+function showWarning(message) {
+    const box = $('#warning');
+    box.hidden = false;
+    box.textContent = (box.textContent ? box.textContent + '\n' : '') + message;
+}
+
 function showError(message) {
     const box = $('#error');
     box.hidden = false;
@@ -181,6 +187,7 @@ async function main() {
         for (const layer of hidden) if (LAYERS.includes(layer)) v.pane.setLayer(layer, false);
         v.pane.frameView();
         for (const error of v.pane.errors) showError(`${v.entry.name}: ${error}`);
+        for (const warning of v.pane.warnings) showWarning(`${v.entry.name}: ${warning}`);
     }
     seek(params.has('at') ? Number(params.get('at')) : timeline.start);
     if (params.get('play') === '1') timeline.play();

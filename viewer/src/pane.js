@@ -78,6 +78,7 @@ export class Pane {
         this.container = container;
         this.layers = {robot: true, obstacles: true, perceived: true, paths: true, trace: true, grid: true};
         this.errors = [];
+        this.warnings = [];
         this.renderer = new THREE.WebGLRenderer({antialias: true, preserveDrawingBuffer: true});
         this.renderer.setPixelRatio(1);
         this.renderer.setSize(width, height);
@@ -135,7 +136,8 @@ export class Pane {
             return;
         }
         if (r.kind !== 'urdf' && r.kind !== 'urdf_inline') {
-            throw new Error(`this replay's robot has no URDF (${r.source || r.kind}); only the paths and obstacles are shown`);
+            this.warnings.push(`the robot has no URDF (${r.source || r.kind}): only its paths and the obstacles are shown`);
+            return;
         }
         let text = r.urdfText;
         if (r.kind === 'urdf') {
