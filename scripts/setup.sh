@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: BSD-3-Clause
-# Installs the Debian 12 packages ompl_replan needs. Idempotent: when everything is present it only
-# checks with dpkg and returns in well under a second. Runs as root (or through sudo when available).
+# Installs the Debian 12 packages ompl_replan needs, then the replay viewer's npm packages (npm ci from
+# viewer/package-lock.json) and builds its bundle (viewer/dist). Idempotent: when everything is present and up to
+# date it only checks with dpkg and file dates and returns in well under a second. Runs as root (or through sudo
+# when available).
 set -euo pipefail
 
 packages=(
@@ -13,7 +15,13 @@ packages=(
     ompl-demos sqlite3 python3 python3-matplotlib python3-numpy
     doxygen parallel
     clang libclang-rt-dev
+    chromium
 )
+# Node.js and npm for the viewer (viewer/): Debian's, unless a node and npm are already installed (NodeSource's
+# nodejs package carries its own npm and conflicts with Debian's).
+if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+    packages+=(nodejs npm)
+fi
 
 missing=()
 for p in "${packages[@]}"; do
@@ -22,21 +30,34 @@ for p in "${packages[@]}"; do
     fi
 done
 
-if [ ${#missing[@]} -eq 0 ]; then
-    exit 0
-fi
+root=$(cd "$(dirname "$0")/.." && pwd)
 
-sudo_cmd=()
-if [ "$(id -u)" -ne 0 ]; then
-    if command -v sudo >/dev/null 2>&1; then
-        sudo_cmd=(sudo)
-    else
-        echo "setup.sh: missing packages (${missing[*]}) and not root; install them or rerun as root" >&2
-        exit 1
+if [ ${#missing[@]} -gt 0 ]; then
+    sudo_cmd=()
+    if [ "$(id -u)" -ne 0 ]; then
+        if command -v sudo >/dev/null 2>&1; then
+            sudo_cmd=(sudo)
+        else
+            echo "setup.sh: missing packages (${missing[*]}) and not root; install them or rerun as root" >&2
+            exit 1
+        fi
     fi
+    echo "setup.sh: installing ${missing[*]}"
+    export DEBIAN_FRONTEND=noninteractive
+    "${sudo_cmd[@]}" apt-get update -qq
+    "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-echo "setup.sh: installing ${missing[*]}"
-export DEBIAN_FRONTEND=noninteractive
-"${sudo_cmd[@]}" apt-get update -qq
-"${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+# The viewer: its packages at the versions of the lock file (again when the lock file changed), then its bundle
+# (again when a source is newer than it).
+viewer=$root/viewer
+if [ ! -f "$viewer/node_modules/.package-lock.json" ] ||
+    [ "$viewer/package-lock.json" -nt "$viewer/node_modules/.package-lock.json" ]; then
+    echo "setup.sh: npm ci in viewer/"
+    (cd "$viewer" && npm ci --no-audit --no-fund --loglevel=error)
+fi
+if [ ! -f "$viewer/dist/viewer.js" ] ||
+    [ -n "$(find "$viewer/src" "$viewer/index.html" "$viewer/style.css" "$viewer/build.mjs" \
+        "$viewer/node_modules/.package-lock.json" -newer "$viewer/dist/viewer.js" -print -quit)" ]; then
+    (cd "$viewer" && node build.mjs)
+fi
