@@ -185,7 +185,7 @@ async function main() {
     await Promise.all(views.map((v) => v.pane.ready));
     for (const v of views) {
         for (const layer of hidden) if (LAYERS.includes(layer)) v.pane.setLayer(layer, false);
-        v.pane.frameView();
+        v.pane.frameView(params.has('at') ? Number(params.get('at')) : timeline.start);
         for (const error of v.pane.errors) showError(`${v.entry.name}: ${error}`);
         for (const warning of v.pane.warnings) showWarning(`${v.entry.name}: ${warning}`);
     }

@@ -223,12 +223,21 @@ export class Pane {
         });
     }
 
-    /** Points the camera at the robot, its tool path and the spawned obstacles, from the front right and above. */
-    frameView() {
+    /** Points the camera, from the front right and above, at the robot, its tool path, the spawned obstacles and
+        the obstacles of the true scene at \e t that are smaller than 2 m (not a floor or a wall). */
+    frameView(t) {
         const box = new THREE.Box3();
         box.expandByObject(this.robotGroup);
         for (const p of this.toolPoints) box.expandByPoint(new THREE.Vector3(...p));
         for (const s of this.replay.spawns) box.expandByPoint(new THREE.Vector3(...s.position));
+        const frame = frameAt(this.replay, t);
+        for (const o of frame.obstacles) {
+            const shape = o.scene === 'true' && shapeAt(this.replay, o.scene, o.id, frame.t);
+            if (!shape) continue;
+            const extent = Math.max(2 * shape.radius + shape.length, ...shape.size);
+            if (extent < 2) box.union(new THREE.Box3().setFromCenterAndSize(new THREE.Vector3(...o.position),
+                                                                            new THREE.Vector3(extent, extent, extent)));
+        }
         if (box.isEmpty()) box.set(new THREE.Vector3(-1, -1, 0), new THREE.Vector3(1, 1, 1));
         const sphere = box.getBoundingSphere(new THREE.Sphere());
         const radius = Math.max(0.3, sphere.radius);
