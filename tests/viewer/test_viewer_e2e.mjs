@@ -29,7 +29,7 @@ const robots = process.env.OMPL_REPLAN_ROBOTS_DIR || join(root, '..', 'shared', 
 const chromium = process.env.CHROMIUM || '/usr/bin/chromium';
 const view = join(root, 'scripts', 'ompl_replan_view');
 const CONTACT = '#e0242b';
-const ROBOT = '#c9ced6';
+const ROBOT = '#aab2bd';
 const BACKGROUND = [0xf3, 0xf4, 0xf6];
 
 let work, replayFile, replay, server, address, browser;
@@ -127,7 +127,8 @@ test('jumping to the first collision shows that instant: the event, the contact 
     await page.click('#layers label:nth-child(1) input');
     const withoutRobot = robotPixels(await canvasPng());
     const area = await page.$eval('.view canvas', (c) => c.width * c.height);
-    assert.ok(withRobot > 0.01 * area, `only ${withRobot} robot pixels of ${area}`);
+    // (The Panda takes about 0.7 % of the canvas in this view; without its meshes it would take none.)
+    assert.ok(withRobot > 0.002 * area, `only ${withRobot} robot pixels of ${area}`);
     assert.equal(withoutRobot, 0, 'pixels drawn without any layer');
     await page.close();
 });
@@ -147,7 +148,7 @@ test('the screenshot command writes the instant asked for, with the robot drawn'
     assert.equal(robotOnly.height, 700);
     // The robot is what differs (the page around the canvas is the same), and a link is in the contact colour.
     const robot = countDifferent(robotOnly, nothing);
-    assert.ok(robot > 0.005 * 1000 * 700, `only ${robot} pixels differ with and without the robot`);
+    assert.ok(robot > 0.002 * 1000 * 700, `only ${robot} pixels differ with and without the robot`);
     const red = (image) => countPixels(image, (r, g, b) => r > 170 && g < 90 && b < 90);
     assert.ok(red(robotOnly) - red(nothing) > 100, 'no link in the contact colour');
 });

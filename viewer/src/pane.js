@@ -18,7 +18,7 @@ import {collidingLinksAt, collisionsAt, frameAt, pathIndexAt} from './timeline.j
 
 export const COLOURS = {
     background: 0xf3f4f6,
-    robot: 0xc9ced6,
+    robot: 0xaab2bd,
     contact: 0xe0242b,
     obstacle: 0x7b8794,
     person: 0xf28e2b,
@@ -91,8 +91,8 @@ export class Pane {
         this.controls = new OrbitControls(this.camera, this.renderer.domElement);
         this.controls.addEventListener('change', () => this.render());
 
-        this.scene.add(new THREE.HemisphereLight(0xffffff, 0x8d8d8d, 2.0));
-        const sun = new THREE.DirectionalLight(0xffffff, 1.6);
+        this.scene.add(new THREE.HemisphereLight(0xffffff, 0x8d8d8d, 1.5));
+        const sun = new THREE.DirectionalLight(0xffffff, 1.3);
         sun.position.set(2, -3, 5);
         this.scene.add(sun);
 
@@ -224,7 +224,8 @@ export class Pane {
     }
 
     /** Points the camera, from the front right and above, at the robot, its tool path, the spawned obstacles and
-        the obstacles of the true scene at \e t that are smaller than 2 m (not a floor or a wall). */
+        the obstacles of the true scene at \e t that are smaller than 2 m (not a floor or a wall) and within 1.5 m of
+        the base (horizontally). */
     frameView(t) {
         const box = new THREE.Box3();
         box.expandByObject(this.robotGroup);
@@ -235,7 +236,7 @@ export class Pane {
             const shape = o.scene === 'true' && shapeAt(this.replay, o.scene, o.id, frame.t);
             if (!shape) continue;
             const extent = Math.max(2 * shape.radius + shape.length, ...shape.size);
-            if (extent < 2) box.union(new THREE.Box3().setFromCenterAndSize(new THREE.Vector3(...o.position),
+            if (extent < 2 && Math.hypot(o.position[0], o.position[1]) < 1.5) box.union(new THREE.Box3().setFromCenterAndSize(new THREE.Vector3(...o.position),
                                                                             new THREE.Vector3(extent, extent, extent)));
         }
         if (box.isEmpty()) box.set(new THREE.Vector3(-1, -1, 0), new THREE.Vector3(1, 1, 1));
