@@ -119,6 +119,15 @@ def longest_call(group):
     return f"{1e3 * longest['replan_time_max']:.1f} ms" + (f" ({1e3 * cpu:.1f})" if cpu is not None else "")
 
 
+def checks_per_call(group):
+    """The median of the episodes' median collision checks per call, and the most any call made (the work budget's
+    unit; results of versions before it lack the columns)."""
+    if not any(r.get("replan_checks_p50") is not None for r in group):
+        return "n/a"
+    most = max((r.get("replan_checks_max") or 0) for r in group)
+    return f"{percentile([r.get('replan_checks_p50') for r in group], 0.5):.0f} ({most})"
+
+
 def table(path):
     """A Markdown table: per replanner, over the episodes of one results file."""
     with open(path) as f:
@@ -128,9 +137,10 @@ def table(path):
     # Results of versions without the separation columns read as "no person".
     people = any(r.get("min_separation") is not None for r in records)
     header = ("| replanner | episodes | success | collisions | collisions stopped | escapes | obstructed replan p50 "
-              "| obstructed replan p95 | longest call (its CPU time) | all calls mean "
+              "| obstructed replan p95 | longest call (its CPU time) | all calls mean | all calls p95 "
+              "| checks per call p50 (max) | reported paths "
               "| obstruction to new path, max p50 | traversed / initial | execution p50 | replanner share of wall time |")
-    columns = 14
+    columns = 17
     if people:
         header += " min separation | SSM violation, worst episode (episodes) | max speed near a person |"
         columns += 3
@@ -145,6 +155,9 @@ def table(path):
             f"{1e3 * percentile([r['obstructed_replan_time_p95'] for r in obstructed], 0.95):.1f} ms",
             longest_call(group),
             f"{1e3 * percentile([r['replan_time_mean'] for r in group], 0.5):.1f} ms",
+            f"{1e3 * percentile([r['replan_time_p95'] for r in group], 0.95):.1f} ms",
+            checks_per_call(group),
+            str(sum(r.get("reported_paths") or 0 for r in group)),
             f"{1e3 * percentile([r['obstruction_to_path_time_max'] for r in obstructed], 0.5):.0f} ms",
             f"{percentile([r['relative_length'] for r in group if r['success']], 0.5):.3f}",
             f"{percentile([r['execution_time'] for r in group if r['success']], 0.5):.2f} s",
