@@ -9,6 +9,7 @@
 #ifndef OMPL_REPLAN_DEMOS_COMMAND_LINE_
 #define OMPL_REPLAN_DEMOS_COMMAND_LINE_
 
+#include <ompl_replan/manager/ManagerSettings.h>
 #include <ompl_replan/planners/ReplannerPlugin.h>
 #include <ompl_replan/planners/ReplannerRegistry.h>
 
@@ -109,27 +110,71 @@ inline CLI::Validator notEmpty()
                           "", "notEmpty");
 }
 
-/** --robot: arm (the project's embedded arm, the default) or panda (read from $OMPL_REPLAN_ROBOTS_DIR, default
-    \e robotsDir). */
-inline void addRobotOption(CLI::App &app, std::string &robot, const std::string &robotsDir)
+/** The robots of the demos' --robot: the project's own arm, and the Panda. */
+inline const std::vector<std::string> &defaultRobots()
 {
-    app.add_option("--robot", robot,
-                   "arm (the project's own, default) or panda (read from $OMPL_REPLAN_ROBOTS_DIR, default " + robotsDir +
-                       ")")
-        ->type_name("arm|panda")
-        ->check(oneOf({"arm", "panda"}));
+    static const std::vector<std::string> robots = {"arm", "panda"};
+    return robots;
+}
+
+/** --robot: one of \e robots, arm (the project's embedded arm, the default) or robots read from
+    $OMPL_REPLAN_ROBOTS_DIR, default \e robotsDir. */
+inline void addRobotOption(CLI::App &app, std::string &robot, const std::string &robotsDir,
+                           const std::vector<std::string> &robots = defaultRobots())
+{
+    std::string help, type;
+    for (std::size_t i = 0; i < robots.size(); ++i)
+    {
+        help += (i == 0 ? "" : i + 1 == robots.size() ? " or " : ", ") + robots[i];
+        if (robots[i] == "arm")
+            help += " (the project's own, default)";
+        type += (i == 0 ? "" : "|") + robots[i];
+    }
+    app.add_option("--robot", robot, help + " (read from $OMPL_REPLAN_ROBOTS_DIR, default " + robotsDir + ")")
+        ->type_name(type)
+        ->check(oneOf(robots));
 }
 
 /** The programs' conventions on \e app: their own --help (sets \e help; printed after the plugins are loaded, so that
     it lists their replanners, printHelpWithReplanners()), and the last of a repeated option counts. With \e robot,
-    the demos' --robot option too (addRobotOption(), the Panda read from \e robotsDir by default). */
-inline void useConventions(CLI::App &app, bool &help, std::string *robot = nullptr, const std::string &robotsDir = "")
+    the demos' --robot option too (addRobotOption(): one of \e robots, read from \e robotsDir by default). */
+inline void useConventions(CLI::App &app, bool &help, std::string *robot = nullptr, const std::string &robotsDir = "",
+                           const std::vector<std::string> &robots = defaultRobots())
 {
     app.set_help_flag();
     app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
     app.add_flag("-h,--help", help, "this text (after --plugin: with the plugins' replanners)");
     if (robot != nullptr)
-        addRobotOption(app, *robot, robotsDir);
+        addRobotOption(app, *robot, robotsDir, robots);
+}
+
+/** --budget measured|work, the same for the benchmark tool and the demo; \e more ends the help (what the default
+    is, what it overrides). budgetMode() reads the value. */
+inline CLI::Option *addBudgetOption(CLI::App &app, std::string &budget, const std::string &more)
+{
+    return app
+        .add_option("--budget", budget,
+                    "measured (each replan() gets the wall-clock replan_budget, and the\n"
+                    "simulated clock waits for it: replanning times are real) or work\n"
+                    "(replan_budget's worth of planner iterations, work_budget: reproducible);\n" +
+                        more)
+        ->type_name("B")
+        ->check(oneOf({"measured", "work"}));
+}
+
+/** The manager's budget mode of a --budget value (checked by addBudgetOption()). */
+inline manager::BudgetMode budgetMode(const std::string &budget)
+{
+    return budget == "work" ? manager::BudgetMode::WORK : manager::BudgetMode::MEASURED;
+}
+
+/** One replanner of a command line, as tools::parseReplannerEntry() reads it ("NAME" or
+    "NAME:param=value,param=value"): the benchmark tool's --replanners separates replanners with ',', so its entries
+    separate their parameters with ';' (NAME:param=value;param=value), and the demos take the same spelling. */
+inline std::string replannerEntryText(std::string text)
+{
+    std::replace(text.begin(), text.end(), ';', ',');
+    return text;
 }
 
 /** Reports a refused command line on stderr ("PROGRAM: WHAT (see --help)") and exits with EXIT_USAGE. */

@@ -3,14 +3,18 @@
 // The main demo: an arm moves from a start to a goal while obstacles appear on its path and another one crosses
 // its workspace. The world is simulated (tools::SimulatedWorld: a true scene, and the perceived one the manager
 // sees); collisions are counted against the true scene with every link. Prints a line per event and a summary,
-// and writes a replay of the episode (commands, obstacle poses, paths, events) to a CSV file.
+// and writes a replay of the episode (commands, obstacle poses, paths, events) to a CSV file. With the work budget
+// (the default) and the simulated clock, the same command line prints the same lines: every time printed is
+// manager time, and what only the wall clock knows (replanning times, overruns) is printed with --budget measured.
 #include <ompl_replan/Exception.h>
-#include <ompl_replan/planners/ReplannerPlugin.h>
+#include <ompl_replan/collision/SpaceInformation.h>
+#include <ompl_replan/planners/PlannerParameters.h>
 #include <ompl_replan/planners/ReplannerRegistry.h>
 #include <ompl_replan/robot/RobotModel.h>
 #include <ompl_replan/robot/StateSpace.h>
 #include <ompl_replan/tools/EpisodeRecorder.h>
 #include <ompl_replan/tools/EpisodeRunner.h>
+#include <ompl_replan/tools/Scenario.h>
 
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
@@ -19,7 +23,6 @@
 
 #include <sys/stat.h>
 
-#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
@@ -38,17 +41,22 @@ struct Options
 {
     bool help{false};
     std::string robot{"arm"};
-    std::string replanner{"FromScratch"};
+    tools::ReplannerEntry replanner;
     std::vector<std::string> plugins;
     std::string record{"demo_replanning.csv"};
     unsigned int seed{1};
+    manager::BudgetMode budget{manager::BudgetMode::WORK};
     bool realTime{false};
+    bool verbose{false};
     double delay{0.0};
 };
 
 constexpr const char *DESCRIPTION =
-    "The main demo: an arm moves to a goal while obstacles appear on its path and another one\n"
-    "crosses its workspace; prints a line per event and writes a replay of the episode.";
+    "The main demo: an arm moves to a goal while obstacles appear on its path (and, for the arm\n"
+    "and the Panda, another one crosses its workspace); prints a line per event and writes a\n"
+    "replay of the episode.\n"
+    "With the work budget and the simulated clock (the defaults) a run is reproducible: the same\n"
+    "command line prints the same lines.";
 
 /** The longest perception delay (s): the episode's time limit. */
 constexpr double MAX_DELAY = 30.0;
@@ -57,8 +65,12 @@ Options parse(int argc, char **argv)
 {
     Options o;
     CLI::App app(DESCRIPTION, PROGRAM);
-    demos::useConventions(app, o.help, &o.robot, OMPL_REPLAN_DEFAULT_ROBOTS_DIR);
-    app.add_option("--replanner", o.replanner, "the replanner (default FromScratch)")->type_name("NAME");
+    demos::useConventions(app, o.help, &o.robot, OMPL_REPLAN_DEFAULT_ROBOTS_DIR, {"arm", "panda", "ur5e", "iiwa"});
+    std::string replanner = "FromScratch", budget;
+    app.add_option("--replanner", replanner,
+                   "the replanner and its parameters, as in ompl_replan_benchmark --replanners\n"
+                   "(',' also separates parameters here; default FromScratch)")
+        ->type_name("NAME[:param=value;...]");
     app.add_option("--plugin", o.plugins,
                    "load the replanners of a plugin (docs/newReplanner.md) before --replanner is resolved; repeatable")
         ->type_name("FILE.so")
@@ -68,26 +80,38 @@ Options parse(int argc, char **argv)
                                          " (default 1)")
         ->type_name("N")
         ->check(demos::wholeNumberIn(1, demos::MAX_SEED));
-    app.add_flag("--real-time", o.realTime, "run on the real-time clock (default: simulated)");
+    demos::addBudgetOption(app, budget, "default work (measured with --real-time)");
+    app.add_flag("--real-time", o.realTime,
+                 "run on the real-time clock (default: simulated); the loops then run in threads of\n"
+                 "their own on the wall clock, and no run is like another, whatever --budget says");
+    app.add_flag("--verbose", o.verbose,
+                 "OMPL's and the manager's warnings (shown with --budget measured or --real-time;\n"
+                 "some report wall-clock times, which differ between runs)");
     app.add_option("--delay", o.delay, "perception delay in seconds, " + demos::rangeText(0.0, MAX_DELAY) +
                                            " (default 0)")
         ->type_name("SECONDS")
         ->check(demos::numberIn(0.0, MAX_DELAY));
-    app.add_option("--record", o.record, "the replay file (default demo_replanning.csv)")
+    app.add_option("--record", o.record,
+                   "the replay file (default demo_replanning.csv; it also holds the wall-clock\n"
+                   "replanning times and overruns, which differ between runs)")
         ->type_name("FILE")
         ->check(demos::notEmpty());
     demos::parseOrRefuse(app, argc, argv);
 
     demos::loadPluginsOrRefuse(PROGRAM, o.plugins);
-    const auto names = planners::registeredReplanners();
     if (o.help)
         demos::printHelpWithReplanners(app);
-    if (std::find(names.begin(), names.end(), o.replanner) == names.end())
+    if (!budget.empty())
+        o.budget = demos::budgetMode(budget);
+    else if (o.realTime)
+        o.budget = manager::BudgetMode::MEASURED;
+    try
     {
-        std::string list;
-        for (const auto &name : names)
-            list += (list.empty() ? "" : ", ") + name;
-        demos::refuse(PROGRAM, "--replanner: unknown replanner '" + o.replanner + "' (registered: " + list + ")");
+        o.replanner = tools::parseReplannerEntry(demos::replannerEntryText(replanner));
+    }
+    catch (const std::exception &e)
+    {
+        demos::refuse(PROGRAM, std::string("--replanner: ") + e.what());
     }
     // The replay is written after the episode: find out now whether it can be (and leave no file behind).
     struct stat info;
@@ -99,10 +123,70 @@ Options parse(int argc, char **argv)
     return o;
 }
 
-/** Prints a line per event, per obstacle spawned and per collision with the true scene. */
+/** The robot of --robot with its start and goal (those of scenarios/<robot>_spawn_on_path.yaml). */
+void loadRobot(const std::string &which, tools::EpisodeConfig &config)
+{
+    const char *dir = std::getenv("OMPL_REPLAN_ROBOTS_DIR");
+    const std::string robots = dir ? dir : OMPL_REPLAN_DEFAULT_ROBOTS_DIR;
+    robot::RobotModelOptions ro;
+    ro.baseLink = "base_link";
+    ro.tipLink = "tool0";
+    if (which == "arm")
+    {
+        config.robot = robot::RobotModel::makeDefaultArm();
+        config.start = (Eigen::VectorXd(6) << -1.2, -1.6, 1.4, -1.4, -1.57, 0.0).finished();
+        config.goal = (Eigen::VectorXd(6) << 1.2, -1.2, 1.0, -1.4, -1.57, 0.0).finished();
+    }
+    else if (which == "panda")
+    {
+        ro.baseLink = "panda_link0";
+        ro.tipLink = "panda_link8";
+        config.robot = robot::RobotModel::fromUrdfFile(robots + "/panda/panda.urdf", ro);
+        config.start = (Eigen::VectorXd(7) << 0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785).finished();
+        config.goal = (Eigen::VectorXd(7) << 1.5, 0.3, 0.5, -1.5, 0.3, 2.0, 0.0).finished();
+    }
+    else if (which == "ur5e")
+    {
+        config.robot = robot::RobotModel::fromUrdfFile(robots + "/ur5e/ur5e.urdf", ro);
+        config.start = (Eigen::VectorXd(6) << 0.0, -1.57, 1.57, -1.57, -1.57, 0.0).finished();
+        config.goal = (Eigen::VectorXd(6) << 1.8, -1.2, 1.2, -1.57, -1.57, 0.0).finished();
+    }
+    else if (which == "iiwa")
+    {
+        config.robot = robot::RobotModel::fromUrdfFile(robots + "/iiwa14/iiwa14.urdf", ro);
+        config.start = (Eigen::VectorXd(7) << 0.0, 0.5, 0.0, -1.2, 0.0, 1.0, 0.0).finished();
+        config.goal = (Eigen::VectorXd(7) << 1.5, 0.3, 0.5, -1.0, 0.3, 1.2, 0.0).finished();
+    }
+    else
+        throw Exception("unknown robot '" + which + "'");  // parse() checked it
+}
+
+/** Refuses a replanner parameter the replanner does not know or a value it rejects, before the episode (the
+    message names the parameter and lists the replanner's). */
+void checkParametersOrRefuse(const tools::EpisodeConfig &config)
+{
+    try
+    {
+        const auto space = collision::makeSpaceInformation(
+            config.robot, collision::SceneSnapshot::create(config.staticObstacles), config.spaceOptions);
+        planners::applyPlannerParameters(*planners::allocateReplanner(config.replanner, space.si),
+                                         config.replannerParameters);
+    }
+    catch (const std::exception &e)
+    {
+        demos::refuse(PROGRAM, std::string("--replanner: ") + e.what());
+    }
+}
+
+/** Prints a line per event, per obstacle spawned and per collision with the true scene. Replanning times and
+    overruns only with \e measured: they are wall-clock times (with the work budget a call lasts its budget in
+    manager time). */
 class Printer : public tools::EpisodeObserver
 {
 public:
+    explicit Printer(bool measured) : measured_(measured)
+    {
+    }
     void onStart(const tools::EpisodeContext &context) override
     {
         context_ = &context;
@@ -126,11 +210,17 @@ public:
     }
     void onEvent(const manager::Event &e) override
     {
-        if (e.type == manager::EventType::REPLAN_STARTED)
+        using manager::EventType;
+        if (e.type == EventType::REPLAN_STARTED || (!measured_ && e.type == EventType::REPLAN_OVERRUN))
             return;
-        if (e.type == manager::EventType::REPLAN_FINISHED)
-            std::printf("%7.3f s  replan finished: %s in %.1f ms\n", e.time, planners::toString(e.status.value_or(planners::ReplanStatus::FAILED)),
-                        1e3 * e.value);
+        if (e.type == EventType::REPLAN_FINISHED)
+        {
+            const char *status = planners::toString(e.status.value_or(planners::ReplanStatus::FAILED));
+            if (measured_)
+                std::printf("%7.3f s  replan finished: %s in %.1f ms\n", e.time, status, 1e3 * e.value);
+            else
+                std::printf("%7.3f s  replan finished: %s\n", e.time, status);
+        }
         else
             std::printf("%7.3f s  %s\n", e.time, manager::toString(e.type));
     }
@@ -141,6 +231,7 @@ public:
     }
 
 private:
+    const bool measured_;
     const tools::EpisodeContext *context_{nullptr};
     std::size_t printed_{0};
 };
@@ -149,46 +240,27 @@ private:
 int main(int argc, char **argv)
 {
     const Options options = parse(argc, argv);
-    ompl::RNG::setSeed(options.seed);
-    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    ompl::RNG::setSeed(options.seed);  // before any OMPL object exists
+    const bool measured = options.realTime || options.budget == manager::BudgetMode::MEASURED;
+    ompl::msg::setLogLevel(measured || options.verbose ? ompl::msg::LOG_WARN : ompl::msg::LOG_ERROR);
     try
     {
         tools::EpisodeConfig config;
-        if (options.robot == "panda")
-        {
-            const char *dir = std::getenv("OMPL_REPLAN_ROBOTS_DIR");
-            robot::RobotModelOptions ro;
-            ro.baseLink = "panda_link0";
-            ro.tipLink = "panda_link8";
-            config.robot = robot::RobotModel::fromUrdfFile(
-                std::string(dir ? dir : OMPL_REPLAN_DEFAULT_ROBOTS_DIR) + "/panda/panda.urdf", ro);
-            config.start.resize(7);
-            config.start << 0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785;
-            config.goal.resize(7);
-            config.goal << 1.5, 0.3, 0.5, -1.5, 0.3, 2.0, 0.0;
-        }
-        else if (options.robot == "arm")
-        {
-            config.robot = robot::RobotModel::makeDefaultArm();
-            config.start.resize(6);
-            config.start << -1.2, -1.6, 1.4, -1.4, -1.57, 0.0;
-            config.goal.resize(6);
-            config.goal << 1.2, -1.2, 1.0, -1.4, -1.57, 0.0;
-        }
-        else
-            throw Exception("unknown robot '" + options.robot + "'");  // parse() checked it
-
+        loadRobot(options.robot, config);
         // The world: a floor; three spheres that appear on the robot's remaining path (at the tool tip of a
-        // configuration on it); a box that crosses the workspace back and forth.
+        // configuration on it), as in scenarios/<robot>_spawn_on_path.yaml; for the arm and the Panda, a box that
+        // crosses the workspace once (the robot waits for it or goes round it).
         config.staticObstacles.push_back({"floor", robot::Shape::box(2.0, 2.0, 0.05),
                                           Eigen::Isometry3d(Eigen::Translation3d(0, 0, -0.03))});
         auto spawned = tools::DynamicObstacleSpec::spawnOnPath(robot::Shape::sphere(0.08), {0.4, 0.9, 1.4}, 0.0,
                                                                "spawned");
         spawned.minDistance = 0.12;  // from the tool tip now and at the goal (m)
         config.dynamicObstacles.push_back(spawned);
-        config.dynamicObstacles.push_back(tools::DynamicObstacleSpec::linear(
-            robot::Shape::box(0.1, 0.1, 0.3), {0.45, -0.8, 0.6}, {0.45, 0.8, 0.6}, 0.2, 0.5, true, "crossing"));
-        config.replanner = options.replanner;
+        if (options.robot == "arm" || options.robot == "panda")
+            config.dynamicObstacles.push_back(tools::DynamicObstacleSpec::linear(
+                robot::Shape::box(0.1, 0.1, 0.3), {0.45, -0.8, 0.6}, {0.45, 0.8, 0.6}, 0.4, 0.5, false, "crossing"));
+        config.replanner = options.replanner.name;
+        config.replannerParameters = options.replanner.parameters;
         config.seed = options.seed;
         config.perceptionDelay = options.delay;
         config.perceptionPadding = 0.01;
@@ -197,20 +269,29 @@ int main(int argc, char **argv)
         // a link 0.8 m from the base could pass through a small obstacle between two checks).
         config.spaceOptions.resolution = 0.02 / robot::makeStateSpace(*config.robot)->getMaximumExtent();
         config.settings.clock = options.realTime ? manager::ClockMode::REAL_TIME : manager::ClockMode::SIMULATED;
+        config.settings.budget = options.budget;
         config.settings.timeLimit = 30.0;
-        std::printf("robot %s (%u joints), replanner %s, %s clock, perception delay %.3f s\n",
-                    config.robot->getName().c_str(), config.robot->getDimension(), config.replanner.c_str(),
-                    toString(config.settings.clock), config.perceptionDelay);
+        checkParametersOrRefuse(config);
 
-        Printer printer;
+        const std::string budget = options.budget == manager::BudgetMode::WORK
+                                       ? "work budget " + std::to_string(config.settings.workBudget) + " per call"
+                                       : "measured budget";
+        std::printf("robot %s (%u joints), replanner %s, %s clock, %s, perception delay %.3f s%s\n",
+                    config.robot->getName().c_str(), config.robot->getDimension(), options.replanner.label.c_str(),
+                    toString(config.settings.clock), budget.c_str(), config.perceptionDelay,
+                    measured ? " (times measured: not reproducible)" : "");
+
+        Printer printer(measured);
         tools::EpisodeRecorder recorder(50.0);
         const tools::EpisodeMetrics m = tools::runEpisode(config, {&printer, &recorder});
         recorder.write(options.record);
 
-        std::printf("\nresult: %s after %.2f s; initial path length %.2f rad; %zu replans (median %.1f ms), "
-                    "%zu path switches, %zu stops, %zu replanner faults\n",
-                    m.finalState.c_str(), m.executionTime, m.initialPathLength, m.replanCalls,
-                    1e3 * m.replanTimeP50, m.pathSwitches, m.stops, m.replannerFaults);
+        std::printf("\nresult: %s after %.2f s; initial path length %.2f rad; %zu replans", m.finalState.c_str(),
+                    m.executionTime, m.initialPathLength, m.replanCalls);
+        if (measured)
+            std::printf(" (median %.1f ms)", 1e3 * m.replanTimeP50);
+        std::printf(", %zu path switches, %zu stops, %zu replanner faults\n", m.pathSwitches, m.stops,
+                    m.replannerFaults);
         std::printf("collisions with the true scene: %zu while moving, %zu while stopped; %zu obstacles; minimum "
                     "clearance %.3f m; traversed %.2f rad, tool %.2f m\nrecord: %s\n",
                     m.collisions, m.collisionsStopped, m.obstaclesSpawned, m.minimumClearance, m.jointLength,

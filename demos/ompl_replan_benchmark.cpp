@@ -232,10 +232,7 @@ std::vector<std::string> splitReplanners(const std::string &text)
     std::string item;
     std::stringstream list(text);
     while (std::getline(list, item, ','))
-    {
-        std::replace(item.begin(), item.end(), ';', ',');
-        items.push_back(item);
-    }
+        items.push_back(demos::replannerEntryText(item));
     if (text.empty() || text.back() == ',')
         items.emplace_back();
     for (const auto &i : items)
@@ -275,13 +272,7 @@ Options parse(int argc, char **argv)
                                     " (overrides the scenario); episode i uses S + i")
                      ->type_name("S")
                      ->check(demos::wholeNumberIn(1, demos::MAX_SEED));
-    auto *budget = app.add_option("--budget", o.budget,
-                                  "measured (each replan() gets the wall-clock replan_budget, and the\n"
-                                  "simulated clock waits for it: replanning times are real) or work\n"
-                                  "(replan_budget's worth of planner iterations, work_budget: reproducible);\n"
-                                  "overrides the scenario's manager.budget")
-                       ->type_name("B")
-                       ->check(demos::oneOf({"measured", "work"}));
+    auto *budget = demos::addBudgetOption(app, o.budget, "overrides the scenario's manager.budget");
     auto *jobs = app.add_option("--jobs", o.jobs, "episodes run in parallel, " + demos::rangeText(1, MAX_JOBS) +
                                                       " (default 1)")
                      ->type_name("J")
@@ -534,7 +525,7 @@ void applyOverrides(tools::Scenario &s, const Options &options)
     if (options.seed > 0)
         s.seed = options.seed;
     if (!options.budget.empty())
-        s.settings.budget = options.budget == "work" ? manager::BudgetMode::WORK : manager::BudgetMode::MEASURED;
+        s.settings.budget = demos::budgetMode(options.budget);
     if (s.episodes < 1 || s.episodes > MAX_EPISODES)
         throw Exception(s.file + ": 'episodes' " + std::to_string(s.episodes) + " is outside " +
                         demos::rangeText(1, MAX_EPISODES) + " (--episodes overrides it)");

@@ -195,7 +195,7 @@ if [ -x "$demos/demo_replanning" ]; then
     refused "--delay: 'abc' is not a number in [0, 30]" "${demo[@]}" --delay abc
     refused "--delay: '-1' is not a number in [0, 30]" "${demo[@]}" --delay -1
     refused "--delay: 'nan' is not a number in [0, 30]" "${demo[@]}" --delay nan
-    refused "--robot: 'ur10' is not allowed (expected arm or panda)" "${demo[@]}" --robot ur10
+    refused "--robot: 'ur10' is not allowed (expected arm, panda, ur5e or iiwa)" "${demo[@]}" --robot ur10
     refused "--replanner: unknown replanner 'Nope' (registered: " "${demo[@]}" --replanner Nope
     refused "--bogus" "${demo[@]}" --bogus
     refused "--record: cannot write '$work/afile/demo.csv'" "${demo[@]}" --record "$work/afile/demo.csv"
