@@ -16,3 +16,18 @@ if(TARGET demo_ompl_benchmark)  # the example plugin comes from tests/plugins
                      $<TARGET_FILE:ompl_replan_example_plugin> StraightLineFirst)
     set_tests_properties(OMPLTools.BenchmarkLogLoads PROPERTIES LABELS integration TIMEOUT 600)
 endif()
+
+if(TARGET demo_replanning)  # short episodes: a few seconds each
+    add_test(NAME DemoReplanning.Reproducible
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_demo_replanning.sh $<TARGET_FILE:demo_replanning> reproducible)
+    foreach(robot ur5e iiwa)
+        add_test(NAME DemoReplanning.Robot_${robot}
+                 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_demo_replanning.sh $<TARGET_FILE:demo_replanning> robot
+                         ${robot})
+    endforeach()
+    add_test(NAME DemoReplanning.BadReplannerParameter
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_demo_replanning.sh $<TARGET_FILE:demo_replanning>
+                     bad-parameter)
+    set_tests_properties(DemoReplanning.Reproducible DemoReplanning.Robot_ur5e DemoReplanning.Robot_iiwa
+                         DemoReplanning.BadReplannerParameter PROPERTIES LABELS integration TIMEOUT 300)
+endif()
