@@ -156,7 +156,8 @@ inline CLI::Option *addBudgetOption(CLI::App &app, std::string &budget, const st
         .add_option("--budget", budget,
                     "measured (each replan() gets the wall-clock replan_budget, and the\n"
                     "simulated clock waits for it: replanning times are real) or work\n"
-                    "(replan_budget's worth of planner iterations, work_budget: reproducible);\n" +
+                    "(work_budget collision checks per call, each counted as its share of\n"
+                    "replan_budget on the simulated clock: reproducible);\n" +
                         more)
         ->type_name("B")
         ->check(oneOf({"measured", "work"}));

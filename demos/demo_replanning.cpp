@@ -274,7 +274,7 @@ int main(int argc, char **argv)
         checkParametersOrRefuse(config);
 
         const std::string budget = options.budget == manager::BudgetMode::WORK
-                                       ? "work budget " + std::to_string(config.settings.workBudget) + " per call"
+                                       ? "work budget " + std::to_string(config.settings.workBudget) + " checks per call"
                                        : "measured budget";
         std::printf("robot %s (%u joints), replanner %s, %s clock, %s, perception delay %.3f s%s\n",
                     config.robot->getName().c_str(), config.robot->getDimension(), options.replanner.label.c_str(),
