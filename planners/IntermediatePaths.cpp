@@ -31,7 +31,12 @@ bool IntermediatePaths::improves(ompl::base::Cost cost) const
 
 bool IntermediatePaths::report(const ompl::geometric::PathGeometric &path)
 {
-    const std::vector<const ompl::base::State *> states(path.getStates().begin(), path.getStates().end());
+    if (!callback_)
+        return report({}, costOf(path));  // no one listens: only the cost is kept
+    std::vector<const ompl::base::State *> states;
+    states.reserve(path.getStateCount());
+    for (std::size_t i = 0; i < path.getStateCount(); ++i)
+        states.push_back(path.getState(static_cast<unsigned int>(i)));
     return report(states, costOf(path));
 }
 
