@@ -190,8 +190,9 @@ void DRRT::invalidate(const ReplanRequest &request, const ob::PlannerTermination
             const double last = std::clamp(1.0 - backward.second, first, 1.0);
             si_->getStateSpace()->interpolate(a, b, first, from.get());
             si_->getStateSpace()->interpolate(a, b, last, to.get());
-            visitNear(from.get(), to.get(), spacing, radius,
-                      [&](Motion *motion, const ob::State *) { consider(motion); });
+            visitNear(
+                from.get(), to.get(), spacing, radius, [&](Motion *motion, const ob::State *) { consider(motion); },
+                ptc);
         }
     }
 

@@ -2,6 +2,7 @@
 // Author: the ompl_replan developers
 #include "ompl_replan/planners/DRRTstar.h"
 
+#include "TerminationWatch.h"
 #include "drrt/ScopedState.h"
 #include "ompl_replan/Exception.h"
 
@@ -30,6 +31,9 @@ constexpr unsigned int REJECTION_ATTEMPTS = 100;
 constexpr double LOCAL_BALL_FACTOR = 1.1;
 // A branch within this relative distance of the straight line cannot be improved.
 constexpr double LOWER_BOUND_TOLERANCE = 1e-9;
+// A replan() that goes longer than this without evaluating its termination condition says where (s): it could
+// return that much after its budget.
+constexpr double MAX_CHECK_GAP = 0.005;
 
 using drrt::ScopedState;
 }  // namespace
@@ -160,6 +164,7 @@ void DRRTstar::detach(Motion *child)
 
 void DRRTstar::updateSubtreeCosts(Motion *top)
 {
+    const TerminationWatch::Phase phase(watch_, "subtree costs");
     std::vector<Motion *> stack{top};
     while (!stack.empty())
     {
@@ -209,6 +214,7 @@ void DRRTstar::flushRemovals()
 
 std::size_t DRRTstar::removeMotions(const std::vector<Motion *> &doomed)
 {
+    const TerminationWatch::Phase phase(watch_, "remove");
     if (doomed.empty())
         return 0;
     const std::uint64_t stamp = ++stamp_;
@@ -258,6 +264,7 @@ bool DRRTstar::ensureRoots(const ob::PlannerTerminationCondition &ptc)
 
 void DRRTstar::invalidate(const ReplanRequest &request, const ob::PlannerTerminationCondition &ptc)
 {
+    const TerminationWatch::Phase phase(watch_, "invalidate");
     if (motions_.empty())
         return;
     // Every tree edge is at most maxEdgeLength_ long, so an edge that passes within recheckRadius_ * range of a
@@ -289,8 +296,10 @@ void DRRTstar::invalidate(const ReplanRequest &request, const ob::PlannerTermina
     {
         if (request.edgeCosts[i] != INF)
             continue;
-        visitNear(path.getState(i), path.getState(i + 1), spacing, radius, visit);
+        if (!visitNear(path.getState(i), path.getState(i + 1), spacing, radius, visit, ptc))
+            break;  // the candidates found so far are checked: step 5 covers the rest
     }
+    const TerminationWatch::Phase sorting(watch_, "invalidate: sort");
     std::stable_sort(candidates.begin(), candidates.end(),
                      [&bound](const Motion *x, const Motion *y) { return bound[x->index] < bound[y->index]; });
 
@@ -387,6 +396,7 @@ bool DRRTstar::sample(Search &search, ob::State *state)
 
 void DRRTstar::iterate(Search &search, const ob::PlannerTerminationCondition &ptc)
 {
+    const TerminationWatch::Phase phase(watch_, "iterate");
     ++callIterations_;
     ++iterations_;
 
@@ -401,7 +411,7 @@ void DRRTstar::iterate(Search &search, const ob::PlannerTerminationCondition &pt
             detached.empty() ?
                 nullptr :
                 detached[detached.size() == 1 ? 0 : rng_.uniformInt(0, static_cast<int>(detached.size()) - 1)];
-        Motion *source = target != nullptr ? nearestAttached(target) : nullptr;
+        Motion *source = target != nullptr ? nearestAttached(target, ptc) : nullptr;
         if (source != nullptr)
         {
             const double d = si_->distance(source->state, target->state);
@@ -427,6 +437,7 @@ void DRRTstar::iterate(Search &search, const ob::PlannerTerminationCondition &pt
 
     if (!sample(search, search.query->state))
         return;
+    watch_ != nullptr ? static_cast<void>(watch_->enter("iterate: nearest")) : static_cast<void>(0);
     Motion *nearest = nn_->nearest(search.query);
     const double d = si_->distance(nearest->state, search.query->state);
     if (!(d > 0.0))
@@ -444,6 +455,7 @@ void DRRTstar::iterate(Search &search, const ob::PlannerTerminationCondition &pt
 
 void DRRTstar::recordBest(Search &search, Motion *target)
 {
+    const TerminationWatch::Phase phase(watch_, "record best");
     search.best = target;
     search.bestCost = target->cost;
     search.bestPath = branchPath(target);
@@ -469,6 +481,7 @@ void DRRTstar::recordBest(Search &search, Motion *target)
 
 std::size_t DRRTstar::countReused(const Search &search) const
 {
+    const TerminationWatch::Phase phase(watch_, "count reused");
     std::size_t reused = search.bestReused;
     for (const auto &motion : motions_)
         if (motion->created != epoch_ && motion->reattached == epoch_ && motion->cost < INF &&
@@ -505,10 +518,15 @@ void DRRTstar::run(Search &search, const ob::PlannerTerminationCondition &ptc)
     while (!ptc)
     {
         // A safe point: marked nodes are deleted and the detached roots reconnected.
-        flushRemovals();
-        reconnect(ptc);
-        if (roots_.empty() && !ensureRoots(ptc))
-            break;
+        {
+            const TerminationWatch::Phase phase(watch_, "safe point");
+            flushRemovals();
+            completeNeighborRebuild(ptc);
+            reconnect(ptc);
+            if (roots_.empty() && !ensureRoots(ptc))
+                break;
+        }
+        const TerminationWatch::Phase phase(watch_, "verify");
 
         bool interrupted = false;
         for (Motion *target : search.targets)
@@ -547,6 +565,7 @@ void DRRTstar::run(Search &search, const ob::PlannerTerminationCondition &ptc)
 
 void DRRTstar::dropDetached()
 {
+    const TerminationWatch::Phase phase(watch_, "drop detached");
     flushRemovals();
     std::vector<Motion *> doomed;
     for (const auto &motion : motions_)
@@ -618,9 +637,35 @@ ob::PlannerStatus DRRTstar::solve(const ob::PlannerTerminationCondition &ptc)
 
 // ---- replan ----
 
-ReplanResult DRRTstar::replan(const ReplanRequest &request, const ob::PlannerTerminationCondition &ptc)
+ReplanResult DRRTstar::replan(const ReplanRequest &request, const ob::PlannerTerminationCondition &budget)
 {
+    // Every step below gets the watched condition; a long stretch without a check is reported however the call
+    // returns.
+    TerminationWatch watch(budget);
+    const ob::PlannerTerminationCondition &ptc = watch.condition();
+    struct Report
+    {
+        TerminationWatch &watch;
+        TerminationWatch *&current;
+        const std::string &name;
+        ~Report()
+        {
+            current = nullptr;
+            watch.finish();
+            if (watch.longestGap() > MAX_CHECK_GAP)
+                OMPL_WARN(
+                    "%s: replan() went %.1f ms without a termination check (from phase '%s' to '%s'); the call "
+                    "took %.1f ms, its thread %.1f ms of user and %.1f ms of system CPU time, %ld page faults, "
+                    "preempted %ld times",
+                    name.c_str(), 1e3 * watch.longestGap(), watch.gapBegan(), watch.gapEnded(), 1e3 * watch.wallTime(),
+                    1e3 * watch.usage().user, 1e3 * watch.usage().system, watch.usage().pageFaults,
+                    watch.usage().preemptions);
+        }
+    } report{watch, watch_, getName()};
+    watch_ = &watch;
+
     ReplanResult result;
+    watch.enter("begin");
     if (beginReplan(request, result))
         return result;
     const ob::State *configuration = request.configuration();
@@ -639,21 +684,29 @@ ReplanResult DRRTstar::replan(const ReplanRequest &request, const ob::PlannerTer
         result.statistics.iterations = callIterations_;
         return result;
     };
+    watch.enter("ensure roots");
     if (!ensureRoots(ptc))
         return finish(ptc ? ReplanStatus::TIMEOUT : ReplanStatus::FAILED);
 
     // Detached subtrees from earlier calls get another chance, then the tree is repaired around the obstruction.
+    watch.enter("collect detached");
+    completeNeighborRebuild(ptc);  // one that the last call's removals began
     for (const auto &motion : motions_)
         if (motion->parent == nullptr && !motion->goalRoot)
             pendingReconnect_.push_back(motion.get());
     if (obstructed)
         invalidate(request, ptc);
+    watch.enter("flush");
     flushRemovals();
+    completeNeighborRebuild(ptc);
+    watch.enter("reconnect");
     reconnect(ptc);
+    watch.enter("ensure roots");
     if (roots_.empty() && !ensureRoots(ptc))
         return finish(ptc ? ReplanStatus::TIMEOUT : ReplanStatus::FAILED);
 
     Search search;
+    watch.enter("insert target");
     Motion *target = insertTarget(configuration, ptc);
     search.targets.push_back(target);
     if (obstructed)
@@ -680,7 +733,9 @@ ReplanResult DRRTstar::replan(const ReplanRequest &request, const ob::PlannerTer
     else
         search.bestCost = request.cost();  // continuous: only a shorter branch is a new path
 
+    watch.enter("run");
     run(search, ptc);
+    watch.enter("result");
     lastTarget_ = target;
     const std::size_t reused = search.best != nullptr ? countReused(search) : 0;
     if (!keepDetached_)

@@ -4,6 +4,8 @@
 // replanner is in planners/DRRTstar.cpp.
 #include "ompl_replan/planners/DRRTstar.h"
 
+#include "../TerminationWatch.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -47,17 +49,19 @@ bool DRRTstar::candidateGreater(const Candidate &a, const Candidate &b)
 
 void DRRTstar::getNeighbors(Motion *motion, std::vector<Motion *> &neighbors) const
 {
+    const TerminationWatch::Phase phase(watch_, "neighbours");
     const auto card = static_cast<double>(nn_->size() + 1u);
     if (useKNearest_)
     {
-        // Edges are never longer than the range, so that the region re-checked around an obstruction stays local.
-        const auto k = static_cast<unsigned int>(std::ceil(k_rrt_ * std::log(card)));
-        nn_->nearestK(motion, k, neighbors);
-        const double reach = maxDistance_ * (1.0 + RANGE_TOLERANCE);
-        neighbors.erase(std::remove_if(neighbors.begin(), neighbors.end(),
-                                       [this, motion, reach](const Motion *n)
-                                       { return si_->distance(n->state, motion->state) > reach; }),
-                        neighbors.end());
+        // Edges are never longer than the range, so that the region re-checked around an obstruction stays local:
+        // the k nearest within the range. Asked as the nodes within the range (sorted by distance, ties by
+        // creation), cut to the first k, which is the same set: a k-nearest query asks for hundreds of nodes (k grows
+        // with 2^(d+1) log n), most of them beyond the range in a sparse region, and such a query of GNAT took up to
+        // 100 ms in a tree of 7000 nodes, with no termination check in between.
+        const auto k = static_cast<std::size_t>(std::ceil(k_rrt_ * std::log(card)));
+        nn_->nearestR(motion, maxDistance_ * (1.0 + RANGE_TOLERANCE), neighbors);
+        if (neighbors.size() > k)
+            neighbors.resize(k);
     }
     else
     {
@@ -68,10 +72,13 @@ void DRRTstar::getNeighbors(Motion *motion, std::vector<Motion *> &neighbors) co
     }
 }
 
-DRRTstar::Motion *DRRTstar::nearestAttached(Motion *motion) const
+DRRTstar::Motion *DRRTstar::nearestAttached(Motion *motion, const ob::PlannerTerminationCondition &ptc) const
 {
+    const TerminationWatch::Phase phase(watch_, "nearest attached");
     std::vector<Motion *> near;
-    for (std::size_t k = NEAREST_ATTACHED_K;; k *= 4)
+    // Around a detached target the search may have to widen to much of the tree: the condition is looked at
+    // between the widenings.
+    for (std::size_t k = NEAREST_ATTACHED_K; k == NEAREST_ATTACHED_K || !ptc; k *= 4)
     {
         nn_->nearestK(motion, k, near);
         for (Motion *candidate : near)
@@ -80,10 +87,12 @@ DRRTstar::Motion *DRRTstar::nearestAttached(Motion *motion) const
         if (near.size() < k)
             return nullptr;
     }
+    return nullptr;
 }
 
 void DRRTstar::propagate(std::vector<Candidate> &heap, const ob::PlannerTerminationCondition &ptc)
 {
+    const TerminationWatch::Phase phase(watch_, "propagate");
     const std::uint64_t stamp = ++stamp_;
     std::make_heap(heap.begin(), heap.end(), candidateGreater);
     while (!heap.empty())
@@ -107,6 +116,7 @@ void DRRTstar::propagate(std::vector<Candidate> &heap, const ob::PlannerTerminat
 void DRRTstar::rewireAround(Motion *x, std::vector<Candidate> &heap, const ob::PlannerTerminationCondition &ptc,
                             bool rewire, const std::vector<Motion *> *known)
 {
+    const TerminationWatch::Phase phase(watch_, "rewire");
     std::vector<Motion *> own;
     if (known == nullptr)
         getNeighbors(x, own);
@@ -162,6 +172,7 @@ void DRRTstar::rewireAround(Motion *x, std::vector<Candidate> &heap, const ob::P
 
 bool DRRTstar::tryAttach(Motion *orphan, unsigned int attempts, const ob::PlannerTerminationCondition &ptc)
 {
+    const TerminationWatch::Phase phase(watch_, "attach");
     if (!stateValid(orphan))
         return false;
     std::vector<Motion *> neighbors;
@@ -188,6 +199,7 @@ bool DRRTstar::tryAttach(Motion *orphan, unsigned int attempts, const ob::Planne
 
 void DRRTstar::reconnect(const ob::PlannerTerminationCondition &ptc)
 {
+    const TerminationWatch::Phase phase(watch_, "reconnect");
     if (pendingReconnect_.empty())
         return;
     std::vector<Motion *> detachedRoots;
@@ -228,6 +240,7 @@ void DRRTstar::reconnect(const ob::PlannerTerminationCondition &ptc)
 DRRTstar::Motion *DRRTstar::insertState(const ob::State *state, Motion *fallback,
                                         const ob::PlannerTerminationCondition &ptc)
 {
+    const TerminationWatch::Phase phase(watch_, "insert state");
     Motion query(si_);
     si_->copyState(query.state, state);
     std::vector<Motion *> neighbors;
@@ -279,6 +292,7 @@ DRRTstar::Motion *DRRTstar::insertState(const ob::State *state, Motion *fallback
 
 DRRTstar::Motion *DRRTstar::insertTarget(const ob::State *state, const ob::PlannerTerminationCondition &ptc)
 {
+    const TerminationWatch::Phase phase(watch_, "insert target");
     Motion query(si_);
     si_->copyState(query.state, state);
     if (nn_->size() > 0)

@@ -27,6 +27,9 @@ namespace
 constexpr unsigned int MAX_ROOT_ATTEMPTS = 100;
 // Attempts of the direct informed sampler per sample.
 constexpr unsigned int INFORMED_ATTEMPTS = 100;
+// Insertions into the rebuilt nearest-neighbour structure between two evaluations of the termination condition
+// (a few hundred microseconds of GNAT insertions).
+constexpr std::size_t REBUILD_INSERTIONS = 256;
 }  // namespace
 
 // ---- Motion ----
@@ -300,8 +303,9 @@ void GoalRootedTree::releaseMotions(const std::vector<Motion *> &gone)
 
 // ---- re-check region and verification ----
 
-void GoalRootedTree::visitNear(const ob::State *from, const ob::State *to, double spacing, double radius,
-                               const std::function<void(Motion *, const ob::State *)> &visit) const
+bool GoalRootedTree::visitNear(const ob::State *from, const ob::State *to, double spacing, double radius,
+                               const std::function<void(Motion *, const ob::State *)> &visit,
+                               const ob::PlannerTerminationCondition &ptc) const
 {
     Motion query(si_);
     std::vector<Motion *> near;
@@ -309,6 +313,8 @@ void GoalRootedTree::visitNear(const ob::State *from, const ob::State *to, doubl
     const auto pieces = static_cast<unsigned int>(std::max(1.0, std::ceil(length / spacing)));
     for (unsigned int j = 0; j <= pieces; ++j)
     {
+        if (ptc)
+            return false;
         si_->getStateSpace()->interpolate(from, to, static_cast<double>(j) / pieces, query.state);
         nn_->nearestR(&query, radius, near);
         for (Motion *motion : near)
@@ -318,6 +324,14 @@ void GoalRootedTree::visitNear(const ob::State *from, const ob::State *to, doubl
                 visit(child, query.state);  // the edges to its children
         }
     }
+    return true;
+}
+
+void GoalRootedTree::completeNeighborRebuild(const ob::PlannerTerminationCondition &ptc)
+{
+    while (nn_ && (nn_->rebuilding() || nn_->crowded()) && !ptc)
+        if (!nn_->rebuildStep(REBUILD_INSERTIONS))
+            break;
 }
 
 GoalRootedTree::BranchCheck GoalRootedTree::verifyBranch(Motion *leaf, const ob::PlannerTerminationCondition &ptc)

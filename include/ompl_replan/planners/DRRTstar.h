@@ -17,6 +17,8 @@
 
 namespace ompl_replan::planners
 {
+class TerminationWatch;
+
 OMPL_CLASS_FORWARD(DRRTstar);
 
 /**
@@ -247,8 +249,8 @@ protected:
     /** \brief The RRT* neighbourhood of \e motion (which may be outside the tree). */
     void getNeighbors(Motion *motion, std::vector<Motion *> &neighbors) const;
 
-    /** \brief The nearest attached node to \e motion's state, or null. */
-    Motion *nearestAttached(Motion *motion) const;
+    /** \brief The nearest attached node to \e motion's state, or null (also when \e ptc ends the search). */
+    Motion *nearestAttached(Motion *motion, const ompl::base::PlannerTerminationCondition &ptc) const;
 
     /** \brief A new node at a copy of \e state under \e parent (null: a detached root). */
     Motion *addMotion(const ompl::base::State *state, Motion *parent);
@@ -366,6 +368,10 @@ protected:
     /** \brief RRT* neighbourhood constants. */
     double k_rrt_{0.0};
     double r_rrt_{0.0};
+
+    /** \brief Where the current call is, for the report of a long stretch without a termination check (null
+        outside replan()). */
+    TerminationWatch *watch_{nullptr};
 
     /** \brief Read by a progress property from other threads. */
     std::atomic<double> bestCost_{std::numeric_limits<double>::infinity()};

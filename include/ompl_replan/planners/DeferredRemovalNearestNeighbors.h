@@ -80,6 +80,7 @@ public:
         next_.reset();
         pending_.clear();
         pendingNext_ = 0;
+        crowded_ = false;
         releaseRemoved();
     }
 
@@ -88,7 +89,7 @@ public:
         active_->add(data);
         if (next_)
             next_->add(data);
-        advance();
+        advance(step_);
     }
 
     void add(const std::vector<T> &data) override
@@ -96,7 +97,7 @@ public:
         active_->add(data);
         if (next_)
             next_->add(data);
-        advance();
+        advance(step_);
     }
 
     bool remove(const T &data) override
@@ -141,7 +142,10 @@ public:
             dropRemoved(nbh);
             orderTies(data, nbh);
             if (found < request || (nbh.size() >= wanted && (!key_ || distances_[k] > distances_[k - 1])))
+            {
+                noteDropped(found - nbh.size(), wanted);
                 break;
+            }
             request = std::max(request * 2, request + (found - nbh.size()));
         }
         if (nbh.size() > k)
@@ -151,7 +155,9 @@ public:
     void nearestR(const T &data, double radius, std::vector<T> &nbh) const override
     {
         active_->nearestR(data, radius, nbh);
+        const std::size_t found = nbh.size();
         dropRemoved(nbh);
+        noteDropped(found - nbh.size(), nbh.size());
         orderTies(data, nbh);
     }
 
@@ -179,6 +185,28 @@ public:
         return next_ != nullptr;
     }
 
+    /** Copies up to \e insertions more elements into the structure being rebuilt (the new one replaces the old one
+        when it is complete); returns whether a rebuild is still in progress. A planner that removes many elements
+        calls it between evaluations of its termination condition: until the rebuild is complete, every query also
+        wades through the removed elements (when they outnumber the live ones, a k-nearest query asks for several
+        times k), and add() alone copies only a few elements at a time. */
+    bool rebuildStep(std::size_t insertions)
+    {
+        if (!next_ && crowded_ && removed_.size() >= MIN_REBUILD)
+            startRebuild();
+        crowded_ = false;
+        advance(insertions);
+        return rebuilding();
+    }
+
+    /** Whether a query has waded through more removed elements than it returned (they crowd a region of the space, a
+        subtree that went, however few they are in all) since the last rebuild began; rebuildStep() then begins
+        one. */
+    bool crowded() const
+    {
+        return crowded_;
+    }
+
 private:
     static constexpr std::size_t DEFAULT_STEP = 16;
     static constexpr std::size_t MIN_REBUILD = 64;
@@ -187,6 +215,13 @@ private:
     bool isRemoved(const T &data) const
     {
         return (!removed_.empty() && removed_.count(data) != 0) || (!carried_.empty() && carried_.count(data) != 0);
+    }
+
+    /** A query dropped \e dropped removed elements and returned \e kept: see crowded(). */
+    void noteDropped(std::size_t dropped, std::size_t kept) const
+    {
+        if (dropped > std::max(kept, MIN_REBUILD))
+            crowded_ = true;
     }
 
     void dropRemoved(std::vector<T> &data) const
@@ -225,6 +260,7 @@ private:
 
     void startRebuild()
     {
+        crowded_ = false;
         next_.reset(allocate_());
         if (this->distFun_)
             next_->setDistanceFunction(this->distFun_);
@@ -237,11 +273,11 @@ private:
         removedOrder_.clear();
     }
 
-    void advance()
+    void advance(std::size_t step)
     {
         if (!next_)
             return;
-        for (std::size_t done = 0; done < step_ && pendingNext_ < pending_.size(); ++pendingNext_)
+        for (std::size_t done = 0; done < step && pendingNext_ < pending_.size(); ++pendingNext_)
         {
             const T &data = pending_[pendingNext_];
             if (carried_.count(data) != 0)
@@ -323,5 +359,7 @@ private:
     /** Scratch of orderTies(): the distances of the last answer it ordered, and its entries. */
     mutable std::vector<double> distances_;
     mutable std::vector<Entry> entries_;
+    /** See crowded(). */
+    mutable bool crowded_{false};
 };
 }  // namespace ompl_replan::planners

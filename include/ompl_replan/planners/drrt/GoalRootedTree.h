@@ -171,9 +171,17 @@ protected:
 
     /** \brief Calls \e visit(node, p) for every node within \e radius of the points p every \e spacing (or
         less) from \e from to \e to, both included, and then for each of that node's children: the nodes of
-        the edges an obstruction there can touch. */
-    void visitNear(const ompl::base::State *from, const ompl::base::State *to, double spacing, double radius,
-                   const std::function<void(Motion *, const ompl::base::State *)> &visit) const;
+        the edges an obstruction there can touch. \e ptc is evaluated before each point (a query of a large tree
+        and the visits of its answer are the work between two evaluations); false when it stopped the visit. */
+    bool visitNear(const ompl::base::State *from, const ompl::base::State *to, double spacing, double radius,
+                   const std::function<void(Motion *, const ompl::base::State *)> &visit,
+                   const ompl::base::PlannerTerminationCondition &ptc) const;
+
+    /** \brief Completes a rebuild of the nearest-neighbour structure that removals started (nn_ copies only a few
+        elements per insertion, and until the rebuild is complete every query also goes through the removed nodes),
+        or begins one where queries wade through many removed nodes (DeferredRemovalNearestNeighbors::crowded()), a
+        bounded number of insertions per evaluation of \e ptc; returns early when \e ptc becomes true. */
+    void completeNeighborRebuild(const ompl::base::PlannerTerminationCondition &ptc);
 
     /** \brief Checks the edge from \e motion to its parent (for a root, the state) on this call's snapshot and
         records success; cuts an invalid one off as the replanner does, and returns false. */
