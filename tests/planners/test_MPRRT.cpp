@@ -67,8 +67,8 @@ constexpr int REPEAT = 4;
 constexpr int REPEAT = 20;
 #endif
 
-/** More threads than this machine may have cores, restarts, the CONTINUOUS trigger: the defaults but for the
-    thread count. */
+/** RRT workers (the reference's inner planner), more threads than this machine may have cores, restarts, the
+    CONTINUOUS trigger: the defaults but for the inner planner and the thread count. */
 struct MPRRTRRT
 {
     static constexpr const char *NAME = "RRT";
@@ -78,6 +78,7 @@ struct MPRRTRRT
     {
         auto replanner = std::make_shared<MPRRT>(si);
         replanner->setThreads(4);
+        replanner->setInnerPlanner("RRT");
         return replanner;
     }
 };
@@ -241,7 +242,8 @@ TEST(MPRRT_SUITE, Parameters)
     EXPECT_EQ(replanner.getName(), "MPRRT");
     const unsigned int hardware = std::max(1u, std::thread::hardware_concurrency());
     EXPECT_EQ(replanner.getThreads(), std::min(5u, hardware));
-    EXPECT_EQ(replanner.getInnerPlannerName(), "RRT");
+    EXPECT_EQ(replanner.getInnerPlannerName(), "RRTConnect");
+    EXPECT_EQ(replanner.getSpecs().recognizedGoal, ob::GOAL_SAMPLEABLE_REGION);  // RRTConnect's
     EXPECT_TRUE(replanner.getSimplify());
     EXPECT_TRUE(replanner.getRestart());
     EXPECT_EQ(replanner.getTrigger(), ReplanTrigger::CONTINUOUS);
@@ -253,9 +255,9 @@ TEST(MPRRT_SUITE, Parameters)
     EXPECT_EQ(replanner.numThreads(), hardware);
     ASSERT_TRUE(replanner.params().setParam("threads", "7"));
     EXPECT_EQ(replanner.numThreads(), 7u);
-    ASSERT_TRUE(replanner.params().setParam("inner_planner", "RRTConnect"));
-    EXPECT_EQ(replanner.getInnerPlannerName(), "RRTConnect");
-    EXPECT_EQ(replanner.getSpecs().recognizedGoal, ob::GOAL_SAMPLEABLE_REGION);
+    ASSERT_TRUE(replanner.params().setParam("inner_planner", "RRT"));  // the reference's
+    EXPECT_EQ(replanner.getInnerPlannerName(), "RRT");
+    EXPECT_EQ(replanner.getSpecs().recognizedGoal, ob::GOAL_ANY);  // RRT's
     ASSERT_TRUE(replanner.params().setParam("range", "0.25"));
     EXPECT_EQ(replanner.getRange(), 0.25);
     ASSERT_TRUE(replanner.params().setParam("simplify", "0"));
@@ -267,7 +269,7 @@ TEST(MPRRT_SUITE, Parameters)
 
     EXPECT_THROW(replanner.setRange(-1.0), ompl_replan::Exception);
     EXPECT_THROW(replanner.setInnerPlanner("NoSuchPlanner"), ompl_replan::Exception);
-    EXPECT_EQ(replanner.getInnerPlannerName(), "RRTConnect") << "the inner planner stays";
+    EXPECT_EQ(replanner.getInnerPlannerName(), "RRT") << "the inner planner stays";
 
     ReplannerPtr allocated = planners::allocateReplanner("MPRRT", scene.getSpaceInformation());
     ASSERT_TRUE(allocated);

@@ -30,7 +30,7 @@ OMPL_CLASS_FORWARD(MPRRT);
 
    Each call (solve() or replan()) starts \e threads workers, the first in the calling thread and the others
    in threads of their own; all of them are joined before the call returns. Each worker owns its planners
-   (allocated by name with allocateGeometricPlanner(), "RRT" by default), its ProblemDefinition, and through
+   (allocated by name with allocateGeometricPlanner(), "RRTConnect" by default), its ProblemDefinition, and through
    them its own sampler, random number generator and path simplifier; the workers share only the
    SpaceInformation (whose validity checker and motion validator must be thread-safe, as ours are), the
    goal (calls that may change it, such as GoalStates::sampleGoal(), are serialized by a lock) and the
@@ -75,11 +75,12 @@ OMPL_CLASS_FORWARD(MPRRT);
    - \e threads (unsigned int, default min(5, std::thread::hardware_concurrency()); 0: hardware
      concurrency): the number of parallel planners. OpenMORE's benchmarks use 5; more threads than cores
      only share the cores.
-   - \e inner_planner (string, default "RRT", as in the reference): the planner of every worker, by name
+   - \e inner_planner (string, default "RRTConnect"): the planner of every worker, by name
      (geometricPlannerNames()); it must allow several instances to run at once on one SpaceInformation, as
-     RRT and RRTConnect do. An unknown name throws ompl_replan::Exception listing the known ones. For arms,
-     RRTConnect finds paths far more often within a short budget: on the UR5e scene of docs/benchmarks.md, with
-     90 ms per call, MPRRT reached the goal in 0 of 10 episodes over RRT and in 10 of 10 over RRTConnect.
+     RRT and RRTConnect do. An unknown name throws ompl_replan::Exception listing the known ones. The reference
+     (OpenMORE's MPRRT) runs RRT, which \e inner_planner=RRT gives; RRTConnect is the default because it finds
+     paths far more often within a short budget: on the UR5e scene of docs/benchmarks.md, with 90 ms per call,
+     MPRRT reached the goal in 0 of 10 episodes over RRT and in 10 of 10 over RRTConnect.
    - \e range (double, default 0): forwarded to the inner planners' "range" when they have one; 0 leaves
      their own (self-configured) value.
    - \e simplify (bool, default true): shortcut every path found, in the worker that found it.
@@ -245,7 +246,7 @@ protected:
     unsigned int threads_;
 
     /** \brief The name the inner planners are allocated by. */
-    std::string innerName_{"RRT"};
+    std::string innerName_{"RRTConnect"};
 
     /** \brief The range to forward to the inner planners (0: their own). */
     double range_{0.0};
