@@ -32,7 +32,6 @@ void checkUnit(const std::string &planner, const char *name, double value)
 AnytimeDRRT::AnytimeDRRT(const ob::SpaceInformationPtr &si) : DRRT(si, "AnytimeDRRT")
 {
     specs_.optimizingPaths = true;
-    specs_.canReportIntermediateSolutions = true;
     trigger_ = ReplanTrigger::CONTINUOUS;
 
     declareParam<double>("cost_improvement", this, &AnytimeDRRT::setCostImprovement, &AnytimeDRRT::getCostImprovement,
@@ -131,19 +130,21 @@ void AnytimeDRRT::prune(const std::vector<const ob::State *> &targets, double bo
     OMPL_DEBUG("%s: pruned %zu nodes above the bound %g, %zu left", getName().c_str(), removed, bound, motions_.size());
 }
 
-void AnytimeDRRT::takeBranch(Motion *leaf, Best &best, const ob::PlannerTerminationCondition &ptc)
+void AnytimeDRRT::takeBranch(Motion *leaf, Best &best, const ob::PlannerTerminationCondition &ptc,
+                             IntermediatePaths &reports)
 {
-    best.path = branchPath(leaf);
+    best.path = branchPath(leaf);  // from leaf's state (a start, or the configuration itself) to a goal root
     best.reused = countReused(leaf);
-    if (simplify_)
-        simplifyPath(*best.path, ptc);
+    reports.report(*best.path);  // verified on this call's snapshot; handed out before shortcutting
+    if (simplify_ && simplifyPath(*best.path, ptc))
+        reports.report(*best.path);
     best.cost = best.path->length();
     lastLeaf_ = leaf;
     bestCost_ = best.cost;
 }
 
 void AnytimeDRRT::improve(const std::vector<const ob::State *> &targets, Best &best,
-                          const ob::PlannerTerminationCondition &ptc, bool solving)
+                          const ob::PlannerTerminationCondition &ptc, bool solving, IntermediatePaths &reports)
 {
     double lowerBound = std::numeric_limits<double>::infinity();
     for (const ob::State *target : targets)
@@ -185,7 +186,7 @@ void AnytimeDRRT::improve(const std::vector<const ob::State *> &targets, Best &b
         roundProgress_ = 0;
 
         const double previous = best.cost;
-        takeBranch(leaf, best, ptc);
+        takeBranch(leaf, best, ptc, reports);
         if (solving)
             solveLeaf_ = leaf;
         failures = 0;
@@ -193,18 +194,10 @@ void AnytimeDRRT::improve(const std::vector<const ob::State *> &targets, Best &b
         OMPL_DEBUG("%s: improved %g -> %g (bound %g), tree of %zu nodes", getName().c_str(), previous, best.cost, bound,
                    motions_.size());
 
-        if (solving)
+        if (solving && pdef_->hasOptimizationObjective())
         {
-            const ob::OptimizationObjectivePtr objective =
-                pdef_->hasOptimizationObjective() ? pdef_->getOptimizationObjective() : nullptr;
-            if (const auto &callback = pdef_->getIntermediateSolutionCallback())
-            {
-                std::vector<const ob::State *> states;
-                for (std::size_t i = 0; i < best.path->getStateCount(); ++i)
-                    states.push_back(best.path->getState(i));
-                callback(this, states, objective ? best.path->cost(objective) : ob::Cost(best.cost));
-            }
-            if (objective && objective->isSatisfied(best.path->cost(objective)))
+            const ob::OptimizationObjectivePtr &objective = pdef_->getOptimizationObjective();
+            if (objective->isSatisfied(best.path->cost(objective)))
                 break;
         }
     }
@@ -220,9 +213,10 @@ ob::PlannerStatus AnytimeDRRT::solve(const ob::PlannerTerminationCondition &ptc)
     // Improve from the start the path leaves from (a copy: improve() replaces the path).
     ob::ScopedState<> start(si_);
     start = leaf->state;
+    IntermediatePaths reports(*this);
     Best best;
-    takeBranch(leaf, best, ptc);
-    improve({start.get()}, best, ptc, true);
+    takeBranch(leaf, best, ptc, reports);
+    improve({start.get()}, best, ptc, true, reports);
 
     ob::PlannerSolution solution(best.path);
     solution.setPlannerName(getName());
@@ -243,6 +237,11 @@ ReplanResult AnytimeDRRT::replan(const ReplanRequest &request, const ob::Planner
         return result;
 
     const bool obstructed = request.obstructed();
+    // The first path as soon as repair() has it, then each better one; on a free request only paths shorter than
+    // the current one (the call returns KEPT_PATH otherwise).
+    IntermediatePaths reports(*this);
+    if (!obstructed)
+        reports.setLengthBound(request.cost());
     Best best;
     best.cost = request.cost();
     if (obstructed)
@@ -256,12 +255,12 @@ ReplanResult AnytimeDRRT::replan(const ReplanRequest &request, const ob::Planner
             result.status = ptc ? ReplanStatus::TIMEOUT : ReplanStatus::FAILED;
             return result;
         }
-        takeBranch(leaf, best, ptc);
+        takeBranch(leaf, best, ptc, reports);
         currentDistanceBias_ = distanceBias_;  // a new path from plain RRT growth: start the bias shift again
         roundProgress_ = 0;
     }
     // best.path may point to the states of a branch that improve() prunes: it is a copy, so it stays valid.
-    improve({request.configuration()}, best, ptc, false);
+    improve({request.configuration()}, best, ptc, false, reports);
 
     result.statistics.nodesAdded = callAdded_;
     result.statistics.nodesRemoved = callRemoved_;

@@ -4,6 +4,7 @@
 
 #include "drrt/ScopedState.h"
 #include "ompl_replan/Exception.h"
+#include "ompl_replan/planners/IntermediatePaths.h"
 
 #include <ompl/base/PlannerData.h>
 #include <ompl/geometric/PathGeometric.h>
@@ -462,8 +463,11 @@ ob::PlannerStatus DRRT::solve(const ob::PlannerTerminationCondition &ptc)
         return status;
     lastLeaf_ = leaf;
     auto path = branchPath(leaf);
-    if (simplify_)
-        simplifyPath(*path, ptc);
+    // The branch is verified on this call's snapshot: handed out before the time goes to shortcutting it.
+    IntermediatePaths reports(*this);
+    reports.report(*path);
+    if (simplify_ && simplifyPath(*path, ptc))
+        reports.report(*path);
     OMPL_DEBUG("%s: solution of %u states, tree of %zu nodes", getName().c_str(), path->getStateCount(),
                motions_.size());
     pdef_->addSolutionPath(path, false, 0.0, getName());
@@ -504,9 +508,13 @@ ReplanResult DRRT::replan(const ReplanRequest &request, const ob::PlannerTermina
     }
     lastLeaf_ = leaf;
     result.statistics.nodesReused = countReused(leaf);
+    // The branch from the configuration's node (a copy of it) is verified on this call's snapshot: handed out at
+    // once, and again once shortcut.
     result.path = branchPath(leaf);
-    if (simplify_)
-        simplifyPath(*result.path, ptc);
+    IntermediatePaths reports(*this);
+    reports.report(*result.path);
+    if (simplify_ && simplifyPath(*result.path, ptc))
+        reports.report(*result.path);
     result.status = ReplanStatus::NEW_PATH;
     return result;
 }

@@ -470,13 +470,11 @@ void DRRTstar::recordBest(Search &search, Motion *target)
     search.bestReused = reused;
     search.bestMark = mark;
     bestCost_ = target->cost;
-    if (search.solving && pdef_->getIntermediateSolutionCallback())
-    {
-        std::vector<const ob::State *> states;
-        for (const Motion *motion = target; motion != nullptr; motion = motion->parent)
-            states.push_back(motion->state);
-        pdef_->getIntermediateSolutionCallback()(this, states, ob::Cost(target->cost));
-    }
+    // The target's node is a copy of the configuration (or a node at distance 0 from it): exactly it.
+    if (search.configuration != nullptr && !startAtConfiguration(*search.bestPath, search.configuration))
+        return;  // cannot happen: the states are equal
+    if (search.reports != nullptr)
+        search.reports->report(*search.bestPath);
 }
 
 std::size_t DRRTstar::countReused(const Search &search) const
@@ -610,8 +608,10 @@ ob::PlannerStatus DRRTstar::solve(const ob::PlannerTerminationCondition &ptc)
     reconnect(ptc);
     collectStarts(ptc);
 
+    IntermediatePaths reports(*this);
     Search search;
     search.solving = true;
+    search.reports = &reports;
     for (Motion *node : startNodes_)
         if (node != nullptr)
             search.targets.push_back(node);
@@ -628,8 +628,8 @@ ob::PlannerStatus DRRTstar::solve(const ob::PlannerTerminationCondition &ptc)
         return roots_.empty() && !ptc ? ob::PlannerStatus::INVALID_GOAL : ob::PlannerStatus::TIMEOUT;
 
     auto path = search.bestPath;
-    if (simplify_)
-        simplifyPath(*path, ptc);
+    if (simplify_ && simplifyPath(*path, ptc))
+        reports.report(*path);
     OMPL_DEBUG("%s: solution of cost %g, tree of %zu nodes", getName().c_str(), search.bestCost, motions_.size());
     pdef_->addSolutionPath(path, false, 0.0, getName());
     return ob::PlannerStatus::EXACT_SOLUTION;
@@ -705,7 +705,14 @@ ReplanResult DRRTstar::replan(const ReplanRequest &request, const ob::PlannerTer
     if (roots_.empty() && !ensureRoots(ptc))
         return finish(ptc ? ReplanStatus::TIMEOUT : ReplanStatus::FAILED);
 
+    // Each better branch is handed out as soon as it is verified; on a free request only those shorter than the
+    // current path (search.bestCost below).
+    IntermediatePaths reports(*this);
+    if (!obstructed)
+        reports.setLengthBound(request.cost());
     Search search;
+    search.reports = &reports;
+    search.configuration = configuration;
     watch.enter("insert target");
     Motion *target = insertTarget(configuration, ptc);
     search.targets.push_back(target);
@@ -744,8 +751,9 @@ ReplanResult DRRTstar::replan(const ReplanRequest &request, const ob::PlannerTer
     if (search.best != nullptr)
     {
         result.path = search.bestPath;
-        if (simplify_)
-            simplifyPath(*result.path, ptc);
+        watch.enter("simplify");
+        if (simplify_ && simplifyPath(*result.path, ptc))
+            reports.report(*result.path);
         OMPL_DEBUG("%s: path of cost %g, tree of %zu nodes", getName().c_str(), search.bestCost, motions_.size());
         return finish(ReplanStatus::NEW_PATH);
     }

@@ -4,6 +4,7 @@
 
 #include "ompl_replan/Exception.h"
 #include "ompl_replan/planners/GeometricPlanners.h"
+#include "ompl_replan/planners/IntermediatePaths.h"
 
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/goals/GoalRegion.h>
@@ -35,6 +36,52 @@ ReplanResult withStatus(ReplanResult result, ReplanStatus status)
     result.status = status;
     return result;
 }
+
+/** While it lives, the intermediate solutions that the inner planner hands to \e problem's callback go through
+    \e reports instead, from a state of \e starts (OMPL's RRTstar hands them over from the goal to the start: they
+    are turned round; those that end at no start are dropped); then \e problem's own callback is back. Nothing is
+    changed when no one listens. */
+class ForwardIntermediateSolutions
+{
+public:
+    ForwardIntermediateSolutions(ob::ProblemDefinition &problem, IntermediatePaths &reports,
+                                 const ob::SpaceInformation &si, std::vector<const ob::State *> starts)
+      : problem_(problem), previous_(problem.getIntermediateSolutionCallback()), active_(reports.listening())
+    {
+        if (!active_)
+            return;
+        problem_.setIntermediateSolutionCallback(
+            [&reports, &si, starts = std::move(starts)](const ob::Planner *,
+                                                        const std::vector<const ob::State *> &states, ob::Cost cost)
+            {
+                const auto isStart = [&](const ob::State *state)
+                {
+                    for (const ob::State *start : starts)
+                        if (si.getStateSpace()->equalStates(state, start))
+                            return true;
+                    return false;
+                };
+                if (states.empty())
+                    return;
+                if (isStart(states.front()))
+                    reports.report(states, cost);
+                else if (isStart(states.back()))
+                    reports.report(std::vector<const ob::State *>(states.rbegin(), states.rend()), cost);
+            });
+    }
+    ~ForwardIntermediateSolutions()
+    {
+        if (active_)
+            problem_.setIntermediateSolutionCallback(previous_);
+    }
+    ForwardIntermediateSolutions(const ForwardIntermediateSolutions &) = delete;
+    ForwardIntermediateSolutions &operator=(const ForwardIntermediateSolutions &) = delete;
+
+private:
+    ob::ProblemDefinition &problem_;
+    ob::ReportIntermediateSolutionFn previous_;
+    bool active_;
+};
 }  // namespace
 
 FromScratch::FromScratch(const ob::SpaceInformationPtr &si, const std::string &plannerName)
@@ -63,6 +110,7 @@ void FromScratch::setInnerPlanner(const std::string &plannerName)
 
     // What this planner can do is what the inner planner can do.
     specs_ = inner_->getSpecs();
+    specs_.canReportIntermediateSolutions = true;  // its path before shortcutting, then the shortcut one
 
     // The inner planner's progress properties (read while solve() runs, as OMPL's own are), plus ours.
     plannerProgressProperties_ = inner_->getPlannerProgressProperties();
@@ -133,20 +181,33 @@ ob::PlannerStatus FromScratch::solve(const ob::PlannerTerminationCondition &ptc)
     checkValidity();
     attachInner(pdef_);  // after a replan() the inner planner holds that call's problem
 
-    const ob::PlannerStatus status = inner_->solve(follow(ptc));
+    IntermediatePaths reports(*this);
+    ob::PlannerStatus status;
+    {
+        // The inner planner's own intermediate solutions (RRTstar's) go through reports too.
+        std::vector<const ob::State *> starts;
+        for (unsigned int i = 0; i < pdef_->getStartStateCount(); ++i)
+            starts.push_back(pdef_->getStartState(i));
+        const ForwardIntermediateSolutions forward(*pdef_, reports, *si_, std::move(starts));
+        status = inner_->solve(follow(ptc));
+    }
     std::size_t iterations = 0;
     lastGraphSize_ = innerGraphSize(iterations);
-    if (status != ob::PlannerStatus::EXACT_SOLUTION || !simplify_)
+    if (status != ob::PlannerStatus::EXACT_SOLUTION)
         return status;
 
     auto found = std::dynamic_pointer_cast<og::PathGeometric>(pdef_->getSolutionPath());
     if (!found)
+        return status;
+    reports.report(*found);  // before the time goes to shortcutting it
+    if (!simplify_)
         return status;
     auto path = std::make_shared<og::PathGeometric>(*found);
     const ob::OptimizationObjectivePtr objective =
         pdef_->hasOptimizationObjective() ? pdef_->getOptimizationObjective() : nullptr;
     if (!simplifyPath(*path, ptc, objective))
         return status;  // nothing gained, or a shortcut that a full re-check rejects
+    reports.report(*path);
 
     // Ranked next to the inner planner's solution: by cost when there is an objective, else by length. The
     // objective itself is left out of the PlannerSolution because OMPL then compares against the inner
@@ -195,10 +256,20 @@ ReplanResult FromScratch::replan(const ReplanRequest &request, const ob::Planner
     if (pdef_->hasOptimizationObjective())
         problem->setOptimizationObjective(pdef_->getOptimizationObjective());
 
+    // Every path handed out starts exactly at the configuration, ends in the goal and is valid on this call's
+    // snapshot; on a free request only paths shorter than the current one (otherwise the result is KEPT_PATH).
+    IntermediatePaths reports(*this);
+    if (!obstructed)
+        reports.setLengthBound(currentCost);
+
     inner_->clear();
     inner_->setProblemDefinition(problem);
     result.statistics.nodesRemoved = lastGraphSize_;
-    const ob::PlannerStatus status = inner_->solve(follow(ptc));
+    ob::PlannerStatus status;
+    {
+        const ForwardIntermediateSolutions forward(*problem, reports, *si_, {configuration});
+        status = inner_->solve(follow(ptc));
+    }
     lastGraphSize_ = innerGraphSize(result.statistics.iterations);
     result.statistics.nodesAdded = lastGraphSize_;
 
@@ -212,15 +283,20 @@ ReplanResult FromScratch::replan(const ReplanRequest &request, const ob::Planner
     if (!found || found->getStateCount() == 0)
         return withStatus(result, ReplanStatus::FAILED);
 
+    // The path must start exactly at the configuration (see startAtConfiguration()); it is handed out at once,
+    // before the time goes to shortcutting it.
     auto path = std::make_shared<og::PathGeometric>(*found);
-    if (simplify_)
-    {
-        simplifyPath(*path, ptc, problem->hasOptimizationObjective() ? problem->getOptimizationObjective() : nullptr);
-    }
-
-    // The path must start exactly at the configuration (see startAtConfiguration()).
     if (!startAtConfiguration(*path, configuration))
         return withStatus(result, ReplanStatus::FAILED);
+    reports.report(*path);
+    if (simplify_ &&
+        simplifyPath(*path, ptc, problem->hasOptimizationObjective() ? problem->getOptimizationObjective() : nullptr))
+    {
+        // Shortcutting keeps the first state; this only makes sure of it.
+        if (!startAtConfiguration(*path, configuration))
+            return withStatus(result, ReplanStatus::FAILED);
+        reports.report(*path);
+    }
 
     if (!obstructed && !(path->length() < currentCost))
         return withStatus(result, ReplanStatus::KEPT_PATH);

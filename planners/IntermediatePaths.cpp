@@ -3,6 +3,7 @@
 #include "ompl_replan/planners/IntermediatePaths.h"
 
 #include <ompl/base/OptimizationObjective.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/geometric/PathGeometric.h>
 
 namespace ompl_replan::planners
@@ -14,7 +15,10 @@ IntermediatePaths::IntermediatePaths(const ompl::base::Planner &planner) : plann
         return;
     callback_ = pdef->getIntermediateSolutionCallback();
     if (pdef->hasOptimizationObjective())
+    {
         objective_ = pdef->getOptimizationObjective();
+        lengths_ = dynamic_cast<const ompl::base::PathLengthOptimizationObjective *>(objective_.get()) != nullptr;
+    }
 }
 
 ompl::base::Cost IntermediatePaths::costOf(const ompl::geometric::PathGeometric &path) const
@@ -29,10 +33,30 @@ bool IntermediatePaths::improves(ompl::base::Cost cost) const
     return objective_ ? objective_->isCostBetterThan(cost, best_) : cost.value() < best_.value();
 }
 
+void IntermediatePaths::setLengthBound(double length)
+{
+    if (!lengths_)
+        return;
+    const ompl::base::Cost cost(length);
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!improves(cost))
+        return;
+    reported_ = true;
+    best_ = cost;
+}
+
+bool IntermediatePaths::wouldReport(ompl::base::Cost cost)
+{
+    if (!callback_)
+        return false;
+    std::lock_guard<std::mutex> lock(mutex_);
+    return improves(cost);
+}
+
 bool IntermediatePaths::report(const ompl::geometric::PathGeometric &path)
 {
     if (!callback_)
-        return report({}, costOf(path));  // no one listens: only the cost is kept
+        return false;  // no one listens: not even the cost is computed
     std::vector<const ompl::base::State *> states;
     states.reserve(path.getStateCount());
     for (std::size_t i = 0; i < path.getStateCount(); ++i)

@@ -5,6 +5,7 @@
 #include "TerminationWatch.h"
 #include "ompl_replan/Exception.h"
 #include "ompl_replan/planners/GeometricPlanners.h"
+#include "ompl_replan/planners/IntermediatePaths.h"
 
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/ProblemDefinition.h>
@@ -103,6 +104,10 @@ struct MARS::Call
     std::size_t nodesAdded{0};
     /** Where the call is, for the report of a long stretch without a termination check (may be null). */
     TerminationWatch *watch{nullptr};
+    /** Where each better verified route goes at once (may be null), as a path that starts exactly at
+        \e configuration. */
+    IntermediatePaths *reports{nullptr};
+    const ob::State *configuration{nullptr};
 
     void refresh(const Graph &graph)
     {
@@ -119,7 +124,7 @@ MARS::MARS(const ob::SpaceInformationPtr &si) : Replanner(si, "MARS"), bestCost_
     specs_.recognizedGoal = ob::GOAL_SAMPLEABLE_REGION;
     specs_.approximateSolutions = false;
     specs_.optimizingPaths = true;
-    specs_.canReportIntermediateSolutions = false;
+    specs_.canReportIntermediateSolutions = true;  // each better verified route (IntermediatePaths)
     setTrigger(ReplanTrigger::CONTINUOUS);
 
     graph_ = std::make_unique<mars::Graph>(si_);
@@ -302,6 +307,7 @@ bool MARS::searchGraph(Call &call, const ob::PlannerTerminationCondition &ptc)
             case RouteCheck::VALID:
                 call.best = graph_->routeLength(route);
                 call.bestRoute = route;
+                reportBest(call);
                 return true;
             case RouteCheck::INTERRUPTED:
                 return false;
@@ -454,6 +460,16 @@ void MARS::improve(Call &call, unsigned int maxPass, const ob::PlannerTerminatio
     }
 }
 
+void MARS::reportBest(Call &call) const
+{
+    if (call.reports == nullptr || !call.reports->listening())
+        return;
+    // Every node and edge of the route was checked in this call (checkRoute()): what replan() could return now.
+    auto path = routePath(call.bestRoute);
+    if (call.configuration == nullptr || startAtConfiguration(*path, call.configuration))
+        call.reports->report(*path);
+}
+
 std::shared_ptr<og::PathGeometric> MARS::routePath(const std::vector<Id> &route) const
 {
     auto path = std::make_shared<og::PathGeometric>(si_);
@@ -497,8 +513,11 @@ ob::PlannerStatus MARS::solve(const ob::PlannerTerminationCondition &ptc)
     }
     // The best stored route first (a repeated solve() checks it again, the scene may have changed), so that a
     // budget spent on alternative paths does not cost the solution.
+    IntermediatePaths reports(*this);
     Call call;
     call.from = startNode_;
+    call.reports = &reports;
+    call.configuration = start;
     searchGraph(call, ptc);
     while (alternatives_.size() < numOtherPaths_ && !ptc)
         if (!planAlternative(ptc))
@@ -653,6 +672,13 @@ ReplanResult MARS::replan(const ReplanRequest &request, const ob::PlannerTermina
         call.startNodes = reachesGoal ? call.current.size() - 1 : call.current.size();
     const double currentCost = obstructed ? INF : request.cost();
     call.best = currentCost;
+    // The first route found and each better one go out at once; on a free request only those that the call would
+    // return (shorter than the current path by the least improvement).
+    IntermediatePaths reports(*this);
+    if (!obstructed)
+        reports.setLengthBound(currentCost * (1.0 - minImprovement_));
+    call.reports = &reports;
+    call.configuration = configuration;
 
     if (call.startNodes > 0)
     {

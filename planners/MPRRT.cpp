@@ -191,6 +191,26 @@ struct MPRRT::Worker
         double lowerBound;
         bool simplify;
         bool restart;
+        /** Where every path a worker finds goes at once (thread-safe); the configuration it must start at exactly
+            (null in solve()), and the replanner whose startAtConfiguration() makes it so. */
+        IntermediatePaths &reports;
+        const ob::State *configuration;
+        const MPRRT &planner;
+
+        /** Hands \e path (valid on the call's snapshot) to the reports, from the configuration. */
+        void report(const og::PathGeometric &path) const
+        {
+            if (!reports.listening())
+                return;
+            if (configuration == nullptr)
+            {
+                reports.report(path);
+                return;
+            }
+            og::PathGeometric fromConfiguration(path);
+            if (planner.startAtConfiguration(fromConfiguration, configuration))
+                reports.report(fromConfiguration);
+        }
     };
 
     /** The run and the best take turns in these two slots (only the first is allocated without restarts). */
@@ -312,14 +332,20 @@ struct MPRRT::Worker
         if (!found || found->getStateCount() == 0)
             return nullptr;
         auto candidate = std::make_shared<og::PathGeometric>(*found);
+        context.report(*candidate);  // at once, before the time goes to shortcutting it
         if (context.simplify && candidate->getStateCount() > 2)
         {
             og::PathSimplifier simplifier(context.si);
             // Shortcuts hug obstacles, and a discrete motion check can pass a segment that clips a corner between
             // two of its samples while another split of the same line does not: keep a changed path only if it
             // passes a full re-check before the termination condition, else the planner's own path.
-            if (shortcutInRounds(simplifier, *candidate, ptc) && !planners::pathValid(*context.si, *candidate, ptc))
-                candidate = std::make_shared<og::PathGeometric>(*found);
+            if (shortcutInRounds(simplifier, *candidate, ptc))
+            {
+                if (planners::pathValid(*context.si, *candidate, ptc))
+                    context.report(*candidate);
+                else
+                    candidate = std::make_shared<og::PathGeometric>(*found);
+            }
         }
         return candidate;
     }
@@ -351,10 +377,11 @@ void MPRRT::setInnerPlanner(const std::string &plannerName)
     const ob::PlannerPtr planner = allocateGeometricPlanner(plannerName, si_);  // throws for unknown names
     innerName_ = plannerName;
 
-    // What this planner can do is what the inner planner can do, in parallel (and without intermediate solutions).
+    // What this planner can do is what the inner planner can do, in parallel, and every worker reports the paths it
+    // finds (IntermediatePaths) as it finds them.
     specs_ = planner->getSpecs();
     specs_.multithreaded = true;
-    specs_.canReportIntermediateSolutions = false;
+    specs_.canReportIntermediateSolutions = true;
 }
 
 void MPRRT::setRange(double range)
@@ -415,7 +442,8 @@ std::size_t MPRRT::retireKept()
 
 MPRRT::Search MPRRT::search(const std::vector<const ob::State *> &starts, const ob::GoalPtr &goal,
                             const ob::OptimizationObjectivePtr &objective, double lowerBound,
-                            const ob::PlannerTerminationCondition &ptc, Slot resumed)
+                            const ob::PlannerTerminationCondition &ptc, Slot resumed, IntermediatePaths &reports,
+                            const ob::State *configuration)
 {
     reports_.clear();
     bestThread_ = -1;
@@ -440,7 +468,7 @@ MPRRT::Search MPRRT::search(const std::vector<const ob::State *> &starts, const 
     retired_.clear();
 
     std::atomic<bool> stop{false};
-    const Worker::Context context{si_, ptc, stop, lowerBound, simplify_, restart_};
+    const Worker::Context context{si_, ptc, stop, lowerBound, simplify_, restart_, reports, configuration, *this};
     {
         std::vector<std::thread> threads;
         threads.reserve(count - 1);
@@ -549,7 +577,8 @@ ob::PlannerStatus MPRRT::solve(const ob::PlannerTerminationCondition &ptc)
         resumed = std::exchange(kept_, Slot());
     else
         retireKept();
-    const Search found = search(starts, pdef_->getGoal(), objective, bound, ptc, std::move(resumed));
+    IntermediatePaths reports(*this);
+    const Search found = search(starts, pdef_->getGoal(), objective, bound, ptc, std::move(resumed), reports, nullptr);
     if (found.path)
     {
         ob::PlannerSolution solution(found.path);
@@ -600,7 +629,13 @@ ReplanResult MPRRT::replan(const ReplanRequest &request, const ob::PlannerTermin
 
     const ob::OptimizationObjectivePtr objective =
         pdef_->hasOptimizationObjective() ? pdef_->getOptimizationObjective() : nullptr;
-    const Search found = search({configuration}, pdef_->getGoal(), objective, bound, ptc, Slot());
+    // Each worker's paths go out as it finds them; on a free request only those shorter than the current path (the
+    // call returns KEPT_PATH otherwise). All reports come before the workers are joined.
+    IntermediatePaths reports(*this);
+    if (!obstructed)
+        reports.setLengthBound(currentCost);
+    const Search found =
+        search({configuration}, pdef_->getGoal(), objective, bound, ptc, Slot(), reports, configuration);
     result.statistics.iterations = found.statistics.iterations;
     result.statistics.nodesAdded = found.statistics.nodesAdded;
     result.statistics.nodesRemoved += found.statistics.nodesRemoved;

@@ -4,6 +4,7 @@
 
 #include "ScopedState.h"
 #include "ompl_replan/Exception.h"
+#include "ompl_replan/planners/IntermediatePaths.h"
 
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/goals/GoalStates.h>
@@ -50,6 +51,7 @@ GoalRootedTree::GoalRootedTree(const ob::SpaceInformationPtr &si, const std::str
     specs_.recognizedGoal = ob::GOAL_SAMPLEABLE_REGION;
     specs_.approximateSolutions = false;
     specs_.directed = true;
+    specs_.canReportIntermediateSolutions = true;  // through IntermediatePaths, in every one of them
     trigger_ = ReplanTrigger::ON_OBSTRUCTION;
 
     declareParam<double>("range", this, &GoalRootedTree::setRange, &GoalRootedTree::getRange, "0.:1.:10000.");
@@ -192,6 +194,7 @@ bool GoalRootedTree::beginReplan(const ReplanRequest &request, ReplanResult &res
         // Already there: the path is the configuration alone.
         result.path = std::make_shared<og::PathGeometric>(si_, configuration);
         result.status = ReplanStatus::NEW_PATH;
+        IntermediatePaths(*this).report(*result.path);
         return true;
     }
     return false;

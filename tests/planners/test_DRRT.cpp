@@ -30,6 +30,7 @@ struct DRRTTraits
 {
     static constexpr const char *NAME = "DRRT";
     static constexpr bool REUSES_NODES = true;
+    static constexpr bool REPORTS_PATHS = true;
     static constexpr unsigned int BUDGET = 5000;
     static ReplannerPtr allocate(const ob::SpaceInformationPtr &si)
     {
@@ -42,6 +43,7 @@ struct DRRTRecheckAllTraits
 {
     static constexpr const char *NAME = "DRRTRecheckAll";
     static constexpr bool REUSES_NODES = true;
+    static constexpr bool REPORTS_PATHS = true;
     static constexpr unsigned int BUDGET = 5000;
     static ReplannerPtr allocate(const ob::SpaceInformationPtr &si)
     {
@@ -57,6 +59,7 @@ struct AnytimeDRRTTraits
 {
     static constexpr const char *NAME = "AnytimeDRRT";
     static constexpr bool REUSES_NODES = true;
+    static constexpr bool REPORTS_PATHS = true;
     static constexpr unsigned int BUDGET = 3000;
     static ReplannerPtr allocate(const ob::SpaceInformationPtr &si)
     {
@@ -324,7 +327,8 @@ TEST(AnytimeDRRT, SolveImprovesOnDRRT)
         anytimeTotal += path->length();
         for (std::size_t i = 1; i < reported.size(); ++i)
             EXPECT_LT(reported[i], (1.0 - 0.1) * reported[i - 1] + 1e-12) << trial;
-        if (!reported.empty())
+        // The first report is the first path (before any improvement round), each later one an improvement.
+        if (reported.size() > 1)
         {
             ++improvedRuns;
             EXPECT_NEAR(reported.back(), path->length(), 1e-9) << trial;

@@ -73,6 +73,7 @@ struct MPRRTRRT
 {
     static constexpr const char *NAME = "RRT";
     static constexpr bool REUSES_NODES = false;
+    static constexpr bool REPORTS_PATHS = true;
     static constexpr unsigned int BUDGET = 6000;
     static ReplannerPtr allocate(const ob::SpaceInformationPtr &si)
     {
@@ -88,6 +89,7 @@ struct MPRRTRRTConnectOnce
 {
     static constexpr const char *NAME = "RRTConnectOnce";
     static constexpr bool REUSES_NODES = false;
+    static constexpr bool REPORTS_PATHS = true;
     static constexpr unsigned int BUDGET = 6000;
     static ReplannerPtr allocate(const ob::SpaceInformationPtr &si)
     {
@@ -244,6 +246,7 @@ TEST(MPRRT_SUITE, Parameters)
     EXPECT_EQ(replanner.getThreads(), std::min(5u, hardware));
     EXPECT_EQ(replanner.getInnerPlannerName(), "RRTConnect");
     EXPECT_EQ(replanner.getSpecs().recognizedGoal, ob::GOAL_SAMPLEABLE_REGION);  // RRTConnect's
+    EXPECT_TRUE(replanner.getSpecs().canReportIntermediateSolutions);
     EXPECT_TRUE(replanner.getSimplify());
     EXPECT_TRUE(replanner.getRestart());
     EXPECT_EQ(replanner.getTrigger(), ReplanTrigger::CONTINUOUS);

@@ -4,6 +4,7 @@
 #define OMPL_REPLAN_PLANNERS_ANYTIME_DRRT_
 
 #include "ompl_replan/planners/DRRT.h"
+#include "ompl_replan/planners/IntermediatePaths.h"
 
 #include <atomic>
 #include <cstddef>
@@ -157,12 +158,15 @@ protected:
         std::size_t reused{0};
     };
 
-    /** \brief Makes \e leaf's branch (shortcut) the best path. */
-    void takeBranch(Motion *leaf, Best &best, const ompl::base::PlannerTerminationCondition &ptc);
+    /** \brief Makes \e leaf's branch (shortcut) the best path; hands it to \e reports before and after the
+        shortcutting. */
+    void takeBranch(Motion *leaf, Best &best, const ompl::base::PlannerTerminationCondition &ptc,
+                    IntermediatePaths &reports);
 
-    /** \brief Improvement rounds on \e best, from \e targets (the robot, or the starts in solve()). */
+    /** \brief Improvement rounds on \e best, from \e targets (the robot, or the starts in solve()); each better
+        path goes to \e reports. */
     void improve(const std::vector<const ompl::base::State *> &targets, Best &best,
-                 const ompl::base::PlannerTerminationCondition &ptc, bool solving);
+                 const ompl::base::PlannerTerminationCondition &ptc, bool solving, IntermediatePaths &reports);
 
     /** \brief Removes the nodes that cannot lie on a branch shorter than \e bound from one of \e targets,
         keeping the branch of the last returned path. */

@@ -3,6 +3,7 @@
 #ifndef OMPL_REPLAN_PLANNERS_DRRTSTAR_
 #define OMPL_REPLAN_PLANNERS_DRRTSTAR_
 
+#include "ompl_replan/planners/IntermediatePaths.h"
 #include "ompl_replan/planners/drrt/GoalRootedTree.h"
 
 #include <ompl/base/OptimizationObjective.h>
@@ -225,8 +226,12 @@ protected:
         /** Old nodes on the branch of \e bestPath, and the Motion::used mark they carry. */
         std::size_t bestReused{0};
         std::uint64_t bestMark{0};
-        /** Whether this is solve() (intermediate solutions, the objective's threshold). */
+        /** Whether this is solve() (the objective's threshold). */
         bool solving{false};
+        /** Where each better branch goes as soon as it is verified (owned by the caller), and the configuration
+            its path must start at exactly (null in solve()). */
+        IntermediatePaths *reports{nullptr};
+        const ompl::base::State *configuration{nullptr};
         /** Informed sampler of the current bound (null: rejection), allocated once per call. */
         std::shared_ptr<ompl::base::InformedSampler> informed;
         bool informedTried{false};
@@ -323,7 +328,8 @@ protected:
     /** \brief The RRT* loop of a call: grows, repairs and improves until \e ptc or the improvement limit. */
     void run(Search &search, const ompl::base::PlannerTerminationCondition &ptc);
 
-    /** \brief Records the branch of \e target as the best of \e search. */
+    /** \brief Records the branch of \e target (verified on this call's snapshot) as the best of \e search, and
+        hands its path to the search's reports. */
     void recordBest(Search &search, Motion *target);
 
     /** \brief Old nodes used by the result of \e search: on its branch or re-attached during the call. */

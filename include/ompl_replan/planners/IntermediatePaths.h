@@ -38,14 +38,25 @@ public:
         it has none). Without a problem definition nothing is reported. */
     explicit IntermediatePaths(const ompl::base::Planner &planner);
 
-    /** \brief Whether a callback listens (otherwise report() only keeps the best cost). */
+    /** \brief Whether a callback listens (otherwise report() does nothing and returns false). */
     bool listening() const
     {
         return static_cast<bool>(callback_);
     }
 
-    /** \brief Hands \e path to the callback when it is cheaper than every path reported before; returns whether it
-        was. */
+    /** \brief Only paths shorter than \e length reach the callback from now on, as if a path of that length had
+        been reported: a free request's current path (ReplanRequest::cost()), for which the call returns no path
+        unless it finds a shorter one (ReplanStatus::KEPT_PATH), or that length less the least improvement a
+        replanner asks for. Never raises the bound. Applies only when costs are lengths (no objective, or
+        ompl::base::PathLengthOptimizationObjective); other objectives are not comparable with a request's cost. */
+    void setLengthBound(double length);
+
+    /** \brief Whether a path of \e cost would reach the callback now (a callback listens and \e cost is cheaper
+        than every path reported before): a replanner asks before it copies a path only to report it. */
+    bool wouldReport(ompl::base::Cost cost);
+
+    /** \brief Hands \e path to the callback when one listens and \e path is cheaper than every path reported
+        before (and than the bound of setLengthBound()); returns whether it was. */
     bool report(const ompl::geometric::PathGeometric &path);
     /** \brief The same for a path given as its states (start to goal) and its cost under the objective. */
     bool report(const std::vector<const ompl::base::State *> &states, ompl::base::Cost cost);
@@ -59,6 +70,8 @@ private:
     const ompl::base::Planner &planner_;
     ompl::base::ReportIntermediateSolutionFn callback_;
     ompl::base::OptimizationObjectivePtr objective_;
+    /** Whether costs are path lengths (setLengthBound()). */
+    bool lengths_{true};
     std::mutex mutex_;
     bool reported_{false};
     ompl::base::Cost best_;

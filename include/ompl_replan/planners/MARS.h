@@ -263,6 +263,9 @@ protected:
     /** \brief A goal node exists (one is sampled from the goal when needed); false when none can be had. */
     bool ensureGoalNode();
 
+    /** \brief Hands the call's best route to its reports (IntermediatePaths), when one listens. */
+    void reportBest(Call &call) const;
+
     /** \brief The states of \e route as a path. */
     std::shared_ptr<ompl::geometric::PathGeometric> routePath(const std::vector<Id> &route) const;
 

@@ -3,6 +3,7 @@
 #ifndef OMPL_REPLAN_PLANNERS_MPRRT_
 #define OMPL_REPLAN_PLANNERS_MPRRT_
 
+#include "ompl_replan/planners/IntermediatePaths.h"
 #include "ompl_replan/planners/Replanner.h"
 
 #include <ompl/base/Goal.h>
@@ -219,10 +220,13 @@ protected:
 
     /** \brief Runs the workers from \e starts to \e goal under \e ptc, keeps the best tree in kept_ and fills
         reports_; workers stop early once a path no longer than \e lowerBound is found. The first worker goes on
-        with \e resumed when it has a planner (a solve() after a solve() on the same problem). */
+        with \e resumed when it has a planner (a solve() after a solve() on the same problem). Every path a worker
+        finds goes to \e reports from that worker's thread, before the join (and, when \e configuration is given,
+        made to start exactly at it). */
     Search search(const std::vector<const ompl::base::State *> &starts, const ompl::base::GoalPtr &goal,
                   const ompl::base::OptimizationObjectivePtr &objective, double lowerBound,
-                  const ompl::base::PlannerTerminationCondition &ptc, Slot resumed);
+                  const ompl::base::PlannerTerminationCondition &ptc, Slot resumed, IntermediatePaths &reports,
+                  const ompl::base::State *configuration);
 
     /** \brief The length no path from \e state to the goal of pdef_ can beat (0 when unknown). */
     double lowerBound(const ompl::base::State *state) const;
