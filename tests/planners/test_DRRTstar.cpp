@@ -9,8 +9,14 @@
 #include "ompl_replan/planners/DRRTstar.h"
 #include "ompl_replan/planners/ReplannerRegistry.h"
 
+#include <ompl/base/ScopedState.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
 
+#include <algorithm>
+#include <atomic>
+#include <cstdint>
+#include <iostream>
 #include <limits>
 
 namespace ob = ompl::base;
@@ -31,6 +37,9 @@ struct DRRTstarTraits
 {
     static constexpr const char *NAME = "DRRTstar";
     static constexpr bool REUSES_NODES = true;
+    static constexpr bool REPORTS_PATHS = true;
+    // Every check is preceded by an evaluation of the condition, and nothing but bookkeeping follows the loop.
+    static constexpr unsigned int MAX_CHECKS_AFTER_TERMINATION = 2;
     static constexpr unsigned int BUDGET = 2500;
     static ReplannerPtr allocate(const ob::SpaceInformationPtr &si)
     {
@@ -43,6 +52,9 @@ struct DRRTstarRDiscTraits
 {
     static constexpr const char *NAME = "DRRTstarRDiscSimplified";
     static constexpr bool REUSES_NODES = true;
+    static constexpr bool REPORTS_PATHS = true;
+    // Every check is preceded by an evaluation of the condition, and nothing but bookkeeping follows the loop.
+    static constexpr unsigned int MAX_CHECKS_AFTER_TERMINATION = 2;
     static constexpr unsigned int BUDGET = 5000;
     static ReplannerPtr allocate(const ob::SpaceInformationPtr &si)
     {
@@ -311,5 +323,129 @@ TEST(DRRTstar, ContinuousImprovesFreePaths)
     EXPECT_LT(shorter.path->length(), detour.cost());
     EXPECT_TRUE(validReplannedPath(*p.scene, shorter, {0.2, 0.5}, *p.pdef->getGoal()));
     EXPECT_TRUE(p.planner->treeIsConsistent());
+}
+
+namespace
+{
+/** The point space of the suite's scenes, counting its distance computations: nearest-neighbour queries are made
+    of them, so they count the work of a query as state checks count the work of collision checking. */
+class CountingSpace : public ob::RealVectorStateSpace
+{
+public:
+    explicit CountingSpace(unsigned int dim) : ob::RealVectorStateSpace(dim)
+    {
+    }
+    double distance(const ob::State *a, const ob::State *b) const override
+    {
+        distances_.fetch_add(1, std::memory_order_relaxed);
+        return ob::RealVectorStateSpace::distance(a, b);
+    }
+    std::uint64_t distances() const
+    {
+        return distances_.load();
+    }
+
+private:
+    mutable std::atomic<std::uint64_t> distances_{0};
+};
+
+/** A termination condition true from its \e evaluations-th evaluation on that notes the longest stretch of
+    distance computations between two of its evaluations, and how many came after it first answered true. */
+struct DistanceProbe
+{
+    const CountingSpace *space;
+    unsigned int evaluations;
+    unsigned int evaluated{0};
+    std::uint64_t last{0};
+    std::uint64_t longest{0};
+    bool triggered{false};
+    std::uint64_t atTrigger{0};
+
+    ob::PlannerTerminationCondition condition()
+    {
+        last = space->distances();
+        return ob::PlannerTerminationCondition(
+            [this]
+            {
+                const std::uint64_t now = space->distances();
+                longest = std::max(longest, now - last);
+                last = now;
+                if (!triggered && evaluated++ < evaluations)
+                    return false;
+                if (!triggered)
+                    atTrigger = now;
+                triggered = true;
+                return true;
+            });
+    }
+    std::uint64_t after() const
+    {
+        return triggered ? space->distances() - atTrigger : 0;
+    }
+};
+}  // namespace
+
+// The overrun of the shipped scenes, without a clock: a tree of 7000 nodes, many of them cut or removed at once by
+// an obstacle over its middle, and replan() under three budgets. Nearest-neighbour work, counted in distance
+// computations, stays bounded between two evaluations of the termination condition and after the last one. The
+// largest stretch left is one query point of the re-check region (its ball holds most of this small space's tree,
+// and each node found costs the distances to its edges): about 42000 distances (a millisecond here). Before the
+// termination condition was looked at between the points, the whole region went at once: about 125000.
+TEST(DRRTstar, BoundedNeighbourWorkPerTerminationCheck)
+{
+    constexpr std::uint64_t MAX_DISTANCES_PER_CHECK = 64000;
+    const unsigned int dim = 3;
+    auto space = std::make_shared<CountingSpace>(dim);
+    space->setBounds(0.0, 1.0);
+    auto si = std::make_shared<ob::SpaceInformation>(space);
+    auto checker = std::make_shared<ObstacleValidityChecker>(si, PointScene::MARGIN);
+    checker->setObstacles(standardObstacles(dim));
+    si->setStateValidityChecker(checker);
+    si->setStateValidityCheckingResolution(PointScene::RESOLUTION);
+    si->setup();
+
+    unsigned int interrupted = 0;
+    for (unsigned int evaluations : {200u, 2000u, 20000u})
+    {
+        DRRTstar planner(si);
+        auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+        ob::ScopedState<> start(si);
+        ob::ScopedState<> goal(si);
+        for (unsigned int i = 0; i < dim; ++i)
+        {
+            start[i] = standardStart(dim)[i];
+            goal[i] = standardGoal(dim)[i];
+        }
+        pdef->setStartAndGoalStates(start, goal);
+        planner.setProblemDefinition(pdef);
+        ASSERT_EQ(planner.solve(workBudget(60000)), ob::PlannerStatus::EXACT_SOLUTION);
+        auto solution = std::dynamic_pointer_cast<og::PathGeometric>(pdef->getSolutionPath());
+        ASSERT_TRUE(solution);
+        const std::size_t grown = planner.treeSize();
+
+        // An obstacle over the middle of the space, across the solution; the request from near the start.
+        ObstacleSet obstacles = standardObstacles(dim);
+        obstacles.push_back(Obstacle::sphere({0.5, 0.5, 0.5}, 0.22));
+        checker->setObstacles(obstacles);
+        auto path = std::make_shared<og::PathGeometric>(*solution);
+        ReplanRequest request;
+        request.path = path;
+        for (std::size_t i = 0; i + 1 < path->getStateCount(); ++i)
+            request.edgeCosts.push_back(si->checkMotion(path->getState(i), path->getState(i + 1))
+                                            ? si->distance(path->getState(i), path->getState(i + 1))
+                                            : INF);
+        ASSERT_TRUE(request.obstructed());
+
+        DistanceProbe probe{space.get(), evaluations};
+        const ReplanResult result = planner.replan(request, probe.condition());
+        interrupted += probe.triggered ? 1 : 0;
+        std::cout << "[ DRRTstar ] tree of " << grown << " nodes, " << evaluations << " evaluations: " << probe.longest
+                  << " distances at most between two checks, " << probe.after() << " after the last, "
+                  << toString(result.status) << std::endl;
+        EXPECT_LE(probe.longest, MAX_DISTANCES_PER_CHECK) << evaluations << " evaluations, a tree of " << grown;
+        EXPECT_LE(probe.after(), MAX_DISTANCES_PER_CHECK) << evaluations << " evaluations, a tree of " << grown;
+        checker->setObstacles(standardObstacles(dim));
+    }
+    EXPECT_GT(interrupted, 0u);
 }
 }  // namespace ompl_replan::test

@@ -59,6 +59,7 @@ struct FromScratchRRTConnect
 {
     static constexpr const char *NAME = "RRTConnect";
     static constexpr bool REUSES_NODES = false;
+    static constexpr bool REPORTS_PATHS = true;
     static constexpr unsigned int BUDGET = 20000;
     static ReplannerPtr allocate(const ob::SpaceInformationPtr &si)
     {
@@ -71,6 +72,7 @@ struct FromScratchRRTstarContinuous
 {
     static constexpr const char *NAME = "RRTstarContinuous";
     static constexpr bool REUSES_NODES = false;
+    static constexpr bool REPORTS_PATHS = true;
     static constexpr unsigned int BUDGET = 300;
     static ReplannerPtr allocate(const ob::SpaceInformationPtr &si)
     {

@@ -41,6 +41,7 @@ struct MARSTraits
 {
     static constexpr const char *NAME = "Default";
     static constexpr bool REUSES_NODES = true;
+    static constexpr bool REPORTS_PATHS = true;
     static constexpr unsigned int BUDGET = 5000;
     static ReplannerPtr allocate(const ob::SpaceInformationPtr &si)
     {
@@ -54,6 +55,7 @@ struct MARSVariantTraits
 {
     static constexpr const char *NAME = "ReversedNoNetSearch";
     static constexpr bool REUSES_NODES = true;
+    static constexpr bool REPORTS_PATHS = true;
     static constexpr unsigned int BUDGET = 5000;
     static ReplannerPtr allocate(const ob::SpaceInformationPtr &si)
     {

@@ -29,6 +29,13 @@
 //         // condition (one per iteration for OMPL's planners). Pick it so that the success rates hold; the
 //         // suite never looks at the clock except as a guard against hangs.
 //         static constexpr unsigned int BUDGET = 5000;
+//         // Optional: whether replan() must hand at least one path to the problem definition's
+//         // intermediate-solution callback before it returns a NEW_PATH (ReportsImprovingPaths); without it,
+//         // what the replanner's specs say (canReportIntermediateSolutions).
+//         static constexpr bool REPORTS_PATHS = true;
+//         // Optional: the most state checks after the termination condition became true, when fewer than
+//         // MAX_CHECKS_AFTER_TERMINATION (ReturnsSoonAfterTermination).
+//         static constexpr unsigned int MAX_CHECKS_AFTER_TERMINATION = 100;
 //     };
 //     using MyTypes = ::testing::Types<MyReplannerTraits>;
 //     INSTANTIATE_TYPED_TEST_SUITE_P(MyReplanner, ReplannerConformance, MyTypes, ConformanceNames);
@@ -53,7 +60,9 @@
 #include <array>
 #include <atomic>
 #include <cstdint>
+#include <limits>
 #include <memory>
+#include <mutex>
 #include <random>
 #include <string>
 #include <type_traits>
@@ -290,6 +299,88 @@ std::string benchmarkValueProblem(const std::string &type, const std::string &va
     free in \e scene. */
 ::testing::AssertionResult validReplannedPath(const PointScene &scene, const planners::ReplanResult &result,
                                               const std::vector<double> &configuration, const ompl::base::Goal &goal);
+
+/** \brief Records what a replanner hands to the intermediate-solution callback of \e pdef (which it sets for its
+    lifetime, and removes after): each path's states (copied), its cost, the scene's revision when it came, and
+    whether it came outside a call (between endCall() and the next beginCall()). Thread-safe, as the callback must
+    be for MPRRT's workers. */
+class IntermediatePathRecorder
+{
+public:
+    IntermediatePathRecorder(const PointScene &scene, ompl::base::ProblemDefinitionPtr pdef);
+    ~IntermediatePathRecorder();
+    IntermediatePathRecorder(const IntermediatePathRecorder &) = delete;
+    IntermediatePathRecorder &operator=(const IntermediatePathRecorder &) = delete;
+
+    /** \brief One reported path. */
+    struct Report
+    {
+        std::vector<std::vector<double>> states;
+        double cost{0.0};
+        std::uint64_t revision{0};
+    };
+
+    /** \brief A call begins: the reports of the last one are forgotten. */
+    void beginCall();
+    /** \brief The call has returned: a report from now until the next beginCall() is late. */
+    void endCall();
+    /** \brief The reports of the current (or last) call, in the order they came. */
+    std::vector<Report> reports() const;
+    /** \brief Reports that came while no call ran, since construction. */
+    std::size_t lateReports() const;
+
+    /** \brief Checks the reports of the last call, of a replanner that plans on \e scene from \e configuration to
+        \e goal on the snapshot of \e revision: each starts exactly at \e configuration, ends in \e goal, is free
+        (PointScene::pathFree()), came with the revision \e revision and with its length as its cost (the problems
+        of the suite have no objective), and is shorter than \e bound and than the report before it; when \e final
+        is given (the call's result: a NEW_PATH one, or solve()'s solution), it is no longer than the last report,
+        and with \e mustReport there is a report before it. */
+    ::testing::AssertionResult checkCall(const std::vector<double> &configuration, const ompl::base::Goal &goal,
+                                         std::uint64_t revision, double bound,
+                                         const ompl::geometric::PathGeometric *final, bool mustReport) const;
+
+private:
+    const PointScene &scene_;
+    ompl::base::ProblemDefinitionPtr pdef_;
+    mutable std::mutex mutex_;
+    std::vector<Report> reports_;
+    bool running_{false};
+    std::size_t late_{0};
+};
+
+/** \brief The most state checks a replanner may make after its termination condition became true:
+    Traits::MAX_CHECKS_AFTER_TERMINATION when the traits have it (a replanner that can promise less), else
+    MAX_CHECKS_AFTER_TERMINATION. */
+template <typename Traits, typename = void>
+struct ChecksAfterTermination
+{
+    static constexpr unsigned int value = MAX_CHECKS_AFTER_TERMINATION;
+};
+template <typename Traits>
+struct ChecksAfterTermination<Traits, std::void_t<decltype(Traits::MAX_CHECKS_AFTER_TERMINATION)>>
+{
+    static constexpr unsigned int value = Traits::MAX_CHECKS_AFTER_TERMINATION;
+};
+
+/** \brief Whether a replanner must hand at least one intermediate path to the callback before it returns a new
+    path: Traits::REPORTS_PATHS when the traits have it, else what the replanner's specs say
+    (canReportIntermediateSolutions). */
+template <typename Traits, typename = void>
+struct MustReportPaths
+{
+    static bool get(const planners::Replanner &replanner)
+    {
+        return replanner.getSpecs().canReportIntermediateSolutions;
+    }
+};
+template <typename Traits>
+struct MustReportPaths<Traits, std::void_t<decltype(Traits::REPORTS_PATHS)>>
+{
+    static bool get(const planners::Replanner & /*replanner*/)
+    {
+        return Traits::REPORTS_PATHS;
+    }
+};
 
 // ---- the suite ----
 
@@ -728,8 +819,9 @@ TYPED_TEST_P(ReplannerConformance, TreeReuse)
 }
 
 // The termination condition is obeyed at once: after it first answers true, solve() and replan() make at most
-// MAX_CHECKS_AFTER_TERMINATION state checks before they return (final simplification and cleanup included),
-// whichever phase the condition interrupts. Counted in checks, not seconds, so that no machine is too slow for it.
+// MAX_CHECKS_AFTER_TERMINATION state checks (or the traits' own, ChecksAfterTermination) before they return (final
+// simplification and cleanup included), whichever phase the condition interrupts. Counted in checks, not seconds, so
+// that no machine is too slow for it.
 TYPED_TEST_P(ReplannerConformance, ReturnsSoonAfterTermination)
 {
     const unsigned int dim = 2;
@@ -743,7 +835,7 @@ TYPED_TEST_P(ReplannerConformance, ReturnsSoonAfterTermination)
         if (solving.triggered())
         {
             ++interrupted;
-            EXPECT_LE(solving.checksAfter(), MAX_CHECKS_AFTER_TERMINATION)
+            EXPECT_LE(solving.checksAfter(), ChecksAfterTermination<TypeParam>::value)
                 << "solve() stopped after " << evaluations << " evaluations";
         }
         c.pdef->clearSolutionPaths();
@@ -756,11 +848,79 @@ TYPED_TEST_P(ReplannerConformance, ReturnsSoonAfterTermination)
         if (replanning.triggered())
         {
             ++interrupted;
-            EXPECT_LE(replanning.checksAfter(), MAX_CHECKS_AFTER_TERMINATION)
+            EXPECT_LE(replanning.checksAfter(), ChecksAfterTermination<TypeParam>::value)
                 << "replan() stopped after " << evaluations << " evaluations";
         }
     }
     EXPECT_GT(interrupted, 0u) << "no call ran until its condition";
+}
+
+// Intermediate paths (IntermediatePaths, OMPL's intermediate-solution callback): every path a replanner hands out
+// during solve() and replan() starts exactly at the configuration (the start), ends in the goal, is free on the
+// snapshot the request cites and is shorter than the one before it (and, on a free request, than the current
+// path); a NEW_PATH result is no longer than the last report, and a replanner that reports (MustReportPaths) has
+// reported before it returns one. No report comes after a call has returned.
+TYPED_TEST_P(ReplannerConformance, ReportsImprovingPaths)
+{
+    constexpr double INF = std::numeric_limits<double>::infinity();
+    unsigned int newPaths = 0;
+    std::size_t reported = 0;
+    for (unsigned int dim : {2u, 3u})
+    {
+        auto c = this->makeCase(dim, standardObstacles(dim));
+        const bool mustReport = MustReportPaths<TypeParam>::get(*c.replanner);
+        IntermediatePathRecorder recorder(*c.scene, c.pdef);
+        const ompl::base::Goal &goal = *c.pdef->getGoal();
+
+        recorder.beginCall();
+        auto path = this->solveExact(c);
+        recorder.endCall();
+        ASSERT_TRUE(path) << "dim " << dim;
+        EXPECT_TRUE(recorder.checkCall(standardStart(dim), goal, c.scene->getRevision(), INF, path.get(), false))
+            << "dim " << dim << ", solve()";
+        reported += recorder.reports().size();
+
+        for (int round = 0; round < 2; ++round)
+        {
+            auto request = this->obstruct(c, *path, 0.12, 0.1);
+            ASSERT_TRUE(request);
+            ASSERT_TRUE(request->obstructed());
+            const std::vector<double> configuration = c.scene->values(request->configuration());
+            recorder.beginCall();
+            const planners::ReplanResult result = c.replanner->replan(*request, this->budget());
+            recorder.endCall();
+            const bool isNew = result.status == planners::ReplanStatus::NEW_PATH && result.path;
+            EXPECT_TRUE(recorder.checkCall(configuration, goal, request->snapshotRevision, INF,
+                                           isNew ? result.path.get() : nullptr, mustReport))
+                << "dim " << dim << " round " << round << ", obstructed: " << toString(result.status);
+            reported += recorder.reports().size();
+            if (!isNew)
+                break;
+            ++newPaths;
+            path = result.path;
+        }
+
+        // A free request: only paths shorter than the current one may come (the others are no result).
+        if (c.replanner->getTrigger() == planners::ReplanTrigger::CONTINUOUS)
+        {
+            const planners::ReplanRequest request = makeRequest(*c.scene, cutPath(*c.scene, *path, 0.05));
+            if (!request.obstructed())
+            {
+                const std::vector<double> configuration = c.scene->values(request.configuration());
+                recorder.beginCall();
+                const planners::ReplanResult result = c.replanner->replan(request, this->budget());
+                recorder.endCall();
+                const bool isNew = result.status == planners::ReplanStatus::NEW_PATH && result.path;
+                EXPECT_TRUE(recorder.checkCall(configuration, goal, request.snapshotRevision, request.cost(),
+                                               isNew ? result.path.get() : nullptr, mustReport))
+                    << "dim " << dim << ", free: " << toString(result.status);
+                reported += recorder.reports().size();
+            }
+        }
+        EXPECT_EQ(recorder.lateReports(), 0u) << "dim " << dim << ": paths reported after a call returned";
+    }
+    this->RecordProperty("reported", static_cast<int>(reported));
+    EXPECT_GT(newPaths, 0u);
 }
 
 // What ompl::tools::Benchmark and ompl_benchmark_statistics read from a replanner: properties that make valid
@@ -841,7 +1001,7 @@ REGISTER_TYPED_TEST_SUITE_P(ReplannerConformance, SolveResumeClearSolve, TinyBud
                             PlannerDataIsConsistent, ReplanAfterObstruction, InvalidConfigurationFails,
                             ReplanWithoutProblemThrows, EnclosedGoalFailsThenRecovers, FuzzObstacleChanges,
                             SuccessRates, TreeReuse, ReturnsSoonAfterTermination, FitsOMPLBenchmark,
-                            RepeatedSolveContinues, WorksWithOMPLTools);
+                            RepeatedSolveContinues, WorksWithOMPLTools, ReportsImprovingPaths);
 
 // ---- the one-line form ----
 
