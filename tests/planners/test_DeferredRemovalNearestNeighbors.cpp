@@ -236,6 +236,47 @@ TEST_F(DeferredRemovalTest, RemovalAloneNeverRebuilds)
     expectSameAsBruteForce();
 }
 
+// A cluster of removed elements, few in all: a query there wades through them (crowded()), and rebuildStep(),
+// which a planner calls between evaluations of its termination condition, rebuilds without any add().
+TEST_F(DeferredRemovalTest, CrowdedQueriesAndRebuildSteps)
+{
+    for (int i = 0; i < 2000; ++i)
+        add(make());
+    // Every element within 0.2 of the centre goes: about 3 % of them, far below a quarter.
+    Point centre;
+    centre.x = {0.5, 0.5, 0.5};
+    std::vector<Point *> all(live_.begin(), live_.end());
+    std::size_t removed = 0;
+    for (Point *p : all)
+        if (distance(p, &centre) < 0.2)
+        {
+            remove(p);
+            ++removed;
+        }
+    ASSERT_GT(removed, 64u);
+    EXPECT_FALSE(nn_.rebuilding());
+    EXPECT_FALSE(nn_.crowded());
+    EXPECT_FALSE(nn_.rebuildStep(100)) << "nothing asks for a rebuild yet";
+
+    std::vector<Point *> found;
+    nn_.nearestK(&centre, 1, found);
+    EXPECT_TRUE(nn_.crowded()) << "the nearest live element lies behind the removed ones";
+    ASSERT_TRUE(nn_.rebuildStep(100));  // begins the rebuild, copies 100
+    EXPECT_FALSE(nn_.crowded());
+    expectSameAsBruteForce();
+    std::size_t steps = 1;
+    while (nn_.rebuildStep(100))
+        ++steps;
+    const std::size_t live = 2000 - removed;
+    EXPECT_GE(steps, live / 100 - 1);  // 100 copies a step
+    EXPECT_LE(steps, live / 100 + 1);
+    EXPECT_EQ(releases_, removed);
+    EXPECT_EQ(nn_.removedCount(), 0u);
+    nn_.nearestK(&centre, 1, found);
+    EXPECT_FALSE(nn_.crowded());
+    expectSameAsBruteForce();
+}
+
 TEST_F(DeferredRemovalTest, RemovingTwiceIsRefusedAndClearReleasesEverything)
 {
     std::vector<Point *> added;
