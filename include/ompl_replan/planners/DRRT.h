@@ -60,6 +60,9 @@ OMPL_CLASS_FORWARD(DRRT);
    ReplanRequest. A replanning configuration inside the goal gives the one-state path; a goal without a
    valid state gives ReplanStatus::FAILED.
 
+   The branch found goes to the problem definition's intermediate-solution callback (IntermediatePaths) before it
+   is shortcut, the shortcut one after; AnytimeDRRT's improvement rounds hand over each better one.
+
    @par Parameters
    - \e range (double, default 0: self-configured, 0.2 x the space's maximum extent): longest extension.
    - \e goal_bias (double, default 0.05, as ompl::geometric::RRT): probability of sampling the robot's

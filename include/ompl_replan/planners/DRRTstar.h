@@ -67,7 +67,8 @@ OMPL_CLASS_FORWARD(DRRTstar);
       an edge that step 1 did not re-check may be invalid. A failing edge is cut as in step 1 and the search goes
       on. Every edge created during the call is checked when it is created. The result is the cheapest branch
       verified on the snapshot of the call, whatever step 1 covered; step 1 only keeps the search from building
-      on branches that are known to be cut;
+      on branches that are known to be cut. Each verified branch cheaper than the last goes to the problem
+      definition's intermediate-solution callback at once (IntermediatePaths), the first as soon as it is found;
    6. optionally shortcuts the path with ompl::geometric::PathSimplifier (\e simplify) in what is left of the
       termination condition, keeping the shortcut path only if it is shorter and passes a full re-check.
 

@@ -42,6 +42,9 @@ OMPL_CLASS_FORWARD(FromScratch);
    path every replanning period. In a metric space, a free path already as short as the distance to a
    GoalRegion is kept without planning.
 
+   The path found goes to the problem definition's intermediate-solution callback (IntermediatePaths) before it is
+   shortcut, the shortcut one after (and the inner planner's own intermediate solutions, RRTstar's, on the way).
+
    @par Parameters
    - \e planner (string, default "RRTConnect"): the inner planner, by name. Setting it allocates a new
      inner planner; an unknown name throws ompl_replan::Exception listing the known ones.

@@ -70,6 +70,9 @@ OMPL_CLASS_FORWARD(MARS);
    bound on the total cost rather than by the utopia distance alone, and the graph is undirected. The budget
    sign bug of the reference (MARS.cpp:2182) has no counterpart here.
 
+   Each route verified during a call that is shorter than the last goes to the problem definition's
+   intermediate-solution callback at once (IntermediatePaths).
+
    @par Parameters
    - \e inner_planner (string, default "RRTConnect"): planner of the initial and alternative paths, by name
      (geometricPlannerNames()). It is asked for a first solution only (infinite cost threshold).

@@ -43,7 +43,10 @@ OMPL_CLASS_FORWARD(MPRRT);
    \e restart set (the default, as in OpenMORE, where each thread plans again until 98 % of the time is used),
    plans again from scratch until the termination condition, keeping its shortest path and the tree that
    produced it. Workers also stop once a path as short as the distance to a GoalRegion is found, which cannot
-   be improved. Counters are kept per worker and merged after the join. The shortest path over all workers is the
+   be improved. Every path a worker finds (before and after shortcutting) goes to the problem definition's
+   intermediate-solution callback from that worker's thread when it is shorter than every one before
+   (IntermediatePaths), all before the join. Counters are kept per worker and merged after the join. The shortest
+   path over all workers is the
    result; getPlannerData() exports the tree that produced it (or, when no worker found a path, the tree of a worker
    that got closest), and getThreadReports() what each worker did. So that a call returns within a few milliseconds of
    its termination condition however large the trees grew, nothing is freed after it: the other trees of a call are kept
