@@ -4,6 +4,7 @@
 
 #include "ScopedState.h"
 #include "ompl_replan/Exception.h"
+#include "ompl_replan/planners/IntermediatePaths.h"
 
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/goals/GoalStates.h>
@@ -27,6 +28,9 @@ namespace
 constexpr unsigned int MAX_ROOT_ATTEMPTS = 100;
 // Attempts of the direct informed sampler per sample.
 constexpr unsigned int INFORMED_ATTEMPTS = 100;
+// Insertions into the rebuilt nearest-neighbour structure between two evaluations of the termination condition
+// (a few hundred microseconds of GNAT insertions).
+constexpr std::size_t REBUILD_INSERTIONS = 256;
 }  // namespace
 
 // ---- Motion ----
@@ -47,6 +51,7 @@ GoalRootedTree::GoalRootedTree(const ob::SpaceInformationPtr &si, const std::str
     specs_.recognizedGoal = ob::GOAL_SAMPLEABLE_REGION;
     specs_.approximateSolutions = false;
     specs_.directed = true;
+    specs_.canReportIntermediateSolutions = true;  // through IntermediatePaths, in every one of them
     trigger_ = ReplanTrigger::ON_OBSTRUCTION;
 
     declareParam<double>("range", this, &GoalRootedTree::setRange, &GoalRootedTree::getRange, "0.:1.:10000.");
@@ -189,6 +194,7 @@ bool GoalRootedTree::beginReplan(const ReplanRequest &request, ReplanResult &res
         // Already there: the path is the configuration alone.
         result.path = std::make_shared<og::PathGeometric>(si_, configuration);
         result.status = ReplanStatus::NEW_PATH;
+        IntermediatePaths(*this).report(*result.path);
         return true;
     }
     return false;
@@ -300,8 +306,9 @@ void GoalRootedTree::releaseMotions(const std::vector<Motion *> &gone)
 
 // ---- re-check region and verification ----
 
-void GoalRootedTree::visitNear(const ob::State *from, const ob::State *to, double spacing, double radius,
-                               const std::function<void(Motion *, const ob::State *)> &visit) const
+bool GoalRootedTree::visitNear(const ob::State *from, const ob::State *to, double spacing, double radius,
+                               const std::function<void(Motion *, const ob::State *)> &visit,
+                               const ob::PlannerTerminationCondition &ptc) const
 {
     Motion query(si_);
     std::vector<Motion *> near;
@@ -309,6 +316,8 @@ void GoalRootedTree::visitNear(const ob::State *from, const ob::State *to, doubl
     const auto pieces = static_cast<unsigned int>(std::max(1.0, std::ceil(length / spacing)));
     for (unsigned int j = 0; j <= pieces; ++j)
     {
+        if (ptc)
+            return false;
         si_->getStateSpace()->interpolate(from, to, static_cast<double>(j) / pieces, query.state);
         nn_->nearestR(&query, radius, near);
         for (Motion *motion : near)
@@ -318,6 +327,14 @@ void GoalRootedTree::visitNear(const ob::State *from, const ob::State *to, doubl
                 visit(child, query.state);  // the edges to its children
         }
     }
+    return true;
+}
+
+void GoalRootedTree::completeNeighborRebuild(const ob::PlannerTerminationCondition &ptc)
+{
+    while (nn_ && (nn_->rebuilding() || nn_->crowded()) && !ptc)
+        if (!nn_->rebuildStep(REBUILD_INSERTIONS))
+            break;
 }
 
 GoalRootedTree::BranchCheck GoalRootedTree::verifyBranch(Motion *leaf, const ob::PlannerTerminationCondition &ptc)

@@ -3,6 +3,7 @@
 #ifndef OMPL_REPLAN_PLANNERS_DRRTSTAR_
 #define OMPL_REPLAN_PLANNERS_DRRTSTAR_
 
+#include "ompl_replan/planners/IntermediatePaths.h"
 #include "ompl_replan/planners/drrt/GoalRootedTree.h"
 
 #include <ompl/base/OptimizationObjective.h>
@@ -17,6 +18,8 @@
 
 namespace ompl_replan::planners
 {
+class TerminationWatch;
+
 OMPL_CLASS_FORWARD(DRRTstar);
 
 /**
@@ -64,7 +67,8 @@ OMPL_CLASS_FORWARD(DRRTstar);
       an edge that step 1 did not re-check may be invalid. A failing edge is cut as in step 1 and the search goes
       on. Every edge created during the call is checked when it is created. The result is the cheapest branch
       verified on the snapshot of the call, whatever step 1 covered; step 1 only keeps the search from building
-      on branches that are known to be cut;
+      on branches that are known to be cut. Each verified branch cheaper than the last goes to the problem
+      definition's intermediate-solution callback at once (IntermediatePaths), the first as soon as it is found;
    6. optionally shortcuts the path with ompl::geometric::PathSimplifier (\e simplify) in what is left of the
       termination condition, keeping the shortcut path only if it is shorter and passes a full re-check.
 
@@ -223,8 +227,12 @@ protected:
         /** Old nodes on the branch of \e bestPath, and the Motion::used mark they carry. */
         std::size_t bestReused{0};
         std::uint64_t bestMark{0};
-        /** Whether this is solve() (intermediate solutions, the objective's threshold). */
+        /** Whether this is solve() (the objective's threshold). */
         bool solving{false};
+        /** Where each better branch goes as soon as it is verified (owned by the caller), and the configuration
+            its path must start at exactly (null in solve()). */
+        IntermediatePaths *reports{nullptr};
+        const ompl::base::State *configuration{nullptr};
         /** Informed sampler of the current bound (null: rejection), allocated once per call. */
         std::shared_ptr<ompl::base::InformedSampler> informed;
         bool informedTried{false};
@@ -247,8 +255,8 @@ protected:
     /** \brief The RRT* neighbourhood of \e motion (which may be outside the tree). */
     void getNeighbors(Motion *motion, std::vector<Motion *> &neighbors) const;
 
-    /** \brief The nearest attached node to \e motion's state, or null. */
-    Motion *nearestAttached(Motion *motion) const;
+    /** \brief The nearest attached node to \e motion's state, or null (also when \e ptc ends the search). */
+    Motion *nearestAttached(Motion *motion, const ompl::base::PlannerTerminationCondition &ptc) const;
 
     /** \brief A new node at a copy of \e state under \e parent (null: a detached root). */
     Motion *addMotion(const ompl::base::State *state, Motion *parent);
@@ -321,7 +329,8 @@ protected:
     /** \brief The RRT* loop of a call: grows, repairs and improves until \e ptc or the improvement limit. */
     void run(Search &search, const ompl::base::PlannerTerminationCondition &ptc);
 
-    /** \brief Records the branch of \e target as the best of \e search. */
+    /** \brief Records the branch of \e target (verified on this call's snapshot) as the best of \e search, and
+        hands its path to the search's reports. */
     void recordBest(Search &search, Motion *target);
 
     /** \brief Old nodes used by the result of \e search: on its branch or re-attached during the call. */
@@ -366,6 +375,10 @@ protected:
     /** \brief RRT* neighbourhood constants. */
     double k_rrt_{0.0};
     double r_rrt_{0.0};
+
+    /** \brief Where the current call is, for the report of a long stretch without a termination check (null
+        outside replan()). */
+    TerminationWatch *watch_{nullptr};
 
     /** \brief Read by a progress property from other threads. */
     std::atomic<double> bestCost_{std::numeric_limits<double>::infinity()};

@@ -3,6 +3,7 @@
 #ifndef OMPL_REPLAN_PLANNERS_MPRRT_
 #define OMPL_REPLAN_PLANNERS_MPRRT_
 
+#include "ompl_replan/planners/IntermediatePaths.h"
 #include "ompl_replan/planners/Replanner.h"
 
 #include <ompl/base/Goal.h>
@@ -30,7 +31,7 @@ OMPL_CLASS_FORWARD(MPRRT);
 
    Each call (solve() or replan()) starts \e threads workers, the first in the calling thread and the others
    in threads of their own; all of them are joined before the call returns. Each worker owns its planners
-   (allocated by name with allocateGeometricPlanner(), "RRT" by default), its ProblemDefinition, and through
+   (allocated by name with allocateGeometricPlanner(), "RRTConnect" by default), its ProblemDefinition, and through
    them its own sampler, random number generator and path simplifier; the workers share only the
    SpaceInformation (whose validity checker and motion validator must be thread-safe, as ours are), the
    goal (calls that may change it, such as GoalStates::sampleGoal(), are serialized by a lock) and the
@@ -42,7 +43,10 @@ OMPL_CLASS_FORWARD(MPRRT);
    \e restart set (the default, as in OpenMORE, where each thread plans again until 98 % of the time is used),
    plans again from scratch until the termination condition, keeping its shortest path and the tree that
    produced it. Workers also stop once a path as short as the distance to a GoalRegion is found, which cannot
-   be improved. Counters are kept per worker and merged after the join. The shortest path over all workers is the
+   be improved. Every path a worker finds (before and after shortcutting) goes to the problem definition's
+   intermediate-solution callback from that worker's thread when it is shorter than every one before
+   (IntermediatePaths), all before the join. Counters are kept per worker and merged after the join. The shortest
+   path over all workers is the
    result; getPlannerData() exports the tree that produced it (or, when no worker found a path, the tree of a worker
    that got closest), and getThreadReports() what each worker did. So that a call returns within a few milliseconds of
    its termination condition however large the trees grew, nothing is freed after it: the other trees of a call are kept
@@ -75,11 +79,12 @@ OMPL_CLASS_FORWARD(MPRRT);
    - \e threads (unsigned int, default min(5, std::thread::hardware_concurrency()); 0: hardware
      concurrency): the number of parallel planners. OpenMORE's benchmarks use 5; more threads than cores
      only share the cores.
-   - \e inner_planner (string, default "RRT", as in the reference): the planner of every worker, by name
+   - \e inner_planner (string, default "RRTConnect"): the planner of every worker, by name
      (geometricPlannerNames()); it must allow several instances to run at once on one SpaceInformation, as
-     RRT and RRTConnect do. An unknown name throws ompl_replan::Exception listing the known ones. For arms,
-     RRTConnect finds paths far more often within a short budget: on the UR5e scene of docs/benchmarks.md, with
-     90 ms per call, MPRRT reached the goal in 0 of 10 episodes over RRT and in 10 of 10 over RRTConnect.
+     RRT and RRTConnect do. An unknown name throws ompl_replan::Exception listing the known ones. The reference
+     (OpenMORE's MPRRT) runs RRT, which \e inner_planner=RRT gives; RRTConnect is the default because it finds
+     paths far more often within a short budget: on the UR5e scene of docs/benchmarks.md, with 90 ms per call,
+     MPRRT reached the goal in 0 of 10 episodes over RRT and in 10 of 10 over RRTConnect.
    - \e range (double, default 0): forwarded to the inner planners' "range" when they have one; 0 leaves
      their own (self-configured) value.
    - \e simplify (bool, default true): shortcut every path found, in the worker that found it.
@@ -218,10 +223,13 @@ protected:
 
     /** \brief Runs the workers from \e starts to \e goal under \e ptc, keeps the best tree in kept_ and fills
         reports_; workers stop early once a path no longer than \e lowerBound is found. The first worker goes on
-        with \e resumed when it has a planner (a solve() after a solve() on the same problem). */
+        with \e resumed when it has a planner (a solve() after a solve() on the same problem). Every path a worker
+        finds goes to \e reports from that worker's thread, before the join (and, when \e configuration is given,
+        made to start exactly at it). */
     Search search(const std::vector<const ompl::base::State *> &starts, const ompl::base::GoalPtr &goal,
                   const ompl::base::OptimizationObjectivePtr &objective, double lowerBound,
-                  const ompl::base::PlannerTerminationCondition &ptc, Slot resumed);
+                  const ompl::base::PlannerTerminationCondition &ptc, Slot resumed, IntermediatePaths &reports,
+                  const ompl::base::State *configuration);
 
     /** \brief The length no path from \e state to the goal of pdef_ can beat (0 when unknown). */
     double lowerBound(const ompl::base::State *state) const;
@@ -245,7 +253,7 @@ protected:
     unsigned int threads_;
 
     /** \brief The name the inner planners are allocated by. */
-    std::string innerName_{"RRT"};
+    std::string innerName_{"RRTConnect"};
 
     /** \brief The range to forward to the inner planners (0: their own). */
     double range_{0.0};
