@@ -299,17 +299,28 @@ void DRRTstar::invalidate(const ReplanRequest &request, const ob::PlannerTermina
         if (!visitNear(path.getState(i), path.getState(i + 1), spacing, radius, visit, ptc))
             break;  // the candidates found so far are checked: step 5 covers the rest
     }
-    const TerminationWatch::Phase sorting(watch_, "invalidate: sort");
-    std::stable_sort(candidates.begin(), candidates.end(),
-                     [&bound](const Motion *x, const Motion *y) { return bound[x->index] < bound[y->index]; });
+    // Nearest first, by a heap rather than a sort: the candidates may be most of the tree (an arm's re-check ball
+    // holds tens of thousands of nodes, whose sort took 10 ms), and a heap is made in linear time and then costs
+    // one pop per check. Equal bounds come in the order they were found.
+    const TerminationWatch::Phase ordering(watch_, "invalidate: order");
+    std::vector<std::pair<double, std::size_t>> order;
+    order.reserve(candidates.size());
+    for (std::size_t i = 0; i < candidates.size(); ++i)
+        order.emplace_back(bound[candidates[i]->index], i);
+    const auto later = [](const std::pair<double, std::size_t> &a, const std::pair<double, std::size_t> &b)
+    { return a.first > b.first || (a.first == b.first && a.second > b.second); };
+    std::make_heap(order.begin(), order.end(), later);
 
     // Check; the invalid edges are cut after all checks, the invalid states deleted at the next safe point.
     std::vector<Motion *> cut;
     std::size_t checked = 0;
-    for (Motion *motion : candidates)
+    while (!order.empty())
     {
         if (ptc)
             break;
+        std::pop_heap(order.begin(), order.end(), later);
+        Motion *motion = candidates[order.back().second];
+        order.pop_back();
         ++checked;
         if (motion->checked == epoch_ || !stateValid(motion))
             continue;
@@ -652,6 +663,12 @@ ReplanResult DRRTstar::replan(const ReplanRequest &request, const ob::PlannerTer
         {
             current = nullptr;
             watch.finish();
+            if (watch.afterStop() > MAX_CHECK_GAP)
+                OMPL_WARN(
+                    "%s: replan() returned %.1f ms after its termination condition became true (in phase '%s'); "
+                    "the call took %.1f ms, its thread %.1f ms of user CPU time",
+                    name.c_str(), 1e3 * watch.afterStop(), watch.stoppedIn(), 1e3 * watch.wallTime(),
+                    1e3 * watch.usage().user);
             if (watch.longestGap() > MAX_CHECK_GAP)
                 OMPL_WARN(
                     "%s: replan() went %.1f ms without a termination check (from phase '%s' to '%s'); the call "

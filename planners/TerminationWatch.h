@@ -75,6 +75,17 @@ public:
         return usage_;
     }
 
+    /** Time (s) from the first evaluation that answered true to finish() (0 when none did), and the phase it came
+        in: the work done after the condition told the planner to stop, however often it looked at it meanwhile. */
+    double afterStop() const
+    {
+        return stopped_ ? std::chrono::duration<double>(last_ - stoppedAt_).count() : 0.0;
+    }
+    const char *stoppedIn() const
+    {
+        return stoppedIn_;
+    }
+
     /** Longest stretch (s) without an evaluation, and the phases at its two ends. */
     double longestGap() const
     {
@@ -120,7 +131,14 @@ private:
     bool evaluate()
     {
         mark();
-        return outer_();
+        const bool stop = outer_();
+        if (stop && !stopped_)
+        {
+            stopped_ = true;
+            stoppedAt_ = last_;
+            stoppedIn_ = phase_;
+        }
+        return stop;
     }
     void mark()
     {
@@ -148,6 +166,9 @@ private:
     double longest_{0.0};
     const char *began_{"start"};
     const char *ended_{"start"};
+    bool stopped_{false};
+    Clock::time_point stoppedAt_;
+    const char *stoppedIn_{"start"};
 };
 }  // namespace ompl_replan::planners
 
