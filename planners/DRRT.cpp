@@ -70,7 +70,7 @@ DRRT::Motion *DRRT::addMotion(const ob::State *state, Motion *parent)
 {
     Motion *motion = newMotion(state);
     motion->parent = parent;
-    motion->checked = epoch_;
+    motion->checked = checkEpoch_;
     const double length = si_->distance(state, parent->state);
     motion->cost = parent->cost + length;
     maxEdgeLength_ = std::max(maxEdgeLength_, length);
@@ -129,7 +129,7 @@ bool DRRT::checkEdge(Motion *motion) const
                            si_->isValid(motion->state) :
                            si_->isValid(motion->state) && si_->checkMotion(motion->state, motion->parent->state);
     if (valid)
-        motion->checked = epoch_;
+        motion->checked = checkEpoch_;
     return valid;
 }
 
@@ -204,7 +204,7 @@ void DRRT::invalidate(const ReplanRequest &request, const ob::PlannerTermination
     std::size_t checked = 0;
     for (Motion *motion : candidates)
     {
-        if (motion->checked == epoch_)
+        if (motion->checked == checkEpoch_)
             continue;
         if (ptc || !checkEdge(motion))
             invalid.push_back(motion);

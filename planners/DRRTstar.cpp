@@ -182,17 +182,17 @@ void DRRTstar::updateSubtreeCosts(Motion *top)
 
 bool DRRTstar::stateValid(Motion *motion)
 {
-    if (motion->invalid == epoch_)
+    if (motion->invalid == checkEpoch_)
         return false;
-    if (motion->stateChecked == epoch_)
+    if (motion->stateChecked == checkEpoch_)
         return true;
     if (!si_->isValid(motion->state))
     {
-        motion->invalid = epoch_;
+        motion->invalid = checkEpoch_;
         pendingRemoval_.push_back(motion);
         return false;
     }
-    motion->stateChecked = epoch_;
+    motion->stateChecked = checkEpoch_;
     return true;
 }
 
@@ -254,8 +254,8 @@ bool DRRTstar::ensureRoots(const ob::PlannerTerminationCondition &ptc)
 {
     // Roots whose state has become invalid go (their subtrees are detached).
     for (Motion *root : roots_)
-        if (root->checked != epoch_ && stateValid(root))
-            root->checked = epoch_;
+        if (root->checked != checkEpoch_ && stateValid(root))
+            root->checked = checkEpoch_;
     flushRemovals();
     return GoalRootedTree::ensureRoots(ptc);
 }
@@ -322,10 +322,10 @@ void DRRTstar::invalidate(const ReplanRequest &request, const ob::PlannerTermina
         Motion *motion = candidates[order.back().second];
         order.pop_back();
         ++checked;
-        if (motion->checked == epoch_ || !stateValid(motion))
+        if (motion->checked == checkEpoch_ || !stateValid(motion))
             continue;
         if (motion->parent == nullptr || si_->checkMotion(motion->state, motion->parent->state))
-            motion->checked = epoch_;
+            motion->checked = checkEpoch_;
         else
             cut.push_back(motion);
     }
@@ -341,7 +341,7 @@ bool DRRTstar::checkOrCut(Motion *motion)
         return false;  // deleted at the next safe point, its children detached
     if (motion->parent == nullptr || si_->checkMotion(motion->state, motion->parent->state))
     {
-        motion->checked = epoch_;
+        motion->checked = checkEpoch_;
         return true;
     }
     detach(motion);
@@ -433,7 +433,7 @@ void DRRTstar::iterate(Search &search, const ob::PlannerTerminationCondition &pt
                 if (edgeValid(target, source))
                 {
                     setParent(target, source, opt_->motionCost(target->state, source->state).value());
-                    target->checked = epoch_;
+                    target->checked = checkEpoch_;
                     std::vector<Candidate> heap{{target->cost, target, false}};
                     propagate(heap, ptc);
                 }

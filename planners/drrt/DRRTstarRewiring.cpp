@@ -82,7 +82,7 @@ DRRTstar::Motion *DRRTstar::nearestAttached(Motion *motion, const ob::PlannerTer
     {
         nn_->nearestK(motion, k, near);
         for (Motion *candidate : near)
-            if (candidate != motion && candidate->cost < INF && candidate->invalid != epoch_)
+            if (candidate != motion && candidate->cost < INF && candidate->invalid != checkEpoch_)
                 return candidate;
         if (near.size() < k)
             return nullptr;
@@ -106,7 +106,7 @@ void DRRTstar::propagate(std::vector<Candidate> &heap, const ob::PlannerTerminat
         Motion *x = heap.back().motion;
         const bool rewire = heap.back().rewire;
         heap.pop_back();
-        if (x->visited == stamp || !(x->cost < INF) || x->invalid == epoch_)
+        if (x->visited == stamp || !(x->cost < INF) || x->invalid == checkEpoch_)
             continue;
         x->visited = stamp;
         rewireAround(x, heap, ptc, rewire);
@@ -124,7 +124,7 @@ void DRRTstar::rewireAround(Motion *x, std::vector<Candidate> &heap, const ob::P
     std::vector<std::pair<double, Motion *>> detached;
     for (Motion *n : neighbors)
     {
-        if (n == x || n == x->parent || n->goalRoot || n->invalid == epoch_)
+        if (n == x || n == x->parent || n->goalRoot || n->invalid == checkEpoch_)
             continue;
         const double d = opt_->motionCost(n->state, x->state).value();
         if (n->cost < INF)
@@ -140,7 +140,7 @@ void DRRTstar::rewireAround(Motion *x, std::vector<Candidate> &heap, const ob::P
                 if (edgeValid(n, x))
                 {
                     setParent(n, x, d);
-                    n->checked = epoch_;
+                    n->checked = checkEpoch_;
                 }
             }
         }
@@ -155,7 +155,7 @@ void DRRTstar::rewireAround(Motion *x, std::vector<Candidate> &heap, const ob::P
         Motion *n = candidate.second;
         if (attempts >= ADOPT_ATTEMPTS)
             break;
-        if (n->cost < INF || n->invalid == epoch_)
+        if (n->cost < INF || n->invalid == checkEpoch_)
             continue;  // adopted meanwhile with a subtree above it, or found invalid
         if (ptc)
             return;
@@ -163,7 +163,7 @@ void DRRTstar::rewireAround(Motion *x, std::vector<Candidate> &heap, const ob::P
         if (edgeValid(n, x))
         {
             setParent(n, x, candidate.first);
-            n->checked = epoch_;
+            n->checked = checkEpoch_;
             heap.push_back({n->cost, n, false});
             std::push_heap(heap.begin(), heap.end(), candidateGreater);
         }
@@ -179,7 +179,7 @@ bool DRRTstar::tryAttach(Motion *orphan, unsigned int attempts, const ob::Planne
     getNeighbors(orphan, neighbors);
     std::vector<std::pair<double, Motion *>> candidates;
     for (Motion *n : neighbors)
-        if (n->cost < INF && n->invalid != epoch_)  // attached, so not in the orphan's subtree
+        if (n->cost < INF && n->invalid != checkEpoch_)  // attached, so not in the orphan's subtree
             candidates.emplace_back(n->cost + opt_->motionCost(orphan->state, n->state).value(), n);
     std::stable_sort(candidates.begin(), candidates.end(), keyLess<Motion *>);
     unsigned int tried = 0;
@@ -187,10 +187,10 @@ bool DRRTstar::tryAttach(Motion *orphan, unsigned int attempts, const ob::Planne
     {
         if (tried++ >= attempts || ptc)
             return false;
-        if (candidate.second->invalid != epoch_ && si_->checkMotion(orphan->state, candidate.second->state))
+        if (candidate.second->invalid != checkEpoch_ && si_->checkMotion(orphan->state, candidate.second->state))
         {
             setParent(orphan, candidate.second, opt_->motionCost(orphan->state, candidate.second->state).value());
-            orphan->checked = epoch_;
+            orphan->checked = checkEpoch_;
             return true;
         }
     }
@@ -213,20 +213,20 @@ void DRRTstar::reconnect(const ob::PlannerTerminationCondition &ptc)
     {
         if (ptc)
             break;
-        if (root->cost < INF || root->parent != nullptr || root->invalid == epoch_)
+        if (root->cost < INF || root->parent != nullptr || root->invalid == checkEpoch_)
             continue;  // re-attached or hung elsewhere since, or about to be deleted
         queue.assign(1, root);
         for (std::size_t next = 0; next < queue.size() && !ptc; ++next)
         {
             Motion *orphan = queue[next];
-            if (orphan->cost < INF || orphan->invalid == epoch_)
+            if (orphan->cost < INF || orphan->invalid == checkEpoch_)
                 continue;
             if (tryAttach(orphan, PARENT_ATTEMPTS, ptc))
             {
                 heap.push_back({orphan->cost, orphan, false});
                 continue;
             }
-            if (orphan->invalid == epoch_)
+            if (orphan->invalid == checkEpoch_)
                 continue;  // its children come back as detached roots when it is deleted
             for (Motion *child : orphan->children)
                 if (si_->distance(child->state, root->state) <= RECONNECT_RADIUS * maxDistance_)
@@ -247,7 +247,7 @@ DRRTstar::Motion *DRRTstar::insertState(const ob::State *state, Motion *fallback
     getNeighbors(&query, neighbors);
     std::vector<std::pair<double, Motion *>> candidates;
     for (Motion *n : neighbors)
-        if (n->cost < INF && n->invalid != epoch_)
+        if (n->cost < INF && n->invalid != checkEpoch_)
             candidates.emplace_back(n->cost + opt_->motionCost(state, n->state).value(), n);
     std::stable_sort(candidates.begin(), candidates.end(), keyLess<Motion *>);
 
@@ -278,8 +278,8 @@ DRRTstar::Motion *DRRTstar::insertState(const ob::State *state, Motion *fallback
         return nullptr;
 
     Motion *motion = addMotion(state, parent);
-    motion->stateChecked = epoch_;
-    motion->checked = epoch_;
+    motion->stateChecked = checkEpoch_;
+    motion->checked = checkEpoch_;
     if (motion->cost < INF)
     {
         // RRT* rewiring of the same neighbourhood, then the adoption cascade.
@@ -298,16 +298,16 @@ DRRTstar::Motion *DRRTstar::insertTarget(const ob::State *state, const ob::Plann
     if (nn_->size() > 0)
     {
         Motion *nearest = nn_->nearest(&query);
-        if (si_->distance(nearest->state, state) == 0.0 && nearest->invalid != epoch_)
+        if (si_->distance(nearest->state, state) == 0.0 && nearest->invalid != checkEpoch_)
         {
-            nearest->stateChecked = epoch_;
+            nearest->stateChecked = checkEpoch_;
             return nearest;
         }
     }
 
     Motion *target = addMotion(state, nullptr);
-    target->stateChecked = epoch_;
-    target->checked = epoch_;
+    target->stateChecked = checkEpoch_;
+    target->checked = checkEpoch_;
     if (tryAttach(target, PARENT_ATTEMPTS, ptc))
     {
         std::vector<Candidate> heap{{target->cost, target, false}};
@@ -319,7 +319,7 @@ DRRTstar::Motion *DRRTstar::insertTarget(const ob::State *state, const ob::Plann
     getNeighbors(target, neighbors);
     std::vector<std::pair<double, Motion *>> detached;
     for (Motion *n : neighbors)
-        if (n != target && !(n->cost < INF) && n->invalid != epoch_)
+        if (n != target && !(n->cost < INF) && n->invalid != checkEpoch_)
             detached.emplace_back(opt_->motionCost(state, n->state).value(), n);
     std::stable_sort(detached.begin(), detached.end(), keyLess<Motion *>);
     unsigned int attempts = 0;

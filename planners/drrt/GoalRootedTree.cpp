@@ -169,6 +169,8 @@ bool GoalRootedTree::beginSolve(ob::PlannerStatus &status)
         return false;
     }
     beginCall();
+    ++checkEpoch_;  // the problem's snapshot is unknown
+    checkRevisionKnown_ = false;
     syncGoal();
     return true;
 }
@@ -180,6 +182,12 @@ bool GoalRootedTree::beginReplan(const ReplanRequest &request, ReplanResult &res
         setup();
     ++replans_;
     beginCall();
+    if (!checkRevisionKnown_ || request.snapshotRevision != checkRevision_)
+    {
+        ++checkEpoch_;
+        checkRevision_ = request.snapshotRevision;
+        checkRevisionKnown_ = true;
+    }
     syncGoal();
     result = ReplanResult();
     const ob::State *configuration = request.configuration();
@@ -274,8 +282,8 @@ GoalRootedTree::Motion *GoalRootedTree::addRoot(const ob::State *state)
     Motion *root = newMotion(state);
     root->goalRoot = true;
     root->cost = 0.0;
-    root->stateChecked = epoch_;
-    root->checked = epoch_;
+    root->stateChecked = checkEpoch_;
+    root->checked = checkEpoch_;
     roots_.push_back(root);
     return root;
 }
@@ -341,7 +349,7 @@ GoalRootedTree::BranchCheck GoalRootedTree::verifyBranch(Motion *leaf, const ob:
 {
     for (Motion *motion = leaf; motion != nullptr; motion = motion->parent)
     {
-        if (motion->checked == epoch_)
+        if (motion->checked == checkEpoch_)
             continue;
         if (ptc)
             return BranchCheck::INTERRUPTED;

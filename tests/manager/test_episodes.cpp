@@ -101,7 +101,9 @@ struct Digest
     std::uint64_t samples{0};
     std::uint64_t events{0};
     std::uint64_t replans{0};
+    /** Paths taken from the calls' results, and from what the replanner reported during its calls. */
     std::uint64_t newPaths{0};
+    std::uint64_t reportedPaths{0};
     std::uint64_t switches{0};
     int state{-1};
 };
@@ -154,6 +156,7 @@ Digest seededEpisode()
     d.samples = recorder.samples.size();
     d.replans = stats.replanCalls;
     d.newPaths = stats.newPaths;
+    d.reportedPaths = stats.reportedPaths;
     d.switches = stats.pathSwitches;
     return d;
 }
@@ -174,13 +177,14 @@ TEST(ManagerEpisode, SeededSimulatedEpisodeIsReproducible)
     ASSERT_EQ(b.state, static_cast<int>(ManagerState::GOAL_REACHED));
     // Not trivial: the ball made the manager replan and switch paths.
     EXPECT_GE(a.replans, 1u);
-    EXPECT_GE(a.newPaths, 1u);
+    EXPECT_GE(a.newPaths + a.reportedPaths, 1u);
     EXPECT_GE(a.switches, 1u);
     EXPECT_GT(a.samples, 1000u);
     EXPECT_EQ(a.samples, b.samples);
     EXPECT_EQ(a.events, b.events);
     EXPECT_EQ(a.replans, b.replans);
     EXPECT_EQ(a.newPaths, b.newPaths);
+    EXPECT_EQ(a.reportedPaths, b.reportedPaths);
     EXPECT_EQ(a.switches, b.switches);
     EXPECT_EQ(a.hash, b.hash);
 }

@@ -448,4 +448,33 @@ TEST(DRRTstar, BoundedNeighbourWorkPerTerminationCheck)
     }
     EXPECT_GT(interrupted, 0u);
 }
+// What a call checked stays known to the next calls on the same snapshot revision: a repair that one call's budget
+// cannot finish goes on where it stopped, so that small budgets still get a path after a few calls (each call
+// checking the same nearest edges again, it never did).
+TEST(DRRTstar, ARepairCutShortGoesOnInTheNextCall)
+{
+    auto p = makeProblem(2, {});
+    p.planner->setRange(0.05);  // short edges: many of them near the obstacle
+    ASSERT_EQ(p.planner->solve(workBudget(3000)), ob::PlannerStatus::EXACT_SOLUTION);
+    auto path = solutionPath(p.pdef);
+    ASSERT_TRUE(path);
+    const std::vector<double> configuration = pointAlong(*p.scene, *path, 0.05);
+    Obstacle blocker;
+    ASSERT_TRUE(blockerAcross(*p.scene, *path, {configuration}, 0.05, blocker));
+    p.scene->addObstacle(blocker);
+    const ReplanRequest request = makeRequest(*p.scene, cutPath(*p.scene, *path, 0.05));
+    ASSERT_TRUE(request.obstructed());
+
+    // The premise: one call of this budget does not finish (the re-check is cut short).
+    constexpr unsigned int SMALL = 100;
+    ReplanResult result = p.planner->replan(request, workBudget(SMALL));
+    ASSERT_NE(result.status, ReplanStatus::NEW_PATH);
+    std::size_t calls = 1;
+    for (; calls < 100 && result.status != ReplanStatus::NEW_PATH; ++calls)
+        result = p.planner->replan(request, workBudget(SMALL));
+    ASSERT_EQ(result.status, ReplanStatus::NEW_PATH) << "no path after " << calls << " calls of " << SMALL;
+    EXPECT_TRUE(validReplannedPath(*p.scene, result, configuration, *p.pdef->getGoal()));
+    ASSERT_TRUE(p.planner->treeIsConsistent());
+}
+
 }  // namespace ompl_replan::test

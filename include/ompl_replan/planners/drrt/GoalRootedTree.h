@@ -102,16 +102,18 @@ protected:
         std::uint64_t id{0};
         /** The call (epoch_) that added the node. */
         std::uint64_t created{0};
-        /** The call in which the edge to the parent (for a root: the state) was last found valid. */
+        /** The check epoch (checkEpoch_) in which the edge to the parent (for a root: the state) was last found
+            valid. */
         std::uint64_t checked{0};
         /** Scratch mark of tree traversals (stamp_). */
         std::uint64_t visited{0};
 
         /** Length of the edge to the parent (DRRT*). */
         double incCost{0.0};
-        /** The call in which the state was found valid (DRRT*). */
+        /** The check epoch in which the state was found valid (DRRT*). */
         std::uint64_t stateChecked{0};
-        /** The call in which the state was found invalid (DRRT*: the node is deleted at the next safe point). */
+        /** The check epoch in which the state was found invalid (DRRT*: the node is deleted at the next safe
+            point). */
         std::uint64_t invalid{0};
         /** The call in which the node went from detached to attached (DRRT*). */
         std::uint64_t reattached{0};
@@ -241,8 +243,16 @@ protected:
     /** \brief Longest edge in the tree (an upper bound). */
     double maxEdgeLength_{0.0};
 
-    /** \brief Number of the current call; the Motion epochs refer to it. */
+    /** \brief Number of the current call; Motion::created and the other per-call marks refer to it. */
     std::uint64_t epoch_{0};
+    /** \brief What Motion::checked, stateChecked and invalid refer to: a new one at each solve() and whenever a
+        replan() request cites another snapshot revision than the call before, so that what a call checked stays
+        known to the next calls on the same snapshot (a repair cut short by the budget goes on where it stopped
+        instead of checking the same edges again). */
+    std::uint64_t checkEpoch_{0};
+    /** \brief The snapshot revision the check epoch belongs to. */
+    std::uint64_t checkRevision_{0};
+    bool checkRevisionKnown_{false};
 
     /** \brief Mark of the current traversal (Motion::visited, Motion::used). */
     std::uint64_t stamp_{0};
