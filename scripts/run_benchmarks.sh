@@ -23,10 +23,10 @@ episodes_for() {
     case $1 in point3d_simple | panda_spawn_on_path) echo 50 ;; *) echo 10 ;; esac
 }
 
-# MPRRT with OMPL's RRT (the reference's inner planner) rarely replans the 6- and 7-joint arms of these two scenes
-# within 90 ms; the same scheme over RRTConnect is run beside it there.
+# MPRRT runs over RRTConnect by default; on the 6- and 7-joint arms of these two scenes the reference's inner
+# planner, OMPL's RRT, is run beside it (it rarely replans them within 90 ms).
 mprrt_for() {
-    case $1 in ur5e_spawn_on_path | iiwa_spawn_on_path) echo MPRRT,MPRRT:inner_planner=RRTConnect ;; *) echo MPRRT ;; esac
+    case $1 in ur5e_spawn_on_path | iiwa_spawn_on_path) echo MPRRT,MPRRT:inner_planner=RRT ;; *) echo MPRRT ;; esac
 }
 
 scenarios=("$@")
