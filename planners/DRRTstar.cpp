@@ -669,14 +669,7 @@ ReplanResult DRRTstar::replan(const ReplanRequest &request, const ob::PlannerTer
                     "the call took %.1f ms, its thread %.1f ms of user CPU time",
                     name.c_str(), 1e3 * watch.afterStop(), watch.stoppedIn(), 1e3 * watch.wallTime(),
                     1e3 * watch.usage().user);
-            if (watch.longestGap() > MAX_CHECK_GAP)
-                OMPL_WARN(
-                    "%s: replan() went %.1f ms without a termination check (from phase '%s' to '%s'); the call "
-                    "took %.1f ms, its thread %.1f ms of user and %.1f ms of system CPU time, %ld page faults, "
-                    "preempted %ld times",
-                    name.c_str(), 1e3 * watch.longestGap(), watch.gapBegan(), watch.gapEnded(), 1e3 * watch.wallTime(),
-                    1e3 * watch.usage().user, 1e3 * watch.usage().system, watch.usage().pageFaults,
-                    watch.usage().preemptions);
+            watch.warnOfLongStretch(name, MAX_CHECK_GAP);
         }
     } report{watch, watch_, getName()};
     watch_ = &watch;

@@ -5,10 +5,12 @@
 #define OMPL_REPLAN_PLANNERS_TERMINATION_WATCH_
 
 #include <ompl/base/PlannerTerminationCondition.h>
+#include <ompl/util/Console.h>
 
 #include <sys/resource.h>
 
 #include <chrono>
+#include <string>
 
 namespace ompl_replan::planners
 {
@@ -55,6 +57,19 @@ public:
                   end.system - startUsage_.system,
                   end.pageFaults - startUsage_.pageFaults,
                   end.preemptions - startUsage_.preemptions};
+    }
+
+    /** After finish(): warns, naming \e planner, when the longest stretch without an evaluation was longer than
+        \e limit (s), with its phases and what the thread got meanwhile. */
+    void warnOfLongStretch(const std::string &planner, double limit) const
+    {
+        if (longestGap() <= limit)
+            return;
+        OMPL_WARN("%s: replan() went %.1f ms without a termination check (from phase '%s' to '%s'); the call took "
+                  "%.1f ms, its thread %.1f ms of user and %.1f ms of system CPU time, %ld page faults, preempted "
+                  "%ld times",
+                  planner.c_str(), 1e3 * longestGap(), gapBegan(), gapEnded(), 1e3 * wallTime(), 1e3 * usage().user,
+                  1e3 * usage().system, usage().pageFaults, usage().preemptions);
     }
 
     /** What the calling thread got from construction to finish(): CPU time in user and kernel mode (s), page
