@@ -273,9 +273,10 @@ int main(int argc, char **argv)
         config.settings.timeLimit = 30.0;
         checkParametersOrRefuse(config);
 
-        const std::string budget = options.budget == manager::BudgetMode::WORK
-                                       ? "work budget " + std::to_string(config.settings.workBudget) + " checks per call"
-                                       : "measured budget";
+        const std::string budget =
+            options.budget == manager::BudgetMode::WORK
+                ? "work budget " + std::to_string(config.settings.workBudget) + " checks per call"
+                : "measured budget";
         std::printf("robot %s (%u joints), replanner %s, %s clock, %s, perception delay %.3f s%s\n",
                     config.robot->getName().c_str(), config.robot->getDimension(), options.replanner.label.c_str(),
                     toString(config.settings.clock), budget.c_str(), config.perceptionDelay,

@@ -65,11 +65,12 @@ public:
     {
         if (longestGap() <= limit)
             return;
-        OMPL_WARN("%s: replan() went %.1f ms without a termination check (from phase '%s' to '%s'); the call took "
-                  "%.1f ms, its thread %.1f ms of user and %.1f ms of system CPU time, %ld page faults, preempted "
-                  "%ld times",
-                  planner.c_str(), 1e3 * longestGap(), gapBegan(), gapEnded(), 1e3 * wallTime(), 1e3 * usage().user,
-                  1e3 * usage().system, usage().pageFaults, usage().preemptions);
+        OMPL_WARN(
+            "%s: replan() went %.1f ms without a termination check (from phase '%s' to '%s'); the call took "
+            "%.1f ms, its thread %.1f ms of user and %.1f ms of system CPU time, %ld page faults, preempted "
+            "%ld times",
+            planner.c_str(), 1e3 * longestGap(), gapBegan(), gapEnded(), 1e3 * wallTime(), 1e3 * usage().user,
+            1e3 * usage().system, usage().pageFaults, usage().preemptions);
     }
 
     /** What the calling thread got from construction to finish(): CPU time in user and kernel mode (s), page

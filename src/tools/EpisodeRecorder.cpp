@@ -69,8 +69,8 @@ void writeRobot(std::ostream &out, const robot::RobotModel &robot)
         out << "robot,urdf_inline," << percentEncode(robot::RobotModel::defaultArmUrdf()) << '\n';
     else if (source == "built-in point robot" && robot.getTipLink() >= 0 &&
              !links[robot.getTipLink()].collision.empty())
-        out << "robot,point," << robot.getDimension() << ','
-            << links[robot.getTipLink()].collision.front().shape.radius << '\n';
+        out << "robot,point," << robot.getDimension() << ',' << links[robot.getTipLink()].collision.front().shape.radius
+            << '\n';
     else
         out << "robot,none," << percentEncode(source) << '\n';
     out << "robot_name," << robot.getName() << '\n';
@@ -164,8 +164,9 @@ void EpisodeRecorder::onWorldUpdate(double t)
             const auto &o = obstacles[k];
             frame.obstacles.push_back({o.id, perceived, o.pose, o.linearVelocity, o.angularVelocity, o.stamp, o.human});
             // The latest shape of this obstacle in this scene.
-            const auto last = std::find_if(shapes_.rbegin(), shapes_.rend(), [&](const ShapeRecord &r)
-                                           { return r.perceived == perceived && r.id == o.id; });
+            const auto last =
+                std::find_if(shapes_.rbegin(), shapes_.rend(),
+                             [&](const ShapeRecord &r) { return r.perceived == perceived && r.id == o.id; });
             if (last == shapes_.rend() || !sameShape(last->shape, o.shape))
                 shapes_.push_back({frame.time, o.id, perceived, o.shape});
             if (!perceived && o.human && robot_ && frame.q.size() == robot_->getDimension())
@@ -213,7 +214,8 @@ void EpisodeRecorder::write(std::ostream &out) const
     out.precision(9);
     out << "format,ompl_replan_replay," << REPLAY_FORMAT_VERSION << '\n';
     out << "# ompl_replan episode replay (docs/replay.md): robot,...; joints,...; mesh,link,file; q,t,q...; "
-           "speed,t,joint_speed,scaling; tool,t,x,y,z; separation,t,d; shape,t,scene,id,type,radius,length,sx,sy,sz,file; "
+           "speed,t,joint_speed,scaling; tool,t,x,y,z; separation,t,d; "
+           "shape,t,scene,id,type,radius,length,sx,sy,sz,file; "
            "obstacle,t,scene,id,x,y,z,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,stamp,human; path,t,k,q...; path_tool,t,k,x,y,z; "
            "event,t,type,value; spawn,t,id,x,y,z; collision,t,obstacle,speed,stopped,link;link...; "
            "metrics,name,value\n";
@@ -265,7 +267,8 @@ void EpisodeRecorder::write(std::ostream &out) const
             {
                 const double a = static_cast<double>(i) / PATH_TOOL_STEPS;
                 const Eigen::VectorXd q =
-                    i == 0 ? path.waypoints[w] : Eigen::VectorXd((1.0 - a) * path.waypoints[w] + a * path.waypoints[w + 1]);
+                    i == 0 ? path.waypoints[w]
+                           : Eigen::VectorXd((1.0 - a) * path.waypoints[w] + a * path.waypoints[w + 1]);
                 out << "path_tool," << path.time << ',' << k++;
                 point(robot_->computeLinkTransform(q, robot_->getTipLink()).translation());
                 out << '\n';
