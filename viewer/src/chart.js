@@ -5,20 +5,11 @@
 // shown. A click seeks.
 
 const FONT = '11px system-ui, sans-serif';
-export const CHART_COLOURS = {
-    scaling: '#1f77b4',
-    separation: '#f28e2b',
-    collision: '#e0242b',
-    switch: '#2ca02c',
-    cursor: '#222',
-    axis: '#888',
-    text: '#444'
-};
+export const CHART_COLOURS = {scaling: '#1f77b4', separation: '#f28e2b', collision: '#e0242b', switch: '#2ca02c',
+                              cursor: '#222', axis: '#888', text: '#444'};
 
-export class Chart
-{
-    constructor(canvas, replay, [start, end], onSeek)
-    {
+export class Chart {
+    constructor(canvas, replay, [start, end], onSeek) {
         this.canvas = canvas;
         this.replay = replay;
         this.start = start;
@@ -31,31 +22,26 @@ export class Chart
         });
     }
 
-    get margins()
-    {
+    get margins() {
         return {left: 34, right: this.replay.separation.length ? 40 : 10, top: 14, bottom: 18};
     }
 
-    x(t)
-    {
+    x(t) {
         const m = this.margins;
         return m.left + (t - this.start) / (this.end - this.start) * (this.canvas.width - m.left - m.right);
     }
 
-    timeAtX(px)
-    {
+    timeAtX(px) {
         const m = this.margins;
         return this.start + (px - m.left) / (this.canvas.width - m.left - m.right) * (this.end - this.start);
     }
 
-    setTime(t)
-    {
+    setTime(t) {
         this.time = t;
         this.draw();
     }
 
-    draw()
-    {
+    draw() {
         const c = this.canvas.getContext('2d');
         const {width, height} = this.canvas;
         const m = this.margins;
@@ -77,18 +63,15 @@ export class Chart
         c.textAlign = 'left';
         c.fillStyle = CHART_COLOURS.scaling;
         c.fillText('speed scaling', m.left + 4, m.top - 3);
-        for (const e of this.replay.events)
-        {
-            if (e.type !== 'PATH_SWITCHED')
-                continue;
+        for (const e of this.replay.events) {
+            if (e.type !== 'PATH_SWITCHED') continue;
             c.strokeStyle = CHART_COLOURS.switch;
             c.beginPath();
             c.moveTo(this.x(e.t), m.top);
             c.lineTo(this.x(e.t), y0);
             c.stroke();
         }
-        for (const col of this.replay.collisions)
-        {
+        for (const col of this.replay.collisions) {
             c.fillStyle = CHART_COLOURS.collision;
             c.fillRect(this.x(col.t) - 1.5, m.top, 3, h);
         }
@@ -97,26 +80,21 @@ export class Chart
             c.lineWidth = 1.5;
             c.beginPath();
             let started = false;
-            for (const p of points)
-            {
+            for (const p of points) {
                 const v = value(p);
-                if (!Number.isFinite(v))
-                {
+                if (!Number.isFinite(v)) {
                     started = false;
                     continue;
                 }
                 const y = y0 - Math.min(1, Math.max(0, v / max)) * h;
-                if (started)
-                    c.lineTo(this.x(p.t), y);
-                else
-                    c.moveTo(this.x(p.t), y);
+                if (started) c.lineTo(this.x(p.t), y);
+                else c.moveTo(this.x(p.t), y);
                 started = true;
             }
             c.stroke();
         };
         plot(this.replay.frames, (f) => f.scaling, 1, CHART_COLOURS.scaling);
-        if (this.replay.separation.length)
-        {
+        if (this.replay.separation.length) {
             plot(this.replay.separation, (s) => s.d, this.maxSeparation, CHART_COLOURS.separation);
             c.fillStyle = CHART_COLOURS.separation;
             c.textAlign = 'left';

@@ -34,16 +34,12 @@ export const COLOURS = {
 const NEW_PATH_TIME = 1.0;
 
 /** The meshes that belong to \e link itself (not those of its child links). */
-function linkMeshes(link)
-{
+function linkMeshes(link) {
     const meshes = [];
     const visit = (o) => {
-        for (const c of o.children)
-        {
-            if (c.isURDFJoint || c.isURDFLink)
-                continue;
-            if (c.isMesh)
-                meshes.push(c);
+        for (const c of o.children) {
+            if (c.isURDFJoint || c.isURDFLink) continue;
+            if (c.isMesh) meshes.push(c);
             visit(c);
         }
     };
@@ -51,44 +47,33 @@ function linkMeshes(link)
     return meshes;
 }
 
-function shapeGeometry(shape)
-{
-    switch (shape.type)
-    {
-        case 'sphere':
-            return new THREE.SphereGeometry(shape.radius, 32, 16);
-        case 'box':
-            return new THREE.BoxGeometry(...shape.size);
-        case 'cylinder':
-            return new THREE.CylinderGeometry(shape.radius, shape.radius, shape.length, 32).rotateX(Math.PI / 2);
-        case 'capsule':
-            return new THREE.CapsuleGeometry(shape.radius, shape.length, 8, 24).rotateX(Math.PI / 2);
-        default:
-            return new THREE.BoxGeometry(...shape.size.map((s) => Math.max(s, 1e-3)));
+function shapeGeometry(shape) {
+    switch (shape.type) {
+    case 'sphere': return new THREE.SphereGeometry(shape.radius, 32, 16);
+    case 'box': return new THREE.BoxGeometry(...shape.size);
+    case 'cylinder': return new THREE.CylinderGeometry(shape.radius, shape.radius, shape.length, 32).rotateX(Math.PI / 2);
+    case 'capsule': return new THREE.CapsuleGeometry(shape.radius, shape.length, 8, 24).rotateX(Math.PI / 2);
+    default: return new THREE.BoxGeometry(...shape.size.map((s) => Math.max(s, 1e-3)));
     }
 }
 
 /** A polyline \e width pixels wide (WebGL's own lines are one pixel wide). */
-function line(points, colour, width, resolution)
-{
+function line(points, colour, width, resolution) {
     const geometry = new LineGeometry();
     const flat = [];
-    for (const p of points.length > 1 ? points : [points[0], points[0]])
-        flat.push(p[0], p[1], p[2] ?? 0);
+    for (const p of points.length > 1 ? points : [points[0], points[0]]) flat.push(p[0], p[1], p[2] ?? 0);
     geometry.setPositions(flat);
     const material = new LineMaterial({color: colour, linewidth: width, transparent: true, opacity: 1});
     material.resolution.copy(resolution);
     return new Line2(geometry, material);
 }
 
-export class Pane
-{
+export class Pane {
     /**
      * \e replay: parseReplay()'s object; \e robotUrl: where the server serves its URDF folder
      * (`/robot/ID/urdf/`), \e packageUrl: its package:// resolver (`/robot/ID/package/`).
      */
-    constructor(container, replay, {robotUrl, packageUrl, width, height})
-    {
+    constructor(container, replay, {robotUrl, packageUrl, width, height}) {
         this.replay = replay;
         this.container = container;
         this.layers = {robot: true, obstacles: true, perceived: true, paths: true, trace: true, grid: true};
@@ -114,9 +99,7 @@ export class Pane
         // A grid of 0.1 m squares under the frames' tool positions (the workspace), and the base frame's axes.
         this.grid = new THREE.Group();
         const reach = new THREE.Box3(new THREE.Vector3(-1, -1, 0), new THREE.Vector3(1, 1, 0));
-        for (const f of replay.frames)
-            if (f.tool)
-                reach.expandByPoint(new THREE.Vector3(f.tool[0], f.tool[1], 0));
+        for (const f of replay.frames) if (f.tool) reach.expandByPoint(new THREE.Vector3(f.tool[0], f.tool[1], 0));
         const centre = reach.getCenter(new THREE.Vector3()).round();
         const size = 2 * Math.ceil(Math.max(...reach.getSize(new THREE.Vector3()).toArray()) / 2 + 0.5);
         const grid = new THREE.GridHelper(size, size * 10, COLOURS.grid, COLOURS.grid);
@@ -137,34 +120,29 @@ export class Pane
         this.time = NaN;
 
         this.buildPaths();
-        this.ready = this.loadRobot(robotUrl, packageUrl).catch((e) => { this.errors.push(e.message); });
+        this.ready = this.loadRobot(robotUrl, packageUrl).catch((e) => {
+            this.errors.push(e.message);
+        });
     }
 
-    async loadRobot(robotUrl, packageUrl)
-    {
+    async loadRobot(robotUrl, packageUrl) {
         const r = this.replay.robot;
-        if (r.kind === 'point')
-        {
-            const sphere = new THREE.Mesh(
-                new THREE.SphereGeometry(r.radius, 32, 16),
-                new THREE.MeshStandardMaterial({color: COLOURS.robot, roughness: 0.6}));
+        if (r.kind === 'point') {
+            const sphere = new THREE.Mesh(new THREE.SphereGeometry(r.radius, 32, 16),
+                                          new THREE.MeshStandardMaterial({color: COLOURS.robot, roughness: 0.6}));
             this.point = sphere;
             this.robotGroup.add(sphere);
             this.linkMaterials.set(r.baseLink || 'point', [sphere.material]);
             return;
         }
-        if (r.kind !== 'urdf' && r.kind !== 'urdf_inline')
-        {
-            this.warnings.push(
-                `the robot has no URDF (${r.source || r.kind}): only its paths and the obstacles are shown`);
+        if (r.kind !== 'urdf' && r.kind !== 'urdf_inline') {
+            this.warnings.push(`the robot has no URDF (${r.source || r.kind}): only its paths and the obstacles are shown`);
             return;
         }
         let text = r.urdfText;
-        if (r.kind === 'urdf')
-        {
+        if (r.kind === 'urdf') {
             const response = await fetch(robotUrl + encodeURIComponent(r.urdf.split('/').pop()));
-            if (!response.ok)
-                throw new Error(`the robot's URDF ${r.urdf} cannot be read (${await response.text()})`);
+            if (!response.ok) throw new Error(`the robot's URDF ${r.urdf} cannot be read (${await response.text()})`);
             text = await response.text();
         }
         const pending = [];
@@ -175,8 +153,7 @@ export class Pane
             const ext = path.split('?')[0].split('.').pop().toLowerCase();
             pending.push(new Promise((resolve) => {
                 const fail = (e) => {
-                    const message =
-                        e && e.target && e.target.status ? `HTTP ${e.target.status}` : String(e && e.message || e);
+                    const message = e && e.target && e.target.status ? `HTTP ${e.target.status}` : String(e && e.message || e);
                     this.errors.push(`mesh ${decodeURIComponent(path)} cannot be loaded (${message})`);
                     done(null, e);
                     resolve();
@@ -185,20 +162,13 @@ export class Pane
                     done(object);
                     resolve();
                 };
-                if (ext === 'stl')
-                {
+                if (ext === 'stl') {
                     new STLLoader(manager).load(path, (g) => ok(new THREE.Mesh(g, material)), undefined, fail);
-                }
-                else if (ext === 'dae')
-                {
+                } else if (ext === 'dae') {
                     new ColladaLoader(manager).load(path, (c) => ok(c.scene), undefined, fail);
-                }
-                else if (ext === 'obj')
-                {
+                } else if (ext === 'obj') {
                     new OBJLoader(manager).load(path, ok, undefined, fail);
-                }
-                else
-                {
+                } else {
                     fail(new Error(`unknown mesh type '.${ext}'`));
                 }
             }));
@@ -207,55 +177,39 @@ export class Pane
         await Promise.all(pending);
         // Collision geometry stands in when the URDF has no visuals (the models of shared/robots have none).
         let visuals = 0;
-        robot.traverse((o) => {
-            if (o.isURDFVisual && o.children.length)
-                ++visuals;
-        });
-        robot.traverse((o) => {
-            if (o.isURDFCollider)
-                o.visible = visuals === 0;
-        });
-        for (const [name, link] of Object.entries(robot.links))
-        {
+        robot.traverse((o) => { if (o.isURDFVisual && o.children.length) ++visuals; });
+        robot.traverse((o) => { if (o.isURDFCollider) o.visible = visuals === 0; });
+        for (const [name, link] of Object.entries(robot.links)) {
             const materials = [];
-            for (const mesh of linkMeshes(link))
-            {
+            for (const mesh of linkMeshes(link)) {
                 mesh.material = new THREE.MeshStandardMaterial({color: COLOURS.robot, roughness: 0.55, metalness: 0.1});
                 materials.push(mesh.material);
             }
             this.linkMaterials.set(name, materials);
         }
-        for (const [name, value] of Object.entries(r.fixedJoints))
-            robot.setJointValue(name, value);
+        for (const [name, value] of Object.entries(r.fixedJoints)) robot.setJointValue(name, value);
         this.robot = robot;
         this.robotGroup.add(robot);
         this.setJoints(this.replay.frames[0].q);
         // The replay's poses are in the frame of the model's base link.
         const base = robot.links[r.baseLink];
-        if (base)
-        {
+        if (base) {
             robot.updateMatrixWorld(true);
             const inverse = base.matrixWorld.clone().invert();
             robot.applyMatrix4(inverse);
         }
-        if (this.errors.length)
-            throw new Error(this.errors.join('; '));
+        if (this.errors.length) throw new Error(this.errors.join('; '));
     }
 
-    setJoints(q)
-    {
-        if (this.robot)
-        {
+    setJoints(q) {
+        if (this.robot) {
             this.replay.robot.joints.forEach((name, k) => this.robot.setJointValue(name, q[k]));
-        }
-        else if (this.point)
-        {
+        } else if (this.point) {
             this.point.position.set(q[0], q[1] ?? 0, q[2] ?? 0);
         }
     }
 
-    buildPaths()
-    {
+    buildPaths() {
         const tool = this.replay.frames.map((f) => f.tool || [f.q[0], f.q[1] ?? 0, f.q[2] ?? 0]);
         this.toolPoints = tool;
         this.trace = line(tool, COLOURS.trace, 2, this.resolution);
@@ -269,32 +223,23 @@ export class Pane
         });
     }
 
-    /**
-       Points the camera, from the front right and above, at the robot, its tool path, the spawned obstacles and
+    /** Points the camera, from the front right and above, at the robot, its tool path, the spawned obstacles and
         the obstacles of the true scene at \e t that are smaller than 2 m (not a floor or a wall) and within 1.5 m of
-        the base (horizontally).
-     */
-    frameView(t)
-    {
+        the base (horizontally). */
+    frameView(t) {
         const box = new THREE.Box3();
         box.expandByObject(this.robotGroup);
-        for (const p of this.toolPoints)
-            box.expandByPoint(new THREE.Vector3(...p));
-        for (const s of this.replay.spawns)
-            box.expandByPoint(new THREE.Vector3(...s.position));
+        for (const p of this.toolPoints) box.expandByPoint(new THREE.Vector3(...p));
+        for (const s of this.replay.spawns) box.expandByPoint(new THREE.Vector3(...s.position));
         const frame = frameAt(this.replay, t);
-        for (const o of frame.obstacles)
-        {
+        for (const o of frame.obstacles) {
             const shape = o.scene === 'true' && shapeAt(this.replay, o.scene, o.id, frame.t);
-            if (!shape)
-                continue;
+            if (!shape) continue;
             const extent = Math.max(2 * shape.radius + shape.length, ...shape.size);
-            if (extent < 2 && Math.hypot(o.position[0], o.position[1]) < 1.5)
-                box.union(new THREE.Box3().setFromCenterAndSize(
-                    new THREE.Vector3(...o.position), new THREE.Vector3(extent, extent, extent)));
+            if (extent < 2 && Math.hypot(o.position[0], o.position[1]) < 1.5) box.union(new THREE.Box3().setFromCenterAndSize(new THREE.Vector3(...o.position),
+                                                                            new THREE.Vector3(extent, extent, extent)));
         }
-        if (box.isEmpty())
-            box.set(new THREE.Vector3(-1, -1, 0), new THREE.Vector3(1, 1, 1));
+        if (box.isEmpty()) box.set(new THREE.Vector3(-1, -1, 0), new THREE.Vector3(1, 1, 1));
         const sphere = box.getBoundingSphere(new THREE.Sphere());
         const radius = Math.max(0.3, sphere.radius);
         const fov = THREE.MathUtils.degToRad(this.camera.fov) / 2;
@@ -305,30 +250,19 @@ export class Pane
         this.controls.update();
     }
 
-    obstacleMesh(scene, id, t, human)
-    {
-        const shape =
-            shapeAt(this.replay, scene, id, t) || {type: 'sphere', radius: 0.05, length: 0, size: [0.1, 0.1, 0.1]};
+    obstacleMesh(scene, id, t, human) {
+        const shape = shapeAt(this.replay, scene, id, t) || {type: 'sphere', radius: 0.05, length: 0, size: [0.1, 0.1, 0.1]};
         const key = `${scene}/${id}`;
         let entry = this.obstacleMeshes.get(key);
-        if (!entry || entry.shape !== shape)
-        {
-            if (entry)
-                entry.mesh.parent.remove(entry.mesh);
+        if (!entry || entry.shape !== shape) {
+            if (entry) entry.mesh.parent.remove(entry.mesh);
             let material;
-            if (scene === 'perceived')
-            {
-                material = new THREE.MeshBasicMaterial(
-                    {color: COLOURS.perceived, wireframe: true, transparent: true, opacity: 0.35});
-            }
-            else
-            {
-                material = new THREE.MeshStandardMaterial({
-                    color: human ? COLOURS.person : COLOURS.obstacle,
-                    roughness: 0.7,
-                    transparent: true,
-                    opacity: 0.85
-                });
+            if (scene === 'perceived') {
+                material = new THREE.MeshBasicMaterial({color: COLOURS.perceived, wireframe: true, transparent: true,
+                                                        opacity: 0.35});
+            } else {
+                material = new THREE.MeshStandardMaterial({color: human ? COLOURS.person : COLOURS.obstacle,
+                                                           roughness: 0.7, transparent: true, opacity: 0.85});
             }
             const mesh = new THREE.Mesh(shapeGeometry(shape), material);
             mesh.userData = {id, scene, human};
@@ -340,29 +274,22 @@ export class Pane
     }
 
     /** Shows the episode at time \e t. */
-    setTime(t)
-    {
+    setTime(t) {
         this.time = t;
         const frame = frameAt(this.replay, t);
         this.setJoints(frame.q);
         const seen = new Set();
         const touching = new Set(collisionsAt(this.replay, t).map((c) => c.obstacle));
-        for (const o of frame.obstacles)
-        {
+        for (const o of frame.obstacles) {
             const mesh = this.obstacleMesh(o.scene, o.id, frame.t, o.human);
             seen.add(mesh);
             mesh.position.set(...o.position);
             mesh.quaternion.set(o.quaternion[1], o.quaternion[2], o.quaternion[3], o.quaternion[0]);
-            if (o.scene === 'true')
-            {
-                mesh.material.color.set(
-                    touching.has(o.id) ? COLOURS.contact
-                        : o.human      ? COLOURS.person
-                                       : COLOURS.obstacle);
+            if (o.scene === 'true') {
+                mesh.material.color.set(touching.has(o.id) ? COLOURS.contact : o.human ? COLOURS.person : COLOURS.obstacle);
             }
         }
-        for (const {mesh} of this.obstacleMeshes.values())
-            mesh.visible = seen.has(mesh);
+        for (const {mesh} of this.obstacleMeshes.values()) mesh.visible = seen.has(mesh);
 
         const current = pathIndexAt(this.replay, t);
         this.pathLines.forEach((l, k) => {
@@ -377,43 +304,31 @@ export class Pane
         this.trace.geometry.instanceCount = Math.max(0, this.replay.frames.indexOf(frame));
 
         this.highlighted = collidingLinksAt(this.replay, t);
-        for (const [name, materials] of this.linkMaterials)
-        {
+        for (const [name, materials] of this.linkMaterials) {
             const hit = this.highlighted.includes(name) || (this.point && this.highlighted.length > 0);
-            for (const m of materials)
-            {
+            for (const m of materials) {
                 m.color.set(hit ? COLOURS.contact : COLOURS.robot);
-                if (m.emissive)
-                    m.emissive.set(hit ? 0x5a0000 : 0x000000);
+                if (m.emissive) m.emissive.set(hit ? 0x5a0000 : 0x000000);
             }
         }
         this.render();
     }
 
-    setLayer(name, visible)
-    {
+    setLayer(name, visible) {
         this.layers[name] = visible;
-        const groups = {
-            robot: this.robotGroup,
-            obstacles: this.obstacleGroup,
-            perceived: this.perceivedGroup,
-            paths: this.pathGroup,
-            trace: this.traceGroup,
-            grid: this.grid
-        };
+        const groups = {robot: this.robotGroup, obstacles: this.obstacleGroup, perceived: this.perceivedGroup,
+                        paths: this.pathGroup, trace: this.traceGroup, grid: this.grid};
         groups[name].visible = visible;
         this.render();
     }
 
     /** The colour of a link's material now (for the tests), or null. */
-    linkColour(name)
-    {
+    linkColour(name) {
         const materials = this.linkMaterials.get(name);
         return materials && materials.length ? '#' + materials[0].color.getHexString() : null;
     }
 
-    resize(width, height)
-    {
+    resize(width, height) {
         this.renderer.setSize(width, height);
         this.resolution.set(width, height);
         this.camera.aspect = width / height;
@@ -421,8 +336,7 @@ export class Pane
         this.render();
     }
 
-    render()
-    {
+    render() {
         this.renderer.render(this.scene, this.camera);
     }
 }
