@@ -33,16 +33,21 @@ bool IntermediatePaths::improves(ompl::base::Cost cost) const
     return objective_ ? objective_->isCostBetterThan(cost, best_) : cost.value() < best_.value();
 }
 
+bool IntermediatePaths::take(ompl::base::Cost cost)
+{
+    if (!improves(cost))
+        return false;
+    reported_ = true;
+    best_ = cost;
+    return true;
+}
+
 void IntermediatePaths::setLengthBound(double length)
 {
     if (!lengths_)
         return;
-    const ompl::base::Cost cost(length);
     std::lock_guard<std::mutex> lock(mutex_);
-    if (!improves(cost))
-        return;
-    reported_ = true;
-    best_ = cost;
+    take(ompl::base::Cost(length));
 }
 
 bool IntermediatePaths::wouldReport(ompl::base::Cost cost)
@@ -67,10 +72,8 @@ bool IntermediatePaths::report(const ompl::geometric::PathGeometric &path)
 bool IntermediatePaths::report(const std::vector<const ompl::base::State *> &states, ompl::base::Cost cost)
 {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (!improves(cost))
+    if (!take(cost))
         return false;
-    reported_ = true;
-    best_ = cost;
     if (callback_)
         callback_(&planner_, states, cost);
     return true;

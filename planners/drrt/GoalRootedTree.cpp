@@ -170,7 +170,7 @@ bool GoalRootedTree::beginSolve(ob::PlannerStatus &status)
     }
     beginCall();
     ++checkEpoch_;  // the problem's snapshot is unknown
-    checkRevisionKnown_ = false;
+    checkRevision_.reset();
     syncGoal();
     return true;
 }
@@ -182,11 +182,10 @@ bool GoalRootedTree::beginReplan(const ReplanRequest &request, ReplanResult &res
         setup();
     ++replans_;
     beginCall();
-    if (!checkRevisionKnown_ || request.snapshotRevision != checkRevision_)
+    if (checkRevision_ != request.snapshotRevision)
     {
         ++checkEpoch_;
         checkRevision_ = request.snapshotRevision;
-        checkRevisionKnown_ = true;
     }
     syncGoal();
     result = ReplanResult();

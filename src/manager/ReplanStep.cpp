@@ -271,13 +271,6 @@ PendingReplan ReplanStep::call(PreparedReplan prepared, double time)
     pending.checks = checker.getCheckCount();
     const std::size_t refused = checker.getRefusedCheckCount();
     checker.resetCheckCount();  // no budget outside the call
-    const planners::ReplanResult &result = pending.result;
-    if (result.status == planners::ReplanStatus::NEW_PATH && result.path)
-    {
-        pending.resultShorter = shorter(result.path->length(), pending.bestLength);
-        if (!pending.resultShorter)
-            reporter_.update([](ManagerStatistics &stats) { ++stats.pathsWithinMargin; });
-    }
     reporter_.update([&](ManagerStatistics &stats) { stats.refusedChecks += refused; });
     countCall(pending, wall, cpu, fault, time);
     return pending;
@@ -393,8 +386,12 @@ bool ReplanStep::deliver(PendingReplan &pending, double time, bool all)
     while (due < pending.reported.size() && (finished || pending.reported[due].elapsed <= elapsed))
         ++due;
     const planners::ReplanResult &result = pending.result;
-    const bool useResult = finished && result.status == planners::ReplanStatus::NEW_PATH && result.path &&
-                           pending.resultShorter && run_.running();
+    // The result is used when it is a new path shorter by the switch margin than the best the call reported.
+    const bool newPath = finished && result.status == planners::ReplanStatus::NEW_PATH && result.path;
+    const bool resultShorter = newPath && shorter(result.path->length(), pending.bestLength);
+    if (newPath && !resultShorter)
+        reporter_.update([](ManagerStatistics &stats) { ++stats.pathsWithinMargin; });
+    const bool useResult = resultShorter && run_.running();
     // The latest report due, unless the result, shorter still, replaces it at once.
     if (due > pending.delivered && !useResult && run_.running())
         publish(pending, *pending.reported[due - 1].path, time, &pending.reported[due - 1]);

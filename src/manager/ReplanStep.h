@@ -63,8 +63,6 @@ struct PendingReplan
     std::size_t delivered{0};
     /** The length of the shortest path of the call so far: the request's cost, then each accepted report's. */
     double bestLength{INF};
-    /** Whether the result's new path is shorter than bestLength by the switch margin (else it is not used). */
-    bool resultShorter{false};
     /** The path version of the plan last published from this call (0: none), which follows the checked path up to
         the replanning configuration as the checked path itself does. */
     std::uint64_t publishedPathVersion{0};

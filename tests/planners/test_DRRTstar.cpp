@@ -92,6 +92,20 @@ Problem makeProblem(unsigned int dim, ObstacleSet obstacles)
     return p;
 }
 
+/** Adds a blocker across \e path just past the point at 5 % of its length, the replanning \e configuration, and
+    makes the \e request from there; false when no blocker fits or the request is not obstructed. */
+bool obstructNearStart(Problem &p, std::shared_ptr<og::PathGeometric> path, std::vector<double> &configuration,
+                       ReplanRequest &request)
+{
+    configuration = pointAlong(*p.scene, *path, 0.05);
+    Obstacle blocker;
+    if (!blockerAcross(*p.scene, *path, {configuration}, 0.05, blocker))
+        return false;
+    p.scene->addObstacle(blocker);
+    request = makeRequest(*p.scene, cutPath(*p.scene, *path, 0.05));
+    return request.obstructed();
+}
+
 }  // namespace
 
 // DRRT*'s own parameters and defaults (the shared ones: test_GoalRootedTree.cpp).
@@ -146,12 +160,9 @@ TEST(DRRTstar, LocalRewiringReattachesTheCutBranch)
         ASSERT_GT(path->getStateCount(), 10u) << "the solution is a branch of short edges";
         const std::size_t before = p.planner->treeSize();
 
-        const std::vector<double> configuration = pointAlong(*p.scene, *path, 0.05);
-        Obstacle blocker;
-        ASSERT_TRUE(blockerAcross(*p.scene, *path, {configuration}, 0.05, blocker));
-        p.scene->addObstacle(blocker);
-        const ReplanRequest request = makeRequest(*p.scene, cutPath(*p.scene, *path, 0.05));
-        ASSERT_TRUE(request.obstructed());
+        std::vector<double> configuration;
+        ReplanRequest request;
+        ASSERT_TRUE(obstructNearStart(p, path, configuration, request));
         const ReplanResult result = p.planner->replan(request, workBudget(4000));
         ASSERT_EQ(result.status, ReplanStatus::NEW_PATH) << "dim " << dim << ": " << toString(result.status);
         EXPECT_TRUE(validReplannedPath(*p.scene, result, configuration, *p.pdef->getGoal()));
@@ -458,12 +469,9 @@ TEST(DRRTstar, ARepairCutShortGoesOnInTheNextCall)
     ASSERT_EQ(p.planner->solve(workBudget(3000)), ob::PlannerStatus::EXACT_SOLUTION);
     auto path = solutionPath(p.pdef);
     ASSERT_TRUE(path);
-    const std::vector<double> configuration = pointAlong(*p.scene, *path, 0.05);
-    Obstacle blocker;
-    ASSERT_TRUE(blockerAcross(*p.scene, *path, {configuration}, 0.05, blocker));
-    p.scene->addObstacle(blocker);
-    const ReplanRequest request = makeRequest(*p.scene, cutPath(*p.scene, *path, 0.05));
-    ASSERT_TRUE(request.obstructed());
+    std::vector<double> configuration;
+    ReplanRequest request;
+    ASSERT_TRUE(obstructNearStart(p, path, configuration, request));
 
     // The premise: one call of this budget does not finish (the re-check is cut short).
     constexpr unsigned int SMALL = 100;

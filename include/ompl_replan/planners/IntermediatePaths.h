@@ -66,6 +66,8 @@ public:
 
 private:
     bool improves(ompl::base::Cost cost) const;
+    /** Makes \e cost the best so far when it improves on it (mutex_ held); returns whether it did. */
+    bool take(ompl::base::Cost cost);
 
     const ompl::base::Planner &planner_;
     ompl::base::ReportIntermediateSolutionFn callback_;

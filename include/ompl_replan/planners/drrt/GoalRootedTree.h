@@ -18,6 +18,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -250,9 +251,8 @@ protected:
         known to the next calls on the same snapshot (a repair cut short by the budget goes on where it stopped
         instead of checking the same edges again). */
     std::uint64_t checkEpoch_{0};
-    /** \brief The snapshot revision the check epoch belongs to. */
-    std::uint64_t checkRevision_{0};
-    bool checkRevisionKnown_{false};
+    /** \brief The snapshot revision the check epoch belongs to (none after a solve()). */
+    std::optional<std::uint64_t> checkRevision_;
 
     /** \brief Mark of the current traversal (Motion::visited, Motion::used). */
     std::uint64_t stamp_{0};
