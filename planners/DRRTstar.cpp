@@ -188,6 +188,9 @@ bool DRRTstar::stateValid(Motion *motion)
         return true;
     if (!si_->isValid(motion->state))
     {
+        // A check refused because the call's budget or deadline ran out answers invalid too: not recorded.
+        if (watch_ != nullptr && watch_->condition()())
+            return false;
         motion->invalid = checkEpoch_;
         pendingRemoval_.push_back(motion);
         return false;
@@ -326,6 +329,8 @@ void DRRTstar::invalidate(const ReplanRequest &request, const ob::PlannerTermina
             continue;
         if (motion->parent == nullptr || si_->checkMotion(motion->state, motion->parent->state))
             motion->checked = checkEpoch_;
+        else if (ptc)
+            break;  // the check may have been refused at the end of the budget: the edge stays unknown
         else
             cut.push_back(motion);
     }

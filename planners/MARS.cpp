@@ -333,6 +333,8 @@ bool MARS::connect(Call &call, Id from, Id to, double allowed, unsigned int iter
         ++call.checks;
         if (!si_->checkMotion(a, b))
         {
+            if (ptc)
+                return false;  // maybe refused at the end of the budget: not known blocked
             // Not kept as an edge: a search on a later scene would try it again, optimistically.
             if (blockedStraight_.size() >= MAX_BLOCKED_STRAIGHT)
                 blockedStraight_.clear();
@@ -435,14 +437,14 @@ void MARS::improve(Call &call, unsigned int maxPass, const ob::PlannerTerminatio
                     if (tried > pass)
                         continue;
                     tried = pass + 1;
-                    if (!graph_->checkNode(s))
+                    if (!graph_->checkNode(s, ptc))
                     {
                         startValid = false;
                         break;
                     }
                     graph_->node(s).used = graph_->currentCall();
                     graph_->node(t.node).used = graph_->currentCall();
-                    if (!graph_->checkNode(t.node))
+                    if (!graph_->checkNode(t.node, ptc))
                         continue;
                     if (connect(call, s, t.node, allowed, iterations, ptc))
                     {

@@ -242,14 +242,15 @@ double Graph::optimisticCost(Id id) const
     return e.length;
 }
 
-bool Graph::checkNode(Id id)
+bool Graph::checkNode(Id id, const ob::PlannerTerminationCondition &ptc)
 {
     if (nodeVerified(id))
         return true;
     if (nodeBlocked(id))
         return false;
     const bool valid = si_->satisfiesBounds(nodes_[id].state) && si_->isValid(nodes_[id].state);
-    setNodeValidity(id, valid ? Validity::VALID : Validity::INVALID);
+    if (valid || !ptc)
+        setNodeValidity(id, valid ? Validity::VALID : Validity::INVALID);
     return valid;
 }
 
@@ -300,8 +301,8 @@ RouteCheck Graph::checkRoute(const std::vector<Id> &route, const ob::PlannerTerm
             if (ptc)
                 return RouteCheck::INTERRUPTED;
             ++checks;
-            if (!checkNode(n))
-                return RouteCheck::INVALID;
+            if (!checkNode(n, ptc))
+                return ptc ? RouteCheck::INTERRUPTED : RouteCheck::INVALID;
         }
         if (i == 0)
             continue;
@@ -314,6 +315,8 @@ RouteCheck Graph::checkRoute(const std::vector<Id> &route, const ob::PlannerTerm
             return RouteCheck::INTERRUPTED;
         ++checks;
         const bool valid = si_->checkMotion(nodes_[route[i - 1]].state, nodes_[n].state);
+        if (!valid && ptc)
+            return RouteCheck::INTERRUPTED;  // maybe refused at the end of the budget: not known invalid
         setEdgeValidity(e, valid ? Validity::VALID : Validity::INVALID);
         if (!valid)
             return RouteCheck::INVALID;

@@ -39,7 +39,7 @@ void ContinuousMotionValidator::setTolerance(double tolerance)
 }
 
 bool ContinuousMotionValidator::checkSegment(const double *a, const double *b, const SceneSnapshot &snapshot,
-                                             double *lastValidTime, std::size_t &posed) const
+                                             double *lastValidTime, std::size_t &posed, bool counted) const
 {
     constexpr double inf = std::numeric_limits<double>::infinity();
     const detail::CheckerCore &core = checker_->getCore();
@@ -103,6 +103,8 @@ bool ContinuousMotionValidator::checkSegment(const double *a, const double *b, c
     auto contactAt = [&](double time) { return fail(std::max(lastChecked, time - tolerance_ / fastest)); };
     for (unsigned int step = 0; step < maxSteps_; ++step)
     {
+        if (counted && checker_->stopAtDeadline())
+            return fail(lastChecked);  // [0, lastChecked] is free
         for (unsigned int i = 0; i < dimension_; ++i)
             q[i] = a[i] + (b[i] - a[i]) * t;
         core.computePoses(q, *c);

@@ -12,6 +12,11 @@ namespace ob = ompl::base;
 
 namespace ompl_replan::collision
 {
+namespace
+{
+constexpr unsigned int DEADLINE_STRIDE = 8;
+}  // namespace
+
 DiscreteMotionValidator::DiscreteMotionValidator(const ob::SpaceInformationPtr &si,
                                                  FCLStateValidityCheckerConstPtr checker)
   : SnapshotMotionValidator(si, std::move(checker))
@@ -32,7 +37,7 @@ unsigned int DiscreteMotionValidator::segmentCount(const double *a, const double
 }
 
 bool DiscreteMotionValidator::checkSegment(const double *a, const double *b, const SceneSnapshot &snapshot,
-                                           double *lastValidTime, std::size_t &posed) const
+                                           double *lastValidTime, std::size_t &posed, bool counted) const
 {
     const detail::CheckerCore &core = checker_->getCore();
     const detail::SnapshotData &scene = snapshot.getData();
@@ -47,12 +52,15 @@ bool DiscreteMotionValidator::checkSegment(const double *a, const double *b, con
             q[i] = a[i] + (b[i] - a[i]) * t;
         return core.isValid(q, *c, scene);
     };
+    // The deadline is looked at every DEADLINE_STRIDE states: a clock read costs a fraction of one state's check.
+    unsigned int sinceLook = 0;
+    auto stop = [&] { return counted && ++sinceLook % DEADLINE_STRIDE == 0 && checker_->stopAtDeadline(); };
 
     if (lastValidTime != nullptr)
     {
         // Walk from a, as OMPL does, to report the last valid sample.
         for (unsigned int j = 1; j <= n; ++j)
-            if (!validAt(j))
+            if (stop() || !validAt(j))
             {
                 *lastValidTime = static_cast<double>(j - 1) / n;
                 return false;
@@ -75,7 +83,7 @@ bool DiscreteMotionValidator::checkSegment(const double *a, const double *b, con
         step <<= 1;
     for (step >>= 1; step >= 1; step >>= 1)
         for (unsigned int j = step; j < n; j += 2 * step)
-            if (!validAt(j))
+            if (stop() || !validAt(j))
                 return false;
     return true;
 }

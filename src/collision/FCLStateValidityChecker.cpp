@@ -55,9 +55,15 @@ void FCLStateValidityChecker::setCheckBudget(std::size_t checks)
     refusedChecks_.store(0, std::memory_order_relaxed);
 }
 
+void FCLStateValidityChecker::setCheckDeadline(std::chrono::steady_clock::time_point deadline)
+{
+    checkDeadline_.store(deadline.time_since_epoch().count(), std::memory_order_relaxed);
+}
+
 void FCLStateValidityChecker::resetCheckCount()
 {
     setCheckBudget(std::numeric_limits<std::size_t>::max());
+    checkDeadline_.store(std::numeric_limits<std::int64_t>::max(), std::memory_order_relaxed);
 }
 
 std::size_t FCLStateValidityChecker::getCheckCount() const
@@ -72,7 +78,15 @@ std::size_t FCLStateValidityChecker::getRefusedCheckCount() const
 
 bool FCLStateValidityChecker::checkBudgetSpent() const
 {
-    return checkCount_.load(std::memory_order_relaxed) >= checkBudget_.load(std::memory_order_relaxed);
+    return checkCount_.load(std::memory_order_relaxed) >= checkBudget_.load(std::memory_order_relaxed) ||
+           checkDeadlinePassed();
+}
+
+bool FCLStateValidityChecker::checkDeadlinePassed() const
+{
+    const std::int64_t deadline = checkDeadline_.load(std::memory_order_relaxed);
+    return deadline != std::numeric_limits<std::int64_t>::max() &&
+           std::chrono::steady_clock::now().time_since_epoch().count() >= deadline;
 }
 
 bool FCLStateValidityChecker::admitCheck() const
@@ -81,6 +95,14 @@ bool FCLStateValidityChecker::admitCheck() const
         return true;
     refusedChecks_.fetch_add(1, std::memory_order_relaxed);
     return false;
+}
+
+bool FCLStateValidityChecker::stopAtDeadline() const
+{
+    if (!checkDeadlinePassed())
+        return false;
+    refusedChecks_.fetch_add(1, std::memory_order_relaxed);
+    return true;
 }
 
 void FCLStateValidityChecker::countChecks(std::size_t states) const

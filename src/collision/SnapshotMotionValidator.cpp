@@ -61,7 +61,7 @@ bool SnapshotMotionValidator::checkMotion(const ob::State *s1, const ob::State *
         return count(false);
     const SceneSnapshotPtr snapshot = checker_->getSnapshot();
     std::size_t posed = 0;
-    const bool valid = checkSegment(values(s1), values(s2), *snapshot, nullptr, posed);
+    const bool valid = checkSegment(values(s1), values(s2), *snapshot, nullptr, posed, true);
     checker_->countChecks(posed);
     return count(valid);
 }
@@ -78,7 +78,7 @@ bool SnapshotMotionValidator::checkMotion(const ob::State *s1, const ob::State *
     }
     const SceneSnapshotPtr snapshot = checker_->getSnapshot();
     std::size_t posed = 0;
-    const bool valid = checkWithLastValid(s1, s2, lastValid, *snapshot, posed);
+    const bool valid = checkWithLastValid(s1, s2, lastValid, *snapshot, posed, true);
     checker_->countChecks(posed);
     return valid;
 }
@@ -86,7 +86,7 @@ bool SnapshotMotionValidator::checkMotion(const ob::State *s1, const ob::State *
 bool SnapshotMotionValidator::checkMotion(const ob::State *s1, const ob::State *s2, const SceneSnapshot &snapshot) const
 {
     std::size_t posed = 0;
-    return count(checkSegment(values(s1), values(s2), snapshot, nullptr, posed));
+    return count(checkSegment(values(s1), values(s2), snapshot, nullptr, posed, false));
 }
 
 bool SnapshotMotionValidator::checkMotion(const ob::State *s1, const ob::State *s2,
@@ -94,15 +94,15 @@ bool SnapshotMotionValidator::checkMotion(const ob::State *s1, const ob::State *
                                           const SceneSnapshot &snapshot) const
 {
     std::size_t posed = 0;
-    return checkWithLastValid(s1, s2, lastValid, snapshot, posed);
+    return checkWithLastValid(s1, s2, lastValid, snapshot, posed, false);
 }
 
 bool SnapshotMotionValidator::checkWithLastValid(const ob::State *s1, const ob::State *s2,
                                                  std::pair<ob::State *, double> &lastValid,
-                                                 const SceneSnapshot &snapshot, std::size_t &posed) const
+                                                 const SceneSnapshot &snapshot, std::size_t &posed, bool counted) const
 {
     double time = 0.0;
-    const bool valid = checkSegment(values(s1), values(s2), snapshot, &time, posed);
+    const bool valid = checkSegment(values(s1), values(s2), snapshot, &time, posed, counted);
     if (!valid)
     {
         lastValid.second = time;
@@ -122,7 +122,7 @@ bool SnapshotMotionValidator::checkMotion(const Eigen::Ref<const Eigen::VectorXd
                         "' with " + std::to_string(dimension_) + " planning joints");
     double time = 0.0;
     std::size_t posed = 0;
-    const bool valid = checkSegment(q1.data(), q2.data(), snapshot, lastValidTime ? &time : nullptr, posed);
+    const bool valid = checkSegment(q1.data(), q2.data(), snapshot, lastValidTime ? &time : nullptr, posed, false);
     if (!valid && lastValidTime)
         *lastValidTime = time;
     return count(valid);

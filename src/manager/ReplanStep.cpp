@@ -252,8 +252,13 @@ PendingReplan ReplanStep::call(PreparedReplan prepared, double time)
         ptc = work.emplace(checker, settings_.workBudget).condition();
     else
     {
+        // The checker refuses checks past the deadline and ends a motion check running past it, so that the call
+        // returns soon after its budget even when one motion takes longer than the time left.
+        const auto deadline = wallStart + std::chrono::duration_cast<Clock::duration>(
+                                              std::chrono::duration<double>(settings_.effectiveReplanBudget()));
         checker.resetCheckCount();
-        ptc = ob::timedPlannerTerminationCondition(settings_.effectiveReplanBudget());
+        checker.setCheckDeadline(deadline);
+        ptc = ob::PlannerTerminationCondition([deadline] { return Clock::now() >= deadline; });
     }
     const CheckBudget *budget = work ? &*work : nullptr;
     const ob::ProblemDefinitionPtr &problem = planner.getProblemDefinition();

@@ -16,6 +16,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -547,4 +548,50 @@ TEST(Checker, CountsThePlannersChecksAndRefusesThoseOverBudget)
     EXPECT_FALSE(cs.si->checkMotion(before.get(), across.get()));
     EXPECT_GT(checker.getCheckCount(), 0u);
     EXPECT_LT(checker.getCheckCount(), cs.si->getStateSpace()->validSegmentCount(before.get(), across.get()));
+}
+
+// BudgetMode::MEASURED's bound: past the deadline the planner's checks are refused, and a motion check running past
+// it ends (invalid, counted as refused) instead of running to its end; the manager's checks are never refused.
+TEST(Checker, RefusesChecksPastItsDeadlineAndEndsAMotionRunningPastIt)
+{
+    auto snapshot = SceneSnapshot::create({{"box", Shape::box(0.2, 0.2, 0.2), at(0, 0, 0)}});
+    auto cs = makeSpaceInformation(pointRobot(0.1), snapshot);
+    auto &checker = *cs.checker;
+    ob::ScopedState<> a(cs.si);
+    ob::ScopedState<> b(cs.si);
+    robot::fromEigen(*cs.si->getStateSpace(), vec({1.0, 1.0, 1.0}), a.get());
+    robot::fromEigen(*cs.si->getStateSpace(), vec({1.0, -1.0, 1.0}), b.get());
+
+    checker.resetCheckCount();
+    checker.setCheckDeadline(std::chrono::steady_clock::now() - std::chrono::seconds(1));
+    EXPECT_TRUE(checker.checkBudgetSpent());
+    EXPECT_FALSE(checker.isValid(a.get())) << "refused";
+    EXPECT_FALSE(cs.si->checkMotion(a.get(), b.get())) << "refused";
+    EXPECT_EQ(checker.getCheckCount(), 0u);
+    EXPECT_EQ(checker.getRefusedCheckCount(), 2u);
+    EXPECT_TRUE(cs.motionValidator->checkMotion(a.get(), b.get(), *snapshot)) << "explicit: never refused";
+    checker.resetCheckCount();
+    EXPECT_FALSE(checker.checkBudgetSpent()) << "no deadline after a reset";
+    EXPECT_TRUE(cs.si->checkMotion(a.get(), b.get()));
+
+    // A free motion of about two million states (a second or more of checks on any machine) with a deadline a
+    // millisecond away ends long before its last state, whichever of the two ways it is asked.
+    cs.si->getStateSpace()->setLongestValidSegmentFraction(1e-6 / cs.si->getStateSpace()->getMaximumExtent());
+    cs.si->getStateSpace()->setup();
+    const unsigned int states = cs.si->getStateSpace()->validSegmentCount(a.get(), b.get());
+    ASSERT_GT(states, 1000000u);
+    checker.resetCheckCount();
+    checker.setCheckDeadline(std::chrono::steady_clock::now() + std::chrono::milliseconds(1));
+    EXPECT_FALSE(cs.si->checkMotion(a.get(), b.get()));
+    EXPECT_LT(checker.getCheckCount(), states);
+    EXPECT_EQ(checker.getRefusedCheckCount(), 1u);
+    checker.resetCheckCount();
+    checker.setCheckDeadline(std::chrono::steady_clock::now() + std::chrono::milliseconds(1));
+    ob::ScopedState<> last(cs.si);
+    std::pair<ob::State *, double> lastValid{last.get(), 1.0};
+    EXPECT_FALSE(cs.si->checkMotion(a.get(), b.get(), lastValid));
+    EXPECT_LT(checker.getCheckCount(), states);
+    EXPECT_LT(lastValid.second, 1.0);
+    EXPECT_TRUE(checker.isValid(robot::toEigen(*cs.si->getStateSpace(), lastValid.first), *snapshot));
+    checker.resetCheckCount();
 }

@@ -2,9 +2,11 @@
 // Author: the ompl_replan developers
 // MARS: the conformance suite, plus tests of the alternative paths, path switching (against FromScratch under the
 // same work budget), graph reuse, lazy checking, anytime improvement, fuzzing and other state spaces.
+#include "ompl_replan/collision/SpaceInformation.h"
 #include "ompl_replan/planners/FromScratch.h"
 #include "ompl_replan/planners/MARS.h"
 #include "ompl_replan/planners/ReplannerRegistry.h"
+#include "ompl_replan/planners/mars/Graph.h"
 #include "ompl_replan/testing/ReplannerConformance.h"
 
 #include <ompl/base/PlannerData.h>
@@ -748,5 +750,38 @@ TEST(MARS, WorksOnOtherStateSpaces)
         }
         EXPECT_EQ(mars->getAlternativePaths().size(), 2u) << "se2 " << se2;
     }
+}
+// A check that the checker refused at the end of the budget answers invalid; the graph must not take it for a
+// blocked node or edge, which it would keep for every later call on the same scene.
+TEST(MARS, GraphDoesNotRecordRefusedChecks)
+{
+    auto space = collision::makeSpaceInformation(robot::RobotModel::makePointRobot(2, 0.05, {-1.0}, {1.0}),
+                                                 collision::SceneSnapshot::create({}));
+    planners::mars::Graph graph(space.si);
+    ob::ScopedState<> a(space.si);
+    ob::ScopedState<> b(space.si);
+    a[0] = -0.5;
+    a[1] = 0.0;
+    b[0] = 0.5;
+    b[1] = 0.0;
+    const auto from = graph.addNode(a.get());
+    const auto to = graph.addNode(b.get());
+    const auto edge = graph.addEdge(from, to);
+    graph.beginCall(1, {7, true});
+    collision::FCLStateValidityChecker &checker = *space.checker;
+    // The budget is spent; the condition turns true with the first refusal, as a deadline passing mid-check would.
+    checker.setCheckBudget(0);
+    const ob::PlannerTerminationCondition ptc([&checker] { return checker.getRefusedCheckCount() > 0; });
+    std::size_t checks = 0;
+    EXPECT_EQ(graph.checkRoute({from, to}, ptc, checks), planners::mars::RouteCheck::INTERRUPTED);
+    EXPECT_FALSE(graph.nodeBlocked(from));
+    EXPECT_FALSE(graph.checkNode(to, ptc)) << "refused";
+    EXPECT_FALSE(graph.nodeBlocked(to));
+    EXPECT_FALSE(graph.edgeBlocked(edge));
+
+    checker.resetCheckCount();
+    EXPECT_EQ(graph.checkRoute({from, to}, ob::plannerNonTerminatingCondition(), checks),
+              planners::mars::RouteCheck::VALID);
+    graph.clear();
 }
 }  // namespace ompl_replan::test

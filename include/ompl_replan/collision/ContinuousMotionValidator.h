@@ -54,7 +54,7 @@ public:
 
 protected:
     bool checkSegment(const double *a, const double *b, const SceneSnapshot &snapshot, double *lastValidTime,
-                      std::size_t &posed) const override;
+                      std::size_t &posed, bool counted) const override;
 
 private:
     double tolerance_{1e-4};

@@ -24,7 +24,7 @@ public:
 
 protected:
     bool checkSegment(const double *a, const double *b, const SceneSnapshot &snapshot, double *lastValidTime,
-                      std::size_t &posed) const override;
+                      std::size_t &posed, bool counted) const override;
 };
 }  // namespace ompl_replan::collision
 

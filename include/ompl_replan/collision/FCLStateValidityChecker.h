@@ -11,7 +11,9 @@
 #include <Eigen/Core>
 
 #include <atomic>
+#include <chrono>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <string>
@@ -157,20 +159,31 @@ public:
         that started before runs to its end, so the count stays below the budget plus one motion's states. Checks
         against an explicit snapshot (the manager's own) are never counted or refused. This is the unit of
         manager::BudgetMode::WORK: the same for every planner, and what planning mostly costs.
+
+        A deadline (manager::BudgetMode::MEASURED) refuses in the same way the checks that would start after it,
+        and also ends a motion check that runs past it between two of its batches of states: one motion of an arm
+        in clutter can take tens of milliseconds, which a planner that looks at its termination condition between
+        motions cannot cut. A motion ended so is reported invalid and counted as refused.
         @{ */
     /** \brief Sets a budget of \e checks and starts counting from zero. */
     void setCheckBudget(std::size_t checks);
-    /** \brief Counts from zero with no budget (nothing refused). */
+    /** \brief Refuses the counted checks asked for from \e deadline on (see above); resetCheckCount() clears it. */
+    void setCheckDeadline(std::chrono::steady_clock::time_point deadline);
+    /** \brief Counts from zero with no budget and no deadline (nothing refused). */
     void resetCheckCount();
     /** \brief Checks counted since setCheckBudget() or resetCheckCount(). */
     std::size_t getCheckCount() const;
     /** \brief Checks refused since then (none without a budget). */
     std::size_t getRefusedCheckCount() const;
-    /** \brief Whether a budget is set and spent: the next check would be refused. */
+    /** \brief Whether a budget is set and spent, or a deadline set and past: the next check would be refused. */
     bool checkBudgetSpent() const;
+
     /** \brief For the motion validators: whether a check may start (false, counted as refused, when the budget
         is spent). */
     bool admitCheck() const;
+    /** \brief For the motion validators, during a motion check: true, counted as refused, when a deadline is set
+        and past (the check then ends, as invalid). */
+    bool stopAtDeadline() const;
     /** \brief For the motion validators: adds the states a check posed to the count. */
     void countChecks(std::size_t states) const;
     /** @} */
@@ -182,12 +195,16 @@ public:
     }
 
 private:
+    bool checkDeadlinePassed() const;
+
     std::unique_ptr<detail::CheckerCore> core_;
     SceneSnapshotPtr snapshot_;  // accessed only with std::atomic_load / std::atomic_store
     // Counted checks (relaxed atomics: the counts are read after the planners' threads are done).
     std::atomic<std::size_t> checkBudget_{std::numeric_limits<std::size_t>::max()};
     mutable std::atomic<std::size_t> checkCount_{0};
     mutable std::atomic<std::size_t> refusedChecks_{0};
+    // The deadline in steady-clock ticks since its epoch (the largest value: none).
+    std::atomic<std::int64_t> checkDeadline_{std::numeric_limits<std::int64_t>::max()};
 };
 
 using FCLStateValidityCheckerPtr = std::shared_ptr<FCLStateValidityChecker>;

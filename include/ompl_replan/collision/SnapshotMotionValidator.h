@@ -76,9 +76,11 @@ public:
 protected:
     /** \brief Checks the segment \e a -> \e b (both getDimension() values; \e a assumed valid). When
         \e lastValidTime is not null and the segment is invalid, stores the time of the last valid state. Adds the
-        number of states it posed to \e posed. */
+        number of states it posed to \e posed. With \e counted (a check on the checker's current snapshot, counted
+        and budgeted), ends as invalid when the checker's deadline passes (FCLStateValidityChecker::stopAtDeadline()),
+        looked at every few states; \e lastValidTime then gets the last state checked valid. */
     virtual bool checkSegment(const double *a, const double *b, const SceneSnapshot &snapshot, double *lastValidTime,
-                              std::size_t &posed) const = 0;
+                              std::size_t &posed, bool counted) const = 0;
 
     FCLStateValidityCheckerConstPtr checker_;
     unsigned int dimension_;
@@ -87,7 +89,7 @@ private:
     bool count(bool valid) const;
     bool checkWithLastValid(const ompl::base::State *s1, const ompl::base::State *s2,
                             std::pair<ompl::base::State *, double> &lastValid, const SceneSnapshot &snapshot,
-                            std::size_t &posed) const;
+                            std::size_t &posed, bool counted) const;
 
     mutable std::atomic<unsigned int> validCount_{0};
     mutable std::atomic<unsigned int> invalidCount_{0};

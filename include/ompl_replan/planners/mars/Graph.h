@@ -192,15 +192,18 @@ public:
     /** \brief The cost a search gives an edge: infinity when it or an end is known invalid, else its length. */
     double optimisticCost(Id id) const;
 
-    /** \brief Checks \e id with si->isValid() unless the current call knows it already; true when valid. */
-    bool checkNode(Id id);
+    /** \brief Checks \e id with si->isValid() unless the current call knows it already; true when valid. An
+        invalid answer given once \e ptc is true is not recorded: the checker may have refused the check at the end
+        of the call's budget. */
+    bool checkNode(Id id, const ompl::base::PlannerTerminationCondition &ptc);
 
     /** \brief Optimistic cost-to-go to the nearest goal node, for every node (Dijkstra from the goal nodes over
         optimisticCost()); \e next[n] is the neighbour on that route (NONE at goals and unreachable nodes). */
     void costToGo(std::vector<double> &cost, std::vector<Id> &next) const;
 
     /** \brief Checks the nodes and edges of \e route (in order) that the current call has not checked; the
-        first invalid one is marked. \e checks counts the motion and state checks made. */
+        first invalid one is marked (not one answered invalid once \e ptc is true: INTERRUPTED then). \e checks
+        counts the motion and state checks made. */
     RouteCheck checkRoute(const std::vector<Id> &route, const ompl::base::PlannerTerminationCondition &ptc,
                           std::size_t &checks);
 
