@@ -531,6 +531,22 @@ void DRRTstar::run(Search &search, const ob::PlannerTerminationCondition &ptc)
     unsigned int improving = 0;
     while (!ptc)
     {
+        // A target that became cheaper is verified and reported before anything else.
+        {
+            const TerminationWatch::Phase phase(watch_, "verify");
+            bool interrupted = false;
+            for (Motion *target : search.targets)
+            {
+                if (!(target->cost < search.bestCost))
+                    continue;
+                const BranchCheck check = verifyBranch(target, ptc);
+                if (check == BranchCheck::VALID)
+                    recordBest(search, target);
+                interrupted = interrupted || check == BranchCheck::INTERRUPTED;
+            }
+            if (interrupted)
+                break;
+        }
         // A safe point: marked nodes are deleted and the detached roots reconnected.
         {
             const TerminationWatch::Phase phase(watch_, "safe point");
@@ -540,20 +556,7 @@ void DRRTstar::run(Search &search, const ob::PlannerTerminationCondition &ptc)
             if (roots_.empty() && !ensureRoots(ptc))
                 break;
         }
-        const TerminationWatch::Phase phase(watch_, "verify");
-
-        bool interrupted = false;
-        for (Motion *target : search.targets)
-        {
-            if (!(target->cost < search.bestCost))
-                continue;
-            const BranchCheck check = verifyBranch(target, ptc);
-            if (check == BranchCheck::VALID)
-                recordBest(search, target);
-            interrupted = interrupted || check == BranchCheck::INTERRUPTED;
-        }
-        if (interrupted)
-            break;
+        const TerminationWatch::Phase phase(watch_, "improve");
 
         if (search.bestCost < INF)
         {
@@ -714,8 +717,6 @@ ReplanResult DRRTstar::replan(const ReplanRequest &request, const ob::PlannerTer
     watch.enter("flush");
     flushRemovals();
     completeNeighborRebuild(ptc);
-    watch.enter("reconnect");
-    reconnect(ptc);
     watch.enter("ensure roots");
     if (roots_.empty() && !ensureRoots(ptc))
         return finish(ptc ? ReplanStatus::TIMEOUT : ReplanStatus::FAILED);
@@ -731,6 +732,9 @@ ReplanResult DRRTstar::replan(const ReplanRequest &request, const ob::PlannerTer
     watch.enter("insert target");
     Motion *target = insertTarget(configuration, ptc);
     search.targets.push_back(target);
+    // The subtree that holds the configuration is reconnected first, so that a path comes as soon as it is attached
+    // (the first step of run() verifies and reports it); the other detached subtrees follow at the safe points.
+    reconnect(ptc, target);
     if (obstructed)
     {
         // The blocked stretch: from the state before the first obstructed edge to the state after the last one.

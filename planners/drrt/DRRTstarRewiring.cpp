@@ -197,22 +197,37 @@ bool DRRTstar::tryAttach(Motion *orphan, unsigned int attempts, const ob::Planne
     return false;
 }
 
-void DRRTstar::reconnect(const ob::PlannerTerminationCondition &ptc)
+void DRRTstar::reconnect(const ob::PlannerTerminationCondition &ptc, const Motion *first)
 {
     const TerminationWatch::Phase phase(watch_, "reconnect");
     if (pendingReconnect_.empty())
         return;
     std::vector<Motion *> detachedRoots;
     detachedRoots.swap(pendingReconnect_);
+    std::size_t count = detachedRoots.size();
+    if (first != nullptr)
+    {
+        const Motion *root = first;
+        while (root->parent != nullptr)
+            root = root->parent;
+        const auto at = std::find(detachedRoots.begin(), detachedRoots.end(), root);
+        if (root->cost < INF || at == detachedRoots.end())
+            count = 0;  // attached, or alone
+        else
+        {
+            std::rotate(detachedRoots.begin(), at, at + 1);
+            count = 1;
+        }
+    }
     // Each detached subtree is searched breadth-first from its root, within two ranges of the root (around the
     // cut): a node that reaches a valid attached neighbour is hung under the cheapest one with its subtree; the
     // children of one that does not are tried next.
     std::vector<Candidate> heap;
     std::vector<Motion *> queue;
-    for (Motion *root : detachedRoots)
+    std::size_t done = 0;
+    for (; done < count && !ptc; ++done)
     {
-        if (ptc)
-            break;
+        Motion *root = detachedRoots[done];
         if (root->cost < INF || root->parent != nullptr || root->invalid == checkEpoch_)
             continue;  // re-attached or hung elsewhere since, or about to be deleted
         queue.assign(1, root);
@@ -233,6 +248,8 @@ void DRRTstar::reconnect(const ob::PlannerTerminationCondition &ptc)
                     queue.push_back(child);
         }
     }
+    pendingReconnect_.insert(pendingReconnect_.end(), detachedRoots.begin() + static_cast<std::ptrdiff_t>(done),
+                             detachedRoots.end());
     // The re-attached nodes adopt their detached neighbours, which do the same in turn.
     propagate(heap, ptc);
 }

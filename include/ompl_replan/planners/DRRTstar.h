@@ -288,8 +288,9 @@ protected:
     bool tryAttach(Motion *orphan, unsigned int attempts, const ompl::base::PlannerTerminationCondition &ptc);
 
     /** \brief Reconnects the detached subtrees waiting for it (pendingReconnect_) around their roots, then lets
-        the re-attached nodes adopt their detached neighbours. */
-    void reconnect(const ompl::base::PlannerTerminationCondition &ptc);
+        the re-attached nodes adopt their detached neighbours. With \e first, only the subtree holding it (when it
+        waits): the others wait for the next safe point. Those the termination condition leaves wait too. */
+    void reconnect(const ompl::base::PlannerTerminationCondition &ptc, const Motion *first = nullptr);
 
     /** \brief Runs rewireAround() from the nodes in \e heap, cheapest first, and from every node adopted on the
         way (which only adopts in turn: its neighbours' costs are improved later by the samples that land there). */
