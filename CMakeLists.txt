@@ -34,6 +34,7 @@ find_package(urdfdom REQUIRED)
 find_package(assimp REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)  # header-only, PRIVATE: results.json (tools/EpisodeResults.cpp)
+find_package(CLI11 CONFIG REQUIRED)  # header-only, PRIVATE: the benchmark tool's command line (tools/BenchmarkCommandLine.cpp)
 
 if(OMPL_REPLAN_SANITIZE)
     # -O1 and line tables only (they override the build type's -O2 -g): half the compile time of -O2 -g, as the
@@ -81,7 +82,7 @@ target_include_directories(ompl_replan PUBLIC
     PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(ompl_replan
     PUBLIC ompl::ompl Eigen3::Eigen Threads::Threads
-    PRIVATE fcl urdfdom::urdfdom_model assimp::assimp yaml-cpp nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS} $<BUILD_INTERFACE:ompl_replan_warnings>)
+    PRIVATE fcl urdfdom::urdfdom_model assimp::assimp yaml-cpp nlohmann_json::nlohmann_json CLI11::CLI11 ${CMAKE_DL_LIBS} $<BUILD_INTERFACE:ompl_replan_warnings>)
 
 if(OMPL_REPLAN_BUILD_DEMOS)
     add_subdirectory(demos)

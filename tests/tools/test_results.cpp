@@ -5,6 +5,8 @@
 // non-finite numbers), and the OMPL log loaded by OMPL's ompl_benchmark_statistics with one run per record.
 #include "ompl_replan/tools/EpisodeResults.h"
 
+#include "TempDir.h"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -22,31 +24,7 @@ using namespace ompl_replan;
 
 namespace
 {
-/** A fresh folder under /tmp, removed with its files at the end of the test. */
-class TempDir
-{
-public:
-    TempDir()
-    {
-        std::string pattern = "/tmp/ompl_replan_test_results_XXXXXX";
-        if (mkdtemp(pattern.data()) != nullptr)
-            path_ = pattern;
-    }
-    ~TempDir()
-    {
-        if (!path_.empty())
-            std::system(("rm -rf '" + path_ + "'").c_str());
-    }
-    TempDir(const TempDir &) = delete;
-    TempDir &operator=(const TempDir &) = delete;
-    const std::string &path() const
-    {
-        return path_;
-    }
-
-private:
-    std::string path_;
-};
+using test::TempDir;
 
 /** Three episodes of two replanners: finite, infinite and NaN numbers, and text that CSV must quote. */
 std::vector<tools::ResultRecord> sampleRecords()
