@@ -87,14 +87,14 @@ Options parse(int argc, char **argv)
         ->check(demos::oneOf(planners::geometricPlannerNames()));
     app.add_option("--runs", o.runs, "runs per planner, " + demos::rangeText(1, MAX_RUNS) + " (default 10)")
         ->type_name("N")
-        ->check(demos::wholeNumberIn(1, MAX_RUNS));
+        ->transform(demos::wholeNumberIn(1, MAX_RUNS));
     app.add_option("--time", o.time, "time limit of a run in seconds, " + demos::rangeText(1e-3, MAX_TIME) +
                                          " (default 1)")
         ->type_name("SECONDS")
         ->check(demos::numberIn(1e-3, MAX_TIME));
     app.add_option("--seed", o.seed, "OMPL's seed, " + demos::rangeText(1, demos::MAX_SEED) + " (default 1)")
         ->type_name("N")
-        ->check(demos::wholeNumberIn(1, demos::MAX_SEED));
+        ->transform(demos::wholeNumberIn(1, demos::MAX_SEED));
     app.add_option("--log", o.log, "the OMPL log (default demo_ompl_benchmark.log)")
         ->type_name("FILE")
         ->check(demos::notEmpty());

@@ -79,7 +79,7 @@ Options parse(int argc, char **argv)
     app.add_option("--seed", o.seed, "OMPL's and the world's seed, " + demos::rangeText(1, demos::MAX_SEED) +
                                          " (default 1)")
         ->type_name("N")
-        ->check(demos::wholeNumberIn(1, demos::MAX_SEED));
+        ->transform(demos::wholeNumberIn(1, demos::MAX_SEED));
     demos::addBudgetOption(app, budget, "default work (measured with --real-time)");
     app.add_flag("--real-time", o.realTime,
                  "run on the real-time clock (default: simulated); the loops then run in threads of\n"
