@@ -20,7 +20,7 @@ else()
 endif()
 get_filename_component(source_root "${CMAKE_CURRENT_SOURCE_DIR}/.." ABSOLUTE)
 
-foreach(target fuzz_urdf fuzz_scenario)
+foreach(target fuzz_urdf fuzz_scenario fuzz_command_line)
     add_executable(${target} ${target}.cpp)
     target_link_libraries(${target} PRIVATE ${library})
     target_compile_options(${target} PRIVATE ${sanitizers} -g)

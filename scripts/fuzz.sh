@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: BSD-3-Clause
 # Builds the libFuzzer targets of fuzz/ and runs each for SECONDS (default 60) on a corpus seeded with the shipped
-# robot files and scenarios. A crash, a sanitizer report, an exception other than ompl_replan::Exception, a hang
-# (-timeout) or runaway memory (-rss_limit_mb) fails the script and leaves the input in BUILD/findings/.
+# robot files and scenarios, and (fuzz_command_line) the benchmark tool's command lines of fuzz/seeds/command_line.
+# A crash, a sanitizer report, an exception other than ompl_replan::Exception, a hang (-timeout) or runaway memory
+# (-rss_limit_mb) fails the script and leaves the input in BUILD/findings/.
 #
 #   scripts/fuzz.sh                            # instrumented library (clang, ASan + UBSan) in build-fuzz/, 60 s each
-#   scripts/fuzz.sh 600 fuzz_urdf              # one target for ten minutes
+#   scripts/fuzz.sh 600 fuzz_urdf              # one target for ten minutes (fuzz_urdf, fuzz_scenario,
+#                                              # fuzz_command_line)
 #   scripts/fuzz.sh --installed install 60     # against an installed ompl_replan, targets alone instrumented (CI)
 #
 # docs/fuzzing.md says what each mode finds and how to fuzz for longer.
@@ -19,7 +21,7 @@ fi
 seconds=${1:-60}
 [ $# -gt 0 ] && shift
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(fuzz_urdf fuzz_scenario)
+[ ${#targets[@]} -gt 0 ] || targets=(fuzz_urdf fuzz_scenario fuzz_command_line)
 robots=${OMPL_REPLAN_ROBOTS_DIR:-$root/../shared/robots}
 
 if [ -n "$installed" ]; then
@@ -48,12 +50,14 @@ for target in "${targets[@]}"; do
     case $target in
         fuzz_urdf) seeds=("$root/data/urdf" "$root/tests/resources/robot" "$robots") ;;
         fuzz_scenario) seeds=("$root/scenarios") ;;
-        *) echo "fuzz.sh: unknown target '$target' (fuzz_urdf, fuzz_scenario)" >&2; exit 2 ;;
+        fuzz_command_line) seeds=("$root/fuzz/seeds/command_line") ;;  # one word a line
+        *) echo "fuzz.sh: unknown target '$target' (fuzz_urdf, fuzz_scenario, fuzz_command_line)" >&2; exit 2 ;;
     esac
     # Seeds: the shipped files of the target's kind (the corpus folder keeps what earlier runs found).
     for dir in "${seeds[@]}"; do
         [ -d "$dir" ] || continue
-        find "$dir" -type f \( -name '*.urdf' -o -name '*.yaml' \) -size -256k -exec cp -n {} "$corpus/" \;
+        find "$dir" -type f \( -name '*.urdf' -o -name '*.yaml' -o -name '*.args' \) -size -256k \
+            -exec cp -n {} "$corpus/" \;
     done
     echo "== $target: $seconds s, corpus of $(find "$corpus" -type f | wc -l) inputs"
     log=$build/findings/$target.log
