@@ -39,7 +39,7 @@ struct BenchmarkOptions
     std::size_t jobs{1};
     /** --shard I/N: this run makes the episodes k with k % shardCount == shardIndex - 1. */
     std::size_t shardIndex{1}, shardCount{1};
-    /** --out: the output folder ("": results/<scenario>/). */
+    /** --out: the output folder ("": results/NAME/, NAME the scenario's resultFileName()). */
     std::string out;
     /** --record: replay files. */
     bool record{false};

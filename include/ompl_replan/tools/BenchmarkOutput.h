@@ -28,7 +28,7 @@ void checkWritable(const std::string &file);
 std::string resultFileName(const std::string &scenario);
 
 /** \brief The files a scenario's results are written to in its output folder \e dir, by writeResults():
-    results.json, results.csv and the OMPL log <\e fileName>.log. */
+    results.json, results.csv and the OMPL log, \e fileName with ".log". */
 std::vector<std::string> resultFiles(const std::string &dir, const std::string &fileName);
 
 /** \brief Checks the output folder \e dir of a scenario (resultFileName() \e fileName) before anything runs: it is
