@@ -21,21 +21,13 @@ using namespace ompl_replan;
 int main(int argc, char **argv)
 {
     const char *program = "ompl_replan_benchmark";
-    tools::BenchmarkOptions options;
     try
     {
-        options =
+        const tools::BenchmarkOptions options =
             tools::parseBenchmarkCommandLine(std::vector<std::string>(argv + 1, argv + argc),
                                              [](const std::string &file) { planners::loadReplannerPlugin(file); });
-    }
-    catch (const tools::CommandLineError &e)
-    {
-        demos::refuse(program, e.what());  // exits with demos::EXIT_USAGE
-    }
-    if (options.help)
-        demos::printHelpWithReplanners(tools::benchmarkHelp());
-    try
-    {
+        if (options.help)
+            demos::printHelpWithReplanners(tools::benchmarkHelp());
         if (!options.merge.empty())
         {
             tools::mergeShards(options.merge, options.out);
@@ -45,6 +37,10 @@ int main(int argc, char **argv)
         const char *robots = std::getenv("OMPL_REPLAN_ROBOTS_DIR");
         tools::BenchmarkSweep sweep(options, robots ? robots : OMPL_REPLAN_DEFAULT_ROBOTS_DIR);
         return sweep.run();
+    }
+    catch (const tools::CommandLineError &e)  // only the parser throws it
+    {
+        demos::refuse(program, e.what());  // exits with demos::EXIT_USAGE
     }
     catch (const std::exception &e)
     {
