@@ -349,7 +349,8 @@ bool DRRTstar::checkOrCut(Motion *motion)
         motion->checked = checkEpoch_;
         return true;
     }
-    detach(motion);
+    if (watch_ == nullptr || !watch_->condition()())
+        detach(motion);  // not a check refused at the end of the budget
     return false;
 }
 

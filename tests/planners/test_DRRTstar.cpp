@@ -6,6 +6,7 @@
 #include "GoalRootedTreeChecks.h"
 #include "ompl_replan/testing/ReplannerConformance.h"
 
+#include "ompl_replan/collision/SpaceInformation.h"
 #include "ompl_replan/planners/DRRTstar.h"
 #include "ompl_replan/planners/ReplannerRegistry.h"
 
@@ -485,4 +486,48 @@ TEST(DRRTstar, ARepairCutShortGoesOnInTheNextCall)
     ASSERT_TRUE(p.planner->treeIsConsistent());
 }
 
+// A check refused because the budget ran out (FCLStateValidityChecker) answers invalid. In a free scene every check
+// that is made passes, so whatever budget cuts a repair short, nothing may be cut off or deleted: a refusal taken
+// for a collision would detach a valid branch, or delete a valid node, for the calls that follow.
+TEST(DRRTstar, ARefusedCheckCutsNothing)
+{
+    auto space = collision::makeSpaceInformation(robot::RobotModel::makePointRobot(2, 0.01, {-1.0}, {1.0}),
+                                                 collision::SceneSnapshot::create({}));
+    collision::FCLStateValidityChecker &checker = *space.checker;
+    for (std::size_t budget = 1; budget <= 60; ++budget)
+    {
+        auto planner = std::make_shared<DRRTstar>(space.si);
+        planner->setRange(0.1);  // many short edges along the path
+        auto pdef = std::make_shared<ob::ProblemDefinition>(space.si);
+        ob::ScopedState<> start(space.si);
+        ob::ScopedState<> goal(space.si);
+        start[0] = -0.9;
+        start[1] = -0.9;
+        goal[0] = 0.9;
+        goal[1] = 0.9;
+        pdef->setStartAndGoalStates(start, goal, 1e-3);
+        planner->setProblemDefinition(pdef);
+        ASSERT_EQ(planner->solve(workBudget(2000)), ob::PlannerStatus::EXACT_SOLUTION);
+        auto path = std::make_shared<og::PathGeometric>(*pdef->getSolutionPath()->as<og::PathGeometric>());
+        path->interpolate(8);
+        // The request says its middle edge is obstructed; the scene does not: every edge re-checked is valid.
+        ReplanRequest request;
+        for (std::size_t i = 0; i + 1 < path->getStateCount(); ++i)
+            request.edgeCosts.push_back(space.si->distance(path->getState(i), path->getState(i + 1)));
+        request.edgeCosts[request.edgeCosts.size() / 2] = INF;
+        request.snapshotRevision = 1;
+        request.path = path;
+
+        checker.setCheckBudget(budget);
+        const ReplanResult result = planner->replan(
+            request, ob::PlannerTerminationCondition([&checker] { return checker.checkBudgetSpent(); }));
+        const std::size_t refused = checker.getRefusedCheckCount();
+        checker.resetCheckCount();
+        EXPECT_EQ(result.statistics.nodesRemoved, 0u) << "budget " << budget << ", " << refused << " refused";
+        ob::PlannerData data(space.si);
+        planner->getPlannerData(data);
+        EXPECT_EQ(data.properties["detached nodes INTEGER"], "0")
+            << "budget " << budget << ", " << refused << " refused";
+    }
+}
 }  // namespace ompl_replan::test
