@@ -161,6 +161,22 @@ void RobotModel::finalize(const RobotModelOptions &options)
     const std::size_t n = links_.size();
     const std::string where = "robot '" + name_ + "' (" + source_ + ")";
 
+    // The sphere cover of every link's collision geometry.
+    if (options.spheresPerLink == 0)
+        throw Exception(where + ": spheresPerLink must be at least 1");
+    for (Link &link : links_)
+    {
+        link.spheres.clear();
+        const std::size_t elements = link.collision.size();
+        for (std::size_t e = 0; e < elements; ++e)
+        {
+            const CollisionElement &ce = link.collision[e];
+            const auto share = static_cast<unsigned int>(std::max<std::size_t>(1, options.spheresPerLink / elements));
+            for (const Ball &b : coverShape(ce.shape, share))
+                link.spheres.push_back({ce.origin * b.center, b.radius, static_cast<int>(e)});
+        }
+    }
+
     // Acceleration limits: URDF has none, so they come from the caller.
     const auto &acc = options.maxAcceleration;
     if (!acc.empty() && acc.size() != 1 && acc.size() != variableJoints_.size())

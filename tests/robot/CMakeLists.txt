@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: BSD-3-Clause
 # The robot layer: kinematics (against a KDL oracle built from the URDF), model structure, geometry, bad input.
 add_ompl_replan_test(test_robot LABEL unit
-    SOURCES KdlOracle.cpp test_kinematics.cpp test_model.cpp test_geometry.cpp test_bad_input.cpp
+    SOURCES KdlOracle.cpp test_kinematics.cpp test_model.cpp test_geometry.cpp test_bad_input.cpp test_spheres.cpp
     LIBRARIES ${orocos_kdl_LIBRARIES} urdfdom::urdfdom_model)
 target_include_directories(test_robot SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})

@@ -4,6 +4,7 @@
 #define OMPL_REPLAN_ROBOT_ROBOT_MODEL_
 
 #include "ompl_replan/robot/Geometry.h"
+#include "ompl_replan/robot/SphereCover.h"
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -63,6 +64,11 @@ struct Link
     /** Index in RobotModel::joints() of the joint from the parent to this link, -1 for the base link. */
     int joint{-1};
     std::vector<CollisionElement> collision;
+    /** A conservative sphere cover of \e collision, in the link's frame, computed at load (coverShape() on each
+        element, RobotModelOptions::spheresPerLink shared among them): whatever touches none of these spheres
+        touches none of the link's collision geometry. Grouped by element, in element order. Empty without
+        geometry. */
+    std::vector<CollisionSphere> spheres;
 };
 
 /** \brief How to turn a URDF into a planning model. */
@@ -87,6 +93,10 @@ struct RobotModelOptions
     /** Configuration whose self-contacts are taken as allowed (pairs touching here never count as a
         collision). Empty: each joint at 0 clamped into its limits. Otherwise it must lie within the limits. */
     std::vector<double> referenceConfiguration;
+    /** Spheres in each link's sphere cover (Link::spheres), shared evenly among its collision elements, at least
+        one per element; a sphere element always gets exactly one. More spheres fit closer (fewer exact checks behind
+        the checker's sphere filter) and cost more per sphere test. At least 1. */
+    unsigned int spheresPerLink{DEFAULT_SPHERES_PER_LINK};
 };
 
 /** \brief An immutable kinematic model of a robot: planning joints with their limits, forward kinematics of
