@@ -16,44 +16,18 @@ namespace
 {
 using Piece = std::array<Eigen::Vector3d, 3>;
 
-/** Iterations of Badoiu and Clarkson's smallest-ball approximation (within 1/sqrt(n) of the smallest radius). */
+/** Iterations of Badoiu and Clarkson's smallest-ball approximation (enclosingBall()). */
 constexpr int BALL_ITERATIONS = 96;
-constexpr int KMEANS_ITERATIONS = 20;
-constexpr int REFINE_ROUNDS = 3;
+/** Bisection steps on the cover's slack. */
+constexpr int SLACK_BISECTIONS = 10;
+/** Pieces sampled for the greedy cover (every piece is covered in the end). */
+constexpr std::size_t COVER_PIECES = 800;
+/** Pieces sampled for the medial points (every piece up to this many). */
+constexpr std::size_t MEDIAL_SAMPLES = 240;
 /** Mesh triangles are cut until no edge is longer than the bounding box diagonal over this. */
 constexpr double EDGE_DIVISOR = 24.0;
 /** At most this many pieces (the edge limit is relaxed for larger meshes). */
 constexpr std::size_t MAX_PIECES = 60000;
-
-/** The radius that holds every point of \e points around \e c. */
-double holdingRadius(const std::vector<Eigen::Vector3d> &points, const Eigen::Vector3d &c)
-{
-    double r2 = 0.0;
-    for (const auto &p : points)
-        r2 = std::max(r2, (p - c).squaredNorm());
-    return std::sqrt(r2);
-}
-
-/** A ball holding \e points (not empty), centred by Badoiu-Clarkson from \e start; its radius is exact. */
-Ball ballAround(const std::vector<Eigen::Vector3d> &points, Eigen::Vector3d c)
-{
-    for (int i = 1; i <= BALL_ITERATIONS; ++i)
-    {
-        std::size_t far = 0;
-        double best = -1.0;
-        for (std::size_t k = 0; k < points.size(); ++k)
-        {
-            const double d = (points[k] - c).squaredNorm();
-            if (d > best)
-            {
-                best = d;
-                far = k;
-            }
-        }
-        c += (points[far] - c) / static_cast<double>(i + 1);
-    }
-    return {c, holdingRadius(points, c)};
-}
 
 /** Balls of radius \e reach centred on the z axis at \e z. */
 std::vector<Ball> axisBalls(const std::vector<double> &z, double reach)
@@ -188,117 +162,180 @@ std::vector<Ball> coverMesh(const TriangleMesh &mesh, unsigned int count)
     const std::vector<Piece> pieces = cutTriangles(mesh, maxEdge);
 
     const std::size_t n = pieces.size();
-    std::vector<Eigen::Vector3d> centroid(n);
+    std::vector<Eigen::Vector3d> centroid(n), normal(n);
     std::vector<double> weight(n);
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    double total = 0.0;
+    double signedVolume = 0.0;
     const double minWeight = 1e-12 * diagonal * diagonal;  // degenerate pieces still pull a little
     for (std::size_t i = 0; i < n; ++i)
     {
         centroid[i] = (pieces[i][0] + pieces[i][1] + pieces[i][2]) / 3.0;
-        weight[i] = 0.5 * (pieces[i][1] - pieces[i][0]).cross(pieces[i][2] - pieces[i][0]).norm() + minWeight;
-        mean += weight[i] * centroid[i];
-        total += weight[i];
+        normal[i] = (pieces[i][1] - pieces[i][0]).cross(pieces[i][2] - pieces[i][0]);
+        weight[i] = 0.5 * normal[i].norm() + minWeight;
+        signedVolume += pieces[i][0].dot(normal[i]);
     }
-    mean /= total;
+    // Outward normals (the triangles' winding, turned round when the mesh's signed volume is negative).
+    const double outwards = signedVolume >= 0.0 ? 1.0 : -1.0;
+    for (auto &v : normal)
+    {
+        const double l = v.norm();
+        v = l > 0.0 ? Eigen::Vector3d(outwards * v / l) : Eigen::Vector3d::Zero();
+    }
 
-    // Farthest-point start: the centroid farthest from the mean, then repeatedly the one farthest from all chosen.
-    const std::size_t k = std::min<std::size_t>(count, n);
-    std::vector<Eigen::Vector3d> centres;
-    std::vector<double> nearest(n);
+    // A medial point behind every sampled piece (Ma, Bae, Choi, Rusinkiewicz's shrinking ball): the centre of the
+    // largest ball tangent to the surface at the piece's centroid that holds no other sample. Clustering these
+    // instead of the surface gives clusters that are slices of the shape, whose balls, centred inside, stick out
+    // little; clusters of surface patches give balls that stick out by about their radius.
+    std::vector<std::size_t> sample;
+    const std::size_t stride = (n + MEDIAL_SAMPLES - 1) / MEDIAL_SAMPLES;
+    for (std::size_t i = 0; i < n; i += stride)
+        sample.push_back(i);
+    const std::size_t m = sample.size();
+    std::vector<Eigen::Vector3d> medial(m);
+    std::vector<double> inscribed(m);
+    for (std::size_t a = 0; a < m; ++a)
+    {
+        const std::size_t i = sample[a];
+        const Eigen::Vector3d &p = centroid[i], &nrm = normal[i];
+        double t = 0.5 * diagonal;
+        for (int it = 0; it < 32 && nrm.squaredNorm() > 0.0; ++it)
+        {
+            const Eigen::Vector3d c = p - t * nrm;
+            std::size_t nearest = i;
+            double d2 = t * t * (1.0 - 1e-9);
+            for (std::size_t b = 0; b < m; ++b)
+            {
+                const double d = (centroid[sample[b]] - c).squaredNorm();
+                if (b != a && d < d2)
+                {
+                    d2 = d;
+                    nearest = sample[b];
+                }
+            }
+            if (nearest == i)
+                break;
+            const Eigen::Vector3d v = p - centroid[nearest];
+            const double along = 2.0 * nrm.dot(v);
+            if (!(along > 0.0))
+                break;
+            const double shrunk = v.squaredNorm() / along;
+            if (!(shrunk < t))
+                break;
+            t = shrunk;
+        }
+        medial[a] = nrm.squaredNorm() > 0.0 ? Eigen::Vector3d(p - t * nrm) : p;
+        inscribed[a] = nrm.squaredNorm() > 0.0 ? t : 0.0;
+    }
+    // Greedy set cover: candidate balls at the medial points, each of its inscribed radius plus a slack delta (so
+    // it sticks out by about delta at most); the candidate that holds the most uncovered area (pieces whose
+    // vertices it holds) is taken, until everything is held. Bisection on delta finds the smallest slack for
+    // which at most \e count balls do.
+    std::vector<std::size_t> pieceSample;
+    const std::size_t pieceStride = (n + COVER_PIECES - 1) / COVER_PIECES;
+    for (std::size_t i = 0; i < n; i += pieceStride)
+        pieceSample.push_back(i);
+    const std::size_t np = pieceSample.size();
+    std::vector<double> sampleWeight(np, 0.0);
     for (std::size_t i = 0; i < n; ++i)
-        nearest[i] = (centroid[i] - mean).squaredNorm();
-    for (std::size_t c = 0; c < k; ++c)
+        sampleWeight[std::min(i / pieceStride, np - 1)] += weight[i];
+    std::vector<float> reach(m * np);  // farthest vertex of sampled piece j from candidate a
+    for (std::size_t a = 0; a < m; ++a)
+        for (std::size_t j = 0; j < np; ++j)
+        {
+            double r2 = 0.0;
+            for (const auto &v : pieces[pieceSample[j]])
+                r2 = std::max(r2, (v - medial[a]).squaredNorm());
+            reach[a * np + j] = static_cast<float>(std::sqrt(r2));
+        }
+    std::vector<float> reachByPiece(m * np);
+    for (std::size_t a = 0; a < m; ++a)
+        for (std::size_t j = 0; j < np; ++j)
+            reachByPiece[j * m + a] = reach[a * np + j];
+    auto greedy = [&](double delta, std::vector<std::size_t> &chosen)
     {
-        const std::size_t far =
-            static_cast<std::size_t>(std::max_element(nearest.begin(), nearest.end()) - nearest.begin());
-        centres.push_back(centroid[far]);
-        for (std::size_t i = 0; i < n; ++i)
-            nearest[i] = c == 0 ? (centroid[i] - centres.back()).squaredNorm()
-                                : std::min(nearest[i], (centroid[i] - centres.back()).squaredNorm());
+        chosen.clear();
+        std::vector<char> covered(np, 0);
+        std::vector<double> gain(m, 0.0);
+        std::vector<float> limit(m);
+        for (std::size_t a = 0; a < m; ++a)
+        {
+            limit[a] = static_cast<float>(inscribed[a] + delta);
+            const float *row = &reach[a * np];
+            for (std::size_t j = 0; j < np; ++j)
+                if (row[j] <= limit[a])
+                    gain[a] += sampleWeight[j];
+        }
+        std::size_t left = np;
+        while (left > 0 && chosen.size() < count)
+        {
+            const std::size_t best =
+                static_cast<std::size_t>(std::max_element(gain.begin(), gain.end()) - gain.begin());
+            if (!(gain[best] > 0.0))
+                break;
+            chosen.push_back(best);
+            const float *row = &reach[best * np];
+            for (std::size_t j = 0; j < np; ++j)
+                if (!covered[j] && row[j] <= limit[best])
+                {
+                    covered[j] = 1;
+                    --left;
+                    const float *column = &reachByPiece[j * m];
+                    for (std::size_t a = 0; a < m; ++a)
+                        if (column[a] <= limit[a])
+                            gain[a] -= sampleWeight[j];
+                }
+        }
+        return left == 0;
+    };
+    std::vector<std::size_t> chosen, attempt;
+    double lo = 0.0, hi = diagonal;
+    greedy(hi, chosen);
+    for (int it = 0; it < SLACK_BISECTIONS; ++it)
+    {
+        const double mid = 0.5 * (lo + hi);
+        if (greedy(mid, attempt))
+        {
+            hi = mid;
+            chosen = attempt;
+        }
+        else
+            lo = mid;
     }
+    std::vector<Eigen::Vector3d> centres;
+    for (std::size_t a : chosen)
+        centres.push_back(medial[a]);
 
-    // Lloyd's iterations, area-weighted.
+    // Every piece (sampled or not) to the chosen ball it outgrows least, or one that holds it already; each radius
+    // is then the farthest vertex of its pieces, which holds them whole.
+    std::vector<double> budget;
+    for (std::size_t a : chosen)
+        budget.push_back(inscribed[a] + hi);
     std::vector<std::size_t> cluster(n, 0);
-    auto assignNearest = [&]
+    std::vector<double> radius(centres.size(), 0.0);
+    for (std::size_t i = 0; i < n; ++i)
     {
-        for (std::size_t i = 0; i < n; ++i)
-        {
-            double best = std::numeric_limits<double>::infinity();
-            for (std::size_t c = 0; c < centres.size(); ++c)
-            {
-                const double d = (centroid[i] - centres[c]).squaredNorm();
-                if (d < best)
-                {
-                    best = d;
-                    cluster[i] = c;
-                }
-            }
-        }
-    };
-    for (int it = 0; it < KMEANS_ITERATIONS; ++it)
-    {
-        assignNearest();
-        std::vector<Eigen::Vector3d> sum(centres.size(), Eigen::Vector3d::Zero());
-        std::vector<double> w(centres.size(), 0.0);
-        for (std::size_t i = 0; i < n; ++i)
-        {
-            sum[cluster[i]] += weight[i] * centroid[i];
-            w[cluster[i]] += weight[i];
-        }
+        double bestExcess = std::numeric_limits<double>::infinity();
         for (std::size_t c = 0; c < centres.size(); ++c)
-            if (w[c] > 0.0)
-                centres[c] = sum[c] / w[c];
-    }
-    assignNearest();
-
-    // One ball per cluster around the vertices of its pieces; then rounds that hand each piece to the ball whose
-    // centre lies nearest to its farthest vertex and refit, keeping the cover of smallest total volume.
-    auto fit = [&](const std::vector<Eigen::Vector3d> &starts)
-    {
-        std::vector<std::vector<Eigen::Vector3d>> points(starts.size());
-        for (std::size_t i = 0; i < n; ++i)
-            for (const auto &v : pieces[i])
-                points[cluster[i]].push_back(v);
-        std::vector<Ball> balls;
-        for (std::size_t c = 0; c < starts.size(); ++c)
-            if (!points[c].empty())
-                balls.push_back(ballAround(points[c], starts[c]));
-        return balls;
-    };
-    auto volume = [](const std::vector<Ball> &balls)
-    {
-        double v = 0.0;
-        for (const Ball &b : balls)
-            v += b.radius * b.radius * b.radius;
-        return v;
-    };
-    std::vector<Ball> best = fit(centres);
-    std::vector<Ball> current = best;
-    for (int round = 0; round < REFINE_ROUNDS; ++round)
-    {
-        std::vector<Eigen::Vector3d> starts;
-        for (const Ball &b : current)
-            starts.push_back(b.center);
-        for (std::size_t i = 0; i < n; ++i)
         {
-            double bestReach = std::numeric_limits<double>::infinity();
-            for (std::size_t c = 0; c < starts.size(); ++c)
+            double r2 = 0.0;
+            for (const auto &v : pieces[i])
+                r2 = std::max(r2, (v - centres[c]).squaredNorm());
+            const double excess = std::max(std::sqrt(r2) - budget[c], 0.0) + 1e-6 * std::sqrt(r2);
+            if (excess < bestExcess)
             {
-                double reach = 0.0;
-                for (const auto &v : pieces[i])
-                    reach = std::max(reach, (v - starts[c]).squaredNorm());
-                if (reach < bestReach)
-                {
-                    bestReach = reach;
-                    cluster[i] = c;
-                }
+                bestExcess = excess;
+                cluster[i] = c;
             }
         }
-        current = fit(starts);
-        if (volume(current) < volume(best))
-            best = current;
+        for (const auto &v : pieces[i])
+            radius[cluster[i]] = std::max(radius[cluster[i]], (v - centres[cluster[i]]).norm());
     }
+    std::vector<Ball> best;
+    std::vector<char> used(centres.size(), 0);
+    for (std::size_t i = 0; i < n; ++i)
+        used[cluster[i]] = 1;
+    for (std::size_t c = 0; c < centres.size(); ++c)
+        if (used[c])
+            best.push_back({centres[c], radius[c]});
     return best;
 }
 }  // namespace

@@ -41,9 +41,13 @@ struct CollisionSphere
     - capsule and cylinder: \e count spheres on the axis, evenly spaced, each of the smallest radius that covers its
       share; box: a grid of \e count cells or fewer (the one with the smallest cells), one sphere around each cell.
     - mesh: the triangles are cut (longest-edge bisection) until no edge is longer than 1/24 of the mesh's bounding
-      box diagonal; the pieces are clustered by their centroids (k-means, area-weighted, farthest-point start);
-      each cluster gets a sphere that holds every vertex of its pieces (centre from Badoiu-Clarkson's iteration,
-      radius the largest vertex distance), so it holds the pieces, which are convex.
+      box diagonal. Behind sampled pieces, medial points are found by the shrinking-ball method (Ma, Bae, Choi,
+      Rusinkiewicz, 2012): the centre of the largest ball tangent to the surface there that holds no other sample,
+      with that ball's radius. A greedy set cover then takes balls centred at medial points, each its inscribed
+      radius plus a common slack (what it may stick out beyond the surface), the one holding the most uncovered
+      area first; bisection on the slack finds the smallest for which \e count balls suffice. Last, every piece
+      goes to one of the chosen balls and each radius becomes the farthest vertex of its pieces, so every piece
+      (a convex triangle) lies wholly in its ball whatever the sampling missed.
 
     Deterministic: the same shape and count give the same spheres (no random numbers, fixed iteration counts).
     Throws ompl_replan::Exception when \e count is 0 or the shape is invalid (Shape::validate). */
