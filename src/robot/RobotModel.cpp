@@ -102,10 +102,13 @@ void RobotModel::computeLinkTransforms(const double *q, Eigen::Isometry3d *linkT
     {
         const Link &link = links_[i];
         const Joint &joint = joints_[link.joint];
+        const Eigen::Isometry3d &parent = linkTransforms[link.parent];
         Eigen::Isometry3d &t = linkTransforms[i];
-        t = linkTransforms[link.parent] * joint.origin;
         if (joint.type == JointType::FIXED)
+        {
+            t = parent * joint.origin;
             continue;
+        }
         double value = joint.fixedPosition;
         if (joint.variable >= 0)
             value = q[joint.variable];
@@ -115,10 +118,26 @@ void RobotModel::computeLinkTransforms(const double *q, Eigen::Isometry3d *linkT
             const double masterValue = master.variable >= 0 ? q[master.variable] : master.fixedPosition;
             value = joint.mimicMultiplier * masterValue + joint.mimicOffset;
         }
+        t.makeAffine();
+        t.translation() = parent.linear() * joint.origin.translation() + parent.translation();
+        const Eigen::Matrix3d &o = joint.origin.linear();
         if (joint.type == JointType::PRISMATIC)
+        {
+            t.linear() = parent.linear() * o;
             t.translation() += t.linear() * (joint.axis * value);
+        }
+        else if (joint.axis == Eigen::Vector3d::UnitZ())
+        {
+            // Most arms turn about their joint frames' z: origin * Rz(value) is two columns mixed.
+            const double c = std::cos(value), s = std::sin(value);
+            Eigen::Matrix3d m;
+            m.col(0) = c * o.col(0) + s * o.col(1);
+            m.col(1) = c * o.col(1) - s * o.col(0);
+            m.col(2) = o.col(2);
+            t.linear() = parent.linear() * m;
+        }
         else
-            t.linear() = t.linear() * Eigen::AngleAxisd(value, joint.axis).toRotationMatrix();
+            t.linear() = parent.linear() * (o * Eigen::AngleAxisd(value, joint.axis).toRotationMatrix());
     }
 }
 
