@@ -290,6 +290,7 @@ CheckerCore::CheckerCore(robot::RobotModelConstPtr model, ob::StateSpacePtr spac
 
     if (options_.selfCollision)
         computeSelfCollisionPairs(linkElements);
+    buildSpheres();
     for (unsigned int i = 0, n = options_.contextPoolSize ? options_.contextPoolSize : defaultPoolSize(); i < n; ++i)
         pool_.push_back(makeContext());
 }
@@ -389,6 +390,44 @@ void CheckerCore::computeSelfCollisionPairs(const std::vector<std::vector<int>> 
     }
 }
 
+void CheckerCore::buildSpheres()
+{
+    const auto &links = model_->getLinks();
+    bool everyElement = !elements_.empty();
+    for (Element &el : elements_)
+    {
+        std::vector<robot::Ball> balls;
+        for (const robot::CollisionSphere &s : links[el.link].spheres)
+            if (s.element == el.index)
+                balls.push_back({s.center, s.radius + SPHERE_MARGIN});
+        el.sphereBegin = sphereR_.size();
+        el.sphereCount = balls.size();
+        if (balls.empty())
+        {
+            everyElement = false;
+            el.sphereEnd = el.sphereBegin;
+            continue;
+        }
+        const std::size_t padded = (balls.size() + SPHERE_PADDING - 1) / SPHERE_PADDING * SPHERE_PADDING;
+        for (std::size_t i = 0; i < padded; ++i)
+        {
+            const robot::Ball &b = balls[std::min(i, balls.size() - 1)];
+            sphereX_.push_back(b.center.x());
+            sphereY_.push_back(b.center.y());
+            sphereZ_.push_back(b.center.z());
+            sphereR_.push_back(b.radius);
+        }
+        el.sphereEnd = sphereR_.size();
+        const robot::Ball all = robot::enclosingBall(balls);
+        el.ballCenter = all.center;
+        el.ballRadius = all.radius;
+    }
+    filter_ = options_.sphereFilter && everyElement;
+#ifdef OMPL_REPLAN_HAVE_XSIMD
+    vectorized_ = options_.vectorize;
+#endif
+}
+
 CheckerCore::~CheckerCore() = default;
 
 std::unique_ptr<Context> CheckerCore::makeContext() const
@@ -401,6 +440,11 @@ std::unique_ptr<Context> CheckerCore::makeContext() const
     c->q.resize(dimension_);
     c->safeUntil.reserve(elements_.size() + elementPairs_.size() + 1);
     c->sweep.reserve(elements_.size() + elementPairs_.size() + 1);
+    for (auto *v : {&c->sphereX, &c->sphereY, &c->sphereZ})
+        v->assign(sphereR_.size(), 0.0);
+    for (auto *v : {&c->ballX, &c->ballY, &c->ballZ})
+        v->assign(elements_.size(), 0.0);
+    c->hits.reserve(MAX_SPHERE_HITS);
     return c;
 }
 
@@ -448,6 +492,11 @@ void CheckerCore::computePoses(const double *q, Context &c) const
 {
     ++c.posed;
     model_->computeLinkTransforms(q, c.linkPoses.data());
+    poseElements(c);
+}
+
+void CheckerCore::poseElements(Context &c) const
+{
     for (std::size_t e = 0; e < elements_.size(); ++e)
     {
         const Element &el = elements_[e];
@@ -458,6 +507,153 @@ void CheckerCore::computePoses(const double *q, Context &c) const
             pose = c.linkPoses[el.link] * el.origin;
         c.boxes[e] = transformBox(el.center, el.halfExtents, pose);
     }
+}
+
+bool CheckerCore::sphereStage(const double *q, Context &c, const SnapshotData &scene) const
+{
+    ++c.posed;
+    model_->computeLinkTransforms(q, c.linkPoses.data());
+    c.hits.clear();
+    c.hitsOverflow = false;
+#ifdef OMPL_REPLAN_HAVE_XSIMD
+    if (vectorized_)
+        return sphereStageWith<Batch>(c, scene);
+#endif
+    return sphereStageWith<double>(c, scene);
+}
+
+template <typename V>
+bool CheckerCore::sphereStageWith(Context &c, const SnapshotData &scene) const
+{
+    constexpr std::size_t N = lanes<V>();
+    // Sphere centres into the world frame, link by link (the elements of a link are consecutive).
+    for (std::size_t e = 0; e < elements_.size(); ++e)
+    {
+        const Element &el = elements_[e];
+        const Eigen::Isometry3d &pose = c.linkPoses[el.link];
+        const Eigen::Matrix3d &R = pose.linear();
+        const Eigen::Vector3d &t = pose.translation();
+        const Eigen::Vector3d ball = pose * el.ballCenter;
+        c.ballX[e] = ball.x();
+        c.ballY[e] = ball.y();
+        c.ballZ[e] = ball.z();
+        const V r00(R(0, 0)), r01(R(0, 1)), r02(R(0, 2)), r10(R(1, 0)), r11(R(1, 1)), r12(R(1, 2)), r20(R(2, 0)),
+            r21(R(2, 1)), r22(R(2, 2)), tx(t.x()), ty(t.y()), tz(t.z());
+        for (std::size_t i = el.sphereBegin; i < el.sphereEnd; i += N)
+        {
+            const V x = vload(&sphereX_[i], V()), y = vload(&sphereY_[i], V()), z = vload(&sphereZ_[i], V());
+            const V wx = r00 * x + r01 * y + r02 * z + tx;
+            const V wy = r10 * x + r11 * y + r12 * z + ty;
+            const V wz = r20 * x + r21 * y + r22 * z + tz;
+            if constexpr (N == 1)
+            {
+                c.sphereX[i] = wx;
+                c.sphereY[i] = wy;
+                c.sphereZ[i] = wz;
+            }
+            else
+            {
+                wx.store_unaligned(&c.sphereX[i]);
+                wy.store_unaligned(&c.sphereY[i]);
+                wz.store_unaligned(&c.sphereZ[i]);
+            }
+        }
+    }
+    const SphereArrays spheres{c.sphereX.data(), c.sphereY.data(), c.sphereZ.data(), sphereR_.data()};
+    const bool stopAtFirst = options_.spheresOnly;
+    auto add = [&c](int first, int second, bool self)
+    {
+        if (c.hits.size() < MAX_SPHERE_HITS)
+            c.hits.push_back({first, second, self});
+        else
+            c.hitsOverflow = true;
+    };
+
+    if (!scene.entries.empty())
+    {
+        const SphereArrays balls = scene.balls();
+        const double *lo[3] = {scene.boxLo[0].data(), scene.boxLo[1].data(), scene.boxLo[2].data()};
+        const double *hi[3] = {scene.boxHi[0].data(), scene.boxHi[1].data(), scene.boxHi[2].data()};
+        for (std::size_t e = 0; e < elements_.size(); ++e)
+        {
+            const Element &el = elements_[e];
+            const bool stopped = ballAgainstBalls<V>(
+                balls, lo, hi, scene.paddedCount, c.ballX[e], c.ballY[e], c.ballZ[e], el.ballRadius,
+                [&](std::size_t o)
+                {
+                    if (!spheresTouchShape<V>(spheres, el.sphereBegin, el.sphereEnd, scene.entries[o]->filter))
+                        return false;
+                    add(static_cast<int>(e), static_cast<int>(o), false);
+                    return stopAtFirst;
+                });
+            if (stopped)
+                return true;
+        }
+    }
+    if (options_.selfCollision)
+        for (std::size_t p = 0; p < elementPairs_.size(); ++p)
+        {
+            const auto [a, b] = elementPairs_[p];
+            const Element &ea = elements_[a], &eb = elements_[b];
+            const double dx = c.ballX[a] - c.ballX[b], dy = c.ballY[a] - c.ballY[b], dz = c.ballZ[a] - c.ballZ[b];
+            const double reach = ea.ballRadius + eb.ballRadius;
+            if (dx * dx + dy * dy + dz * dz > reach * reach)
+                continue;
+            if (!spheresTouchSpheres<V>(spheres, ea.sphereBegin, ea.sphereBegin + ea.sphereCount, eb.sphereBegin,
+                                        eb.sphereEnd))
+                continue;
+            add(static_cast<int>(p), -1, true);
+            if (stopAtFirst)
+                return true;
+        }
+    return !c.hits.empty() || c.hitsOverflow;
+}
+
+bool CheckerCore::spheresMissMesh(int e, const Mesh &mesh, const Eigen::Isometry3d &meshPose, const Context &c) const
+{
+    const Element &el = elements_[e];
+    const Eigen::Matrix3d toMesh = meshPose.linear().transpose();
+    for (std::size_t i = el.sphereBegin; i < el.sphereBegin + el.sphereCount; ++i)
+    {
+        const Eigen::Vector3d centre =
+            toMesh * (Eigen::Vector3d(c.sphereX[i], c.sphereY[i], c.sphereZ[i]) - meshPose.translation());
+        if (sphereHitsMesh(mesh, 0, centre, sphereR_[i]))
+            return false;
+    }
+    return true;
+}
+
+bool CheckerCore::confirmHits(Context &c, const SnapshotData &scene) const
+{
+    poseElements(c);
+    if (c.hitsOverflow)
+        return sceneCollision(c, scene) || (options_.selfCollision && selfCollision(c));
+    for (const SphereHit &h : c.hits)
+    {
+        if (h.self)
+        {
+            // The spheres of one element against the other's mesh, in closed form: when none touches a triangle,
+            // neither does the element they cover (FCL's mesh tests are tests against the triangles).
+            const auto [a, b] = elementPairs_[h.first];
+            if (elements_[b].mesh != nullptr && spheresMissMesh(a, *elements_[b].mesh, c.elementPoses[b], c))
+                continue;
+            if (elements_[a].mesh != nullptr && spheresMissMesh(b, *elements_[a].mesh, c.elementPoses[a], c))
+                continue;
+            if (elementsCollide(a, b, c))
+                return true;
+            continue;
+        }
+        const ObstacleEntry &o = *scene.entries[h.second];
+        if (!overlap(c.boxes[h.first], scene.bounds[h.second]))
+            continue;
+        // The same for a mesh obstacle, which the filter saw only as its bounding box.
+        if (o.obstacle.shape.type == robot::ShapeType::MESH &&
+            spheresMissMesh(h.first, static_cast<const Mesh &>(*o.geometry), o.obstacle.pose, c))
+            continue;
+        if (elementHitsObstacle(h.first, o, c))
+            return true;
+    }
+    return false;
 }
 
 bool CheckerCore::elementsCollide(int a, int b, Context &c) const

@@ -6,6 +6,7 @@
 #define OMPL_REPLAN_COLLISION_CHECKER_CORE_
 
 #include "SnapshotData.h"
+#include "SphereKernels.h"
 #include "ompl_replan/collision/FCLStateValidityChecker.h"
 
 #include <ompl/base/StateSpace.h>
@@ -34,6 +35,22 @@ Eigen::Vector3d closestPointOnTriangle(const Eigen::Vector3d &p, const Eigen::Ve
     and allocates on every mesh-sphere call. */
 bool sphereHitsMesh(const fcl::BVHModel<fcl::OBBRSSd> &mesh, int node, const Eigen::Vector3d &c, double r);
 
+/** Robot spheres are grown by this (m) in the filter: more than the rounding of the placement and than FCL's own
+    tolerances (its GJK stops within 1e-6), so that a state the filter clears is one the exact check clears. */
+constexpr double SPHERE_MARGIN = 1e-5;
+
+/** What the sphere filter found touching at one state: an element against an obstacle (\e second is the obstacle's
+    index in the snapshot), or with \e self an element pair (\e first indexes CheckerCore::elementPairs()). */
+struct SphereHit
+{
+    int first;
+    int second;
+    bool self;
+};
+
+/** At most this many hits are kept per state; with more, the exact check runs in full. */
+constexpr std::size_t MAX_SPHERE_HITS = 48;
+
 /** Per-call scratch. One thread at a time (the busy flag), sized for the model once. */
 struct alignas(64) Context
 {
@@ -49,8 +66,14 @@ struct alignas(64) Context
     /** Safe times of the continuous check (elements, then self pairs), and the swept bounds. */
     std::vector<double> safeUntil;
     std::vector<double> sweep;
-    /** States posed with this context (one per computePoses()): what a check costs, counted for check budgets. */
+    /** States posed with this context (one per computePoses() or sphereStage()): what a check costs, counted for
+        check budgets. */
     std::size_t posed{0};
+    /** The sphere filter: world sphere centres (CheckerCore's sphere order), element balls, what touched. */
+    std::vector<double> sphereX, sphereY, sphereZ;
+    std::vector<double> ballX, ballY, ballZ;
+    std::vector<SphereHit> hits;
+    bool hitsOverflow{false};
 };
 
 /** Adds the states a context posed during its lifetime to a count (the motion validators' checkSegment()). */
@@ -95,6 +118,14 @@ public:
         /** Capsules only (0 otherwise): radius and half the cylindrical length, for the closed-form test. */
         double capsuleRadius;
         double capsuleHalfLength;
+        /** The element's spheres in the filter's arrays: [sphereBegin, sphereBegin + sphereCount) real, up to
+            sphereEnd padded with copies of the last (sphereEnd - sphereBegin a multiple of SPHERE_PADDING). */
+        std::size_t sphereBegin{0};
+        std::size_t sphereCount{0};
+        std::size_t sphereEnd{0};
+        /** A ball around the element's spheres, in the link frame. */
+        Eigen::Vector3d ballCenter{Eigen::Vector3d::Zero()};
+        double ballRadius{0.0};
     };
 
     /** A leased context, returned on destruction. */
@@ -158,14 +189,48 @@ public:
     }
     /** Within the space's bounds (OMPL's epsilon tolerance); false for NaN. */
     bool inBounds(const double *q) const;
-    /** FK, element poses and world boxes into \e c. */
+    /** FK, element poses and world boxes into \e c (counts one posed state). */
     void computePoses(const double *q, Context &c) const;
+    /** Element poses and world boxes from the link poses already in \e c (after sphereStage()). */
+    void poseElements(Context &c) const;
+    /** Whether isValid() puts the sphere filter in front of the exact check (CheckerOptions::sphereFilter, and
+        every element has spheres). */
+    double sphereRadius(std::size_t i) const
+    {
+        return sphereR_[i];
+    }
+    bool sphereFilterOn() const
+    {
+        return filter_;
+    }
+    /** The sphere filter at \e q (bounds not checked): FK (counts one posed state), sphere placement, spheres
+        against the obstacles' filter shapes and the checked pairs against each other. Returns whether anything
+        touched; the hits are left in c.hits (c.hitsOverflow when there were more than MAX_SPHERE_HITS). With
+        CheckerOptions::spheresOnly it stops at the first hit. Leaves the link poses of \e q in \e c. */
+    bool sphereStage(const double *q, Context &c, const SnapshotData &scene) const;
+    /** After sphereStage() found hits: the exact check of what touched (all of it after an overflow). Returns
+        whether anything collides: then \e q collides, and otherwise it does not. */
+    bool confirmHits(Context &c, const SnapshotData &scene) const;
     /** After computePoses(): does any element touch an obstacle? */
     bool sceneCollision(Context &c, const SnapshotData &scene) const;
     /** After computePoses(): does any checked pair of elements touch? */
     bool selfCollision(Context &c) const;
-    /** Bounds, poses, scene, self. */
+    /** Bounds, then the sphere filter: a state whose spheres touch nothing is valid; otherwise the exact check of
+        what touched decides (with spheresOnly, the touch does). Without the filter: poses, scene, self. */
     bool isValid(const double *q, Context &c, const SnapshotData &scene) const
+    {
+        if (!inBounds(q))
+            return false;
+        if (filter_)
+        {
+            if (!sphereStage(q, c, scene))
+                return true;
+            return !options_.spheresOnly && !confirmHits(c, scene);
+        }
+        return isValidExact(q, c, scene);
+    }
+    /** Bounds, poses, scene, self: the exact check alone. */
+    bool isValidExact(const double *q, Context &c, const SnapshotData &scene) const
     {
         if (!inBounds(q))
             return false;
@@ -208,6 +273,13 @@ private:
         (exclusive; -1: up to the root) to \e row. */
     void accumulateSweep(int e, int stopLink, double *row) const;
     bool elementsCollide(int a, int b, Context &c) const;
+    void buildSpheres();
+    /** After sphereStage(): does no sphere of element \e e touch a triangle of \e mesh posed at \e meshPose? Then
+        the element touches none either. */
+    bool spheresMissMesh(int e, const fcl::BVHModel<fcl::OBBRSSd> &mesh, const Eigen::Isometry3d &meshPose,
+                         const Context &c) const;
+    template <typename V>
+    bool sphereStageWith(Context &c, const SnapshotData &scene) const;
     /** After computePoses(): lower bound on the distance between element \e e and obstacle \e o. */
     double obstacleLowerBound(int e, const ObstacleEntry &o, const Context &c) const;
     /** After computePoses(): distance from a world point to element \e e's posed local box. */
@@ -229,6 +301,10 @@ private:
     /** elementPairs_.size() x dimension_: the same for the pairs' relative motion. */
     std::vector<double> pairSweepCoefficients_;
     fcl::CollisionRequestd collisionRequest_;
+    /** The filter's spheres, link frame, structure of arrays (radii grown by SPHERE_MARGIN). */
+    std::vector<double> sphereX_, sphereY_, sphereZ_, sphereR_;
+    bool filter_{false};
+    bool vectorized_{false};
     std::vector<std::unique_ptr<Context>> pool_;
 };
 }  // namespace ompl_replan::collision::detail

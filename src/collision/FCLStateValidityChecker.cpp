@@ -107,8 +107,13 @@ bool FCLStateValidityChecker::isValid(const ob::State *state, double &dist) cons
     const double *q = values(state);
     detail::CheckerCore::Lease c(*core_);
     const bool valid = core_->isValid(q, *c, snapshot->getData());
-    // isValid() left the poses of q in the context; only the distance remains to do.
-    dist = valid ? core_->sceneDistance(*c, snapshot->getData()) : 0.0;
+    // isValid() left the link poses of q in the context; the element poses (which the sphere filter skips) and the
+    // distance remain to do.
+    if (valid)
+    {
+        core_->poseElements(*c);
+        dist = core_->sceneDistance(*c, snapshot->getData());
+    }
     return valid;
 }
 

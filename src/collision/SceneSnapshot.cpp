@@ -12,6 +12,7 @@
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/math/bv/OBBRSS.h>
 
+#include <limits>
 #include <set>
 #include <utility>
 
@@ -151,6 +152,45 @@ std::shared_ptr<const ObstacleEntry> ObstacleEntry::create(Obstacle obstacle, Ge
         entry->sphereCenter = pose.translation();
         entry->sphereRadius = shapeRadius(shape);
     }
+    FilterShape &f = entry->filter;
+    Eigen::Isometry3d placement = pose;
+    switch (shape.type)
+    {
+        case robot::ShapeType::SPHERE:
+            f.kind = FilterShape::SPHERE;
+            f.radius = shape.radius;
+            break;
+        case robot::ShapeType::BOX:
+            f.kind = FilterShape::BOX;
+            for (int k = 0; k < 3; ++k)
+                f.half[k] = 0.5 * shape.size[k];
+            break;
+        case robot::ShapeType::CYLINDER:
+        case robot::ShapeType::CAPSULE:
+            f.kind = shape.type == robot::ShapeType::CYLINDER ? FilterShape::CYLINDER : FilterShape::CAPSULE;
+            f.radius = shape.radius;
+            f.half[2] = 0.5 * shape.length;
+            break;
+        case robot::ShapeType::MESH:
+        {
+            // The root of the mesh's OBBRSS tree holds every triangle.
+            const fcl::OBBd &obb = static_cast<const Mesh &>(*entry->geometry).getBV(0).bv.obb;
+            f.kind = FilterShape::BOX;
+            Eigen::Isometry3d local = Eigen::Isometry3d::Identity();
+            local.linear() = obb.axis;
+            local.translation() = obb.To;
+            placement = pose * local;
+            for (int k = 0; k < 3; ++k)
+                f.half[k] = obb.extent[k];
+            break;
+        }
+    }
+    for (int k = 0; k < 3; ++k)
+    {
+        f.center[k] = placement.translation()[k];
+        for (int j = 0; j < 3; ++j)
+            f.axes[k][j] = placement.linear()(j, k);
+    }
     return entry;
 }
 
@@ -174,6 +214,25 @@ SnapshotData::SnapshotData(std::vector<ObstacleEntryConstPtr> sortedEntries) : e
         bounds.push_back(e->bounds);
         // The manager stores non-const pointers but only reads the objects (their AABBs, set at construction).
         objects.push_back(const_cast<fcl::CollisionObjectd *>(e->object.get()));
+    }
+    // The sphere filter's arrays; the padding lies infinitely far away.
+    paddedCount = (entries.size() + SPHERE_PADDING - 1) / SPHERE_PADDING * SPHERE_PADDING;
+    constexpr double far = std::numeric_limits<double>::infinity();
+    for (auto *v : {&ballX, &ballY, &ballZ, &boxLo[0], &boxLo[1], &boxLo[2], &boxHi[0], &boxHi[1], &boxHi[2]})
+        v->assign(paddedCount, far);
+    ballR.assign(paddedCount, 0.0);
+    for (std::size_t i = 0; i < entries.size(); ++i)
+    {
+        const ObstacleEntry &e = *entries[i];
+        ballX[i] = e.sphereCenter.x();
+        ballY[i] = e.sphereCenter.y();
+        ballZ[i] = e.sphereCenter.z();
+        ballR[i] = e.sphereRadius;
+        for (int k = 0; k < 3; ++k)
+        {
+            boxLo[k][i] = e.bounds.lo[k];
+            boxHi[k][i] = e.bounds.hi[k];
+        }
     }
     // Only large snapshots are searched through the tree: small ones (the per-instant snapshots of the in-time check
     // among them) do without building it.

@@ -4,6 +4,7 @@
 #ifndef OMPL_REPLAN_COLLISION_SNAPSHOT_DATA_
 #define OMPL_REPLAN_COLLISION_SNAPSHOT_DATA_
 
+#include "SphereKernels.h"
 #include "ompl_replan/collision/SceneSnapshot.h"
 
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
@@ -105,6 +106,9 @@ struct ObstacleEntry
     /** A sphere around the obstacle (world frame), for cheap distance lower bounds. */
     Eigen::Vector3d sphereCenter;
     double sphereRadius;
+    /** What the checker's sphere filter tests robot spheres against: the shape itself, or for a mesh the world
+        placement of its bounding volume tree's root box. */
+    FilterShape filter;
 
     /** Builds an entry; the geometry must not be shared with anything else (see above). Validates nothing. */
     static std::shared_ptr<const ObstacleEntry> create(Obstacle obstacle, GeometryPtr geometry,
@@ -131,6 +135,15 @@ struct SnapshotData
     /** Broadphase over every entry's collision object; set up in the constructor and never modified after. */
     fcl::DynamicAABBTreeCollisionManagerd manager;
     bool useTree{false};
+    /** The entries' bounding spheres and boxes for the sphere filter, structure of arrays, padded to a multiple of
+        SPHERE_PADDING with entries that touch nothing. */
+    std::vector<double> ballX, ballY, ballZ, ballR, boxLo[3], boxHi[3];
+    std::size_t paddedCount{0};
+
+    SphereArrays balls() const
+    {
+        return {ballX.data(), ballY.data(), ballZ.data(), ballR.data()};
+    }
 
     const TreeNode *root() const
     {

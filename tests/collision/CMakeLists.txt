@@ -4,5 +4,5 @@
 # plan re-checked state by state and edge by edge. FCL is linked for the reference computations.
 add_ompl_replan_test(test_collision LABEL unit
     SOURCES test_scene.cpp test_checker.cpp test_fastpaths.cpp test_threads.cpp test_motion.cpp test_planning.cpp
-            test_allocation.cpp test_inflation.cpp
+            test_allocation.cpp test_inflation.cpp test_spheres.cpp
     LIBRARIES fcl)

@@ -38,6 +38,19 @@ struct CheckerOptions
     ompl::base::StateValidityCheckerSpecs::ClearanceComputationType clearance{
         ompl::base::StateValidityCheckerSpecs::EXACT};
     double approximateRelativeError{0.1};
+    /** Put the robot's sphere cover (robot::Link::spheres) in front of the exact check: a state whose spheres
+        touch no obstacle (spheres, boxes, cylinders, capsules as they are; meshes through the box at the root of
+        their bounding volume tree) and no checked link is valid, because the cover is conservative; where a sphere
+        touches, the exact check of that link against that obstacle (or link pair) decides. The answer of
+        isValid() is the exact check's either way; most free states are answered by the spheres alone. */
+    bool sphereFilter{true};
+    /** ("spheres_only") With the filter on, take a touch as a collision without the exact check: conservative (a
+        state may be reported in collision that the meshes do not have, never the reverse) and faster where
+        obstacles are near. Only isValid() and the motion checks use it; clearance() and check() stay exact. */
+    bool spheresOnly{false};
+    /** The filter's vector kernels (xsimd, as wide as the build's instruction set); false uses the scalar
+        kernels, with the same answers. Ignored when the library was built without xsimd. */
+    bool vectorize{true};
     /** Number of preallocated per-call work areas; 0 picks 2 x hardware threads (at least 8). More concurrent
         callers than that still work, each extra one allocating a temporary area. */
     unsigned int contextPoolSize{0};

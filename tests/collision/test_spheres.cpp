@@ -1,0 +1,338 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Author: the ompl_replan developers
+// The checker's sphere filter: the same answers as the exact check on 10^4 random Panda states in each scene
+// (spheres, boxes, meshes, and cylinders and capsules), with both kernels; most states answered by the spheres
+// alone; spheres_only conservative; the filter's shape tests against FCL; counted checks unchanged.
+#include "TestUtils.h"
+
+#include "collision/CheckerCore.h"
+#include "ompl_replan/collision/SpaceInformation.h"
+
+#include <ompl/util/RandomNumbers.h>
+
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/capsule.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/narrowphase/distance.h>
+
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+using namespace ompl_replan;
+using namespace ompl_replan::collision;
+namespace cd = ompl_replan::collision::detail;
+using robot::Shape;
+
+namespace
+{
+#ifdef NDEBUG
+constexpr int STATES = 10000;
+#else
+constexpr int STATES = 1000;
+#endif
+
+Eigen::Isometry3d randomPose(ompl::RNG &rng, double extent, double zMin, double zMax)
+{
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.translation() = Eigen::Vector3d(rng.uniformReal(-extent, extent), rng.uniformReal(-extent, extent),
+                                         rng.uniformReal(zMin, zMax));
+    double q[4];
+    rng.quaternion(q);
+    pose.linear() = Eigen::Quaterniond(q[3], q[0], q[1], q[2]).toRotationMatrix();
+    return pose;
+}
+
+enum class TestScene
+{
+    SPHERES,
+    BOXES,
+    MESHES,
+    ROUND
+};
+
+const char *name(TestScene s)
+{
+    switch (s)
+    {
+        case TestScene::SPHERES:
+            return "spheres";
+        case TestScene::BOXES:
+            return "boxes";
+        case TestScene::MESHES:
+            return "meshes";
+        case TestScene::ROUND:
+            return "cylinders and capsules";
+    }
+    return "";
+}
+
+std::vector<Obstacle> makeScene(TestScene s, std::uint_fast32_t seed)
+{
+    ompl::RNG rng(seed);
+    std::vector<Obstacle> obstacles;
+    for (int i = 0; i < 10; ++i)
+    {
+        const Eigen::Isometry3d pose = randomPose(rng, 0.7, 0.0, 1.1);
+        const std::string id = "o" + std::to_string(i);
+        switch (s)
+        {
+            case TestScene::SPHERES:
+                obstacles.push_back({id, Shape::sphere(rng.uniformReal(0.02, 0.1)), pose});
+                break;
+            case TestScene::BOXES:
+                obstacles.push_back(
+                    {id, Shape::box(rng.uniformReal(0.05, 0.3), rng.uniformReal(0.05, 0.3), rng.uniformReal(0.05, 0.3)),
+                     pose});
+                break;
+            case TestScene::MESHES:
+                if (i < 6)
+                    obstacles.push_back({id,
+                                         Shape::fromMesh(robot::loadMesh(test::robotsDir() + "/panda/meshes/link" +
+                                                                         std::to_string(i + 1) + ".stl")),
+                                         pose});
+                else
+                    obstacles.push_back({id, Shape::sphere(0.05), pose});
+                break;
+            case TestScene::ROUND:
+                if (i % 2)
+                    obstacles.push_back(
+                        {id, Shape::cylinder(rng.uniformReal(0.01, 0.04), rng.uniformReal(0.02, 0.2)), pose});
+                else
+                    obstacles.push_back(
+                        {id, Shape::capsule(rng.uniformReal(0.01, 0.04), rng.uniformReal(0.02, 0.2)), pose});
+                break;
+        }
+    }
+    return obstacles;
+}
+
+CollisionSpaceInformation checkerFor(const robot::RobotModelPtr &model, const SceneSnapshotPtr &snapshot, bool filter,
+                                     bool vectorize = true, bool spheresOnly = false)
+{
+    SpaceInformationOptions options;
+    options.checker.sphereFilter = filter;
+    options.checker.vectorize = vectorize;
+    options.checker.spheresOnly = spheresOnly;
+    return makeSpaceInformation(model, snapshot, options);
+}
+
+Eigen::VectorXd randomState(const robot::RobotModel &model, ompl::RNG &rng)
+{
+    const Eigen::VectorXd lo = model.getLowerLimits(), hi = model.getUpperLimits();
+    Eigen::VectorXd q(model.getDimension());
+    for (Eigen::Index i = 0; i < q.size(); ++i)
+        q[i] = rng.uniformReal(lo[i], hi[i]);
+    return q;
+}
+
+/** Compares the filtered check with the exact one on STATES random states; returns how many free states the
+    spheres answered alone. */
+void expectAgreement(const robot::RobotModelPtr &model, TestScene scene, std::uint_fast32_t seed)
+{
+    const auto snapshot = SceneSnapshot::create(makeScene(scene, seed));
+    const auto exact = checkerFor(model, snapshot, false);
+    const auto fast = checkerFor(model, snapshot, true);
+    const auto scalar = checkerFor(model, snapshot, true, false);
+    const auto &core = fast.checker->getCore();
+    const auto &scalarCore = scalar.checker->getCore();
+    ASSERT_TRUE(core.sphereFilterOn());
+    ompl::RNG rng(seed + 1);
+    int disagreements = 0, valid = 0, sphereFree = 0;
+    cd::CheckerCore::Lease c(core), d(scalarCore);
+    for (int k = 0; k < STATES; ++k)
+    {
+        const Eigen::VectorXd q = randomState(*model, rng);
+        const bool expected = exact.checker->isValid(q, *snapshot);
+        const bool got = fast.checker->isValid(q, *snapshot);
+        if (got != expected)
+            ++disagreements;
+        EXPECT_EQ(got, expected) << name(scene) << ": at " << q.transpose();
+        EXPECT_EQ(scalar.checker->isValid(q, *snapshot), expected) << name(scene) << " scalar kernels";
+        valid += expected;
+        // Both kernels find the same hits.
+        const bool touched = core.sphereStage(q.data(), *c, snapshot->getData());
+        EXPECT_EQ(scalarCore.sphereStage(q.data(), *d, snapshot->getData()), touched);
+        EXPECT_EQ(c->hits.size(), d->hits.size());
+        if (!touched)
+        {
+            ++sphereFree;
+            EXPECT_TRUE(expected) << name(scene) << ": the spheres cleared a state in collision at " << q.transpose();
+        }
+    }
+    EXPECT_EQ(disagreements, 0) << name(scene);
+    // Not a trivial scene: collisions and free states both, and the spheres answer a good share alone.
+    EXPECT_GT(valid, STATES / 10) << name(scene);
+    EXPECT_LT(valid, STATES * 9 / 10) << name(scene);
+    EXPECT_GT(sphereFree, STATES / 10) << name(scene);
+}
+}  // namespace
+
+TEST(SphereFilter, AgreesWithTheExactCheckOnSpheres)
+{
+    OMPL_REPLAN_REQUIRE_ROBOTS();
+    expectAgreement(test::loadPanda(), TestScene::SPHERES, 3);
+}
+
+TEST(SphereFilter, AgreesWithTheExactCheckOnBoxes)
+{
+    OMPL_REPLAN_REQUIRE_ROBOTS();
+    expectAgreement(test::loadPanda(), TestScene::BOXES, 4);
+}
+
+TEST(SphereFilter, AgreesWithTheExactCheckOnMeshes)
+{
+    OMPL_REPLAN_REQUIRE_ROBOTS();
+    expectAgreement(test::loadPanda(), TestScene::MESHES, 5);
+}
+
+TEST(SphereFilter, AgreesWithTheExactCheckOnCylindersAndCapsules)
+{
+    OMPL_REPLAN_REQUIRE_ROBOTS();
+    expectAgreement(test::loadPanda(), TestScene::ROUND, 6);
+}
+
+TEST(SphereFilter, AgreesOnRobotsOfPrimitives)
+{
+    // The default arm (boxes, cylinders, spheres) and a capsule arm, whose covers are solids.
+    for (const auto &model : {robot::RobotModel::makeDefaultArm(), robot::RobotModel::makePlanarArm(5)})
+        for (TestScene scene : {TestScene::SPHERES, TestScene::BOXES, TestScene::ROUND})
+        {
+            const auto snapshot = SceneSnapshot::create(makeScene(scene, 9));
+            const auto exact = checkerFor(model, snapshot, false);
+            const auto fast = checkerFor(model, snapshot, true);
+            ASSERT_TRUE(fast.checker->getCore().sphereFilterOn());
+            ompl::RNG rng(10);
+            int disagreements = 0;
+            for (int k = 0; k < STATES / 4; ++k)
+            {
+                const Eigen::VectorXd q = randomState(*model, rng);
+                disagreements += exact.checker->isValid(q, *snapshot) != fast.checker->isValid(q, *snapshot);
+            }
+            EXPECT_EQ(disagreements, 0) << model->getName() << " in " << name(scene);
+        }
+}
+
+TEST(SphereFilter, SpheresOnlyIsConservative)
+{
+    OMPL_REPLAN_REQUIRE_ROBOTS();
+    const auto panda = test::loadPanda();
+    const auto snapshot = SceneSnapshot::create(makeScene(TestScene::BOXES, 4));
+    const auto exact = checkerFor(panda, snapshot, false);
+    const auto only = checkerFor(panda, snapshot, true, true, true);
+    ompl::RNG rng(7);
+    int missed = 0, extra = 0, free = 0;
+    for (int k = 0; k < STATES / 2; ++k)
+    {
+        const Eigen::VectorXd q = randomState(*panda, rng);
+        const bool expected = exact.checker->isValid(q, *snapshot), got = only.checker->isValid(q, *snapshot);
+        missed += got && !expected;
+        extra += !got && expected;
+        free += got;
+    }
+    EXPECT_EQ(missed, 0) << "spheres_only cleared states that collide";
+    EXPECT_GT(extra, 0) << "the spheres stand out of the meshes somewhere";
+    EXPECT_GT(free, 0);
+}
+
+TEST(SphereFilter, ShapeTestsMatchFclDistances)
+{
+    // Robot spheres against each filter shape: a touch exactly when FCL's sphere-shape distance is <= 0.
+    ompl::RNG rng(21);
+    int compared = 0, touching = 0;
+    for (int k = 0; k < 4000; ++k)
+    {
+        cd::FilterShape f;
+        std::shared_ptr<fcl::CollisionGeometryd> g;
+        const Eigen::Isometry3d pose = randomPose(rng, 0.1, -0.1, 0.1);
+        const double a = rng.uniformReal(0.02, 0.2), b = rng.uniformReal(0.02, 0.2), c = rng.uniformReal(0.02, 0.2);
+        switch (k % 4)
+        {
+            case 0:
+                f.kind = cd::FilterShape::SPHERE;
+                f.radius = a;
+                g = std::make_shared<fcl::Sphered>(a);
+                break;
+            case 1:
+                f.kind = cd::FilterShape::BOX;
+                f.half[0] = 0.5 * a;
+                f.half[1] = 0.5 * b;
+                f.half[2] = 0.5 * c;
+                g = std::make_shared<fcl::Boxd>(a, b, c);
+                break;
+            case 2:
+                f.kind = cd::FilterShape::CYLINDER;
+                f.radius = a;
+                f.half[2] = 0.5 * b;
+                g = std::make_shared<fcl::Cylinderd>(a, b);
+                break;
+            default:
+                f.kind = cd::FilterShape::CAPSULE;
+                f.radius = a;
+                f.half[2] = 0.5 * b;
+                g = std::make_shared<fcl::Capsuled>(a, b);
+                break;
+        }
+        for (int i = 0; i < 3; ++i)
+        {
+            f.center[i] = pose.translation()[i];
+            for (int j = 0; j < 3; ++j)
+                f.axes[i][j] = pose.linear()(j, i);
+        }
+        // One sphere, padded to a whole batch with copies.
+        const Eigen::Vector3d p(rng.uniformReal(-0.3, 0.3), rng.uniformReal(-0.3, 0.3), rng.uniformReal(-0.3, 0.3));
+        const double r = rng.uniformReal(0.005, 0.1);
+        std::vector<double> x(cd::SPHERE_PADDING, p.x()), y(cd::SPHERE_PADDING, p.y()), z(cd::SPHERE_PADDING, p.z()),
+            rr(cd::SPHERE_PADDING, r);
+        const cd::SphereArrays s{x.data(), y.data(), z.data(), rr.data()};
+        fcl::DistanceRequestd request;
+        request.enable_signed_distance = true;
+        fcl::DistanceResultd result;
+        fcl::Sphered ball(r);
+        Eigen::Isometry3d at = Eigen::Isometry3d::Identity();
+        at.translation() = p;
+        const double d = fcl::distance(&ball, at, g.get(), pose, request, result);
+        if (std::abs(d) < 1e-6)
+            continue;  // FCL's own tolerance
+        ++compared;
+        touching += d < 0.0;
+        EXPECT_EQ(cd::spheresTouchShape<double>(s, 0, cd::SPHERE_PADDING, f), d < 0.0)
+            << "shape kind " << f.kind << " distance " << d;
+#ifdef OMPL_REPLAN_HAVE_XSIMD
+        EXPECT_EQ(cd::spheresTouchShape<cd::Batch>(s, 0, cd::SPHERE_PADDING, f), d < 0.0)
+            << "shape kind " << f.kind << " distance " << d << " (vector kernel)";
+#endif
+    }
+    EXPECT_GT(compared, 3000);
+    EXPECT_GT(touching, 300);
+    EXPECT_LT(touching, compared - 300);
+}
+
+TEST(SphereFilter, CountsOneCheckPerState)
+{
+    OMPL_REPLAN_REQUIRE_ROBOTS();
+    const auto panda = test::loadPanda();
+    const auto snapshot = SceneSnapshot::create(makeScene(TestScene::SPHERES, 3));
+    const auto fast = checkerFor(panda, snapshot, true);
+    ompl::RNG rng(8);
+    fast.checker->resetCheckCount();
+    int sphereFree = 0;
+    cd::CheckerCore::Lease c(fast.checker->getCore());
+    for (int k = 0; k < 200; ++k)
+    {
+        const Eigen::VectorXd q = randomState(*panda, rng);
+        fast.checker->isValid(q);  // counted: the current snapshot
+        EXPECT_EQ(fast.checker->getCheckCount(), static_cast<std::size_t>(k + 1));
+        const std::size_t before = c->posed;
+        sphereFree += !fast.checker->getCore().sphereStage(q.data(), *c, snapshot->getData());
+        EXPECT_EQ(c->posed, before + 1);
+    }
+    EXPECT_GT(sphereFree, 0) << "some states answered by the spheres alone";
+    // A state the filter confirms is still posed once.
+    const std::size_t before = c->posed;
+    for (int k = 0; k < 50; ++k)
+        fast.checker->getCore().isValid(randomState(*panda, rng).data(), *c, snapshot->getData());
+    EXPECT_EQ(c->posed, before + 50);
+}
