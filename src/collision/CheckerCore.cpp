@@ -215,7 +215,9 @@ Eigen::Vector3d closestPointOnTriangle(const Eigen::Vector3d &p, const Eigen::Ve
 bool sphereHitsMesh(const Mesh &mesh, int node, const Eigen::Vector3d &c, double r)
 {
     const fcl::BVNode<fcl::OBBRSSd> &bv = mesh.getBV(node);
-    if (obbPointDistance(bv.bv.obb, c) > r)
+    const fcl::OBBd &obb = bv.bv.obb;
+    const Eigen::Vector3d local = obb.axis.transpose() * (c - obb.To);
+    if ((local.cwiseAbs() - obb.extent).cwiseMax(0.0).squaredNorm() > r * r)
         return false;
     if (bv.isLeaf())
     {
@@ -418,6 +420,16 @@ void CheckerCore::buildSpheres()
             sphereR_.push_back(b.radius);
         }
         el.sphereEnd = sphereR_.size();
+        el.fineBegin = fineR_.size();
+        for (const robot::CollisionSphere &s : links[el.link].fineSpheres)
+            if (s.element == el.index)
+            {
+                fineX_.push_back(s.center.x());
+                fineY_.push_back(s.center.y());
+                fineZ_.push_back(s.center.z());
+                fineR_.push_back(s.radius + SPHERE_MARGIN);
+            }
+        el.fineCount = fineR_.size() - el.fineBegin;
         const robot::Ball all = robot::enclosingBall(balls);
         el.ballCenter = all.center;
         el.ballRadius = all.radius;
@@ -445,6 +457,15 @@ std::unique_ptr<Context> CheckerCore::makeContext() const
     for (auto *v : {&c->ballX, &c->ballY, &c->ballZ})
         v->assign(elements_.size(), 0.0);
     c->hits.reserve(MAX_SPHERE_HITS);
+    c->batchQ.resize(static_cast<std::size_t>(BATCH_SIZE) * dimension_);
+    c->slots.resize(BATCH_SIZE);
+    for (BatchSlot &slot : c->slots)
+    {
+        slot.linkPoses.resize(model_->getLinks().size(), Eigen::Isometry3d::Identity());
+        for (auto *v : {&slot.ballX, &slot.ballY, &slot.ballZ})
+            v->assign(elements_.size(), 0.0);
+        slot.hits.reserve(MAX_SPHERE_HITS);
+    }
     return c;
 }
 
@@ -599,8 +620,9 @@ bool CheckerCore::sphereStageWith(Context &c, const SnapshotData &scene) const
             const double reach = ea.ballRadius + eb.ballRadius;
             if (dx * dx + dy * dy + dz * dz > reach * reach)
                 continue;
+            const double ballB[4] = {c.ballX[b], c.ballY[b], c.ballZ[b], eb.ballRadius};
             if (!spheresTouchSpheres<V>(spheres, ea.sphereBegin, ea.sphereBegin + ea.sphereCount, eb.sphereBegin,
-                                        eb.sphereEnd))
+                                        eb.sphereEnd, ballB))
                 continue;
             add(static_cast<int>(p), -1, true);
             if (stopAtFirst)
@@ -609,15 +631,33 @@ bool CheckerCore::sphereStageWith(Context &c, const SnapshotData &scene) const
     return !c.hits.empty() || c.hitsOverflow;
 }
 
-bool CheckerCore::spheresMissMesh(int e, const Mesh &mesh, const Eigen::Isometry3d &meshPose, const Context &c) const
+bool CheckerCore::spheresMissMesh(int e, const Mesh &mesh, const Eigen::Isometry3d &meshPose, const double *ball,
+                                  const Context &c) const
 {
+    // The element's finer spheres (its filter spheres when it has none) straight into the mesh's frame.
     const Element &el = elements_[e];
+    const Eigen::Isometry3d &linkPose = c.linkPoses[el.link];
     const Eigen::Matrix3d toMesh = meshPose.linear().transpose();
-    for (std::size_t i = el.sphereBegin; i < el.sphereBegin + el.sphereCount; ++i)
+    const Eigen::Matrix3d R = toMesh * linkPose.linear();
+    const Eigen::Vector3d t = toMesh * (linkPose.translation() - meshPose.translation());
+    Eigen::Vector3d ballCentre = Eigen::Vector3d::Zero();
+    if (ball != nullptr)
+        ballCentre = toMesh * (Eigen::Vector3d(ball[0], ball[1], ball[2]) - meshPose.translation());
+    const bool fine = el.fineCount > 0;
+    const double *x = fine ? fineX_.data() : sphereX_.data(), *y = fine ? fineY_.data() : sphereY_.data(),
+                 *z = fine ? fineZ_.data() : sphereZ_.data(), *r = fine ? fineR_.data() : sphereR_.data();
+    const std::size_t begin = fine ? el.fineBegin : el.sphereBegin;
+    const std::size_t end = begin + (fine ? el.fineCount : el.sphereCount);
+    for (std::size_t i = begin; i < end; ++i)
     {
-        const Eigen::Vector3d centre =
-            toMesh * (Eigen::Vector3d(c.sphereX[i], c.sphereY[i], c.sphereZ[i]) - meshPose.translation());
-        if (sphereHitsMesh(mesh, 0, centre, sphereR_[i]))
+        const Eigen::Vector3d centre = R * Eigen::Vector3d(x[i], y[i], z[i]) + t;
+        if (ball != nullptr)
+        {
+            const double reach = r[i] + ball[3];
+            if ((centre - ballCentre).squaredNorm() > reach * reach)
+                continue;
+        }
+        if (sphereHitsMesh(mesh, 0, centre, r[i]))
             return false;
     }
     return true;
@@ -635,9 +675,11 @@ bool CheckerCore::confirmHits(Context &c, const SnapshotData &scene) const
             // The spheres of one element against the other's mesh, in closed form: when none touches a triangle,
             // neither does the element they cover (FCL's mesh tests are tests against the triangles).
             const auto [a, b] = elementPairs_[h.first];
-            if (elements_[b].mesh != nullptr && spheresMissMesh(a, *elements_[b].mesh, c.elementPoses[b], c))
+            const double ballA[4] = {c.ballX[a], c.ballY[a], c.ballZ[a], elements_[a].ballRadius};
+            const double ballB[4] = {c.ballX[b], c.ballY[b], c.ballZ[b], elements_[b].ballRadius};
+            if (elements_[b].mesh != nullptr && spheresMissMesh(a, *elements_[b].mesh, c.elementPoses[b], ballB, c))
                 continue;
-            if (elements_[a].mesh != nullptr && spheresMissMesh(b, *elements_[a].mesh, c.elementPoses[a], c))
+            if (elements_[a].mesh != nullptr && spheresMissMesh(b, *elements_[a].mesh, c.elementPoses[a], ballA, c))
                 continue;
             if (elementsCollide(a, b, c))
                 return true;
@@ -648,12 +690,82 @@ bool CheckerCore::confirmHits(Context &c, const SnapshotData &scene) const
             continue;
         // The same for a mesh obstacle, which the filter saw only as its bounding box.
         if (o.obstacle.shape.type == robot::ShapeType::MESH &&
-            spheresMissMesh(h.first, static_cast<const Mesh &>(*o.geometry), o.obstacle.pose, c))
+            spheresMissMesh(h.first, static_cast<const Mesh &>(*o.geometry), o.obstacle.pose, nullptr, c))
             continue;
         if (elementHitsObstacle(h.first, o, c))
             return true;
     }
     return false;
+}
+
+int CheckerCore::firstInvalid(unsigned int count, Context &c, const SnapshotData &scene, bool inOrder) const
+{
+    auto state = [&](unsigned int k) { return &c.batchQ[static_cast<std::size_t>(k) * dimension_]; };
+    // Bounds first: they cost nothing and decide alone.
+    int outside = -1;
+    for (unsigned int k = 0; k < count; ++k)
+        if (!inBounds(state(k)))
+        {
+            if (!inOrder)
+                return static_cast<int>(k);
+            outside = static_cast<int>(k);
+            count = k;  // only the states before it can be invalid first
+            break;
+        }
+    if (!filter_)
+    {
+        for (unsigned int k = 0; k < count; ++k)
+            if (!isValidExact(state(k), c, scene))
+                return static_cast<int>(k);
+        return outside;
+    }
+    // The filter for every state; what touched is kept for later.
+    unsigned int pending[BATCH_SIZE];
+    unsigned int numPending = 0;
+    for (unsigned int k = 0; k < count; ++k)
+    {
+        if (!sphereStage(state(k), c, scene))
+            continue;
+        if (options_.spheresOnly)
+            return static_cast<int>(k);
+        BatchSlot &slot = c.slots[numPending];
+        std::copy(c.linkPoses.begin(), c.linkPoses.end(), slot.linkPoses.begin());
+        std::copy(c.ballX.begin(), c.ballX.end(), slot.ballX.begin());
+        std::copy(c.ballY.begin(), c.ballY.end(), slot.ballY.begin());
+        std::copy(c.ballZ.begin(), c.ballZ.end(), slot.ballZ.begin());
+        slot.hits.assign(c.hits.begin(), c.hits.end());
+        slot.hitsOverflow = c.hitsOverflow;
+        pending[numPending++] = k;
+    }
+    // Confirmations: a state that touched more is likelier to collide, so it goes first (unless the order matters).
+    unsigned int order[BATCH_SIZE];
+    for (unsigned int i = 0; i < numPending; ++i)
+        order[i] = i;
+    auto touches = [&c](unsigned int slot)
+    { return c.slots[slot].hitsOverflow ? MAX_SPHERE_HITS + 1 : c.slots[slot].hits.size(); };
+    if (!inOrder)  // insertion sort, stable, no allocation (std::stable_sort takes a buffer)
+        for (unsigned int i = 1; i < numPending; ++i)
+            for (unsigned int j = i; j > 0 && touches(order[j]) > touches(order[j - 1]); --j)
+                std::swap(order[j], order[j - 1]);
+    for (unsigned int i = 0; i < numPending; ++i)
+    {
+        BatchSlot &slot = c.slots[order[i]];
+        std::swap(c.linkPoses, slot.linkPoses);
+        std::swap(c.ballX, slot.ballX);
+        std::swap(c.ballY, slot.ballY);
+        std::swap(c.ballZ, slot.ballZ);
+        std::swap(c.hits, slot.hits);
+        c.hitsOverflow = slot.hitsOverflow;
+        const bool collides = confirmHits(c, scene);
+        std::swap(c.linkPoses, slot.linkPoses);
+        std::swap(c.ballX, slot.ballX);
+        std::swap(c.ballY, slot.ballY);
+        std::swap(c.ballZ, slot.ballZ);
+        std::swap(c.hits, slot.hits);
+        if (collides)
+            return static_cast<int>(pending[order[i]]);
+    }
+    return outside;
 }
 
 bool CheckerCore::elementsCollide(int a, int b, Context &c) const

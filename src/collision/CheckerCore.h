@@ -51,6 +51,21 @@ struct SphereHit
 /** At most this many hits are kept per state; with more, the exact check runs in full. */
 constexpr std::size_t MAX_SPHERE_HITS = 48;
 
+/** States checked together by CheckerCore::firstInvalid(). */
+constexpr unsigned int BATCH_SIZE = 8;
+
+/** What the sphere filter left of one state of a batch, for its confirmation after the others' filters. */
+struct BatchSlot
+{
+    std::vector<Eigen::Isometry3d> linkPoses;
+    std::vector<double> ballX, ballY, ballZ;
+    std::vector<SphereHit> hits;
+    bool hitsOverflow{false};
+    /** Batches: the states (BATCH_SIZE x dimension) and what their filters left. */
+    std::vector<double> batchQ;
+    std::vector<BatchSlot> slots;
+};
+
 /** Per-call scratch. One thread at a time (the busy flag), sized for the model once. */
 struct alignas(64) Context
 {
@@ -74,6 +89,9 @@ struct alignas(64) Context
     std::vector<double> ballX, ballY, ballZ;
     std::vector<SphereHit> hits;
     bool hitsOverflow{false};
+    /** Batches: the states (BATCH_SIZE x dimension) and what their filters left. */
+    std::vector<double> batchQ;
+    std::vector<BatchSlot> slots;
 };
 
 /** Adds the states a context posed during its lifetime to a count (the motion validators' checkSegment()). */
@@ -123,6 +141,9 @@ public:
         std::size_t sphereBegin{0};
         std::size_t sphereCount{0};
         std::size_t sphereEnd{0};
+        /** The element's finer spheres (robot::Link::fineSpheres): [fineBegin, fineBegin + fineCount). */
+        std::size_t fineBegin{0};
+        std::size_t fineCount{0};
         /** A ball around the element's spheres, in the link frame. */
         Eigen::Vector3d ballCenter{Eigen::Vector3d::Zero()};
         double ballRadius{0.0};
@@ -229,6 +250,12 @@ public:
         }
         return isValidExact(q, c, scene);
     }
+    /** Checks the \e count states (at most BATCH_SIZE) in c.batchQ, as isValid() would, but together: bounds for
+        all, then the sphere filter for all (each posed once), then the exact confirmation of those the spheres
+        left touching, the most touched first (\e inOrder: in the batch's order, so that the result is the first
+        invalid state). Returns the index of an invalid state (with \e inOrder the first), or -1 when all are
+        valid. States after an out-of-bounds one are not posed with \e inOrder; none are without it. */
+    int firstInvalid(unsigned int count, Context &c, const SnapshotData &scene, bool inOrder) const;
     /** Bounds, poses, scene, self: the exact check alone. */
     bool isValidExact(const double *q, Context &c, const SnapshotData &scene) const
     {
@@ -274,10 +301,11 @@ private:
     void accumulateSweep(int e, int stopLink, double *row) const;
     bool elementsCollide(int a, int b, Context &c) const;
     void buildSpheres();
-    /** After sphereStage(): does no sphere of element \e e touch a triangle of \e mesh posed at \e meshPose? Then
-        the element touches none either. */
+    /** After sphereStage(): does no sphere of element \e e's finer cover (its filter spheres without one) touch a
+        triangle of \e mesh posed at \e meshPose? Then the element touches none either. \e ball (x, y, z, radius; may be
+       null) holds the mesh: spheres that miss it are skipped. */
     bool spheresMissMesh(int e, const fcl::BVHModel<fcl::OBBRSSd> &mesh, const Eigen::Isometry3d &meshPose,
-                         const Context &c) const;
+                         const double *ball, const Context &c) const;
     template <typename V>
     bool sphereStageWith(Context &c, const SnapshotData &scene) const;
     /** After computePoses(): lower bound on the distance between element \e e and obstacle \e o. */
@@ -303,6 +331,8 @@ private:
     fcl::CollisionRequestd collisionRequest_;
     /** The filter's spheres, link frame, structure of arrays (radii grown by SPHERE_MARGIN). */
     std::vector<double> sphereX_, sphereY_, sphereZ_, sphereR_;
+    /** The finer spheres, likewise (not padded). */
+    std::vector<double> fineX_, fineY_, fineZ_, fineR_;
     bool filter_{false};
     bool vectorized_{false};
     std::vector<std::unique_ptr<Context>> pool_;

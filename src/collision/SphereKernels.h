@@ -186,14 +186,18 @@ bool spheresTouchShape(const SphereArrays &s, std::size_t begin, std::size_t end
 }
 
 /** Does any sphere of [aBegin, aEnd) touch any sphere of [bBegin, bEnd) (the second range a multiple of the lane
-    count long)? */
+    count long)? \e ball (x, y, z, radius) holds the second range's spheres: a sphere of the first that misses it is
+    skipped. */
 template <typename V>
 bool spheresTouchSpheres(const SphereArrays &s, std::size_t aBegin, std::size_t aEnd, std::size_t bBegin,
-                         std::size_t bEnd)
+                         std::size_t bEnd, const double ball[4])
 {
     constexpr std::size_t N = lanes<V>();
     for (std::size_t a = aBegin; a < aEnd; ++a)
     {
+        const double bx = s.x[a] - ball[0], by = s.y[a] - ball[1], bz = s.z[a] - ball[2], br = s.r[a] + ball[3];
+        if (bx * bx + by * by + bz * bz > br * br)
+            continue;
         const V cx(s.x[a]), cy(s.y[a]), cz(s.z[a]), ra(s.r[a]);
         for (std::size_t i = bBegin; i < bEnd; i += N)
         {

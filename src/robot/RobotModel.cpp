@@ -183,17 +183,23 @@ void RobotModel::finalize(const RobotModelOptions &options)
     // The sphere cover of every link's collision geometry.
     if (options.spheresPerLink == 0)
         throw Exception(where + ": spheresPerLink must be at least 1");
-    for (Link &link : links_)
+    auto cover = [](const Link &link, unsigned int perLink)
     {
-        link.spheres.clear();
+        std::vector<CollisionSphere> spheres;
         const std::size_t elements = link.collision.size();
-        for (std::size_t e = 0; e < elements; ++e)
+        for (std::size_t e = 0; e < elements && perLink > 0; ++e)
         {
             const CollisionElement &ce = link.collision[e];
-            const auto share = static_cast<unsigned int>(std::max<std::size_t>(1, options.spheresPerLink / elements));
+            const auto share = static_cast<unsigned int>(std::max<std::size_t>(1, perLink / elements));
             for (const Ball &b : coverShape(ce.shape, share))
-                link.spheres.push_back({ce.origin * b.center, b.radius, static_cast<int>(e)});
+                spheres.push_back({ce.origin * b.center, b.radius, static_cast<int>(e)});
         }
+        return spheres;
+    };
+    for (Link &link : links_)
+    {
+        link.spheres = cover(link, options.spheresPerLink);
+        link.fineSpheres = cover(link, options.fineSpheresPerLink);
     }
 
     // Acceleration limits: URDF has none, so they come from the caller.

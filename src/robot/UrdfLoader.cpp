@@ -504,7 +504,7 @@ RobotModelPtr RobotModelBuilder::pointRobot(unsigned int dimension, double radiu
     auto model = std::shared_ptr<RobotModel>(new RobotModel());
     model->name_ = "point" + std::to_string(dimension) + "d";
     model->source_ = "built-in point robot";
-    model->links_.push_back({"world", -1, -1, {}, {}});
+    model->links_.push_back({"world", -1, -1, {}, {}, {}});
     const char *axes[] = {"x", "y", "z"};
     for (unsigned int i = 0; i < dimension; ++i)
     {
@@ -543,7 +543,7 @@ RobotModelPtr RobotModelBuilder::planarArm(unsigned int numLinks, double linkLen
     auto model = std::shared_ptr<RobotModel>(new RobotModel());
     model->name_ = "planar_arm_" + std::to_string(numLinks);
     model->source_ = "built-in planar arm";
-    model->links_.push_back({"base", -1, -1, {}, {}});
+    model->links_.push_back({"base", -1, -1, {}, {}, {}});
     // Capsules lie along local z; turn them onto the link's x axis.
     CollisionElement capsule{Shape::capsule(linkRadius, linkLength), Eigen::Isometry3d::Identity()};
     capsule.shape.validate("planar arm link");
@@ -562,13 +562,13 @@ RobotModelPtr RobotModelBuilder::planarArm(unsigned int numLinks, double linkLen
         model->joints_.push_back(j);
         model->variableJoints_.push_back(static_cast<int>(i));
         model->links_.push_back(
-            {"link" + std::to_string(i + 1), static_cast<int>(i), static_cast<int>(i), {capsule}, {}});
+            {"link" + std::to_string(i + 1), static_cast<int>(i), static_cast<int>(i), {capsule}, {}, {}});
     }
     Joint toolJoint;
     toolJoint.name = "tool_joint";
     toolJoint.origin.translation() = Eigen::Vector3d(linkLength, 0.0, 0.0);
     model->joints_.push_back(toolJoint);
-    model->links_.push_back({"tool", static_cast<int>(numLinks), static_cast<int>(numLinks), {}, {}});
+    model->links_.push_back({"tool", static_cast<int>(numLinks), static_cast<int>(numLinks), {}, {}, {}});
     model->tipLink_ = static_cast<int>(model->links_.size()) - 1;
     RobotModelOptions options;
     options.maxAcceleration = {maxAcceleration};

@@ -7,6 +7,9 @@
 
 #include "collision/CheckerCore.h"
 #include "ompl_replan/collision/SpaceInformation.h"
+#include "ompl_replan/robot/StateSpace.h"
+
+#include <ompl/base/ScopedState.h>
 
 #include <ompl/util/RandomNumbers.h>
 
@@ -18,6 +21,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -25,6 +29,7 @@ using namespace ompl_replan;
 using namespace ompl_replan::collision;
 namespace cd = ompl_replan::collision::detail;
 using robot::Shape;
+namespace ob = ompl::base;
 
 namespace
 {
@@ -335,4 +340,60 @@ TEST(SphereFilter, CountsOneCheckPerState)
     for (int k = 0; k < 50; ++k)
         fast.checker->getCore().isValid(randomState(*panda, rng).data(), *c, snapshot->getData());
     EXPECT_EQ(c->posed, before + 50);
+}
+
+TEST(SphereFilter, BatchedMotionChecksAgreeWithTheExactCheck)
+{
+    OMPL_REPLAN_REQUIRE_ROBOTS();
+    const auto panda = test::loadPanda();
+    const auto snapshot = SceneSnapshot::create(makeScene(TestScene::SPHERES, 3));
+    const auto exact = checkerFor(panda, snapshot, false);
+    const auto fast = checkerFor(panda, snapshot, true);
+    const auto only = checkerFor(panda, snapshot, true, true, true);
+    ompl::RNG rng(12);
+    int blocked = 0, free = 0;
+    for (int k = 0; k < STATES / 20; ++k)
+    {
+        const Eigen::VectorXd q1 = randomState(*panda, rng);
+        Eigen::VectorXd q2 = q1;
+        for (Eigen::Index i = 0; i < q2.size(); ++i)
+            q2[i] =
+                std::clamp(q1[i] + rng.uniformReal(-0.5, 0.5), panda->getLowerLimits()[i], panda->getUpperLimits()[i]);
+        const bool expected = exact.motionValidator->checkMotion(q1, q2, *snapshot);
+        EXPECT_EQ(fast.motionValidator->checkMotion(q1, q2, *snapshot), expected);
+        if (expected)
+            ++free;
+        else
+        {
+            ++blocked;
+            EXPECT_FALSE(only.motionValidator->checkMotion(q1, q2, *snapshot)) << "spheres_only is conservative";
+        }
+        // The last valid sample, walked in order, is the same.
+        ob::ScopedState<> s1(exact.si), s2(exact.si);
+        robot::fromEigen(*exact.si->getStateSpace(), q1, s1.get());
+        robot::fromEigen(*exact.si->getStateSpace(), q2, s2.get());
+        std::pair<ob::State *, double> a{nullptr, -1.0}, b{nullptr, -1.0};
+        exact.checker->setSnapshot(snapshot);
+        fast.checker->setSnapshot(snapshot);
+        EXPECT_EQ(exact.si->checkMotion(s1.get(), s2.get(), a), fast.si->checkMotion(s1.get(), s2.get(), b));
+        EXPECT_EQ(a.second, b.second);
+    }
+    EXPECT_GT(blocked, 0);
+    EXPECT_GT(free, 0);
+}
+
+TEST(SphereFilter, ABlockedSegmentFailsOnItsFirstBatch)
+{
+    // A point robot across a box: the midpoint (in the first batch, after the end state) collides, so the check
+    // poses one batch of states and no more.
+    auto robotModel = robot::RobotModel::makePointRobot(3, 0.1, {-2.0}, {2.0});
+    auto snapshot = SceneSnapshot::create({{"box", Shape::box(0.2, 0.2, 0.2), Eigen::Isometry3d::Identity()}});
+    const auto fast = checkerFor(robotModel, snapshot, true);
+    ob::ScopedState<> s1(fast.si), s2(fast.si);
+    robot::fromEigen(*fast.si->getStateSpace(), Eigen::Vector3d(1.0, 0.0, 0.0), s1.get());
+    robot::fromEigen(*fast.si->getStateSpace(), Eigen::Vector3d(-1.0, 0.0, 0.0), s2.get());
+    ASSERT_GT(fast.si->getStateSpace()->validSegmentCount(s1.get(), s2.get()), 4 * cd::BATCH_SIZE);
+    fast.checker->resetCheckCount();
+    EXPECT_FALSE(fast.si->checkMotion(s1.get(), s2.get()));
+    EXPECT_EQ(fast.checker->getCheckCount(), cd::BATCH_SIZE);
 }

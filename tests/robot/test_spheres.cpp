@@ -142,7 +142,9 @@ TEST(SphereCover, RealRobotMeshesAreCoveredOnEveryTriangle)
     {
         for (const Link &link : model->getLinks())
         {
-            std::vector<std::vector<Ball>> byElement(link.collision.size());
+            std::vector<std::vector<Ball>> byElement(link.collision.size()), fineByElement(link.collision.size());
+            for (const CollisionSphere &s : link.fineSpheres)
+                fineByElement[s.element].push_back({link.collision[s.element].origin.inverse() * s.center, s.radius});
             for (const CollisionSphere &s : link.spheres)
             {
                 ASSERT_GE(s.element, 0);
@@ -155,6 +157,8 @@ TEST(SphereCover, RealRobotMeshesAreCoveredOnEveryTriangle)
             {
                 ASSERT_FALSE(byElement[e].empty()) << link.name;
                 expectCovered(link.collision[e].shape, byElement[e], model->getName() + "/" + link.name);
+                ASSERT_FALSE(fineByElement[e].empty()) << link.name;
+                expectCovered(link.collision[e].shape, fineByElement[e], model->getName() + "/" + link.name + " fine");
             }
         }
     }

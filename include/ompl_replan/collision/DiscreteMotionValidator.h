@@ -11,7 +11,11 @@ namespace ompl_replan::collision
     ompl::base::StateSpace::validSegmentCount() pieces (the space's longest valid segment, i.e. the
     SpaceInformation's state validity checking resolution), the end state is checked first, then the interior
     states in bisection order (coarse to fine, so collisions are found early); the lastValid form walks from
-    \e s1 and reports the last valid sample, as OMPL's does. Thread-safe counters and one snapshot per call: see
+    \e s1 and reports the last valid sample, as OMPL's does. The states go to the checker BATCH_SIZE (8) at a time:
+    the sphere filter runs on all of them first, then the exact check confirms the ones whose spheres touched, the
+    most touched first (they are the likeliest to collide), so a blocked segment mostly fails on its first batch
+    without exact checks of the near misses beside the collision; every state of a batch begun counts as checked.
+    Thread-safe counters and one snapshot per call: see
     SnapshotMotionValidator. No allocation per call for models of up to 32 joints. */
 class DiscreteMotionValidator : public SnapshotMotionValidator
 {

@@ -69,6 +69,9 @@ struct Link
         touches none of the link's collision geometry. Grouped by element, in element order. Empty without
         geometry. */
     std::vector<CollisionSphere> spheres;
+    /** A finer cover of the same kind (RobotModelOptions::fineSpheresPerLink spheres), which the checker tests
+        against a mesh before running an exact mesh test; empty when that option is 0. */
+    std::vector<CollisionSphere> fineSpheres;
 };
 
 /** \brief How to turn a URDF into a planning model. */
@@ -97,6 +100,8 @@ struct RobotModelOptions
         one per element; a sphere element always gets exactly one. More spheres fit closer (fewer exact checks behind
         the checker's sphere filter) and cost more per sphere test. At least 1. */
     unsigned int spheresPerLink{DEFAULT_SPHERES_PER_LINK};
+    /** Spheres in each link's finer cover (Link::fineSpheres), shared the same way; 0 for none. */
+    unsigned int fineSpheresPerLink{DEFAULT_FINE_SPHERES_PER_LINK};
 };
 
 /** \brief An immutable kinematic model of a robot: planning joints with their limits, forward kinematics of

@@ -13,6 +13,8 @@ namespace ompl_replan::robot
 {
 /** \brief Spheres per link computed at load when RobotModelOptions::spheresPerLink is not given. */
 constexpr unsigned int DEFAULT_SPHERES_PER_LINK = 8;
+/** \brief Spheres per link in the finer cover (RobotModelOptions::fineSpheresPerLink) by default. */
+constexpr unsigned int DEFAULT_FINE_SPHERES_PER_LINK = 32;
 
 /** \brief A ball: centre and radius. */
 struct Ball
