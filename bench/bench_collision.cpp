@@ -3,7 +3,10 @@
 // Collision checking throughput: FCLStateValidityChecker against the fastest bare FK + FCL loops we could write
 // (same geometry, same pairs, same order, AABB prefilter then narrowphase: FCL's throughout, or with the checker's
 // closed-form mesh-sphere test) and against naive pairwise FCL calls; Panda (collision meshes) with self-collision
-// against 1, 10 and 100 spheres. Plus clearance, motion checks and snapshot build times. See docs/benchmarks.md
+// against 1, 10 and 100 spheres. The sphere filter against the exact check alone on free states (BM_IsValidExact,
+// BM_IsValidFast: 10 and 100 spheres; ...Boxes: 10 boxes), how often it leaves a state to the exact check, and
+// their agreement on 10^6 random states per scene. Plus clearance, motion checks and snapshot build times. See
+// docs/benchmarks.md
 // ("Collision checking") for how to run it and the figures.
 #include "collision/CheckerCore.h"
 #include "ompl_replan/collision/ContinuousMotionValidator.h"
@@ -12,6 +15,7 @@
 #include "ompl_replan/robot/RobotModel.h"
 
 #include <ompl/base/ScopedState.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/util/Console.h>
 
 #include <fcl/geometry/bvh/BVH_model.h>
@@ -29,6 +33,7 @@
 #include <mutex>
 #include <random>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace ob = ompl::base;
@@ -88,6 +93,47 @@ std::vector<collision::Obstacle> spheres(int n)
     for (int i = 0; i < n; ++i)
         obstacles.push_back({"s" + std::to_string(i), robot::Shape::sphere(0.04), at(xy(rng), xy(rng), z(rng))});
     return obstacles;
+}
+
+/** n boxes (sides 4 to 16 cm, random orientations) over the same workspace (fixed seed). */
+std::vector<collision::Obstacle> boxes(int n)
+{
+    std::mt19937 rng(4);
+    std::uniform_real_distribution<double> xy(-0.8, 0.8), z(0.0, 1.2), side(0.04, 0.16), angle(-M_PI, M_PI);
+    std::vector<collision::Obstacle> obstacles;
+    for (int i = 0; i < n; ++i)
+    {
+        Eigen::Isometry3d pose = at(xy(rng), xy(rng), z(rng));
+        pose.linear() = (Eigen::AngleAxisd(angle(rng), Eigen::Vector3d::UnitZ()) *
+                         Eigen::AngleAxisd(angle(rng), Eigen::Vector3d::UnitX()))
+                            .toRotationMatrix();
+        obstacles.push_back({"b" + std::to_string(i), robot::Shape::box(side(rng), side(rng), side(rng)), pose});
+    }
+    return obstacles;
+}
+
+/** The Panda's own link meshes (links 1 to 6) as obstacles at random poses, plus 4 spheres (fixed seed). */
+std::vector<collision::Obstacle> meshes()
+{
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> xy(-0.7, 0.7), z(0.0, 1.1), angle(-M_PI, M_PI);
+    std::vector<collision::Obstacle> obstacles = spheres(4);
+    for (int i = 1; i <= 6; ++i)
+    {
+        Eigen::Isometry3d pose = at(xy(rng), xy(rng), z(rng));
+        pose.linear() = (Eigen::AngleAxisd(angle(rng), Eigen::Vector3d::UnitZ()) *
+                         Eigen::AngleAxisd(angle(rng), Eigen::Vector3d::UnitY()))
+                            .toRotationMatrix();
+        const std::string file =
+            std::string(OMPL_REPLAN_TEST_ROBOTS_DIR) + "/panda/meshes/link" + std::to_string(i) + ".stl";
+        obstacles.push_back({"m" + std::to_string(i), robot::Shape::fromMesh(robot::loadMesh(file)), pose});
+    }
+    return obstacles;
+}
+
+std::vector<collision::Obstacle> scene(int kind, int n)
+{
+    return kind == 0 ? spheres(n) : kind == 1 ? boxes(n) : meshes();
 }
 
 // ---------------------------------------------------------------------------------------------------------------
@@ -413,11 +459,12 @@ void BM_CheckerClearance(benchmark::State &state)
 void BM_MotionCheck(benchmark::State &state)
 {
     // Segments of 0.2 rad per joint from the valid random states; range(1): 0 discrete (OMPL's 1 % resolution),
-    // 1 continuous.
+    // 1 continuous; range(2): 1 with the sphere filter, 0 the exact check alone.
     if (skipWithoutPanda(state))
         return;
     collision::SpaceInformationOptions options;
     options.motionCheck = state.range(1) ? collision::MotionCheck::CONTINUOUS : collision::MotionCheck::DISCRETE;
+    options.checker.sphereFilter = state.range(2) != 0;
     auto cs = collision::makeSpaceInformation(
         panda(), collision::SceneSnapshot::create(spheres(static_cast<int>(state.range(0)))), options);
     std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> segments;
@@ -444,6 +491,142 @@ void BM_MotionCheck(benchmark::State &state)
         ++checks;
     }
     reportValidFraction(state, valid, checks);
+}
+
+/** A checker with the sphere filter on or off, and NUM_STATES random states it finds free (fixed seed). */
+struct FreeStates
+{
+    collision::CollisionSpaceInformation cs;
+    std::vector<ob::ScopedState<>> states;
+    double freeFraction{0.0};
+};
+
+const FreeStates &freeStates(int kind, int n, bool filter)
+{
+    static std::map<std::tuple<int, int, bool>, FreeStates> cache;
+    static std::mutex cacheMutex;
+    std::lock_guard<std::mutex> lock(cacheMutex);
+    auto it = cache.find({kind, n, filter});
+    if (it != cache.end())
+        return it->second;
+    FreeStates f;
+    collision::SpaceInformationOptions options;
+    options.checker.sphereFilter = filter;
+    f.cs = collision::makeSpaceInformation(panda(), collision::SceneSnapshot::create(scene(kind, n)), options);
+    // The exact check picks the free states, so both checkers get the same ones.
+    options.checker.sphereFilter = false;
+    auto exact = collision::makeSpaceInformation(panda(), f.cs.checker->getSnapshot(), options);
+    std::mt19937 rng(11);
+    const Eigen::VectorXd lo = panda()->getLowerLimits(), hi = panda()->getUpperLimits();
+    int tried = 0;
+    while (f.states.size() < NUM_STATES)
+    {
+        Eigen::VectorXd q(lo.size());
+        for (Eigen::Index i = 0; i < q.size(); ++i)
+            q[i] = std::uniform_real_distribution<double>(lo[i], hi[i])(rng);
+        ++tried;
+        if (!exact.checker->isValid(q, *exact.checker->getSnapshot()))
+            continue;
+        f.states.emplace_back(f.cs.si->getStateSpace());
+        for (Eigen::Index i = 0; i < q.size(); ++i)
+            f.states.back()[static_cast<unsigned int>(i)] = q[i];
+    }
+    f.freeFraction = static_cast<double>(NUM_STATES) / tried;
+    return cache.emplace(std::make_tuple(kind, n, filter), std::move(f)).first->second;
+}
+
+/** isValid() on free states, with the sphere filter (\e filter) or the exact check alone. range(0): obstacles. */
+void isValidFree(benchmark::State &state, int kind, bool filter)
+{
+    if (skipWithoutPanda(state))
+        return;
+    const FreeStates &f = freeStates(kind, static_cast<int>(state.range(0)), filter);
+    std::int64_t valid = 0, checks = 0;
+    std::size_t i = 0;
+    for (auto _ : state)
+    {
+        const bool v = f.cs.si->isValid(f.states[i++ % NUM_STATES].get());
+        benchmark::DoNotOptimize(v);
+        valid += v;
+        ++checks;
+    }
+    reportValidFraction(state, valid, checks);
+}
+
+void BM_IsValidExact(benchmark::State &state)
+{
+    isValidFree(state, 0, false);
+}
+void BM_IsValidFast(benchmark::State &state)
+{
+    isValidFree(state, 0, true);
+}
+void BM_IsValidExactBoxes(benchmark::State &state)
+{
+    isValidFree(state, 1, false);
+}
+void BM_IsValidFastBoxes(benchmark::State &state)
+{
+    isValidFree(state, 1, true);
+}
+
+/** How often the filter leaves a free state to the exact check (range(0) obstacles, range(1) scene kind). */
+void BM_FilterConfirmations(benchmark::State &state)
+{
+    if (skipWithoutPanda(state))
+        return;
+    const int kind = static_cast<int>(state.range(1));
+    const FreeStates &f = freeStates(kind, static_cast<int>(state.range(0)), true);
+    const auto &core = f.cs.checker->getCore();
+    const auto &data = f.cs.checker->getSnapshot()->getData();
+    std::int64_t touched = 0, checks = 0, hits = 0;
+    std::size_t i = 0;
+    collision::detail::CheckerCore::Lease c(core);
+    for (auto _ : state)
+    {
+        const double *q = f.states[i++ % NUM_STATES]->as<ob::RealVectorStateSpace::StateType>()->values;
+        const bool t = core.sphereStage(q, *c, data);
+        benchmark::DoNotOptimize(t);
+        touched += t;
+        hits += static_cast<std::int64_t>(c->hits.size());
+        ++checks;
+    }
+    state.counters["confirmed_fraction"] = static_cast<double>(touched) / static_cast<double>(checks);
+    state.counters["hits_per_state"] = static_cast<double>(hits) / static_cast<double>(checks);
+    state.counters["free_fraction"] = f.freeFraction;
+}
+
+/** 10^6 random states (not only free ones): the filtered check against the exact one; range(0) the scene (0 10
+    spheres, 1 10 boxes, 2 meshes and spheres). Reports the disagreements (must be 0) and the free fraction. */
+void BM_FastAgreesWithExact(benchmark::State &state)
+{
+    if (skipWithoutPanda(state))
+        return;
+    const int kind = static_cast<int>(state.range(0));
+    const auto snapshot = collision::SceneSnapshot::create(scene(kind, 10));
+    collision::SpaceInformationOptions options;
+    const auto fast = collision::makeSpaceInformation(panda(), snapshot, options);
+    options.checker.sphereFilter = false;
+    const auto exact = collision::makeSpaceInformation(panda(), snapshot, options);
+    const Eigen::VectorXd lo = panda()->getLowerLimits(), hi = panda()->getUpperLimits();
+    std::int64_t disagreements = 0, free = 0, states = 0;
+    for (auto _ : state)
+    {
+        std::mt19937 rng(100 + kind);
+        Eigen::VectorXd q(lo.size());
+        for (int k = 0; k < 1000000; ++k)
+        {
+            for (Eigen::Index i = 0; i < q.size(); ++i)
+                q[i] = std::uniform_real_distribution<double>(lo[i], hi[i])(rng);
+            const bool a = fast.checker->isValid(q, *snapshot), b = exact.checker->isValid(q, *snapshot);
+            disagreements += a != b;
+            free += b;
+            ++states;
+        }
+    }
+    state.counters["states"] = static_cast<double>(states);
+    state.counters["disagreements"] = static_cast<double>(disagreements);
+    state.counters["free_fraction"] = static_cast<double>(free) / static_cast<double>(states);
 }
 
 void BM_SnapshotAfterMove(benchmark::State &state)
@@ -478,7 +661,14 @@ BENCHMARK(BM_BareLoopIsValid)->ArgsProduct({{1, 10, 100}, {0, 1}})->Unit(benchma
 BENCHMARK(BM_NaivePairwiseIsValid)->Arg(1)->Arg(10)->Arg(100)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CheckerIsValid)->Arg(10)->Threads(2)->UseRealTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CheckerClearance)->Args({10, 0})->Args({10, 1})->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_MotionCheck)->Args({10, 0})->Args({10, 1})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_MotionCheck)->Args({10, 0, 0})->Args({10, 0, 1})->Args({10, 1, 1})->Unit(benchmark::kMicrosecond);
+// The sphere filter against the exact check, on free states (fixed names: compare runs by them).
+BENCHMARK(BM_IsValidExact)->Arg(10)->Arg(100)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_IsValidFast)->Arg(10)->Arg(100)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_IsValidExactBoxes)->Arg(10)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_IsValidFastBoxes)->Arg(10)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_FilterConfirmations)->Args({10, 0})->Args({100, 0})->Args({10, 1})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_FastAgreesWithExact)->Arg(0)->Arg(1)->Arg(2)->Iterations(1)->Repetitions(1)->Unit(benchmark::kSecond);
 BENCHMARK(BM_SnapshotAfterMove)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SnapshotCreate)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMicrosecond);
 
