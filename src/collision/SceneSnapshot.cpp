@@ -216,7 +216,7 @@ SnapshotData::SnapshotData(std::vector<ObstacleEntryConstPtr> sortedEntries) : e
         objects.push_back(const_cast<fcl::CollisionObjectd *>(e->object.get()));
     }
     // The sphere filter's arrays; the padding lies infinitely far away.
-    paddedCount = (entries.size() + SPHERE_PADDING - 1) / SPHERE_PADDING * SPHERE_PADDING;
+    paddedCount = (entries.size() + OBSTACLE_PADDING - 1) / OBSTACLE_PADDING * OBSTACLE_PADDING;
     constexpr double far = std::numeric_limits<double>::infinity();
     for (auto *v : {&ballX, &ballY, &ballZ, &boxLo[0], &boxLo[1], &boxLo[2], &boxHi[0], &boxHi[1], &boxHi[2]})
         v->assign(paddedCount, far);

@@ -136,7 +136,7 @@ struct SnapshotData
     fcl::DynamicAABBTreeCollisionManagerd manager;
     bool useTree{false};
     /** The entries' bounding spheres and boxes for the sphere filter, structure of arrays, padded to a multiple of
-        SPHERE_PADDING with entries that touch nothing. */
+        OBSTACLE_PADDING with entries that touch nothing. */
     std::vector<double> ballX, ballY, ballZ, ballR, boxLo[3], boxHi[3];
     std::size_t paddedCount{0};
 

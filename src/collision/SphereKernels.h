@@ -19,6 +19,8 @@ namespace ompl_replan::collision::detail
 {
 /** Sphere arrays are padded to a multiple of this (the widest lane count used). */
 constexpr std::size_t SPHERE_PADDING = 8;
+/** Obstacle arrays are padded to a multiple of this (a multiple of the lane count: 2 for SSE2, 4 for AVX). */
+constexpr std::size_t OBSTACLE_PADDING = 4;
 
 // The lane operations, for doubles and for xsimd batches.
 inline double vload(const double *p, double)
@@ -98,7 +100,8 @@ constexpr std::size_t lanes<Batch>()
 {
     return Batch::size;
 }
-static_assert(SPHERE_PADDING % Batch::size == 0, "sphere arrays must pad to whole batches");
+static_assert(SPHERE_PADDING % Batch::size == 0 && OBSTACLE_PADDING % Batch::size == 0,
+              "sphere and obstacle arrays must pad to whole batches");
 #endif
 
 /** Sphere centres and radii, structure of arrays. */
