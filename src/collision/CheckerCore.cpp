@@ -457,6 +457,11 @@ std::unique_ptr<Context> CheckerCore::makeContext() const
     for (auto *v : {&c->ballX, &c->ballY, &c->ballZ})
         v->assign(elements_.size(), 0.0);
     c->hits.reserve(MAX_SPHERE_HITS);
+    std::size_t mostFine = 0;
+    for (const Element &el : elements_)
+        mostFine = std::max(mostFine, el.fineCount);
+    for (auto *v : {&c->fineX, &c->fineY, &c->fineZ, &c->fineR})
+        v->assign(mostFine, 0.0);
     c->batchQ.resize(static_cast<std::size_t>(BATCH_SIZE) * dimension_);
     c->slots.resize(BATCH_SIZE);
     for (BatchSlot &slot : c->slots)
@@ -663,6 +668,25 @@ bool CheckerCore::spheresMissMesh(int e, const Mesh &mesh, const Eigen::Isometry
     return true;
 }
 
+bool CheckerCore::fineSpheresMissShape(int e, const FilterShape &shape, Context &c) const
+{
+    const Element &el = elements_[e];
+    if (el.fineCount == 0)
+        return false;
+    const Eigen::Isometry3d &pose = c.linkPoses[el.link];
+    for (std::size_t i = 0; i < el.fineCount; ++i)
+    {
+        const std::size_t f = el.fineBegin + i;
+        const Eigen::Vector3d w = pose * Eigen::Vector3d(fineX_[f], fineY_[f], fineZ_[f]);
+        c.fineX[i] = w.x();
+        c.fineY[i] = w.y();
+        c.fineZ[i] = w.z();
+        c.fineR[i] = fineR_[f];
+    }
+    const SphereArrays spheres{c.fineX.data(), c.fineY.data(), c.fineZ.data(), c.fineR.data()};
+    return !spheresTouchShape<double>(spheres, 0, el.fineCount, shape);
+}
+
 bool CheckerCore::confirmHits(Context &c, const SnapshotData &scene) const
 {
     poseElements(c);
@@ -688,9 +712,14 @@ bool CheckerCore::confirmHits(Context &c, const SnapshotData &scene) const
         const ObstacleEntry &o = *scene.entries[h.second];
         if (!overlap(c.boxes[h.first], scene.bounds[h.second]))
             continue;
-        // The same for a mesh obstacle, which the filter saw only as its bounding box.
-        if (o.obstacle.shape.type == robot::ShapeType::MESH &&
-            spheresMissMesh(h.first, static_cast<const Mesh &>(*o.geometry), o.obstacle.pose, nullptr, c))
+        // The same for a mesh obstacle, which the filter saw only as its bounding box; the finer spheres against
+        // the others' own shapes.
+        if (o.obstacle.shape.type == robot::ShapeType::MESH)
+        {
+            if (spheresMissMesh(h.first, static_cast<const Mesh &>(*o.geometry), o.obstacle.pose, nullptr, c))
+                continue;
+        }
+        else if (fineSpheresMissShape(h.first, o.filter, c))
             continue;
         if (elementHitsObstacle(h.first, o, c))
             return true;

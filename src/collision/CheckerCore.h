@@ -61,6 +61,8 @@ struct BatchSlot
     std::vector<double> ballX, ballY, ballZ;
     std::vector<SphereHit> hits;
     bool hitsOverflow{false};
+    /** One element's finer spheres in the world frame (CheckerCore::fineSpheresMissShape()). */
+    std::vector<double> fineX, fineY, fineZ, fineR;
     /** Batches: the states (BATCH_SIZE x dimension) and what their filters left. */
     std::vector<double> batchQ;
     std::vector<BatchSlot> slots;
@@ -89,6 +91,8 @@ struct alignas(64) Context
     std::vector<double> ballX, ballY, ballZ;
     std::vector<SphereHit> hits;
     bool hitsOverflow{false};
+    /** One element's finer spheres in the world frame (CheckerCore::fineSpheresMissShape()). */
+    std::vector<double> fineX, fineY, fineZ, fineR;
     /** Batches: the states (BATCH_SIZE x dimension) and what their filters left. */
     std::vector<double> batchQ;
     std::vector<BatchSlot> slots;
@@ -304,6 +308,8 @@ private:
     /** After sphereStage(): does no sphere of element \e e's finer cover (its filter spheres without one) touch a
         triangle of \e mesh posed at \e meshPose? Then the element touches none either. \e ball (x, y, z, radius; may be
        null) holds the mesh: spheres that miss it are skipped. */
+    /** After sphereStage(): does no sphere of element \e e's finer cover touch \e shape? (False without one.) */
+    bool fineSpheresMissShape(int e, const FilterShape &shape, Context &c) const;
     bool spheresMissMesh(int e, const fcl::BVHModel<fcl::OBBRSSd> &mesh, const Eigen::Isometry3d &meshPose,
                          const double *ball, const Context &c) const;
     template <typename V>
