@@ -10,7 +10,7 @@ packages=(
     build-essential cmake ccache pkg-config
     libompl-dev libfcl-dev liburdfdom-dev libeigen3-dev
     libboost-dev libboost-filesystem-dev libboost-serialization-dev libboost-system-dev
-    libassimp-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
+    libassimp-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libxsimd-dev
     libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev
     ompl-demos sqlite3 python3 python3-matplotlib python3-numpy
     doxygen parallel
