@@ -88,6 +88,12 @@ struct CollisionReport
     bounding volumes or running a general GJK, and allocates. Meshes are BVHModel<OBBRSS>, and, as everywhere in
     FCL, surfaces: an element entirely inside a mesh obstacle (or a sphere inside a link mesh) does not touch it.
 
+    With CheckerOptions::sphereFilter (the default) the robot's sphere cover (robot::Link::spheres) answers first:
+    FK places the spheres in flat arrays, vector kernels test them against every obstacle's shape and the checked
+    link pairs against each other, and a state whose spheres touch nothing is valid; every pair that touches is
+    confirmed on its own (the finer cover against the other mesh or shape, then the narrowphase above), so the
+    answer is the exact check's. A state is one counted check whichever way it is answered.
+
     @par Threads
     Every const method is reentrant and may run in any number of threads at once. The FCL geometry is built once
     in the constructor and only read afterwards; per-call scratch (FK buffer, element poses and boxes) comes from a
