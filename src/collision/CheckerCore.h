@@ -220,10 +220,6 @@ public:
     void poseElements(Context &c) const;
     /** Whether isValid() puts the sphere filter in front of the exact check (CheckerOptions::sphereFilter, and
         every element has spheres). */
-    double sphereRadius(std::size_t i) const
-    {
-        return sphereR_[i];
-    }
     bool sphereFilterOn() const
     {
         return filter_;
