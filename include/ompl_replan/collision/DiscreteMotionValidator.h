@@ -13,8 +13,9 @@ namespace ompl_replan::collision
     states in bisection order (coarse to fine, so collisions are found early); the lastValid form walks from
     \e s1 and reports the last valid sample, as OMPL's does. The states go to the checker BATCH_SIZE (8) at a time:
     the sphere filter runs on all of them first, then the exact check confirms the ones whose spheres touched, the
-    most touched first (they are the likeliest to collide), so a blocked segment mostly fails on its first batch
-    without exact checks of the near misses beside the collision; every state of a batch begun counts as checked.
+    most touched first (they are the likeliest to collide), so that a blocked segment can fail on the first exact
+    check of its batch rather than after exact checks of the near misses before the collision; every state of a
+    batch begun counts as checked (a blocked segment counts at least one batch, 8 states, or all of a shorter one).
     Thread-safe counters and one snapshot per call: see
     SnapshotMotionValidator. No allocation per call for models of up to 32 joints. */
 class DiscreteMotionValidator : public SnapshotMotionValidator
