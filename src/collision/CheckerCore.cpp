@@ -246,6 +246,8 @@ CheckerCore::CheckerCore(robot::RobotModelConstPtr model, ob::StateSpacePtr spac
                         std::to_string(dimension_) + " planning joints");
     if (!(options_.approximateRelativeError >= 0.0))
         throw Exception("FCLStateValidityChecker: approximateRelativeError must be >= 0");
+    if (options_.spheresOnly && !options_.sphereFilter)
+        throw Exception("FCLStateValidityChecker: spheresOnly needs sphereFilter (robot '" + model_->getName() + "')");
 
     const auto &links = model_->getLinks();
     std::vector<std::vector<int>> linkElements(links.size());

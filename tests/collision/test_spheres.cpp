@@ -6,6 +6,7 @@
 #include "TestUtils.h"
 
 #include "collision/CheckerCore.h"
+#include "ompl_replan/Exception.h"
 #include "ompl_replan/collision/SpaceInformation.h"
 #include "ompl_replan/robot/StateSpace.h"
 
@@ -396,4 +397,20 @@ TEST(SphereFilter, ABlockedSegmentFailsOnItsFirstBatch)
     fast.checker->resetCheckCount();
     EXPECT_FALSE(fast.si->checkMotion(s1.get(), s2.get()));
     EXPECT_EQ(fast.checker->getCheckCount(), cd::BATCH_SIZE);
+}
+
+TEST(SphereFilter, SpheresOnlyWithoutTheFilterIsRefused)
+{
+    SpaceInformationOptions options;
+    options.checker.sphereFilter = false;
+    options.checker.spheresOnly = true;
+    try
+    {
+        makeSpaceInformation(robot::RobotModel::makePlanarArm(2), SceneSnapshot::empty(), options);
+        FAIL() << "no exception";
+    }
+    catch (const Exception &e)
+    {
+        EXPECT_NE(std::string(e.what()).find("spheresOnly needs sphereFilter"), std::string::npos) << e.what();
+    }
 }

@@ -46,7 +46,8 @@ struct CheckerOptions
     bool sphereFilter{true};
     /** ("spheres_only") With the filter on, take a touch as a collision without the exact check: conservative (a
         state may be reported in collision that the meshes do not have, never the reverse) and faster where
-        obstacles are near. Only isValid() and the motion checks use it; clearance() and check() stay exact. */
+        obstacles are near. Only isValid() and the motion checks use it; clearance() and check() stay exact. The
+        constructor refuses it without sphereFilter. */
     bool spheresOnly{false};
     /** The filter's vector kernels (xsimd, as wide as the build's instruction set); false uses the scalar
         kernels, with the same answers. Ignored when the library was built without xsimd. */
