@@ -215,7 +215,9 @@ Eigen::Vector3d closestPointOnTriangle(const Eigen::Vector3d &p, const Eigen::Ve
 bool sphereHitsMesh(const Mesh &mesh, int node, const Eigen::Vector3d &c, double r)
 {
     const fcl::BVNode<fcl::OBBRSSd> &bv = mesh.getBV(node);
-    if (obbPointDistance(bv.bv.obb, c) > r)
+    const fcl::OBBd &obb = bv.bv.obb;
+    const Eigen::Vector3d local = obb.axis.transpose() * (c - obb.To);
+    if ((local.cwiseAbs() - obb.extent).cwiseMax(0.0).squaredNorm() > r * r)
         return false;
     if (bv.isLeaf())
     {
@@ -244,6 +246,8 @@ CheckerCore::CheckerCore(robot::RobotModelConstPtr model, ob::StateSpacePtr spac
                         std::to_string(dimension_) + " planning joints");
     if (!(options_.approximateRelativeError >= 0.0))
         throw Exception("FCLStateValidityChecker: approximateRelativeError must be >= 0");
+    if (options_.spheresOnly && !options_.sphereFilter)
+        throw Exception("FCLStateValidityChecker: spheresOnly needs sphereFilter (robot '" + model_->getName() + "')");
 
     const auto &links = model_->getLinks();
     std::vector<std::vector<int>> linkElements(links.size());
@@ -290,6 +294,7 @@ CheckerCore::CheckerCore(robot::RobotModelConstPtr model, ob::StateSpacePtr spac
 
     if (options_.selfCollision)
         computeSelfCollisionPairs(linkElements);
+    buildSpheres();
     for (unsigned int i = 0, n = options_.contextPoolSize ? options_.contextPoolSize : defaultPoolSize(); i < n; ++i)
         pool_.push_back(makeContext());
 }
@@ -389,6 +394,54 @@ void CheckerCore::computeSelfCollisionPairs(const std::vector<std::vector<int>> 
     }
 }
 
+void CheckerCore::buildSpheres()
+{
+    const auto &links = model_->getLinks();
+    bool everyElement = !elements_.empty();
+    for (Element &el : elements_)
+    {
+        std::vector<robot::Ball> balls;
+        for (const robot::CollisionSphere &s : links[el.link].spheres)
+            if (s.element == el.index)
+                balls.push_back({s.center, s.radius + SPHERE_MARGIN});
+        el.sphereBegin = sphereR_.size();
+        el.sphereCount = balls.size();
+        if (balls.empty())
+        {
+            everyElement = false;
+            el.sphereEnd = el.sphereBegin;
+            continue;
+        }
+        const std::size_t padded = (balls.size() + SPHERE_PADDING - 1) / SPHERE_PADDING * SPHERE_PADDING;
+        for (std::size_t i = 0; i < padded; ++i)
+        {
+            const robot::Ball &b = balls[std::min(i, balls.size() - 1)];
+            sphereX_.push_back(b.center.x());
+            sphereY_.push_back(b.center.y());
+            sphereZ_.push_back(b.center.z());
+            sphereR_.push_back(b.radius);
+        }
+        el.sphereEnd = sphereR_.size();
+        el.fineBegin = fineR_.size();
+        for (const robot::CollisionSphere &s : links[el.link].fineSpheres)
+            if (s.element == el.index)
+            {
+                fineX_.push_back(s.center.x());
+                fineY_.push_back(s.center.y());
+                fineZ_.push_back(s.center.z());
+                fineR_.push_back(s.radius + SPHERE_MARGIN);
+            }
+        el.fineCount = fineR_.size() - el.fineBegin;
+        const robot::Ball all = robot::enclosingBall(balls);
+        el.ballCenter = all.center;
+        el.ballRadius = all.radius;
+    }
+    filter_ = options_.sphereFilter && everyElement;
+#ifdef OMPL_REPLAN_HAVE_XSIMD
+    vectorized_ = options_.vectorize;
+#endif
+}
+
 CheckerCore::~CheckerCore() = default;
 
 std::unique_ptr<Context> CheckerCore::makeContext() const
@@ -401,6 +454,25 @@ std::unique_ptr<Context> CheckerCore::makeContext() const
     c->q.resize(dimension_);
     c->safeUntil.reserve(elements_.size() + elementPairs_.size() + 1);
     c->sweep.reserve(elements_.size() + elementPairs_.size() + 1);
+    for (auto *v : {&c->sphereX, &c->sphereY, &c->sphereZ})
+        v->assign(sphereR_.size(), 0.0);
+    for (auto *v : {&c->ballX, &c->ballY, &c->ballZ})
+        v->assign(elements_.size(), 0.0);
+    c->hits.reserve(MAX_SPHERE_HITS);
+    std::size_t mostFine = 0;
+    for (const Element &el : elements_)
+        mostFine = std::max(mostFine, el.fineCount);
+    for (auto *v : {&c->fineX, &c->fineY, &c->fineZ, &c->fineR})
+        v->assign(mostFine, 0.0);
+    c->batchQ.resize(static_cast<std::size_t>(BATCH_SIZE) * dimension_);
+    c->slots.resize(BATCH_SIZE);
+    for (BatchSlot &slot : c->slots)
+    {
+        slot.linkPoses.resize(model_->getLinks().size(), Eigen::Isometry3d::Identity());
+        for (auto *v : {&slot.ballX, &slot.ballY, &slot.ballZ})
+            v->assign(elements_.size(), 0.0);
+        slot.hits.reserve(MAX_SPHERE_HITS);
+    }
     return c;
 }
 
@@ -448,6 +520,11 @@ void CheckerCore::computePoses(const double *q, Context &c) const
 {
     ++c.posed;
     model_->computeLinkTransforms(q, c.linkPoses.data());
+    poseElements(c);
+}
+
+void CheckerCore::poseElements(Context &c) const
+{
     for (std::size_t e = 0; e < elements_.size(); ++e)
     {
         const Element &el = elements_[e];
@@ -458,6 +535,268 @@ void CheckerCore::computePoses(const double *q, Context &c) const
             pose = c.linkPoses[el.link] * el.origin;
         c.boxes[e] = transformBox(el.center, el.halfExtents, pose);
     }
+}
+
+bool CheckerCore::sphereStage(const double *q, Context &c, const SnapshotData &scene) const
+{
+    ++c.posed;
+    model_->computeLinkTransforms(q, c.linkPoses.data());
+    c.hits.clear();
+    c.hitsOverflow = false;
+#ifdef OMPL_REPLAN_HAVE_XSIMD
+    if (vectorized_)
+        return sphereStageWith<Batch>(c, scene);
+#endif
+    return sphereStageWith<double>(c, scene);
+}
+
+template <typename V>
+bool CheckerCore::sphereStageWith(Context &c, const SnapshotData &scene) const
+{
+    constexpr std::size_t N = lanes<V>();
+    // Sphere centres into the world frame, link by link (the elements of a link are consecutive).
+    for (std::size_t e = 0; e < elements_.size(); ++e)
+    {
+        const Element &el = elements_[e];
+        const Eigen::Isometry3d &pose = c.linkPoses[el.link];
+        const Eigen::Matrix3d &R = pose.linear();
+        const Eigen::Vector3d &t = pose.translation();
+        const Eigen::Vector3d ball = pose * el.ballCenter;
+        c.ballX[e] = ball.x();
+        c.ballY[e] = ball.y();
+        c.ballZ[e] = ball.z();
+        const V r00(R(0, 0)), r01(R(0, 1)), r02(R(0, 2)), r10(R(1, 0)), r11(R(1, 1)), r12(R(1, 2)), r20(R(2, 0)),
+            r21(R(2, 1)), r22(R(2, 2)), tx(t.x()), ty(t.y()), tz(t.z());
+        for (std::size_t i = el.sphereBegin; i < el.sphereEnd; i += N)
+        {
+            const V x = vload(&sphereX_[i], V()), y = vload(&sphereY_[i], V()), z = vload(&sphereZ_[i], V());
+            const V wx = r00 * x + r01 * y + r02 * z + tx;
+            const V wy = r10 * x + r11 * y + r12 * z + ty;
+            const V wz = r20 * x + r21 * y + r22 * z + tz;
+            if constexpr (N == 1)
+            {
+                c.sphereX[i] = wx;
+                c.sphereY[i] = wy;
+                c.sphereZ[i] = wz;
+            }
+            else
+            {
+                wx.store_unaligned(&c.sphereX[i]);
+                wy.store_unaligned(&c.sphereY[i]);
+                wz.store_unaligned(&c.sphereZ[i]);
+            }
+        }
+    }
+    const SphereArrays spheres{c.sphereX.data(), c.sphereY.data(), c.sphereZ.data(), sphereR_.data()};
+    const bool stopAtFirst = options_.spheresOnly;
+    auto add = [&c](int first, int second, bool self)
+    {
+        if (c.hits.size() < MAX_SPHERE_HITS)
+            c.hits.push_back({first, second, self});
+        else
+            c.hitsOverflow = true;
+    };
+
+    if (!scene.entries.empty())
+    {
+        const SphereArrays balls = scene.balls();
+        const double *lo[3] = {scene.boxLo[0].data(), scene.boxLo[1].data(), scene.boxLo[2].data()};
+        const double *hi[3] = {scene.boxHi[0].data(), scene.boxHi[1].data(), scene.boxHi[2].data()};
+        for (std::size_t e = 0; e < elements_.size(); ++e)
+        {
+            const Element &el = elements_[e];
+            const bool stopped = ballAgainstBalls<V>(
+                balls, lo, hi, scene.paddedCount, c.ballX[e], c.ballY[e], c.ballZ[e], el.ballRadius,
+                [&](std::size_t o)
+                {
+                    if (!spheresTouchShape<V>(spheres, el.sphereBegin, el.sphereEnd, scene.entries[o]->filter))
+                        return false;
+                    add(static_cast<int>(e), static_cast<int>(o), false);
+                    return stopAtFirst;
+                });
+            if (stopped)
+                return true;
+        }
+    }
+    if (options_.selfCollision)
+        for (std::size_t p = 0; p < elementPairs_.size(); ++p)
+        {
+            const auto [a, b] = elementPairs_[p];
+            const Element &ea = elements_[a], &eb = elements_[b];
+            const double dx = c.ballX[a] - c.ballX[b], dy = c.ballY[a] - c.ballY[b], dz = c.ballZ[a] - c.ballZ[b];
+            const double reach = ea.ballRadius + eb.ballRadius;
+            if (dx * dx + dy * dy + dz * dz > reach * reach)
+                continue;
+            const double ballB[4] = {c.ballX[b], c.ballY[b], c.ballZ[b], eb.ballRadius};
+            if (!spheresTouchSpheres<V>(spheres, ea.sphereBegin, ea.sphereBegin + ea.sphereCount, eb.sphereBegin,
+                                        eb.sphereEnd, ballB))
+                continue;
+            add(static_cast<int>(p), -1, true);
+            if (stopAtFirst)
+                return true;
+        }
+    return !c.hits.empty() || c.hitsOverflow;
+}
+
+bool CheckerCore::spheresMissMesh(int e, const Mesh &mesh, const Eigen::Isometry3d &meshPose, const double *ball,
+                                  const Context &c) const
+{
+    // The element's finer spheres (its filter spheres when it has none) straight into the mesh's frame.
+    const Element &el = elements_[e];
+    const Eigen::Isometry3d &linkPose = c.linkPoses[el.link];
+    const Eigen::Matrix3d toMesh = meshPose.linear().transpose();
+    const Eigen::Matrix3d R = toMesh * linkPose.linear();
+    const Eigen::Vector3d t = toMesh * (linkPose.translation() - meshPose.translation());
+    Eigen::Vector3d ballCentre = Eigen::Vector3d::Zero();
+    if (ball != nullptr)
+        ballCentre = toMesh * (Eigen::Vector3d(ball[0], ball[1], ball[2]) - meshPose.translation());
+    const bool fine = el.fineCount > 0;
+    const double *x = fine ? fineX_.data() : sphereX_.data(), *y = fine ? fineY_.data() : sphereY_.data(),
+                 *z = fine ? fineZ_.data() : sphereZ_.data(), *r = fine ? fineR_.data() : sphereR_.data();
+    const std::size_t begin = fine ? el.fineBegin : el.sphereBegin;
+    const std::size_t end = begin + (fine ? el.fineCount : el.sphereCount);
+    for (std::size_t i = begin; i < end; ++i)
+    {
+        const Eigen::Vector3d centre = R * Eigen::Vector3d(x[i], y[i], z[i]) + t;
+        if (ball != nullptr)
+        {
+            const double reach = r[i] + ball[3];
+            if ((centre - ballCentre).squaredNorm() > reach * reach)
+                continue;
+        }
+        if (sphereHitsMesh(mesh, 0, centre, r[i]))
+            return false;
+    }
+    return true;
+}
+
+bool CheckerCore::fineSpheresMissShape(int e, const FilterShape &shape, Context &c) const
+{
+    const Element &el = elements_[e];
+    if (el.fineCount == 0)
+        return false;
+    const Eigen::Isometry3d &pose = c.linkPoses[el.link];
+    for (std::size_t i = 0; i < el.fineCount; ++i)
+    {
+        const std::size_t f = el.fineBegin + i;
+        const Eigen::Vector3d w = pose * Eigen::Vector3d(fineX_[f], fineY_[f], fineZ_[f]);
+        c.fineX[i] = w.x();
+        c.fineY[i] = w.y();
+        c.fineZ[i] = w.z();
+        c.fineR[i] = fineR_[f];
+    }
+    const SphereArrays spheres{c.fineX.data(), c.fineY.data(), c.fineZ.data(), c.fineR.data()};
+    return !spheresTouchShape<double>(spheres, 0, el.fineCount, shape);
+}
+
+bool CheckerCore::confirmHits(Context &c, const SnapshotData &scene) const
+{
+    poseElements(c);
+    if (c.hitsOverflow)
+        return sceneCollision(c, scene) || (options_.selfCollision && selfCollision(c));
+    for (const SphereHit &h : c.hits)
+    {
+        if (h.self)
+        {
+            // The spheres of one element against the other's mesh, in closed form: when none touches a triangle,
+            // neither does the element they cover (FCL's mesh tests are tests against the triangles).
+            const auto [a, b] = elementPairs_[h.first];
+            const double ballA[4] = {c.ballX[a], c.ballY[a], c.ballZ[a], elements_[a].ballRadius};
+            const double ballB[4] = {c.ballX[b], c.ballY[b], c.ballZ[b], elements_[b].ballRadius};
+            if (elements_[b].mesh != nullptr && spheresMissMesh(a, *elements_[b].mesh, c.elementPoses[b], ballB, c))
+                continue;
+            if (elements_[a].mesh != nullptr && spheresMissMesh(b, *elements_[a].mesh, c.elementPoses[a], ballA, c))
+                continue;
+            if (elementsCollide(a, b, c))
+                return true;
+            continue;
+        }
+        const ObstacleEntry &o = *scene.entries[h.second];
+        if (!overlap(c.boxes[h.first], scene.bounds[h.second]))
+            continue;
+        // The same for a mesh obstacle, which the filter saw only as its bounding box; the finer spheres against
+        // the others' own shapes.
+        if (o.obstacle.shape.type == robot::ShapeType::MESH)
+        {
+            if (spheresMissMesh(h.first, static_cast<const Mesh &>(*o.geometry), o.obstacle.pose, nullptr, c))
+                continue;
+        }
+        else if (fineSpheresMissShape(h.first, o.filter, c))
+            continue;
+        if (elementHitsObstacle(h.first, o, c))
+            return true;
+    }
+    return false;
+}
+
+int CheckerCore::firstInvalid(unsigned int count, Context &c, const SnapshotData &scene, bool inOrder) const
+{
+    auto state = [&](unsigned int k) { return &c.batchQ[static_cast<std::size_t>(k) * dimension_]; };
+    // Bounds first: they cost nothing and decide alone.
+    int outside = -1;
+    for (unsigned int k = 0; k < count; ++k)
+        if (!inBounds(state(k)))
+        {
+            if (!inOrder)
+                return static_cast<int>(k);
+            outside = static_cast<int>(k);
+            count = k;  // only the states before it can be invalid first
+            break;
+        }
+    if (!filter_)
+    {
+        for (unsigned int k = 0; k < count; ++k)
+            if (!isValidExact(state(k), c, scene))
+                return static_cast<int>(k);
+        return outside;
+    }
+    // The filter for every state; what touched is kept for later.
+    unsigned int pending[BATCH_SIZE];
+    unsigned int numPending = 0;
+    for (unsigned int k = 0; k < count; ++k)
+    {
+        if (!sphereStage(state(k), c, scene))
+            continue;
+        if (options_.spheresOnly)
+            return static_cast<int>(k);
+        BatchSlot &slot = c.slots[numPending];
+        std::copy(c.linkPoses.begin(), c.linkPoses.end(), slot.linkPoses.begin());
+        std::copy(c.ballX.begin(), c.ballX.end(), slot.ballX.begin());
+        std::copy(c.ballY.begin(), c.ballY.end(), slot.ballY.begin());
+        std::copy(c.ballZ.begin(), c.ballZ.end(), slot.ballZ.begin());
+        slot.hits.assign(c.hits.begin(), c.hits.end());
+        slot.hitsOverflow = c.hitsOverflow;
+        pending[numPending++] = k;
+    }
+    // Confirmations: a state that touched more is likelier to collide, so it goes first (unless the order matters).
+    unsigned int order[BATCH_SIZE];
+    for (unsigned int i = 0; i < numPending; ++i)
+        order[i] = i;
+    auto touches = [&c](unsigned int slot)
+    { return c.slots[slot].hitsOverflow ? MAX_SPHERE_HITS + 1 : c.slots[slot].hits.size(); };
+    if (!inOrder)  // insertion sort, stable, no allocation (std::stable_sort takes a buffer)
+        for (unsigned int i = 1; i < numPending; ++i)
+            for (unsigned int j = i; j > 0 && touches(order[j]) > touches(order[j - 1]); --j)
+                std::swap(order[j], order[j - 1]);
+    for (unsigned int i = 0; i < numPending; ++i)
+    {
+        BatchSlot &slot = c.slots[order[i]];
+        std::swap(c.linkPoses, slot.linkPoses);
+        std::swap(c.ballX, slot.ballX);
+        std::swap(c.ballY, slot.ballY);
+        std::swap(c.ballZ, slot.ballZ);
+        std::swap(c.hits, slot.hits);
+        c.hitsOverflow = slot.hitsOverflow;
+        const bool collides = confirmHits(c, scene);
+        std::swap(c.linkPoses, slot.linkPoses);
+        std::swap(c.ballX, slot.ballX);
+        std::swap(c.ballY, slot.ballY);
+        std::swap(c.ballZ, slot.ballZ);
+        std::swap(c.hits, slot.hits);
+        if (collides)
+            return static_cast<int>(pending[order[i]]);
+    }
+    return outside;
 }
 
 bool CheckerCore::elementsCollide(int a, int b, Context &c) const
