@@ -464,15 +464,6 @@ std::unique_ptr<Context> CheckerCore::makeContext() const
         mostFine = std::max(mostFine, el.fineCount);
     for (auto *v : {&c->fineX, &c->fineY, &c->fineZ, &c->fineR})
         v->assign(mostFine, 0.0);
-    c->batchQ.resize(static_cast<std::size_t>(BATCH_SIZE) * dimension_);
-    c->slots.resize(BATCH_SIZE);
-    for (BatchSlot &slot : c->slots)
-    {
-        slot.linkPoses.resize(model_->getLinks().size(), Eigen::Isometry3d::Identity());
-        for (auto *v : {&slot.ballX, &slot.ballY, &slot.ballZ})
-            v->assign(elements_.size(), 0.0);
-        slot.hits.reserve(MAX_SPHERE_HITS);
-    }
     return c;
 }
 
@@ -727,76 +718,6 @@ bool CheckerCore::confirmHits(Context &c, const SnapshotData &scene) const
             return true;
     }
     return false;
-}
-
-int CheckerCore::firstInvalid(unsigned int count, Context &c, const SnapshotData &scene, bool inOrder) const
-{
-    auto state = [&](unsigned int k) { return &c.batchQ[static_cast<std::size_t>(k) * dimension_]; };
-    // Bounds first: they cost nothing and decide alone.
-    int outside = -1;
-    for (unsigned int k = 0; k < count; ++k)
-        if (!inBounds(state(k)))
-        {
-            if (!inOrder)
-                return static_cast<int>(k);
-            outside = static_cast<int>(k);
-            count = k;  // only the states before it can be invalid first
-            break;
-        }
-    if (!filter_)
-    {
-        for (unsigned int k = 0; k < count; ++k)
-            if (!isValidExact(state(k), c, scene))
-                return static_cast<int>(k);
-        return outside;
-    }
-    // The filter for every state; what touched is kept for later.
-    unsigned int pending[BATCH_SIZE];
-    unsigned int numPending = 0;
-    for (unsigned int k = 0; k < count; ++k)
-    {
-        if (!sphereStage(state(k), c, scene))
-            continue;
-        if (options_.spheresOnly)
-            return static_cast<int>(k);
-        BatchSlot &slot = c.slots[numPending];
-        std::copy(c.linkPoses.begin(), c.linkPoses.end(), slot.linkPoses.begin());
-        std::copy(c.ballX.begin(), c.ballX.end(), slot.ballX.begin());
-        std::copy(c.ballY.begin(), c.ballY.end(), slot.ballY.begin());
-        std::copy(c.ballZ.begin(), c.ballZ.end(), slot.ballZ.begin());
-        slot.hits.assign(c.hits.begin(), c.hits.end());
-        slot.hitsOverflow = c.hitsOverflow;
-        pending[numPending++] = k;
-    }
-    // Confirmations: a state that touched more is likelier to collide, so it goes first (unless the order matters).
-    unsigned int order[BATCH_SIZE];
-    for (unsigned int i = 0; i < numPending; ++i)
-        order[i] = i;
-    auto touches = [&c](unsigned int slot)
-    { return c.slots[slot].hitsOverflow ? MAX_SPHERE_HITS + 1 : c.slots[slot].hits.size(); };
-    if (!inOrder)  // insertion sort, stable, no allocation (std::stable_sort takes a buffer)
-        for (unsigned int i = 1; i < numPending; ++i)
-            for (unsigned int j = i; j > 0 && touches(order[j]) > touches(order[j - 1]); --j)
-                std::swap(order[j], order[j - 1]);
-    for (unsigned int i = 0; i < numPending; ++i)
-    {
-        BatchSlot &slot = c.slots[order[i]];
-        std::swap(c.linkPoses, slot.linkPoses);
-        std::swap(c.ballX, slot.ballX);
-        std::swap(c.ballY, slot.ballY);
-        std::swap(c.ballZ, slot.ballZ);
-        std::swap(c.hits, slot.hits);
-        c.hitsOverflow = slot.hitsOverflow;
-        const bool collides = confirmHits(c, scene);
-        std::swap(c.linkPoses, slot.linkPoses);
-        std::swap(c.ballX, slot.ballX);
-        std::swap(c.ballY, slot.ballY);
-        std::swap(c.ballZ, slot.ballZ);
-        std::swap(c.hits, slot.hits);
-        if (collides)
-            return static_cast<int>(pending[order[i]]);
-    }
-    return outside;
 }
 
 bool CheckerCore::elementsCollide(int a, int b, Context &c) const

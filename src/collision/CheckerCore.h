@@ -51,23 +51,6 @@ struct SphereHit
 /** At most this many hits are kept per state; with more, the exact check runs in full. */
 constexpr std::size_t MAX_SPHERE_HITS = 48;
 
-/** States checked together by CheckerCore::firstInvalid(). */
-constexpr unsigned int BATCH_SIZE = 8;
-
-/** What the sphere filter left of one state of a batch, for its confirmation after the others' filters. */
-struct BatchSlot
-{
-    std::vector<Eigen::Isometry3d> linkPoses;
-    std::vector<double> ballX, ballY, ballZ;
-    std::vector<SphereHit> hits;
-    bool hitsOverflow{false};
-    /** One element's finer spheres in the world frame (CheckerCore::fineSpheresMissShape()). */
-    std::vector<double> fineX, fineY, fineZ, fineR;
-    /** Batches: the states (BATCH_SIZE x dimension) and what their filters left. */
-    std::vector<double> batchQ;
-    std::vector<BatchSlot> slots;
-};
-
 /** Per-call scratch. One thread at a time (the busy flag), sized for the model once. */
 struct alignas(64) Context
 {
@@ -93,9 +76,6 @@ struct alignas(64) Context
     bool hitsOverflow{false};
     /** One element's finer spheres in the world frame (CheckerCore::fineSpheresMissShape()). */
     std::vector<double> fineX, fineY, fineZ, fineR;
-    /** Batches: the states (BATCH_SIZE x dimension) and what their filters left. */
-    std::vector<double> batchQ;
-    std::vector<BatchSlot> slots;
 };
 
 /** Adds the states a context posed during its lifetime to a count (the motion validators' checkSegment()). */
@@ -250,12 +230,6 @@ public:
         }
         return isValidExact(q, c, scene);
     }
-    /** Checks the \e count states (at most BATCH_SIZE) in c.batchQ, as isValid() would, but together: bounds for
-        all, then the sphere filter for all (each posed once), then the exact confirmation of those the spheres
-        left touching, the most touched first (\e inOrder: in the batch's order, so that the result is the first
-        invalid state). Returns the index of an invalid state (with \e inOrder the first), or -1 when all are
-        valid. States after an out-of-bounds one are not posed with \e inOrder; none are without it. */
-    int firstInvalid(unsigned int count, Context &c, const SnapshotData &scene, bool inOrder) const;
     /** Bounds, poses, scene, self: the exact check alone. */
     bool isValidExact(const double *q, Context &c, const SnapshotData &scene) const
     {

@@ -343,7 +343,7 @@ TEST(SphereFilter, CountsOneCheckPerState)
     EXPECT_EQ(c->posed, before + 50);
 }
 
-TEST(SphereFilter, BatchedMotionChecksAgreeWithTheExactCheck)
+TEST(SphereFilter, MotionChecksAgreeWithTheExactCheck)
 {
     OMPL_REPLAN_REQUIRE_ROBOTS();
     const auto panda = test::loadPanda();
@@ -383,20 +383,80 @@ TEST(SphereFilter, BatchedMotionChecksAgreeWithTheExactCheck)
     EXPECT_GT(free, 0);
 }
 
-TEST(SphereFilter, ABlockedSegmentFailsOnItsFirstBatch)
+TEST(SphereFilter, ABlockedSegmentCountsTheStatesUpToItsCollision)
 {
-    // A point robot across a box: the midpoint (in the first batch, after the end state) collides, so the check
-    // poses one batch of states and no more.
+    // A point robot across a box: the check counts the states in its order (the end state, then bisection) up to
+    // the first that collides, with the filter as without it.
     auto robotModel = robot::RobotModel::makePointRobot(3, 0.1, {-2.0}, {2.0});
     auto snapshot = SceneSnapshot::create({{"box", Shape::box(0.2, 0.2, 0.2), Eigen::Isometry3d::Identity()}});
-    const auto fast = checkerFor(robotModel, snapshot, true);
-    ob::ScopedState<> s1(fast.si), s2(fast.si);
-    robot::fromEigen(*fast.si->getStateSpace(), Eigen::Vector3d(1.0, 0.0, 0.0), s1.get());
-    robot::fromEigen(*fast.si->getStateSpace(), Eigen::Vector3d(-1.0, 0.0, 0.0), s2.get());
-    ASSERT_GT(fast.si->getStateSpace()->validSegmentCount(s1.get(), s2.get()), 4 * cd::BATCH_SIZE);
-    fast.checker->resetCheckCount();
-    EXPECT_FALSE(fast.si->checkMotion(s1.get(), s2.get()));
-    EXPECT_EQ(fast.checker->getCheckCount(), cd::BATCH_SIZE);
+    const Eigen::Vector3d a(1.0, 0.0, 0.0), b(-1.0, 0.0, 0.0);
+    for (const bool filter : {false, true})
+    {
+        const auto cs = checkerFor(robotModel, snapshot, filter);
+        ob::ScopedState<> s1(cs.si), s2(cs.si);
+        robot::fromEigen(*cs.si->getStateSpace(), a, s1.get());
+        robot::fromEigen(*cs.si->getStateSpace(), b, s2.get());
+        const unsigned int n = cs.si->getStateSpace()->validSegmentCount(s1.get(), s2.get());
+        ASSERT_GT(n, 16u);
+        std::vector<unsigned int> order{n};
+        unsigned int step = 1;
+        while (step < n)
+            step <<= 1;
+        for (step >>= 1; step >= 1; step >>= 1)
+            for (unsigned int j = step; j < n; j += 2 * step)
+                order.push_back(j);
+        std::size_t expected = 0;
+        for (const unsigned int j : order)
+        {
+            ++expected;
+            const Eigen::VectorXd q = a + (b - a) * (static_cast<double>(j) / n);
+            if (!cs.checker->isValid(q, *snapshot))  // explicit snapshot: not counted
+                break;
+        }
+        ASSERT_LT(expected, order.size()) << "the segment is blocked";
+        cs.checker->resetCheckCount();
+        EXPECT_FALSE(cs.si->checkMotion(s1.get(), s2.get()));
+        EXPECT_EQ(cs.checker->getCheckCount(), expected) << "filter " << filter;
+    }
+}
+
+// The work budget's unit is the same with the filter as without it: the same calls under the same budget give the
+// same answers, counts and refusals, call by call (what keeps --budget work episodes the same either way).
+TEST(SphereFilter, TheWorkBudgetMeansTheSameWithTheFilter)
+{
+    OMPL_REPLAN_REQUIRE_ROBOTS();
+    const auto panda = test::loadPanda();
+    const auto snapshot = SceneSnapshot::create(makeScene(TestScene::SPHERES, 5));
+    const auto exact = checkerFor(panda, snapshot, false);
+    const auto fast = checkerFor(panda, snapshot, true);
+    constexpr std::size_t BUDGET = 3000;
+    exact.checker->setCheckBudget(BUDGET);
+    fast.checker->setCheckBudget(BUDGET);
+    ompl::RNG rng(21);
+    ob::ScopedState<> s1(exact.si), s2(exact.si);
+    int blocked = 0, refused = 0;
+    for (int k = 0; k < 400; ++k)
+    {
+        const Eigen::VectorXd q1 = randomState(*panda, rng);
+        const Eigen::VectorXd q2 = k % 3 == 0 ? randomState(*panda, rng) : Eigen::VectorXd(q1.array() + 0.2);
+        robot::fromEigen(*exact.si->getStateSpace(), q1, s1.get());
+        robot::fromEigen(*exact.si->getStateSpace(), q2, s2.get());
+        const bool state = exact.checker->isValid(s1.get());
+        EXPECT_EQ(fast.checker->isValid(s1.get()), state) << "call " << k;
+        std::pair<ob::State *, double> a{nullptr, -1.0}, b{nullptr, -1.0};
+        const bool motion =
+            k % 2 ? exact.si->checkMotion(s1.get(), s2.get()) : exact.si->checkMotion(s1.get(), s2.get(), a);
+        EXPECT_EQ(k % 2 ? fast.si->checkMotion(s1.get(), s2.get()) : fast.si->checkMotion(s1.get(), s2.get(), b),
+                  motion)
+            << "call " << k;
+        EXPECT_EQ(a.second, b.second) << "call " << k;
+        ASSERT_EQ(fast.checker->getCheckCount(), exact.checker->getCheckCount()) << "call " << k;
+        ASSERT_EQ(fast.checker->getRefusedCheckCount(), exact.checker->getRefusedCheckCount()) << "call " << k;
+        blocked += !motion && !exact.checker->checkBudgetSpent();
+        refused = static_cast<int>(exact.checker->getRefusedCheckCount());
+    }
+    EXPECT_GT(blocked, 10) << "blocked motions counted before the budget ran out";
+    EXPECT_GT(refused, 10) << "checks refused after it";
 }
 
 TEST(SphereFilter, SpheresOnlyWithoutTheFilterIsRefused)

@@ -11,11 +11,10 @@ namespace ompl_replan::collision
     ompl::base::StateSpace::validSegmentCount() pieces (the space's longest valid segment, i.e. the
     SpaceInformation's state validity checking resolution), the end state is checked first, then the interior
     states in bisection order (coarse to fine, so collisions are found early); the lastValid form walks from
-    \e s1 and reports the last valid sample, as OMPL's does. The states go to the checker BATCH_SIZE (8) at a time:
-    the sphere filter runs on all of them first, then the exact check confirms the ones whose spheres touched, the
-    most touched first (they are the likeliest to collide), so that a blocked segment can fail on the first exact
-    check of its batch rather than after exact checks of the near misses before the collision; every state of a
-    batch begun counts as checked (a blocked segment counts at least one batch, 8 states, or all of a shorter one).
+    \e s1 and reports the last valid sample, as OMPL's does. Each state is one CheckerCore::isValid() (the sphere
+    filter, then the exact confirmation of what touched) and one counted check, and the check ends at the first
+    invalid state: a segment counts the same states, and gives the same answer, with the filter on or off, so a
+    work budget (FCLStateValidityChecker::setCheckBudget()) means the same either way.
     Thread-safe counters and one snapshot per call: see
     SnapshotMotionValidator. No allocation per call for models of up to 32 joints. */
 class DiscreteMotionValidator : public SnapshotMotionValidator

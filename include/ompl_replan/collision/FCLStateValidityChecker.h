@@ -172,11 +172,11 @@ public:
         The checks made through the planner's methods, those that use the current snapshot (isValid(state),
         clearance(state), isValid(q), clearance(q), and the snapshot-less checkMotion() of the motion validators),
         are counted: one per state posed and checked (a motion counts the states of it that were checked, which an
-        early collision makes fewer; the discrete validator poses them in batches of 8). With a budget set, a check that would start once the budget is spent is
-        refused: reported invalid (a clearance of 0) without being made, and counted as refused. A motion check
-        that started before runs to its end, so the count stays below the budget plus one motion's states. Checks
-        against an explicit snapshot (the manager's own) are never counted or refused. This is the unit of
-        manager::BudgetMode::WORK: the same for every planner, and what planning mostly costs.
+        early collision makes fewer; the sphere filter changes no count). With a budget set, a check that would start
+        once the budget is spent is refused: reported invalid (a clearance of 0) without being made, and counted as
+        refused. A motion check that started before runs to its end, so the count stays below the budget plus one
+       motion's states. Checks against an explicit snapshot (the manager's own) are never counted or refused. This is
+       the unit of manager::BudgetMode::WORK: the same for every planner, and what planning mostly costs.
         @{ */
     /** \brief Sets a budget of \e checks and starts counting from zero. */
     void setCheckBudget(std::size_t checks);
