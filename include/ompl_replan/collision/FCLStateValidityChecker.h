@@ -175,8 +175,8 @@ public:
         early collision makes fewer; the sphere filter changes no count). With a budget set, a check that would start
         once the budget is spent is refused: reported invalid (a clearance of 0) without being made, and counted as
         refused. A motion check that started before runs to its end, so the count stays below the budget plus one
-       motion's states. Checks against an explicit snapshot (the manager's own) are never counted or refused. This is
-       the unit of manager::BudgetMode::WORK: the same for every planner, and what planning mostly costs.
+        motion's states. Checks against an explicit snapshot (the manager's own) are never counted or refused.
+        This is the unit of manager::BudgetMode::WORK: the same for every planner, and what planning mostly costs.
         @{ */
     /** \brief Sets a budget of \e checks and starts counting from zero. */
     void setCheckBudget(std::size_t checks);
