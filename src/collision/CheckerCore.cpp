@@ -295,6 +295,7 @@ CheckerCore::CheckerCore(robot::RobotModelConstPtr model, ob::StateSpacePtr spac
     if (options_.selfCollision)
         computeSelfCollisionPairs(linkElements);
     buildSpheres();
+    buildPairTables();
     for (unsigned int i = 0, n = options_.contextPoolSize ? options_.contextPoolSize : defaultPoolSize(); i < n; ++i)
         pool_.push_back(makeContext());
 }
@@ -442,6 +443,144 @@ void CheckerCore::buildSpheres()
 #endif
 }
 
+void CheckerCore::buildPairTables()
+{
+    pairTable_.assign(elementPairs_.size(), -1);
+    if (!filter_ || !options_.selfCollision || elementPairs_.empty())
+        return;
+    const ob::RealVectorBounds &bounds = space_->as<ob::RealVectorStateSpace>()->getBounds();
+    std::vector<double> halfCell(dimension_, 0.0);
+    for (unsigned int v = 0; v < dimension_; ++v)
+    {
+        if (!std::isfinite(bounds.low[v]) || !std::isfinite(bounds.high[v]) || !(bounds.high[v] > bounds.low[v]))
+            return;
+        // Grown a little against the rounding of the centre and of the index.
+        halfCell[v] = 0.5 * (bounds.high[v] - bounds.low[v]) / PAIR_TABLE_CELLS * (1.0 + 1e-9);
+    }
+    for (std::size_t p = 0; p < elementPairs_.size(); ++p)
+    {
+        PairTable table;
+        const double *row = &pairSweepCoefficients_[p * dimension_];
+        std::vector<double> absDelta(dimension_, 0.0);
+        bool tooMany = false;
+        for (unsigned int v = 0; v < dimension_ && !tooMany; ++v)
+        {
+            if (row[v] == 0.0)
+                continue;
+            if (table.dims == 2)
+            {
+                tooMany = true;
+                continue;
+            }
+            table.variables[table.dims] = v;
+            table.low[table.dims] = bounds.low[v];
+            table.scale[table.dims] = PAIR_TABLE_CELLS / (bounds.high[v] - bounds.low[v]);
+            absDelta[v] = halfCell[v];
+            ++table.dims;
+        }
+        if (tooMany || table.dims == 0)
+            continue;
+        table.motion = pairSweptBound(static_cast<int>(p), absDelta.data());
+        std::size_t cells = 1;
+        for (unsigned int d = 0; d < table.dims; ++d)
+            cells *= PAIR_TABLE_CELLS;
+        table.words = (cells + 63) / 64;
+        table.apart = std::make_unique<std::atomic<std::uint64_t>[]>(table.words);
+        table.tried = std::make_unique<std::atomic<std::uint64_t>[]>(table.words);
+        for (std::size_t w = 0; w < table.words; ++w)
+        {
+            table.apart[w].store(0, std::memory_order_relaxed);
+            table.tried[w].store(0, std::memory_order_relaxed);
+        }
+        pairTable_[p] = static_cast<int>(pairTables_.size());
+        pairTables_.push_back(std::move(table));
+    }
+}
+
+CheckerCore::PairCell CheckerCore::pairCell(int p, const double *q, std::size_t &cell) const
+{
+    const int t = pairTable_[p];
+    if (t < 0)
+        return PairCell::NONE;
+    const PairTable &table = pairTables_[t];
+    cell = 0;
+    for (unsigned int d = 0; d < table.dims; ++d)
+    {
+        const double x = (q[table.variables[d]] - table.low[d]) * table.scale[d];
+        if (!(x >= -1e-6 && x <= PAIR_TABLE_CELLS + 1e-6))
+            return PairCell::NONE;  // outside the bounds (or NaN): no cell holds q
+        const unsigned int i = x <= 0.0 ? 0u : std::min(static_cast<unsigned int>(x), PAIR_TABLE_CELLS - 1);
+        cell = cell * PAIR_TABLE_CELLS + i;
+    }
+    const std::uint64_t bit = std::uint64_t{1} << (cell & 63);
+    if (table.apart[cell >> 6].load(std::memory_order_relaxed) & bit)
+        return PairCell::APART;
+    return table.tried[cell >> 6].load(std::memory_order_relaxed) & bit ? PairCell::UNPROVEN : PairCell::UNTRIED;
+}
+
+bool CheckerCore::provePairCell(int p, std::size_t cell, const double *q, Context &c) const
+{
+    const PairTable &table = pairTables_[pairTable_[p]];
+    const bool proven = provePairCellAt(p, table, q, c);
+    const std::uint64_t bit = std::uint64_t{1} << (cell & 63);
+    if (proven)
+        table.apart[cell >> 6].fetch_or(bit, std::memory_order_relaxed);
+    table.tried[cell >> 6].fetch_or(bit, std::memory_order_relaxed);
+    return proven;
+}
+
+bool CheckerCore::provePairCellAt(int p, const PairTable &table, const double *q, Context &c) const
+{
+    // The cell's centre: q with the table's variables moved there (the others do not move the pair).
+    std::copy(q, q + dimension_, c.proofQ.begin());
+    for (unsigned int d = 0; d < table.dims; ++d)
+    {
+        const double x = (q[table.variables[d]] - table.low[d]) * table.scale[d];
+        const double i = x <= 0.0 ? 0.0 : std::min(std::floor(x), PAIR_TABLE_CELLS - 1.0);
+        c.proofQ[table.variables[d]] = table.low[d] + (i + 0.5) / table.scale[d];
+    }
+    model_->computeLinkTransforms(c.proofQ.data(), c.proofPoses.data());
+    const double needed = table.motion + PAIR_TABLE_MARGIN;
+    if (pairCoversApart(p, c.proofPoses, needed))
+        return true;
+    const auto [a, b] = elementPairs_[p];
+    const Element &ea = elements_[a], &eb = elements_[b];
+    const Eigen::Isometry3d poseA = ea.identityOrigin ? c.proofPoses[ea.link] : c.proofPoses[ea.link] * ea.origin;
+    const Eigen::Isometry3d poseB = eb.identityOrigin ? c.proofPoses[eb.link] : c.proofPoses[eb.link] * eb.origin;
+    const fcl::DistanceRequestd request;
+    c.distance.clear();
+    fcl::distance(ea.geometry.get(), poseA, eb.geometry.get(), poseB, request, c.distance);
+    return c.distance.min_distance > needed;
+}
+
+bool CheckerCore::pairCoversApart(int p, const std::vector<Eigen::Isometry3d> &poses, double threshold) const
+{
+    const auto [a, b] = elementPairs_[p];
+    const Element &ea = elements_[a], &eb = elements_[b];
+    // b's spheres in a's link frame, against a's: is every pair of them farther apart than the threshold?
+    const Eigen::Isometry3d toA = poses[ea.link].inverse() * poses[eb.link];
+    auto apart = [&](const std::vector<double> &x, const std::vector<double> &y, const std::vector<double> &z,
+                     const std::vector<double> &r, std::size_t aBegin, std::size_t aCount, std::size_t bBegin,
+                     std::size_t bCount)
+    {
+        for (std::size_t j = bBegin; j < bBegin + bCount; ++j)
+        {
+            const Eigen::Vector3d cb = toA * Eigen::Vector3d(x[j], y[j], z[j]);
+            for (std::size_t i = aBegin; i < aBegin + aCount; ++i)
+            {
+                const double reach = threshold + r[i] + r[j];
+                if ((cb - Eigen::Vector3d(x[i], y[i], z[i])).squaredNorm() <= reach * reach)
+                    return false;
+            }
+        }
+        return true;
+    };
+    if (apart(sphereX_, sphereY_, sphereZ_, sphereR_, ea.sphereBegin, ea.sphereCount, eb.sphereBegin, eb.sphereCount))
+        return true;
+    return ea.fineCount > 0 && eb.fineCount > 0 &&
+           apart(fineX_, fineY_, fineZ_, fineR_, ea.fineBegin, ea.fineCount, eb.fineBegin, eb.fineCount);
+}
+
 CheckerCore::~CheckerCore() = default;
 
 std::unique_ptr<Context> CheckerCore::makeContext() const
@@ -459,6 +598,8 @@ std::unique_ptr<Context> CheckerCore::makeContext() const
     for (auto *v : {&c->ballX, &c->ballY, &c->ballZ})
         v->assign(elements_.size(), 0.0);
     c->hits.reserve(MAX_SPHERE_HITS);
+    c->proofQ.resize(dimension_);
+    c->proofPoses.resize(model_->getLinks().size(), Eigen::Isometry3d::Identity());
     std::size_t mostFine = 0;
     for (const Element &el : elements_)
         mostFine = std::max(mostFine, el.fineCount);
@@ -517,15 +658,18 @@ void CheckerCore::computePoses(const double *q, Context &c) const
 void CheckerCore::poseElements(Context &c) const
 {
     for (std::size_t e = 0; e < elements_.size(); ++e)
-    {
-        const Element &el = elements_[e];
-        Eigen::Isometry3d &pose = c.elementPoses[e];
-        if (el.identityOrigin)
-            pose = c.linkPoses[el.link];
-        else
-            pose = c.linkPoses[el.link] * el.origin;
-        c.boxes[e] = transformBox(el.center, el.halfExtents, pose);
-    }
+        poseElement(static_cast<int>(e), c);
+}
+
+void CheckerCore::poseElement(int e, Context &c) const
+{
+    const Element &el = elements_[e];
+    Eigen::Isometry3d &pose = c.elementPoses[e];
+    if (el.identityOrigin)
+        pose = c.linkPoses[el.link];
+    else
+        pose = c.linkPoses[el.link] * el.origin;
+    c.boxes[e] = transformBox(el.center, el.halfExtents, pose);
 }
 
 bool CheckerCore::sphereStage(const double *q, Context &c, const SnapshotData &scene) const
@@ -536,13 +680,13 @@ bool CheckerCore::sphereStage(const double *q, Context &c, const SnapshotData &s
     c.hitsOverflow = false;
 #ifdef OMPL_REPLAN_HAVE_XSIMD
     if (vectorized_)
-        return sphereStageWith<Batch>(c, scene);
+        return sphereStageWith<Batch>(q, c, scene);
 #endif
-    return sphereStageWith<double>(c, scene);
+    return sphereStageWith<double>(q, c, scene);
 }
 
 template <typename V>
-bool CheckerCore::sphereStageWith(Context &c, const SnapshotData &scene) const
+bool CheckerCore::sphereStageWith(const double *q, Context &c, const SnapshotData &scene) const
 {
     constexpr std::size_t N = lanes<V>();
     // Sphere centres into the world frame, link by link (the elements of a link are consecutive).
@@ -614,13 +758,18 @@ bool CheckerCore::sphereStageWith(Context &c, const SnapshotData &scene) const
         {
             const auto [a, b] = elementPairs_[p];
             const Element &ea = elements_[a], &eb = elements_[b];
+            std::size_t cell = 0;
+            const PairCell known = pairCell(static_cast<int>(p), q, cell);
+            if (known == PairCell::APART)
+                continue;
             const double dx = c.ballX[a] - c.ballX[b], dy = c.ballY[a] - c.ballY[b], dz = c.ballZ[a] - c.ballZ[b];
             const double reach = ea.ballRadius + eb.ballRadius;
             if (dx * dx + dy * dy + dz * dz > reach * reach)
                 continue;
             const double ballB[4] = {c.ballX[b], c.ballY[b], c.ballZ[b], eb.ballRadius};
             if (!spheresTouchSpheres<V>(spheres, ea.sphereBegin, ea.sphereBegin + ea.sphereCount, eb.sphereBegin,
-                                        eb.sphereEnd, ballB))
+                                        eb.sphereEnd, ballB) ||
+                (known == PairCell::UNTRIED && provePairCell(static_cast<int>(p), cell, q, c)))
                 continue;
             add(static_cast<int>(p), -1, true);
             if (stopAtFirst)
@@ -682,9 +831,12 @@ bool CheckerCore::fineSpheresMissShape(int e, const FilterShape &shape, Context 
 
 bool CheckerCore::confirmHits(Context &c, const SnapshotData &scene) const
 {
-    poseElements(c);
     if (c.hitsOverflow)
+    {
+        poseElements(c);
         return sceneCollision(c, scene) || (options_.selfCollision && selfCollision(c));
+    }
+    // Element poses and boxes only for the elements that get that far.
     for (const SphereHit &h : c.hits)
     {
         if (h.self)
@@ -692,6 +844,8 @@ bool CheckerCore::confirmHits(Context &c, const SnapshotData &scene) const
             // The spheres of one element against the other's mesh, in closed form: when none touches a triangle,
             // neither does the element they cover (FCL's mesh tests are tests against the triangles).
             const auto [a, b] = elementPairs_[h.first];
+            poseElement(a, c);
+            poseElement(b, c);
             const double ballA[4] = {c.ballX[a], c.ballY[a], c.ballZ[a], elements_[a].ballRadius};
             const double ballB[4] = {c.ballX[b], c.ballY[b], c.ballZ[b], elements_[b].ballRadius};
             if (elements_[b].mesh != nullptr && spheresMissMesh(a, *elements_[b].mesh, c.elementPoses[b], ballB, c))
@@ -703,16 +857,15 @@ bool CheckerCore::confirmHits(Context &c, const SnapshotData &scene) const
             continue;
         }
         const ObstacleEntry &o = *scene.entries[h.second];
+        const bool mesh = o.obstacle.shape.type == robot::ShapeType::MESH;
+        // The finer spheres against a primitive's own shape first: they need only the link pose.
+        if (!mesh && fineSpheresMissShape(h.first, o.filter, c))
+            continue;
+        poseElement(h.first, c);
         if (!overlap(c.boxes[h.first], scene.bounds[h.second]))
             continue;
-        // The same for a mesh obstacle, which the filter saw only as its bounding box; the finer spheres against
-        // the others' own shapes.
-        if (o.obstacle.shape.type == robot::ShapeType::MESH)
-        {
-            if (spheresMissMesh(h.first, static_cast<const Mesh &>(*o.geometry), o.obstacle.pose, nullptr, c))
-                continue;
-        }
-        else if (fineSpheresMissShape(h.first, o.filter, c))
+        // The same for a mesh obstacle, which the filter saw only as its bounding box.
+        if (mesh && spheresMissMesh(h.first, static_cast<const Mesh &>(*o.geometry), o.obstacle.pose, nullptr, c))
             continue;
         if (elementHitsObstacle(h.first, o, c))
             return true;

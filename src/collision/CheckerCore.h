@@ -19,6 +19,7 @@
 #include <fcl/narrowphase/distance_result.h>
 
 #include <atomic>
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <utility>
@@ -51,6 +52,36 @@ struct SphereHit
 /** At most this many hits are kept per state; with more, the exact check runs in full. */
 constexpr std::size_t MAX_SPHERE_HITS = 48;
 
+/** A self pair whose relative pose depends on one or two planning variables only (links two joints apart, such as
+    panda_link5 and panda_link7, whose sphere covers touch at many configurations where the links do not): a grid
+    of PAIR_TABLE_CELLS cells per variable over the variables' bounds, with a bit per cell set where the pair is
+    proven apart on the whole cell, so that the filter skips the pair there. A cell is proven the first time the
+    filter needs it (then its \e tried bit is set, whatever the outcome): at the cell's centre, the pair's sphere
+    covers (coarse, then fine) or else FCL's distance between the two elements exceed \e motion, the bound on their
+    relative motion across the cell (CheckerCore::pairSweptBound() of the half cell), by PAIR_TABLE_MARGIN. The bits
+    only grow, and only with proven facts (relaxed atomics, any number of threads): the answers of the filter never
+    depend on them, only its time. */
+struct PairTable
+{
+    unsigned int dims{0};
+    unsigned int variables[2]{0, 0};
+    double low[2]{0.0, 0.0};
+    /** Cells per unit of each variable. */
+    double scale[2]{0.0, 0.0};
+    double motion{0.0};
+    /** PAIR_TABLE_CELLS^dims bits each, row-major (the first variable slowest). */
+    std::size_t words{0};
+    std::unique_ptr<std::atomic<std::uint64_t>[]> apart;
+    std::unique_ptr<std::atomic<std::uint64_t>[]> tried;
+};
+
+/** Cells per variable of a PairTable. */
+constexpr unsigned int PAIR_TABLE_CELLS = 256;
+
+/** What a PairTable proof keeps beyond the motion bound (m): more than the rounding of the forward kinematics and
+    of the cell index and than FCL's distance tolerance, so that a cell proven apart is apart for the exact check. */
+constexpr double PAIR_TABLE_MARGIN = 1e-5;
+
 /** Per-call scratch. One thread at a time (the busy flag), sized for the model once. */
 struct alignas(64) Context
 {
@@ -76,6 +107,9 @@ struct alignas(64) Context
     bool hitsOverflow{false};
     /** One element's finer spheres in the world frame (CheckerCore::fineSpheresMissShape()). */
     std::vector<double> fineX, fineY, fineZ, fineR;
+    /** A PairTable cell's centre and its link poses (CheckerCore::provePairCell()). */
+    std::vector<double> proofQ;
+    std::vector<Eigen::Isometry3d> proofPoses;
 };
 
 /** Adds the states a context posed during its lifetime to a count (the motion validators' checkSegment()). */
@@ -198,6 +232,8 @@ public:
     void computePoses(const double *q, Context &c) const;
     /** Element poses and world boxes from the link poses already in \e c (after sphereStage()). */
     void poseElements(Context &c) const;
+    /** The same for element \e e alone. */
+    void poseElement(int e, Context &c) const;
     /** Whether isValid() puts the sphere filter in front of the exact check (CheckerOptions::sphereFilter, and
         every element has spheres). */
     bool sphereFilterOn() const
@@ -209,6 +245,18 @@ public:
         touched; the hits are left in c.hits (c.hitsOverflow when there were more than MAX_SPHERE_HITS). With
         CheckerOptions::spheresOnly it stops at the first hit. Leaves the link poses of \e q in \e c. */
     bool sphereStage(const double *q, Context &c, const SnapshotData &scene) const;
+    /** Whether the PairTable of elementPairs()[p] (if it has one) has proven the pair apart in the cell that holds
+        \e q. */
+    bool pairKnownApart(int p, const double *q) const
+    {
+        std::size_t cell = 0;
+        return pairCell(p, q, cell) == PairCell::APART;
+    }
+    /** Whether elementPairs()[p] has a PairTable. */
+    bool hasPairTable(int p) const
+    {
+        return pairTable_[p] >= 0;
+    }
     /** After sphereStage() found hits: the exact check of what touched (all of it after an overflow). Returns
         whether anything collides: then \e q collides, and otherwise it does not. */
     bool confirmHits(Context &c, const SnapshotData &scene) const;
@@ -283,7 +331,24 @@ private:
     bool spheresMissMesh(int e, const fcl::BVHModel<fcl::OBBRSSd> &mesh, const Eigen::Isometry3d &meshPose,
                          const double *ball, const Context &c) const;
     template <typename V>
-    bool sphereStageWith(Context &c, const SnapshotData &scene) const;
+    bool sphereStageWith(const double *q, Context &c, const SnapshotData &scene) const;
+    /** The PairTable of every element pair whose relative pose depends on one or two variables. */
+    void buildPairTables();
+    /** What the PairTable of elementPairs()[p] knows of the cell that holds \e q (its index into \e cell). */
+    enum class PairCell
+    {
+        NONE,  // no table, or q outside the bounds
+        APART,
+        UNTRIED,
+        UNPROVEN
+    };
+    PairCell pairCell(int p, const double *q, std::size_t &cell) const;
+    /** Tries the proof of PairTable cell \e cell of elementPairs()[p], which holds \e q, and records it. */
+    bool provePairCell(int p, std::size_t cell, const double *q, Context &c) const;
+    bool provePairCellAt(int p, const PairTable &table, const double *q, Context &c) const;
+    /** With the link poses \e poses, are the coarse or the fine sphere covers of the elements of elementPairs()[p]
+        farther apart than \e threshold? (Then so are the elements.) */
+    bool pairCoversApart(int p, const std::vector<Eigen::Isometry3d> &poses, double threshold) const;
     /** After computePoses(): lower bound on the distance between element \e e and obstacle \e o. */
     double obstacleLowerBound(int e, const ObstacleEntry &o, const Context &c) const;
     /** After computePoses(): distance from a world point to element \e e's posed local box. */
@@ -309,6 +374,9 @@ private:
     std::vector<double> sphereX_, sphereY_, sphereZ_, sphereR_;
     /** The finer spheres, likewise (not padded). */
     std::vector<double> fineX_, fineY_, fineZ_, fineR_;
+    /** Per element pair: its index in pairTables_, or -1. */
+    std::vector<int> pairTable_;
+    std::vector<PairTable> pairTables_;
     bool filter_{false};
     bool vectorized_{false};
     std::vector<std::unique_ptr<Context>> pool_;

@@ -459,6 +459,56 @@ TEST(SphereFilter, TheWorkBudgetMeansTheSameWithTheFilter)
     EXPECT_GT(refused, 10) << "checks refused after it";
 }
 
+// The pair tables: panda_link5 and panda_link7 (two joints apart, their covers touching at many configurations)
+// have one; the cells it proves apart as the checker runs hold only states where FCL finds the pair apart.
+TEST(SphereFilter, PairTablesProveOnlyPairsApart)
+{
+    OMPL_REPLAN_REQUIRE_ROBOTS();
+    robot::RobotModelOptions options;
+    options.baseLink = "panda_link0";
+    options.tipLink = "panda_link8";
+    // The default reference (joints at 0) folds link7 onto link5, which would drop that pair.
+    options.referenceConfiguration = {0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785};
+    const auto panda = robot::RobotModel::fromUrdfFile(test::robotsDir() + "/panda/panda.urdf", options);
+    const auto snapshot = SceneSnapshot::create(makeScene(TestScene::SPHERES, 3));
+    const auto fast = checkerFor(panda, snapshot, true);
+    const auto &core = fast.checker->getCore();
+    const auto &links = panda->getLinks();
+    int tabled = -1;
+    for (std::size_t p = 0; p < core.elementPairs().size(); ++p)
+    {
+        const auto [a, b] = core.elementPairs()[p];
+        const std::string first = links[core.elements()[a].link].name, second = links[core.elements()[b].link].name;
+        if (first == "panda_link5" && second == "panda_link7")
+            tabled = static_cast<int>(p);
+        if (first == "panda_link0" && second == "panda_link7")
+        {
+            EXPECT_FALSE(core.hasPairTable(static_cast<int>(p))) << "seven joints apart";
+        }
+    }
+    ASSERT_GE(tabled, 0);
+    ASSERT_TRUE(core.hasPairTable(tabled));
+    ompl::RNG rng(31);
+    for (int k = 0; k < STATES; ++k)
+        fast.checker->isValid(randomState(*panda, rng), *snapshot);  // proves cells as it goes
+    cd::CheckerCore::Lease c(core);
+    int known = 0;
+    for (int k = 0; k < STATES; ++k)
+    {
+        const Eigen::VectorXd q = randomState(*panda, rng);
+        if (!core.pairKnownApart(tabled, q.data()))
+            continue;
+        ++known;
+        core.computePoses(q.data(), *c);
+        EXPECT_GT(core.pairDistance(tabled, *c, 1.0), 0.0) << "state " << k;
+    }
+    EXPECT_GT(known, STATES / 50) << "cells proven while the checker ran";
+    Eigen::VectorXd outside = panda->getUpperLimits();
+    outside[5] += 1.0;
+    outside[6] += 1.0;
+    EXPECT_FALSE(core.pairKnownApart(tabled, outside.data())) << "no cell holds a state outside the bounds";
+}
+
 TEST(SphereFilter, SpheresOnlyWithoutTheFilterIsRefused)
 {
     SpaceInformationOptions options;
