@@ -449,108 +449,146 @@ void CheckerCore::buildPairTables()
     if (!filter_ || !options_.selfCollision || elementPairs_.empty())
         return;
     const ob::RealVectorBounds &bounds = space_->as<ob::RealVectorStateSpace>()->getBounds();
-    std::vector<double> halfCell(dimension_, 0.0);
     for (unsigned int v = 0; v < dimension_; ++v)
-    {
         if (!std::isfinite(bounds.low[v]) || !std::isfinite(bounds.high[v]) || !(bounds.high[v] > bounds.low[v]))
             return;
-        // Grown a little against the rounding of the centre and of the index.
-        halfCell[v] = 0.5 * (bounds.high[v] - bounds.low[v]) / PAIR_TABLE_CELLS * (1.0 + 1e-9);
-    }
     for (std::size_t p = 0; p < elementPairs_.size(); ++p)
     {
-        PairTable table;
+        auto table = std::make_unique<PairTable>();
         const double *row = &pairSweepCoefficients_[p * dimension_];
-        std::vector<double> absDelta(dimension_, 0.0);
         bool tooMany = false;
         for (unsigned int v = 0; v < dimension_ && !tooMany; ++v)
         {
             if (row[v] == 0.0)
                 continue;
-            if (table.dims == 2)
+            if (table->dims == 2)
             {
                 tooMany = true;
                 continue;
             }
-            table.variables[table.dims] = v;
-            table.low[table.dims] = bounds.low[v];
-            table.scale[table.dims] = PAIR_TABLE_CELLS / (bounds.high[v] - bounds.low[v]);
-            absDelta[v] = halfCell[v];
-            ++table.dims;
+            table->variables[table->dims] = v;
+            table->low[table->dims] = bounds.low[v];
+            table->high[table->dims] = bounds.high[v];
+            ++table->dims;
         }
-        if (tooMany || table.dims == 0)
+        if (tooMany || table->dims == 0)
             continue;
-        table.motion = pairSweptBound(static_cast<int>(p), absDelta.data());
-        std::size_t cells = 1;
-        for (unsigned int d = 0; d < table.dims; ++d)
-            cells *= PAIR_TABLE_CELLS;
-        table.words = (cells + 63) / 64;
-        table.apart = std::make_unique<std::atomic<std::uint64_t>[]>(table.words);
-        table.tried = std::make_unique<std::atomic<std::uint64_t>[]>(table.words);
-        for (std::size_t w = 0; w < table.words; ++w)
-        {
-            table.apart[w].store(0, std::memory_order_relaxed);
-            table.tried[w].store(0, std::memory_order_relaxed);
-        }
+        table->coarse = std::move(*makePairGrid(static_cast<int>(p), *table, PAIR_TABLE_CELLS));
         pairTable_[p] = static_cast<int>(pairTables_.size());
         pairTables_.push_back(std::move(table));
     }
 }
 
-CheckerCore::PairCell CheckerCore::pairCell(int p, const double *q, std::size_t &cell) const
+std::unique_ptr<PairGrid> CheckerCore::makePairGrid(int p, const PairTable &table, unsigned int cells) const
 {
-    const int t = pairTable_[p];
-    if (t < 0)
-        return PairCell::NONE;
-    const PairTable &table = pairTables_[t];
+    auto grid = std::make_unique<PairGrid>();
+    grid->cells = cells;
+    std::vector<double> halfCell(dimension_, 0.0);
+    std::size_t total = 1;
+    for (unsigned int d = 0; d < table.dims; ++d)
+    {
+        const double range = table.high[d] - table.low[d];
+        grid->scale[d] = cells / range;
+        // Grown a little against the rounding of the centre and of the index.
+        halfCell[table.variables[d]] = 0.5 * range / cells * (1.0 + 1e-9);
+        total *= cells;
+    }
+    grid->motion = pairSweptBound(p, halfCell.data());
+    grid->words = (total + 63) / 64;
+    grid->apart = std::make_unique<std::atomic<std::uint64_t>[]>(grid->words);
+    grid->tried = std::make_unique<std::atomic<std::uint64_t>[]>(grid->words);
+    for (std::size_t w = 0; w < grid->words; ++w)
+    {
+        grid->apart[w].store(0, std::memory_order_relaxed);
+        grid->tried[w].store(0, std::memory_order_relaxed);
+    }
+    return grid;
+}
+
+CheckerCore::PairCell CheckerCore::pairCell(const PairTable &table, const PairGrid &grid, const double *q,
+                                            std::size_t &cell)
+{
     cell = 0;
     for (unsigned int d = 0; d < table.dims; ++d)
     {
-        const double x = (q[table.variables[d]] - table.low[d]) * table.scale[d];
-        if (!(x >= -1e-6 && x <= PAIR_TABLE_CELLS + 1e-6))
+        const double x = (q[table.variables[d]] - table.low[d]) * grid.scale[d];
+        if (!(x >= -1e-6 && x <= grid.cells + 1e-6))
             return PairCell::NONE;  // outside the bounds (or NaN): no cell holds q
-        const unsigned int i = x <= 0.0 ? 0u : std::min(static_cast<unsigned int>(x), PAIR_TABLE_CELLS - 1);
-        cell = cell * PAIR_TABLE_CELLS + i;
+        const unsigned int i = x <= 0.0 ? 0u : std::min(static_cast<unsigned int>(x), grid.cells - 1);
+        cell = cell * grid.cells + i;
     }
     const std::uint64_t bit = std::uint64_t{1} << (cell & 63);
-    if (table.apart[cell >> 6].load(std::memory_order_relaxed) & bit)
+    if (grid.apart[cell >> 6].load(std::memory_order_relaxed) & bit)
         return PairCell::APART;
-    return table.tried[cell >> 6].load(std::memory_order_relaxed) & bit ? PairCell::UNPROVEN : PairCell::UNTRIED;
+    return grid.tried[cell >> 6].load(std::memory_order_relaxed) & bit ? PairCell::UNPROVEN : PairCell::UNTRIED;
 }
 
-bool CheckerCore::provePairCell(int p, std::size_t cell, const double *q, Context &c) const
+bool CheckerCore::pairKnownApart(int p, const double *q) const
 {
-    const PairTable &table = pairTables_[pairTable_[p]];
-    const bool proven = provePairCellAt(p, table, q, c);
-    const std::uint64_t bit = std::uint64_t{1} << (cell & 63);
-    if (proven)
-        table.apart[cell >> 6].fetch_or(bit, std::memory_order_relaxed);
-    table.tried[cell >> 6].fetch_or(bit, std::memory_order_relaxed);
-    return proven;
+    if (pairTable_[p] < 0)
+        return false;
+    const PairTable &table = *pairTables_[pairTable_[p]];
+    std::size_t cell = 0;
+    if (pairCell(table, table.coarse, q, cell) == PairCell::APART)
+        return true;
+    const PairGrid *fine = table.fine.load(std::memory_order_acquire);
+    return fine != nullptr && pairCell(table, *fine, q, cell) == PairCell::APART;
 }
 
-bool CheckerCore::provePairCellAt(int p, const PairTable &table, const double *q, Context &c) const
+bool CheckerCore::pairTableProvesApart(int p, const PairTable &table, PairCell known, std::size_t cell, const double *q,
+                                       Context &c) const
+{
+    if (known == PairCell::NONE)
+        return false;
+    if (known == PairCell::UNTRIED && provePairCell(p, table, table.coarse, cell, q, c))
+        return true;
+    const PairGrid *fine = table.fine.load(std::memory_order_acquire);
+    if (fine == nullptr)
+    {
+        std::lock_guard<std::mutex> lock(table.fineMutex);
+        fine = table.fine.load(std::memory_order_acquire);
+        if (fine == nullptr)
+        {
+            table.fineOwner = makePairGrid(p, table, PAIR_TABLE_CELLS * PAIR_TABLE_REFINE);
+            fine = table.fineOwner.get();
+            table.fine.store(fine, std::memory_order_release);
+        }
+    }
+    std::size_t fineCell = 0;
+    const PairCell f = pairCell(table, *fine, q, fineCell);
+    return f == PairCell::APART || (f == PairCell::UNTRIED && provePairCell(p, table, *fine, fineCell, q, c));
+}
+
+bool CheckerCore::provePairCell(int p, const PairTable &table, const PairGrid &grid, std::size_t cell, const double *q,
+                                Context &c) const
 {
     // The cell's centre: q with the table's variables moved there (the others do not move the pair).
     std::copy(q, q + dimension_, c.proofQ.begin());
     for (unsigned int d = 0; d < table.dims; ++d)
     {
-        const double x = (q[table.variables[d]] - table.low[d]) * table.scale[d];
-        const double i = x <= 0.0 ? 0.0 : std::min(std::floor(x), PAIR_TABLE_CELLS - 1.0);
-        c.proofQ[table.variables[d]] = table.low[d] + (i + 0.5) / table.scale[d];
+        const double x = (q[table.variables[d]] - table.low[d]) * grid.scale[d];
+        const double i = x <= 0.0 ? 0.0 : std::min(std::floor(x), grid.cells - 1.0);
+        c.proofQ[table.variables[d]] = table.low[d] + (i + 0.5) / grid.scale[d];
     }
     model_->computeLinkTransforms(c.proofQ.data(), c.proofPoses.data());
-    const double needed = table.motion + PAIR_TABLE_MARGIN;
-    if (pairCoversApart(p, c.proofPoses, needed))
-        return true;
-    const auto [a, b] = elementPairs_[p];
-    const Element &ea = elements_[a], &eb = elements_[b];
-    const Eigen::Isometry3d poseA = ea.identityOrigin ? c.proofPoses[ea.link] : c.proofPoses[ea.link] * ea.origin;
-    const Eigen::Isometry3d poseB = eb.identityOrigin ? c.proofPoses[eb.link] : c.proofPoses[eb.link] * eb.origin;
-    const fcl::DistanceRequestd request;
-    c.distance.clear();
-    fcl::distance(ea.geometry.get(), poseA, eb.geometry.get(), poseB, request, c.distance);
-    return c.distance.min_distance > needed;
+    const double needed = grid.motion + PAIR_TABLE_MARGIN;
+    bool proven = pairCoversApart(p, c.proofPoses, needed);
+    if (!proven)
+    {
+        const auto [a, b] = elementPairs_[p];
+        const Element &ea = elements_[a], &eb = elements_[b];
+        const Eigen::Isometry3d poseA = ea.identityOrigin ? c.proofPoses[ea.link] : c.proofPoses[ea.link] * ea.origin;
+        const Eigen::Isometry3d poseB = eb.identityOrigin ? c.proofPoses[eb.link] : c.proofPoses[eb.link] * eb.origin;
+        const fcl::DistanceRequestd request;
+        c.distance.clear();
+        fcl::distance(ea.geometry.get(), poseA, eb.geometry.get(), poseB, request, c.distance);
+        proven = c.distance.min_distance > needed;
+    }
+    const std::uint64_t bit = std::uint64_t{1} << (cell & 63);
+    if (proven)
+        grid.apart[cell >> 6].fetch_or(bit, std::memory_order_relaxed);
+    grid.tried[cell >> 6].fetch_or(bit, std::memory_order_relaxed);
+    return proven;
 }
 
 bool CheckerCore::pairCoversApart(int p, const std::vector<Eigen::Isometry3d> &poses, double threshold) const
@@ -758,8 +796,9 @@ bool CheckerCore::sphereStageWith(const double *q, Context &c, const SnapshotDat
         {
             const auto [a, b] = elementPairs_[p];
             const Element &ea = elements_[a], &eb = elements_[b];
+            const PairTable *table = pairTable_[p] >= 0 ? pairTables_[pairTable_[p]].get() : nullptr;
             std::size_t cell = 0;
-            const PairCell known = pairCell(static_cast<int>(p), q, cell);
+            const PairCell known = table != nullptr ? pairCell(*table, table->coarse, q, cell) : PairCell::NONE;
             if (known == PairCell::APART)
                 continue;
             const double dx = c.ballX[a] - c.ballX[b], dy = c.ballY[a] - c.ballY[b], dz = c.ballZ[a] - c.ballZ[b];
@@ -769,7 +808,7 @@ bool CheckerCore::sphereStageWith(const double *q, Context &c, const SnapshotDat
             const double ballB[4] = {c.ballX[b], c.ballY[b], c.ballZ[b], eb.ballRadius};
             if (!spheresTouchSpheres<V>(spheres, ea.sphereBegin, ea.sphereBegin + ea.sphereCount, eb.sphereBegin,
                                         eb.sphereEnd, ballB) ||
-                (known == PairCell::UNTRIED && provePairCell(static_cast<int>(p), cell, q, c)))
+                (table != nullptr && pairTableProvesApart(static_cast<int>(p), *table, known, cell, q, c)))
                 continue;
             add(static_cast<int>(p), -1, true);
             if (stopAtFirst)

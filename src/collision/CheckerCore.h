@@ -22,6 +22,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <utility>
 #include <vector>
 
@@ -52,31 +53,43 @@ struct SphereHit
 /** At most this many hits are kept per state; with more, the exact check runs in full. */
 constexpr std::size_t MAX_SPHERE_HITS = 48;
 
-/** A self pair whose relative pose depends on one or two planning variables only (links two joints apart, such as
-    panda_link5 and panda_link7, whose sphere covers touch at many configurations where the links do not): a grid
-    of PAIR_TABLE_CELLS cells per variable over the variables' bounds, with a bit per cell set where the pair is
-    proven apart on the whole cell, so that the filter skips the pair there. A cell is proven the first time the
-    filter needs it (then its \e tried bit is set, whatever the outcome): at the cell's centre, the pair's sphere
-    covers (coarse, then fine) or else FCL's distance between the two elements exceed \e motion, the bound on their
-    relative motion across the cell (CheckerCore::pairSweptBound() of the half cell), by PAIR_TABLE_MARGIN. The bits
-    only grow, and only with proven facts (relaxed atomics, any number of threads): the answers of the filter never
-    depend on them, only its time. */
-struct PairTable
+/** One level of a PairTable: a grid of \e cells cells per variable over the variables' bounds, \e motion the bound
+    on the pair's relative motion across half a cell, and a bit per cell (row-major, the first variable slowest) in
+    \e apart where the pair is proven apart on the whole cell and in \e tried where a proof was tried. */
+struct PairGrid
 {
-    unsigned int dims{0};
-    unsigned int variables[2]{0, 0};
-    double low[2]{0.0, 0.0};
-    /** Cells per unit of each variable. */
-    double scale[2]{0.0, 0.0};
+    unsigned int cells{0};
+    double scale[2]{0.0, 0.0};  // cells per unit of each variable
     double motion{0.0};
-    /** PAIR_TABLE_CELLS^dims bits each, row-major (the first variable slowest). */
     std::size_t words{0};
     std::unique_ptr<std::atomic<std::uint64_t>[]> apart;
     std::unique_ptr<std::atomic<std::uint64_t>[]> tried;
 };
 
-/** Cells per variable of a PairTable. */
+/** A self pair whose relative pose depends on one or two planning variables only (links two joints apart, such as
+    panda_link5 and panda_link7, whose sphere covers touch at many configurations where the links do not): grids
+    over those variables in which a cell proven apart lets the filter skip the pair. A cell is proven the first time
+    the filter needs it: at the cell's centre, the pair's sphere covers (coarse, then fine) or else FCL's distance
+    between the two elements exceed the grid's motion bound (CheckerCore::pairSweptBound() of the half cell) by
+    PAIR_TABLE_MARGIN; its \e tried bit is set whatever the outcome. Where the coarse grid (PAIR_TABLE_CELLS per
+    variable) proves nothing, a grid PAIR_TABLE_REFINE times finer, made on first need, tries smaller cells (the
+    near contacts). The bits only grow, and only with proven facts (relaxed atomics, any number of threads): the
+    filter's answers never depend on them, only its time. */
+struct PairTable
+{
+    unsigned int dims{0};
+    unsigned int variables[2]{0, 0};
+    double low[2]{0.0, 0.0};
+    double high[2]{0.0, 0.0};
+    PairGrid coarse;
+    mutable std::atomic<const PairGrid *> fine{nullptr};
+    mutable std::unique_ptr<PairGrid> fineOwner;
+    mutable std::mutex fineMutex;
+};
+
+/** Cells per variable of a PairTable's coarse grid, and how many times finer its finer grid is. */
 constexpr unsigned int PAIR_TABLE_CELLS = 256;
+constexpr unsigned int PAIR_TABLE_REFINE = 8;
 
 /** What a PairTable proof keeps beyond the motion bound (m): more than the rounding of the forward kinematics and
     of the cell index and than FCL's distance tolerance, so that a cell proven apart is apart for the exact check. */
@@ -247,11 +260,7 @@ public:
     bool sphereStage(const double *q, Context &c, const SnapshotData &scene) const;
     /** Whether the PairTable of elementPairs()[p] (if it has one) has proven the pair apart in the cell that holds
         \e q. */
-    bool pairKnownApart(int p, const double *q) const
-    {
-        std::size_t cell = 0;
-        return pairCell(p, q, cell) == PairCell::APART;
-    }
+    bool pairKnownApart(int p, const double *q) const;
     /** Whether elementPairs()[p] has a PairTable. */
     bool hasPairTable(int p) const
     {
@@ -334,18 +343,24 @@ private:
     bool sphereStageWith(const double *q, Context &c, const SnapshotData &scene) const;
     /** The PairTable of every element pair whose relative pose depends on one or two variables. */
     void buildPairTables();
-    /** What the PairTable of elementPairs()[p] knows of the cell that holds \e q (its index into \e cell). */
+    /** What \e grid of \e table knows of the cell that holds \e q (its index into \e cell). */
     enum class PairCell
     {
-        NONE,  // no table, or q outside the bounds
+        NONE,  // q outside the bounds
         APART,
         UNTRIED,
         UNPROVEN
     };
-    PairCell pairCell(int p, const double *q, std::size_t &cell) const;
-    /** Tries the proof of PairTable cell \e cell of elementPairs()[p], which holds \e q, and records it. */
-    bool provePairCell(int p, std::size_t cell, const double *q, Context &c) const;
-    bool provePairCellAt(int p, const PairTable &table, const double *q, Context &c) const;
+    static PairCell pairCell(const PairTable &table, const PairGrid &grid, const double *q, std::size_t &cell);
+    /** A grid of \e cells cells per variable for elementPairs()[p]'s table. */
+    std::unique_ptr<PairGrid> makePairGrid(int p, const PairTable &table, unsigned int cells) const;
+    /** Tries the proof of \e grid's cell \e cell, which holds \e q, and records it. */
+    bool provePairCell(int p, const PairTable &table, const PairGrid &grid, std::size_t cell, const double *q,
+                       Context &c) const;
+    /** After the pair's spheres touched at \e q: whether its table proves it apart there (\e known, \e cell: what
+        the coarse grid knew), trying the proofs it lacks. */
+    bool pairTableProvesApart(int p, const PairTable &table, PairCell known, std::size_t cell, const double *q,
+                              Context &c) const;
     /** With the link poses \e poses, are the coarse or the fine sphere covers of the elements of elementPairs()[p]
         farther apart than \e threshold? (Then so are the elements.) */
     bool pairCoversApart(int p, const std::vector<Eigen::Isometry3d> &poses, double threshold) const;
@@ -376,7 +391,7 @@ private:
     std::vector<double> fineX_, fineY_, fineZ_, fineR_;
     /** Per element pair: its index in pairTables_, or -1. */
     std::vector<int> pairTable_;
-    std::vector<PairTable> pairTables_;
+    std::vector<std::unique_ptr<PairTable>> pairTables_;
     bool filter_{false};
     bool vectorized_{false};
     std::vector<std::unique_ptr<Context>> pool_;
