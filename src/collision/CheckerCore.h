@@ -89,7 +89,7 @@ struct PairTable
 
 /** Cells per variable of a PairTable's coarse grid, and how many times finer its finer grid is. */
 constexpr unsigned int PAIR_TABLE_CELLS = 256;
-constexpr unsigned int PAIR_TABLE_REFINE = 8;
+constexpr unsigned int PAIR_TABLE_REFINE = 4;
 
 /** What a PairTable proof keeps beyond the motion bound (m): more than the rounding of the forward kinematics and
     of the cell index and than FCL's distance tolerance, so that a cell proven apart is apart for the exact check. */
