@@ -115,6 +115,17 @@ std::vector<Obstacle> makeScene(TestScene s, std::uint_fast32_t seed)
     return obstacles;
 }
 
+/** The Panda with a reference configuration that keeps panda_link5-panda_link7 among the checked pairs (the
+    default one, joints at 0, folds link7 onto link5 and drops the pair). */
+robot::RobotModelPtr pandaCheckingLink5And7()
+{
+    robot::RobotModelOptions options;
+    options.baseLink = "panda_link0";
+    options.tipLink = "panda_link8";
+    options.referenceConfiguration = {0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785};
+    return robot::RobotModel::fromUrdfFile(test::robotsDir() + "/panda/panda.urdf", options);
+}
+
 CollisionSpaceInformation checkerFor(const robot::RobotModelPtr &model, const SceneSnapshotPtr &snapshot, bool filter,
                                      bool vectorize = true, bool spheresOnly = false)
 {
@@ -198,6 +209,13 @@ TEST(SphereFilter, AgreesWithTheExactCheckOnCylindersAndCapsules)
 {
     OMPL_REPLAN_REQUIRE_ROBOTS();
     expectAgreement(test::loadPanda(), TestScene::ROUND, 6);
+}
+
+TEST(SphereFilter, AgreesWithTheExactCheckWithLink5And7Checked)
+{
+    // The pair whose table proves the most (see PairTablesProveOnlyPairsApart).
+    OMPL_REPLAN_REQUIRE_ROBOTS();
+    expectAgreement(pandaCheckingLink5And7(), TestScene::SPHERES, 7);
 }
 
 TEST(SphereFilter, AgreesOnRobotsOfPrimitives)
@@ -464,12 +482,7 @@ TEST(SphereFilter, TheWorkBudgetMeansTheSameWithTheFilter)
 TEST(SphereFilter, PairTablesProveOnlyPairsApart)
 {
     OMPL_REPLAN_REQUIRE_ROBOTS();
-    robot::RobotModelOptions options;
-    options.baseLink = "panda_link0";
-    options.tipLink = "panda_link8";
-    // The default reference (joints at 0) folds link7 onto link5, which would drop that pair.
-    options.referenceConfiguration = {0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785};
-    const auto panda = robot::RobotModel::fromUrdfFile(test::robotsDir() + "/panda/panda.urdf", options);
+    const auto panda = pandaCheckingLink5And7();
     const auto snapshot = SceneSnapshot::create(makeScene(TestScene::SPHERES, 3));
     const auto fast = checkerFor(panda, snapshot, true);
     const auto &core = fast.checker->getCore();
