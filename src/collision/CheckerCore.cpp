@@ -796,14 +796,15 @@ bool CheckerCore::sphereStageWith(const double *q, Context &c, const SnapshotDat
         {
             const auto [a, b] = elementPairs_[p];
             const Element &ea = elements_[a], &eb = elements_[b];
+            const double dx = c.ballX[a] - c.ballX[b], dy = c.ballY[a] - c.ballY[b], dz = c.ballZ[a] - c.ballZ[b];
+            const double reach = ea.ballRadius + eb.ballRadius;
+            if (dx * dx + dy * dy + dz * dz > reach * reach)
+                continue;
+            // A cell the pair's table proved apart spares the sphere test.
             const PairTable *table = pairTable_[p] >= 0 ? pairTables_[pairTable_[p]].get() : nullptr;
             std::size_t cell = 0;
             const PairCell known = table != nullptr ? pairCell(*table, table->coarse, q, cell) : PairCell::NONE;
             if (known == PairCell::APART)
-                continue;
-            const double dx = c.ballX[a] - c.ballX[b], dy = c.ballY[a] - c.ballY[b], dz = c.ballZ[a] - c.ballZ[b];
-            const double reach = ea.ballRadius + eb.ballRadius;
-            if (dx * dx + dy * dy + dz * dz > reach * reach)
                 continue;
             const double ballB[4] = {c.ballX[b], c.ballY[b], c.ballZ[b], eb.ballRadius};
             if (!spheresTouchSpheres<V>(spheres, ea.sphereBegin, ea.sphereBegin + ea.sphereCount, eb.sphereBegin,
