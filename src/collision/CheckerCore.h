@@ -6,6 +6,7 @@
 #define OMPL_REPLAN_COLLISION_CHECKER_CORE_
 
 #include "SnapshotData.h"
+#include "SphereKernels.h"
 #include "ompl_replan/collision/FCLStateValidityChecker.h"
 
 #include <ompl/base/StateSpace.h>
@@ -18,8 +19,10 @@
 #include <fcl/narrowphase/distance_result.h>
 
 #include <atomic>
+#include <cstdint>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <utility>
 #include <vector>
 
@@ -33,6 +36,64 @@ Eigen::Vector3d closestPointOnTriangle(const Eigen::Vector3d &p, const Eigen::Ve
     (A sphere wholly inside a closed mesh does not, as in FCL.) Closed form: FCL 0.7 fits an OBBRSS around the sphere
     and allocates on every mesh-sphere call. */
 bool sphereHitsMesh(const fcl::BVHModel<fcl::OBBRSSd> &mesh, int node, const Eigen::Vector3d &c, double r);
+
+/** Robot spheres are grown by this (m) in the filter: more than the rounding of the placement and than FCL's own
+    tolerances (its GJK stops within 1e-6), so that a state the filter clears is one the exact check clears. */
+constexpr double SPHERE_MARGIN = 1e-5;
+
+/** What the sphere filter found touching at one state: an element against an obstacle (\e second is the obstacle's
+    index in the snapshot), or with \e self an element pair (\e first indexes CheckerCore::elementPairs()). */
+struct SphereHit
+{
+    int first;
+    int second;
+    bool self;
+};
+
+/** At most this many hits are kept per state; with more, the exact check runs in full. */
+constexpr std::size_t MAX_SPHERE_HITS = 48;
+
+/** One level of a PairTable: a grid of \e cells cells per variable over the variables' bounds, \e motion the bound
+    on the pair's relative motion across half a cell, and a bit per cell (row-major, the first variable slowest) in
+    \e apart where the pair is proven apart on the whole cell and in \e tried where a proof was tried. */
+struct PairGrid
+{
+    unsigned int cells{0};
+    double scale[2]{0.0, 0.0};  // cells per unit of each variable
+    double motion{0.0};
+    std::size_t words{0};
+    std::unique_ptr<std::atomic<std::uint64_t>[]> apart;
+    std::unique_ptr<std::atomic<std::uint64_t>[]> tried;
+};
+
+/** A self pair whose relative pose depends on one or two planning variables only (links two joints apart, such as
+    panda_link5 and panda_link7, whose sphere covers touch at many configurations where the links do not): grids
+    over those variables in which a cell proven apart lets the filter skip the pair. A cell is proven the first time
+    the filter needs it: at the cell's centre, the pair's sphere covers (coarse, then fine) or else FCL's distance
+    between the two elements exceed the grid's motion bound (CheckerCore::pairSweptBound() of the half cell) by
+    PAIR_TABLE_MARGIN; its \e tried bit is set whatever the outcome. Where the coarse grid (PAIR_TABLE_CELLS per
+    variable) proves nothing, a grid PAIR_TABLE_REFINE times finer, made on first need, tries smaller cells (the
+    near contacts). The bits only grow, and only with proven facts (relaxed atomics, any number of threads): the
+    filter's answers never depend on them, only its time. */
+struct PairTable
+{
+    unsigned int dims{0};
+    unsigned int variables[2]{0, 0};
+    double low[2]{0.0, 0.0};
+    double high[2]{0.0, 0.0};
+    PairGrid coarse;
+    mutable std::atomic<const PairGrid *> fine{nullptr};
+    mutable std::unique_ptr<PairGrid> fineOwner;
+    mutable std::mutex fineMutex;
+};
+
+/** Cells per variable of a PairTable's coarse grid, and how many times finer its finer grid is. */
+constexpr unsigned int PAIR_TABLE_CELLS = 256;
+constexpr unsigned int PAIR_TABLE_REFINE = 4;
+
+/** What a PairTable proof keeps beyond the motion bound (m): more than the rounding of the forward kinematics and
+    of the cell index and than FCL's distance tolerance, so that a cell proven apart is apart for the exact check. */
+constexpr double PAIR_TABLE_MARGIN = 1e-5;
 
 /** Per-call scratch. One thread at a time (the busy flag), sized for the model once. */
 struct alignas(64) Context
@@ -49,8 +110,19 @@ struct alignas(64) Context
     /** Safe times of the continuous check (elements, then self pairs), and the swept bounds. */
     std::vector<double> safeUntil;
     std::vector<double> sweep;
-    /** States posed with this context (one per computePoses()): what a check costs, counted for check budgets. */
+    /** States posed with this context (one per computePoses() or sphereStage()): what a check costs, counted for
+        check budgets. */
     std::size_t posed{0};
+    /** The sphere filter: world sphere centres (CheckerCore's sphere order), element balls, what touched. */
+    std::vector<double> sphereX, sphereY, sphereZ;
+    std::vector<double> ballX, ballY, ballZ;
+    std::vector<SphereHit> hits;
+    bool hitsOverflow{false};
+    /** One element's finer spheres in the world frame (CheckerCore::fineSpheresMissShape()). */
+    std::vector<double> fineX, fineY, fineZ, fineR;
+    /** A PairTable cell's centre and its link poses (CheckerCore::provePairCell()). */
+    std::vector<double> proofQ;
+    std::vector<Eigen::Isometry3d> proofPoses;
 };
 
 /** Adds the states a context posed during its lifetime to a count (the motion validators' checkSegment()). */
@@ -95,6 +167,17 @@ public:
         /** Capsules only (0 otherwise): radius and half the cylindrical length, for the closed-form test. */
         double capsuleRadius;
         double capsuleHalfLength;
+        /** The element's spheres in the filter's arrays: [sphereBegin, sphereBegin + sphereCount) real, up to
+            sphereEnd padded with copies of the last (sphereEnd - sphereBegin a multiple of SPHERE_PADDING). */
+        std::size_t sphereBegin{0};
+        std::size_t sphereCount{0};
+        std::size_t sphereEnd{0};
+        /** The element's finer spheres (robot::Link::fineSpheres): [fineBegin, fineBegin + fineCount). */
+        std::size_t fineBegin{0};
+        std::size_t fineCount{0};
+        /** A ball around the element's spheres, in the link frame. */
+        Eigen::Vector3d ballCenter{Eigen::Vector3d::Zero()};
+        double ballRadius{0.0};
     };
 
     /** A leased context, returned on destruction. */
@@ -158,14 +241,54 @@ public:
     }
     /** Within the space's bounds (OMPL's epsilon tolerance); false for NaN. */
     bool inBounds(const double *q) const;
-    /** FK, element poses and world boxes into \e c. */
+    /** FK, element poses and world boxes into \e c (counts one posed state). */
     void computePoses(const double *q, Context &c) const;
+    /** Element poses and world boxes from the link poses already in \e c (after sphereStage()). */
+    void poseElements(Context &c) const;
+    /** The same for element \e e alone. */
+    void poseElement(int e, Context &c) const;
+    /** Whether isValid() puts the sphere filter in front of the exact check (CheckerOptions::sphereFilter, and
+        every element has spheres). */
+    bool sphereFilterOn() const
+    {
+        return filter_;
+    }
+    /** The sphere filter at \e q (bounds not checked): FK (counts one posed state), sphere placement, spheres
+        against the obstacles' filter shapes and the checked pairs against each other. Returns whether anything
+        touched; the hits are left in c.hits (c.hitsOverflow when there were more than MAX_SPHERE_HITS). With
+        CheckerOptions::spheresOnly it stops at the first hit. Leaves the link poses of \e q in \e c. */
+    bool sphereStage(const double *q, Context &c, const SnapshotData &scene) const;
+    /** Whether the PairTable of elementPairs()[p] (if it has one) has proven the pair apart in the cell that holds
+        \e q. */
+    bool pairKnownApart(int p, const double *q) const;
+    /** Whether elementPairs()[p] has a PairTable. */
+    bool hasPairTable(int p) const
+    {
+        return pairTable_[p] >= 0;
+    }
+    /** After sphereStage() found hits: the exact check of what touched (all of it after an overflow). Returns
+        whether anything collides: then \e q collides, and otherwise it does not. */
+    bool confirmHits(Context &c, const SnapshotData &scene) const;
     /** After computePoses(): does any element touch an obstacle? */
     bool sceneCollision(Context &c, const SnapshotData &scene) const;
     /** After computePoses(): does any checked pair of elements touch? */
     bool selfCollision(Context &c) const;
-    /** Bounds, poses, scene, self. */
+    /** Bounds, then the sphere filter: a state whose spheres touch nothing is valid; otherwise the exact check of
+        what touched decides (with spheresOnly, the touch does). Without the filter: poses, scene, self. */
     bool isValid(const double *q, Context &c, const SnapshotData &scene) const
+    {
+        if (!inBounds(q))
+            return false;
+        if (filter_)
+        {
+            if (!sphereStage(q, c, scene))
+                return true;
+            return !options_.spheresOnly && !confirmHits(c, scene);
+        }
+        return isValidExact(q, c, scene);
+    }
+    /** Bounds, poses, scene, self: the exact check alone. */
+    bool isValidExact(const double *q, Context &c, const SnapshotData &scene) const
     {
         if (!inBounds(q))
             return false;
@@ -208,6 +331,39 @@ private:
         (exclusive; -1: up to the root) to \e row. */
     void accumulateSweep(int e, int stopLink, double *row) const;
     bool elementsCollide(int a, int b, Context &c) const;
+    void buildSpheres();
+    /** After sphereStage(): does no sphere of element \e e's finer cover (its filter spheres without one) touch a
+        triangle of \e mesh posed at \e meshPose? Then the element touches none either. \e ball (x, y, z, radius; may be
+       null) holds the mesh: spheres that miss it are skipped. */
+    /** After sphereStage(): does no sphere of element \e e's finer cover touch \e shape? (False without one.) */
+    bool fineSpheresMissShape(int e, const FilterShape &shape, Context &c) const;
+    bool spheresMissMesh(int e, const fcl::BVHModel<fcl::OBBRSSd> &mesh, const Eigen::Isometry3d &meshPose,
+                         const double *ball, const Context &c) const;
+    template <typename V>
+    bool sphereStageWith(const double *q, Context &c, const SnapshotData &scene) const;
+    /** The PairTable of every element pair whose relative pose depends on one or two variables. */
+    void buildPairTables();
+    /** What \e grid of \e table knows of the cell that holds \e q (its index into \e cell). */
+    enum class PairCell
+    {
+        NONE,  // q outside the bounds
+        APART,
+        UNTRIED,
+        UNPROVEN
+    };
+    static PairCell pairCell(const PairTable &table, const PairGrid &grid, const double *q, std::size_t &cell);
+    /** A grid of \e cells cells per variable for elementPairs()[p]'s table. */
+    std::unique_ptr<PairGrid> makePairGrid(int p, const PairTable &table, unsigned int cells) const;
+    /** Tries the proof of \e grid's cell \e cell, which holds \e q, and records it. */
+    bool provePairCell(int p, const PairTable &table, const PairGrid &grid, std::size_t cell, const double *q,
+                       Context &c) const;
+    /** After the pair's spheres touched at \e q: whether its table proves it apart there (\e known, \e cell: what
+        the coarse grid knew), trying the proofs it lacks. */
+    bool pairTableProvesApart(int p, const PairTable &table, PairCell known, std::size_t cell, const double *q,
+                              Context &c) const;
+    /** With the link poses \e poses, are the coarse or the fine sphere covers of the elements of elementPairs()[p]
+        farther apart than \e threshold? (Then so are the elements.) */
+    bool pairCoversApart(int p, const std::vector<Eigen::Isometry3d> &poses, double threshold) const;
     /** After computePoses(): lower bound on the distance between element \e e and obstacle \e o. */
     double obstacleLowerBound(int e, const ObstacleEntry &o, const Context &c) const;
     /** After computePoses(): distance from a world point to element \e e's posed local box. */
@@ -229,6 +385,15 @@ private:
     /** elementPairs_.size() x dimension_: the same for the pairs' relative motion. */
     std::vector<double> pairSweepCoefficients_;
     fcl::CollisionRequestd collisionRequest_;
+    /** The filter's spheres, link frame, structure of arrays (radii grown by SPHERE_MARGIN). */
+    std::vector<double> sphereX_, sphereY_, sphereZ_, sphereR_;
+    /** The finer spheres, likewise (not padded). */
+    std::vector<double> fineX_, fineY_, fineZ_, fineR_;
+    /** Per element pair: its index in pairTables_, or -1. */
+    std::vector<int> pairTable_;
+    std::vector<std::unique_ptr<PairTable>> pairTables_;
+    bool filter_{false};
+    bool vectorized_{false};
     std::vector<std::unique_ptr<Context>> pool_;
 };
 }  // namespace ompl_replan::collision::detail

@@ -40,6 +40,20 @@ struct CheckerOptions
     ompl::base::StateValidityCheckerSpecs::ClearanceComputationType clearance{
         ompl::base::StateValidityCheckerSpecs::EXACT};
     double approximateRelativeError{0.1};
+    /** Put the robot's sphere cover (robot::Link::spheres) in front of the exact check: a state whose spheres
+        touch no obstacle (spheres, boxes, cylinders, capsules as they are; meshes through the box at the root of
+        their bounding volume tree) and no checked link is valid, because the cover is conservative; where a sphere
+        touches, the exact check of that link against that obstacle (or link pair) decides. The answer of
+        isValid() is the exact check's either way; most free states are answered by the spheres alone. */
+    bool sphereFilter{true};
+    /** ("spheres_only") With the filter on, take a touch as a collision without the exact check: conservative (a
+        state may be reported in collision that the meshes do not have, never the reverse) and faster where
+        obstacles are near. Only isValid() and the motion checks use it; clearance() and check() stay exact. The
+        constructor refuses it without sphereFilter. */
+    bool spheresOnly{false};
+    /** The filter's vector kernels (xsimd, as wide as the build's instruction set); false uses the scalar
+        kernels, with the same answers. Ignored when the library was built without xsimd. */
+    bool vectorize{true};
     /** Number of preallocated per-call work areas; 0 picks 2 x hardware threads (at least 8). More concurrent
         callers than that still work, each extra one allocating a temporary area. */
     unsigned int contextPoolSize{0};
@@ -76,6 +90,12 @@ struct CollisionReport
     through the mesh's OBBRSS tree, and capsule against capsule), where FCL 0.7 spends most of its time fitting
     bounding volumes or running a general GJK, and allocates. Meshes are BVHModel<OBBRSS>, and, as everywhere in
     FCL, surfaces: an element entirely inside a mesh obstacle (or a sphere inside a link mesh) does not touch it.
+
+    With CheckerOptions::sphereFilter (the default) the robot's sphere cover (robot::Link::spheres) answers first:
+    FK places the spheres in flat arrays, vector kernels test them against every obstacle's shape and the checked
+    link pairs against each other, and a state whose spheres touch nothing is valid; every pair that touches is
+    confirmed on its own (the finer cover against the other mesh or shape, then the narrowphase above), so the
+    answer is the exact check's. A state is one counted check whichever way it is answered.
 
     @par Threads
     Every const method is reentrant and may run in any number of threads at once. The FCL geometry is built once
@@ -154,16 +174,16 @@ public:
         The checks made through the planner's methods, those that use the current snapshot (isValid(state),
         clearance(state), isValid(q), clearance(q), and the snapshot-less checkMotion() of the motion validators),
         are counted: one per state posed and checked (a motion counts the states of it that were checked, which an
-        early collision makes fewer). With a budget set, a check that would start once the budget is spent is
-        refused: reported invalid (a clearance of 0) without being made, and counted as refused. A motion check
-        that started before runs to its end, so the count stays below the budget plus one motion's states. Checks
-        against an explicit snapshot (the manager's own) are never counted or refused. This is the unit of
-        manager::BudgetMode::WORK: the same for every planner, and what planning mostly costs.
+        early collision makes fewer; the sphere filter changes no count). With a budget set, a check that would start
+        once the budget is spent is refused: reported invalid (a clearance of 0) without being made, and counted as
+        refused. A motion check that started before runs to its end, so the count stays below the budget plus one
+        motion's states. Checks against an explicit snapshot (the manager's own) are never counted or refused.
+        This is the unit of manager::BudgetMode::WORK: the same for every planner, and what planning mostly costs.
 
         A deadline (manager::BudgetMode::MEASURED) refuses in the same way the checks that would start after it,
-        and also ends a motion check that runs past it between two of its batches of states: one motion of an arm
-        in clutter can take tens of milliseconds, which a planner that looks at its termination condition between
-        motions cannot cut. A motion ended so is reported invalid and counted as refused.
+        and also ends a motion check that runs past it (looked at every 8 states): one motion of an arm in clutter
+        can take tens of milliseconds, which a planner that looks at its termination condition between motions
+        cannot cut. A motion ended so is reported invalid and counted as refused.
         @{ */
     /** \brief Sets a budget of \e checks and starts counting from zero. */
     void setCheckBudget(std::size_t checks);
