@@ -663,24 +663,15 @@ ReplanResult DRRTstar::replan(const ReplanRequest &request, const ob::PlannerTer
     // returns.
     TerminationWatch watch(budget);
     const ob::PlannerTerminationCondition &ptc = watch.condition();
-    struct Report
+    const TerminationWatch::Ending ending(watch, getName(), MAX_CHECK_GAP);
+    struct Forget  // the steps see the watch for this call only
     {
-        TerminationWatch &watch;
         TerminationWatch *&current;
-        const std::string &name;
-        ~Report()
+        ~Forget()
         {
             current = nullptr;
-            watch.finish();
-            if (watch.afterStop() > MAX_CHECK_GAP)
-                OMPL_WARN(
-                    "%s: replan() returned %.1f ms after its termination condition became true (in phase '%s'); "
-                    "the call took %.1f ms, its thread %.1f ms of user CPU time",
-                    name.c_str(), 1e3 * watch.afterStop(), watch.stoppedIn(), 1e3 * watch.wallTime(),
-                    1e3 * watch.usage().user);
-            watch.warnOfLongStretch(name, MAX_CHECK_GAP);
         }
-    } report{watch, watch_, getName()};
+    } forget{watch_};
     watch_ = &watch;
 
     ReplanResult result;

@@ -556,16 +556,7 @@ ReplanResult MARS::replan(const ReplanRequest &request, const ob::PlannerTermina
     // returns.
     TerminationWatch watch(budget);
     const ob::PlannerTerminationCondition &ptc = watch.condition();
-    struct Report
-    {
-        TerminationWatch &watch;
-        const std::string &name;
-        ~Report()
-        {
-            watch.finish();
-            watch.warnOfLongStretch(name, MAX_CHECK_GAP);
-        }
-    } report{watch, getName()};
+    const TerminationWatch::Ending ending(watch, getName(), MAX_CHECK_GAP);
 
     checkRequest(request);
     if (!isSetup())

@@ -59,6 +59,42 @@ public:
                   end.preemptions - startUsage_.preemptions};
     }
 
+    /** After finish(): warns, naming \e planner, when the call returned more than \e limit (s) after the condition
+        first answered true, with the phase it answered in. */
+    void warnOfLateReturn(const std::string &planner, double limit) const
+    {
+        if (afterStop() <= limit)
+            return;
+        OMPL_WARN(
+            "%s: replan() returned %.1f ms after its termination condition became true (in phase '%s'); the "
+            "call took %.1f ms, its thread %.1f ms of user CPU time",
+            planner.c_str(), 1e3 * afterStop(), stoppedIn(), 1e3 * wallTime(), 1e3 * usage().user);
+    }
+
+    /** Finishes \e watch when it goes out of scope, however the call returns, and warns as warnOfLateReturn() and
+        warnOfLongStretch() do. */
+    class Ending
+    {
+    public:
+        Ending(TerminationWatch &watch, const std::string &planner, double limit)
+          : watch_(watch), planner_(planner), limit_(limit)
+        {
+        }
+        ~Ending()
+        {
+            watch_.finish();
+            watch_.warnOfLateReturn(planner_, limit_);
+            watch_.warnOfLongStretch(planner_, limit_);
+        }
+        Ending(const Ending &) = delete;
+        Ending &operator=(const Ending &) = delete;
+
+    private:
+        TerminationWatch &watch_;
+        const std::string &planner_;
+        double limit_;
+    };
+
     /** After finish(): warns, naming \e planner, when the longest stretch without an evaluation was longer than
         \e limit (s), with its phases and what the thread got meanwhile. */
     void warnOfLongStretch(const std::string &planner, double limit) const
