@@ -114,7 +114,6 @@ void FromScratch::setInnerPlanner(const std::string &plannerName)
 
     // The inner planner's progress properties (read while solve() runs, as OMPL's own are), plus ours.
     plannerProgressProperties_ = inner_->getPlannerProgressProperties();
-    addPlannerProgressProperty("replans INTEGER", [this] { return std::to_string(replans_.load()); });
 }
 
 void FromScratch::setRange(double range)
@@ -167,7 +166,6 @@ void FromScratch::clear()
     if (pdef_)
         inner_->setProblemDefinition(pdef_);
     lastGraphSize_ = 0;
-    replans_ = 0;
 }
 
 void FromScratch::clearQuery()
@@ -225,10 +223,7 @@ ob::PlannerStatus FromScratch::solve(const ob::PlannerTerminationCondition &ptc)
 
 ReplanResult FromScratch::replan(const ReplanRequest &request, const ob::PlannerTerminationCondition &ptc)
 {
-    checkRequest(request);
-    if (!isSetup())
-        setup();
-    ++replans_;
+    startReplan(request);
 
     ReplanResult result;
     const ob::State *configuration = request.configuration();
@@ -331,6 +326,6 @@ void FromScratch::getPlannerData(ob::PlannerData &data) const
 {
     Replanner::getPlannerData(data);
     inner_->getPlannerData(data);
-    data.properties["replans INTEGER"] = std::to_string(replans_.load());
+    addReplanCount(data);
 }
 }  // namespace ompl_replan::planners

@@ -145,7 +145,6 @@ MARS::MARS(const ob::SpaceInformationPtr &si) : Replanner(si, "MARS"), bestCost_
 
     addPlannerProgressProperty("best cost REAL", [this] { return ompl::toString(bestCost_.load()); });
     addPlannerProgressProperty("graph nodes INTEGER", [this] { return std::to_string(graphNodes_.load()); });
-    addPlannerProgressProperty("replans INTEGER", [this] { return std::to_string(replans_.load()); });
 }
 
 MARS::~MARS() = default;
@@ -220,7 +219,6 @@ void MARS::clear()
 {
     Replanner::clear();
     freeGraph();
-    replans_ = 0;
     subSearches_ = 0;
 }
 
@@ -558,10 +556,7 @@ ReplanResult MARS::replan(const ReplanRequest &request, const ob::PlannerTermina
     const ob::PlannerTerminationCondition &ptc = watch.condition();
     const TerminationWatch::Ending ending(watch, getName(), MAX_CHECK_GAP);
 
-    checkRequest(request);
-    if (!isSetup())
-        setup();
-    ++replans_;
+    startReplan(request);
 
     ReplanResult result;
     result.status = ReplanStatus::FAILED;
@@ -774,7 +769,7 @@ void MARS::getPlannerData(ob::PlannerData &data) const
     data.properties["graph nodes INTEGER"] = std::to_string(graph_->numNodes());
     data.properties["graph edges INTEGER"] = std::to_string(graph_->numEdges());
     data.properties["alternative paths INTEGER"] = std::to_string(alternatives_.size());
-    data.properties["replans INTEGER"] = std::to_string(replans_.load());
+    addReplanCount(data);
     data.properties["sub searches INTEGER"] = std::to_string(subSearches_.load());
     data.properties["best cost REAL"] = ompl::toString(bestCost_.load());
 }

@@ -360,7 +360,6 @@ MPRRT::MPRRT(const ob::SpaceInformationPtr &si)
     declareParam<bool>("simplify", this, &MPRRT::setSimplify, &MPRRT::getSimplify, "0,1");
     declareParam<bool>("restart", this, &MPRRT::setRestart, &MPRRT::getRestart, "0,1");
     declareParam<bool>("continuous", this, &MPRRT::setContinuous, &MPRRT::getContinuous, "0,1");
-    addPlannerProgressProperty("replans INTEGER", [this] { return std::to_string(replans_.load()); });
     setContinuous(true);
     setInnerPlanner(innerName_);
 }
@@ -603,10 +602,7 @@ ob::PlannerStatus MPRRT::solve(const ob::PlannerTerminationCondition &ptc)
 
 ReplanResult MPRRT::replan(const ReplanRequest &request, const ob::PlannerTerminationCondition &ptc)
 {
-    checkRequest(request);
-    if (!isSetup())
-        setup();
-    ++replans_;
+    startReplan(request);
 
     // Nothing is reused: the tree kept from the last call goes first.
     ReplanResult result;
@@ -668,7 +664,6 @@ void MPRRT::clear()
     retired_.clear();
     reports_.clear();
     bestThread_ = -1;
-    replans_ = 0;
 }
 
 void MPRRT::getPlannerData(ob::PlannerData &data) const
@@ -676,7 +671,7 @@ void MPRRT::getPlannerData(ob::PlannerData &data) const
     Replanner::getPlannerData(data);
     if (kept_.planner)
         kept_.planner->getPlannerData(data);
-    data.properties["replans INTEGER"] = std::to_string(replans_.load());
+    addReplanCount(data);
     data.properties["threads INTEGER"] = std::to_string(reports_.size());
     data.properties["best thread INTEGER"] = std::to_string(bestThread_);
     std::size_t iterations = 0;

@@ -5,6 +5,7 @@
 #include "ompl_replan/Exception.h"
 
 #include <ompl/base/OptimizationObjective.h>
+#include <ompl/base/PlannerData.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/PathSimplifier.h>
 
@@ -21,6 +22,30 @@ constexpr unsigned int SIMPLIFY_ATTEMPTS_PER_ROUND = 8;
 constexpr unsigned int SIMPLIFY_IDLE_ROUNDS = 4;
 constexpr unsigned int SIMPLIFY_MAX_ROUNDS = 64;
 }  // namespace
+
+Replanner::Replanner(const ompl::base::SpaceInformationPtr &si, const std::string &name) : ompl::base::Planner(si, name)
+{
+    addPlannerProgressProperty("replans INTEGER", [this] { return std::to_string(replans_.load()); });
+}
+
+void Replanner::clear()
+{
+    ompl::base::Planner::clear();
+    replans_ = 0;
+}
+
+void Replanner::startReplan(const ReplanRequest &request)
+{
+    checkRequest(request);
+    if (!isSetup())
+        setup();
+    ++replans_;
+}
+
+void Replanner::addReplanCount(ompl::base::PlannerData &data) const
+{
+    data.properties["replans INTEGER"] = std::to_string(replans_.load());
+}
 
 void Replanner::checkRequest(const ReplanRequest &request) const
 {

@@ -60,7 +60,6 @@ GoalRootedTree::GoalRootedTree(const ob::SpaceInformationPtr &si, const std::str
 
     addPlannerProgressProperty("tree size INTEGER", [this] { return std::to_string(treeSize_.load()); });
     addPlannerProgressProperty("iterations INTEGER", [this] { return std::to_string(iterations_.load()); });
-    addPlannerProgressProperty("replans INTEGER", [this] { return std::to_string(replans_.load()); });
 }
 
 GoalRootedTree::~GoalRootedTree()
@@ -126,7 +125,6 @@ void GoalRootedTree::clear()
     freeTree();
     freeStarts();
     treeGoal_.reset();
-    replans_ = 0;
     iterations_ = 0;
 }
 
@@ -177,10 +175,8 @@ bool GoalRootedTree::beginSolve(ob::PlannerStatus &status)
 
 bool GoalRootedTree::beginReplan(const ReplanRequest &request, ReplanResult &result)
 {
-    validateRequest(request);
-    if (!isSetup())
-        setup();
-    ++replans_;
+    validateRequest(request);  // the goal too, before anything changes
+    startReplan(request);
     beginCall();
     if (checkRevision_ != request.snapshotRevision)
     {
@@ -432,7 +428,7 @@ void GoalRootedTree::exportTree(ob::PlannerData &data, const std::vector<const M
             data.addVertex(ob::PlannerDataVertex(motion->state, tag(motion.get())));
     }
     data.properties["tree size INTEGER"] = std::to_string(motions_.size());
-    data.properties["replans INTEGER"] = std::to_string(replans_.load());
+    addReplanCount(data);
     data.properties["iterations INTEGER"] = std::to_string(iterations_.load());
 }
 }  // namespace ompl_replan::planners

@@ -107,12 +107,6 @@ public:
     void setRange(double range);
     double getRange() const;
 
-    /** \brief replan() calls since construction or the last clear(). */
-    std::size_t numReplans() const
-    {
-        return replans_;
-    }
-
 protected:
     /** \brief Vertices in the inner planner's graph; \e iterations gets its "iterations INTEGER" property
         (0 when it does not report one). */
@@ -134,7 +128,6 @@ protected:
     std::size_t lastGraphSize_{0};
 
     /** \brief replan() calls; atomic because progress properties are read from another thread. */
-    std::atomic<std::size_t> replans_{0};
 };
 }  // namespace ompl_replan::planners
 

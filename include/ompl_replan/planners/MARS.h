@@ -217,11 +217,6 @@ public:
     {
         return graph_->numEdges();
     }
-    /** \brief replan() calls since construction or the last clear(). */
-    std::size_t numReplans() const
-    {
-        return replans_.load();
-    }
     /** \brief Informed sub-searches run since construction or the last clear(). */
     std::size_t numSubSearches() const
     {
@@ -301,7 +296,6 @@ protected:
     std::uint64_t solveScenes_{0};
 
     /** \brief Read by progress properties from other threads. */
-    std::atomic<std::size_t> replans_{0};
     std::atomic<std::size_t> subSearches_{0};
     std::atomic<std::size_t> graphNodes_{0};
     std::atomic<double> bestCost_;

@@ -190,12 +190,6 @@ public:
         return bestThread_;
     }
 
-    /** \brief replan() calls since construction or the last clear(). */
-    std::size_t numReplans() const
-    {
-        return replans_;
-    }
-
 protected:
     /** \brief The outcome of one parallel search. */
     struct Search
@@ -276,7 +270,6 @@ protected:
     int bestThread_{-1};
 
     /** \brief replan() calls; atomic because progress properties are read from another thread. */
-    std::atomic<std::size_t> replans_{0};
 };
 }  // namespace ompl_replan::planners
 

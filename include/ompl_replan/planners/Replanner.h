@@ -8,6 +8,7 @@
 #include <ompl/base/Planner.h>
 #include <ompl/geometric/PathGeometric.h>
 
+#include <atomic>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -132,10 +133,18 @@ OMPL_CLASS_FORWARD(Replanner);
 class Replanner : public ompl::base::Planner
 {
 public:
-    Replanner(const ompl::base::SpaceInformationPtr &si, const std::string &name) : ompl::base::Planner(si, name)
-    {
-    }
+    Replanner(const ompl::base::SpaceInformationPtr &si, const std::string &name);
     ~Replanner() override = default;
+
+    /** \brief Also forgets the count of replan() calls. */
+    void clear() override;
+
+    /** \brief replan() calls since construction or the last clear() (also the progress property and planner data
+        property "replans INTEGER"). */
+    std::size_t numReplans() const
+    {
+        return replans_.load();
+    }
 
     /** \brief Plans again from \e request.configuration() within \e ptc. */
     virtual ReplanResult replan(const ReplanRequest &request, const ompl::base::PlannerTerminationCondition &ptc) = 0;
@@ -177,6 +186,12 @@ protected:
         or goal, a request without a path, or edge costs that do not match its path. */
     void checkRequest(const ReplanRequest &request) const;
 
+    /** \brief What replan() does first: checkRequest(), setup() unless done, and counts the call. */
+    void startReplan(const ReplanRequest &request);
+
+    /** \brief Adds the property "replans INTEGER" (numReplans()) to \e data. */
+    void addReplanCount(ompl::base::PlannerData &data) const;
+
     /** \brief Whether every state and segment of \e path is valid (false when \e ptc cuts the check short). */
     bool pathValid(const ompl::geometric::PathGeometric &path,
                    const ompl::base::PlannerTerminationCondition &ptc) const;
@@ -198,6 +213,9 @@ protected:
 
     /** \brief Shortcut the paths found (read by the replanners that declare \e simplify). */
     bool simplify_{true};
+
+private:
+    std::atomic<std::size_t> replans_{0};
 };
 
 /** \brief The shortcutting rounds of Replanner::simplifyPath() without its checks, for code that runs outside a

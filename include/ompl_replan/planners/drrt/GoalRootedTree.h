@@ -66,12 +66,6 @@ public:
         return treeSize_.load();
     }
 
-    /** \brief replan() calls since construction or the last clear(). */
-    std::size_t numReplans() const
-    {
-        return replans_.load();
-    }
-
 protected:
     GoalRootedTree(const ompl::base::SpaceInformationPtr &si, const std::string &name);
 
@@ -269,7 +263,6 @@ protected:
 
     /** \brief Read by progress properties from other threads. */
     std::atomic<std::size_t> treeSize_{0};
-    std::atomic<std::size_t> replans_{0};
     std::atomic<std::size_t> iterations_{0};
 };
 }  // namespace ompl_replan::planners
