@@ -133,6 +133,23 @@ struct FilterShape
     double radius{0.0};
 };
 
+/** Does any sphere of [begin, end) (a multiple of the lane count apart) touch the ball of centre (cx, cy, cz) and
+    radius \e radius? */
+template <typename V>
+bool spheresTouchBall(const SphereArrays &s, std::size_t begin, std::size_t end, const V &cx, const V &cy, const V &cz,
+                      const V &radius)
+{
+    constexpr std::size_t N = lanes<V>();
+    for (std::size_t i = begin; i < end; i += N)
+    {
+        const V dx = vload(s.x + i, V()) - cx, dy = vload(s.y + i, V()) - cy, dz = vload(s.z + i, V()) - cz;
+        const V reach = vload(s.r + i, V()) + radius;
+        if (vany(dx * dx + dy * dy + dz * dz <= reach * reach))
+            return true;
+    }
+    return false;
+}
+
 /** Does any sphere of [begin, end) (a multiple of the lane count apart) touch the shape? */
 template <typename V>
 bool spheresTouchShape(const SphereArrays &s, std::size_t begin, std::size_t end, const FilterShape &o)
@@ -140,17 +157,7 @@ bool spheresTouchShape(const SphereArrays &s, std::size_t begin, std::size_t end
     constexpr std::size_t N = lanes<V>();
     const V cx(o.center[0]), cy(o.center[1]), cz(o.center[2]);
     if (o.kind == FilterShape::SPHERE)
-    {
-        const V R(o.radius);
-        for (std::size_t i = begin; i < end; i += N)
-        {
-            const V dx = vload(s.x + i, V()) - cx, dy = vload(s.y + i, V()) - cy, dz = vload(s.z + i, V()) - cz;
-            const V reach = vload(s.r + i, V()) + R;
-            if (vany(dx * dx + dy * dy + dz * dz <= reach * reach))
-                return true;
-        }
-        return false;
-    }
+        return spheresTouchBall(s, begin, end, cx, cy, cz, V(o.radius));
     const V ax0(o.axes[0][0]), ax1(o.axes[0][1]), ax2(o.axes[0][2]);
     const V ay0(o.axes[1][0]), ay1(o.axes[1][1]), ay2(o.axes[1][2]);
     const V az0(o.axes[2][0]), az1(o.axes[2][1]), az2(o.axes[2][2]);
@@ -195,20 +202,13 @@ template <typename V>
 bool spheresTouchSpheres(const SphereArrays &s, std::size_t aBegin, std::size_t aEnd, std::size_t bBegin,
                          std::size_t bEnd, const double ball[4])
 {
-    constexpr std::size_t N = lanes<V>();
     for (std::size_t a = aBegin; a < aEnd; ++a)
     {
         const double bx = s.x[a] - ball[0], by = s.y[a] - ball[1], bz = s.z[a] - ball[2], br = s.r[a] + ball[3];
         if (bx * bx + by * by + bz * bz > br * br)
             continue;
-        const V cx(s.x[a]), cy(s.y[a]), cz(s.z[a]), ra(s.r[a]);
-        for (std::size_t i = bBegin; i < bEnd; i += N)
-        {
-            const V dx = vload(s.x + i, V()) - cx, dy = vload(s.y + i, V()) - cy, dz = vload(s.z + i, V()) - cz;
-            const V reach = vload(s.r + i, V()) + ra;
-            if (vany(dx * dx + dy * dy + dz * dz <= reach * reach))
-                return true;
-        }
+        if (spheresTouchBall(s, bBegin, bEnd, V(s.x[a]), V(s.y[a]), V(s.z[a]), V(s.r[a])))
+            return true;
     }
     return false;
 }
