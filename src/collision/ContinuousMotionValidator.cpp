@@ -38,6 +38,13 @@ void ContinuousMotionValidator::setTolerance(double tolerance)
     tolerance_ = tolerance;
 }
 
+void ContinuousMotionValidator::setMaxSteps(unsigned int steps)
+{
+    if (steps == 0)
+        throw Exception("ContinuousMotionValidator: the step limit must be at least 1 (got 0)");
+    maxSteps_ = steps;
+}
+
 bool ContinuousMotionValidator::checkSegment(const double *a, const double *b, const SceneSnapshot &snapshot,
                                              double *lastValidTime, std::size_t &posed, bool counted) const
 {

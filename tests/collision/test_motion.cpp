@@ -193,6 +193,11 @@ TEST(MotionValidator, ContinuousCatchesThinWallThatCoarseDiscreteMisses)
     setState(b, vec({-1.0, 2.5, 0.0}));
     EXPECT_FALSE(continuous.si->checkMotion(a.get(), b.get(), lastValid));
     EXPECT_NEAR(lastValid.second, 0.5, 1e-9);
+
+    // A step limit of 0 would report every segment invalid: refused, the limit kept.
+    auto &validator = dynamic_cast<ContinuousMotionValidator &>(*continuous.motionValidator);
+    EXPECT_THROW(validator.setMaxSteps(0), Exception);
+    EXPECT_EQ(validator.getMaxSteps(), 10000u);
 }
 
 TEST(MotionValidator, ContinuousNeverMissesWhatFineDiscreteFinds)

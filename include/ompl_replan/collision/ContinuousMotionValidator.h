@@ -42,11 +42,9 @@ public:
     {
         return tolerance_;
     }
-    /** \brief Most distance recomputation rounds per segment before it is reported invalid. Default 10000. */
-    void setMaxSteps(unsigned int steps)
-    {
-        maxSteps_ = steps;
-    }
+    /** \brief Most distance recomputation rounds per segment before it is reported invalid (at least 1: with none
+        every segment would be). Default 10000. */
+    void setMaxSteps(unsigned int steps);
     unsigned int getMaxSteps() const
     {
         return maxSteps_;
