@@ -71,7 +71,8 @@ refused "--episodes: '-5' is not a whole number in [1, 100000]" "$tool" "$scenar
 # (Once, the job list of a trillion episodes was built in memory: a limit keeps that from taking the machine, but
 # not under AddressSanitizer, which reserves terabytes of address space.)
 limit=(bash -c 'ulimit -v 4000000; exec "$@"' -)
-if ldd "$tool" 2>/dev/null | grep -q libasan; then limit=(); fi
+# (The check reads all of ldd's output: with pipefail, grep -q quitting at its first match can kill ldd by SIGPIPE.)
+if [[ "$(ldd "$tool" 2>/dev/null)" == *libasan* ]]; then limit=(); fi
 refused "--episodes: '1000000000000' is not a whole number in [1, 100000]" \
     "${limit[@]}" "$tool" "$scenario" "${no_episodes[@]}" --episodes 1000000000000
 refused "--seed: '-7' is not a whole number in [1, 4294967295]" "$tool" "$scenario" "${quick[@]}" --seed -7
