@@ -28,6 +28,8 @@ if(TARGET demo_replanning)  # short episodes: a few seconds each
     add_test(NAME DemoReplanning.BadReplannerParameter
              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_demo_replanning.sh $<TARGET_FILE:demo_replanning>
                      bad-parameter)
+    # Seconds in a release build; under AddressSanitizer the two MARS runs of Reproducible took 269 s in one CI run
+    # and over 300 s in the next, so the limit leaves room for a sanitizer build on a loaded machine.
     set_tests_properties(DemoReplanning.Reproducible DemoReplanning.Robot_ur5e DemoReplanning.Robot_iiwa
-                         DemoReplanning.BadReplannerParameter PROPERTIES LABELS integration TIMEOUT 300)
+                         DemoReplanning.BadReplannerParameter PROPERTIES LABELS integration TIMEOUT 900)
 endif()
