@@ -501,20 +501,22 @@ struct FreeStates
     double freeFraction{0.0};
 };
 
-const FreeStates &freeStates(int kind, int n, bool filter)
+const FreeStates &freeStates(int kind, int n, bool filter, const std::string &kernels = "")
 {
-    static std::map<std::tuple<int, int, bool>, FreeStates> cache;
+    static std::map<std::tuple<int, int, bool, std::string>, FreeStates> cache;
     static std::mutex cacheMutex;
     std::lock_guard<std::mutex> lock(cacheMutex);
-    auto it = cache.find({kind, n, filter});
+    auto it = cache.find({kind, n, filter, kernels});
     if (it != cache.end())
         return it->second;
     FreeStates f;
     collision::SpaceInformationOptions options;
     options.checker.sphereFilter = filter;
+    options.checker.sphereKernels = kernels;
     f.cs = collision::makeSpaceInformation(panda(), collision::SceneSnapshot::create(scene(kind, n)), options);
     // The exact check picks the free states, so both checkers get the same ones.
     options.checker.sphereFilter = false;
+    options.checker.sphereKernels.clear();
     auto exact = collision::makeSpaceInformation(panda(), f.cs.checker->getSnapshot(), options);
     std::mt19937 rng(11);
     const Eigen::VectorXd lo = panda()->getLowerLimits(), hi = panda()->getUpperLimits();
@@ -532,15 +534,16 @@ const FreeStates &freeStates(int kind, int n, bool filter)
             f.states.back()[static_cast<unsigned int>(i)] = q[i];
     }
     f.freeFraction = static_cast<double>(NUM_STATES) / tried;
-    return cache.emplace(std::make_tuple(kind, n, filter), std::move(f)).first->second;
+    return cache.emplace(std::make_tuple(kind, n, filter, kernels), std::move(f)).first->second;
 }
 
-/** isValid() on free states, with the sphere filter (\e filter) or the exact check alone. range(0): obstacles. */
-void isValidFree(benchmark::State &state, int kind, bool filter)
+/** isValid() on free states, with the sphere filter (\e filter; its kernel set \e kernels, empty: the default)
+    or the exact check alone. range(0): obstacles. */
+void isValidFree(benchmark::State &state, int kind, bool filter, const std::string &kernels = "")
 {
     if (skipWithoutPanda(state))
         return;
-    const FreeStates &f = freeStates(kind, static_cast<int>(state.range(0)), filter);
+    const FreeStates &f = freeStates(kind, static_cast<int>(state.range(0)), filter, kernels);
     std::int64_t valid = 0, checks = 0;
     std::size_t i = 0;
     for (auto _ : state)
@@ -568,6 +571,21 @@ void BM_IsValidExactBoxes(benchmark::State &state)
 void BM_IsValidFastBoxes(benchmark::State &state)
 {
     isValidFree(state, 1, true);
+}
+
+/** BM_IsValidFast with each of the filter's kernel sets this build and CPU have (range(1): index in
+    collision::detail::availableSphereKernels(), 0 the scalar set), named in the label. */
+void BM_IsValidFastKernels(benchmark::State &state)
+{
+    const auto tables = collision::detail::availableSphereKernels();
+    const auto k = static_cast<std::size_t>(state.range(1));
+    if (k >= tables.size())
+    {
+        state.SkipWithError("this build or CPU has no such kernel set");
+        return;
+    }
+    state.SetLabel(tables[k]->name);
+    isValidFree(state, 0, true, tables[k]->name);
 }
 
 /** How often the filter leaves a free state to the exact check (range(0) obstacles, range(1) scene kind). */
@@ -667,6 +685,7 @@ BENCHMARK(BM_IsValidExact)->Arg(10)->Arg(100)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_IsValidFast)->Arg(10)->Arg(100)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_IsValidExactBoxes)->Arg(10)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_IsValidFastBoxes)->Arg(10)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_IsValidFastKernels)->ArgsProduct({{10}, {0, 1, 2}})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_FilterConfirmations)->Args({10, 0})->Args({100, 0})->Args({10, 1})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_FastAgreesWithExact)->Arg(0)->Arg(1)->Arg(2)->Iterations(1)->Repetitions(1)->Unit(benchmark::kSecond);
 BENCHMARK(BM_SnapshotAfterMove)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMicrosecond);

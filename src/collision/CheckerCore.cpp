@@ -416,7 +416,7 @@ std::unique_ptr<Context> CheckerCore::makeContext() const
     c->proofPoses.resize(model_->getLinks().size(), Eigen::Isometry3d::Identity());
     std::size_t mostFine = 0;
     for (const Element &el : elements_)
-        mostFine = std::max(mostFine, el.fineCount);
+        mostFine = std::max(mostFine, (el.fineCount + SPHERE_PADDING - 1) / SPHERE_PADDING * SPHERE_PADDING);
     for (auto *v : {&c->fineX, &c->fineY, &c->fineZ, &c->fineR})
         v->assign(mostFine, 0.0);
     return c;

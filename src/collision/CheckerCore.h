@@ -178,6 +178,9 @@ public:
         /** A ball around the element's spheres, in the link frame. */
         Eigen::Vector3d ballCenter{Eigen::Vector3d::Zero()};
         double ballRadius{0.0};
+        /** The same around its finer spheres. */
+        Eigen::Vector3d fineBallCenter{Eigen::Vector3d::Zero()};
+        double fineBallRadius{0.0};
     };
 
     /** A leased context, returned on destruction. */
@@ -335,12 +338,16 @@ private:
     /** After sphereStage(): does no sphere of element \e e's finer cover (its filter spheres without one) touch a
         triangle of \e mesh posed at \e meshPose? Then the element touches none either. \e ball (x, y, z, radius; may be
        null) holds the mesh: spheres that miss it are skipped. */
+    /** After sphereStage(): element \e e's finer spheres in the world frame into c.fine*, padded to
+        SPHERE_PADDING with copies of the last; returns the padded count. */
+    std::size_t placeFineSpheres(int e, Context &c) const;
     /** After sphereStage(): does no sphere of element \e e's finer cover touch \e shape? (False without one.) */
     bool fineSpheresMissShape(int e, const FilterShape &shape, Context &c) const;
+    /** After sphereStage(): does no sphere of element \e a's finer cover touch one of element \e b's? Then the
+        elements do not touch. (False when either has none.) */
+    bool fineCoversMiss(int a, int b, Context &c) const;
     bool spheresMissMesh(int e, const fcl::BVHModel<fcl::OBBRSSd> &mesh, const Eigen::Isometry3d &meshPose,
                          const double *ball, const Context &c) const;
-    template <typename V>
-    bool sphereStageWith(const double *q, Context &c, const SnapshotData &scene) const;
     /** The PairTable of every element pair whose relative pose depends on one or two variables. */
     void buildPairTables();
     /** What \e grid of \e table knows of the cell that holds \e q (its index into \e cell). */
@@ -393,7 +400,8 @@ private:
     std::vector<int> pairTable_;
     std::vector<std::unique_ptr<PairTable>> pairTables_;
     bool filter_{false};
-    bool vectorized_{false};
+    /** The filter's kernels (CheckerOptions::vectorize: the widest the CPU runs, else the scalar ones). */
+    const SphereKernelTable *kernels_{nullptr};
     std::vector<std::unique_ptr<Context>> pool_;
 };
 }  // namespace ompl_replan::collision::detail

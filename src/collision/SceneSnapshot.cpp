@@ -221,9 +221,11 @@ SnapshotData::SnapshotData(std::vector<ObstacleEntryConstPtr> sortedEntries) : e
     for (auto *v : {&ballX, &ballY, &ballZ, &boxLo[0], &boxLo[1], &boxLo[2], &boxHi[0], &boxHi[1], &boxHi[2]})
         v->assign(paddedCount, far);
     ballR.assign(paddedCount, 0.0);
+    filters.assign(paddedCount, nullptr);
     for (std::size_t i = 0; i < entries.size(); ++i)
     {
         const ObstacleEntry &e = *entries[i];
+        filters[i] = &e.filter;
         ballX[i] = e.sphereCenter.x();
         ballY[i] = e.sphereCenter.y();
         ballZ[i] = e.sphereCenter.z();

@@ -138,11 +138,21 @@ struct SnapshotData
     /** The entries' bounding spheres and boxes for the sphere filter, structure of arrays, padded to a multiple of
         OBSTACLE_PADDING with entries that touch nothing. */
     std::vector<double> ballX, ballY, ballZ, ballR, boxLo[3], boxHi[3];
+    /** entries[i]->filter, padded with null. */
+    std::vector<const FilterShape *> filters;
     std::size_t paddedCount{0};
 
     SphereArrays balls() const
     {
         return {ballX.data(), ballY.data(), ballZ.data(), ballR.data()};
+    }
+    SceneArrays sceneArrays() const
+    {
+        return {balls(),
+                {boxLo[0].data(), boxLo[1].data(), boxLo[2].data()},
+                {boxHi[0].data(), boxHi[1].data(), boxHi[2].data()},
+                paddedCount,
+                filters.data()};
     }
 
     const TreeNode *root() const

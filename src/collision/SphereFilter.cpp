@@ -5,6 +5,8 @@
 // with the exact shapes. The rest of the engine is in CheckerCore.cpp.
 #include "CheckerCore.h"
 
+#include "ompl_replan/Exception.h"
+
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 
 #include <fcl/geometry/bvh/BVH_model.h>
@@ -52,6 +54,7 @@ void CheckerCore::buildSpheres()
         }
         el.sphereEnd = sphereR_.size();
         el.fineBegin = fineR_.size();
+        std::vector<robot::Ball> fine;
         for (const robot::CollisionSphere &s : links[el.link].fineSpheres)
             if (s.element == el.index)
             {
@@ -59,16 +62,38 @@ void CheckerCore::buildSpheres()
                 fineY_.push_back(s.center.y());
                 fineZ_.push_back(s.center.z());
                 fineR_.push_back(s.radius + SPHERE_MARGIN);
+                fine.push_back({s.center, s.radius + SPHERE_MARGIN});
             }
         el.fineCount = fineR_.size() - el.fineBegin;
+        if (!fine.empty())
+        {
+            const robot::Ball fineBall = robot::enclosingBall(fine);
+            el.fineBallCenter = fineBall.center;
+            el.fineBallRadius = fineBall.radius;
+        }
         const robot::Ball all = robot::enclosingBall(balls);
         el.ballCenter = all.center;
         el.ballRadius = all.radius;
     }
     filter_ = options_.sphereFilter && everyElement;
-#ifdef OMPL_REPLAN_HAVE_XSIMD
-    vectorized_ = options_.vectorize;
-#endif
+    kernels_ = options_.vectorize ? &vectorSphereKernels() : &scalarSphereKernels();
+    if (!options_.sphereKernels.empty())
+    {
+        std::string names;
+        kernels_ = nullptr;
+        for (const SphereKernelTable *k : availableSphereKernels())
+        {
+            names += std::string(names.empty() ? "" : ", ") + "'" + k->name + "'";
+            if (options_.sphereKernels == k->name)
+                kernels_ = k;
+        }
+        if (kernels_ == nullptr)
+            throw Exception("FCLStateValidityChecker: sphereKernels '" + options_.sphereKernels +
+                            "' is not available (this build and CPU have " + names + ")");
+        if (!options_.vectorize && kernels_ != &scalarSphereKernels())
+            throw Exception("FCLStateValidityChecker: sphereKernels '" + options_.sphereKernels +
+                            "' is a vector set but vectorize is false");
+    }
 }
 
 void CheckerCore::buildPairTables()
@@ -253,18 +278,8 @@ bool CheckerCore::sphereStage(const double *q, Context &c, const SnapshotData &s
     model_->computeLinkTransforms(q, c.linkPoses.data());
     c.hits.clear();
     c.hitsOverflow = false;
-#ifdef OMPL_REPLAN_HAVE_XSIMD
-    if (vectorized_)
-        return sphereStageWith<Batch>(q, c, scene);
-#endif
-    return sphereStageWith<double>(q, c, scene);
-}
-
-template <typename V>
-bool CheckerCore::sphereStageWith(const double *q, Context &c, const SnapshotData &scene) const
-{
-    constexpr std::size_t N = lanes<V>();
-    // Sphere centres into the world frame, link by link (the elements of a link are consecutive).
+    const SphereKernelTable &k = *kernels_;
+    // Sphere centres into the world frame, element by element.
     for (std::size_t e = 0; e < elements_.size(); ++e)
     {
         const Element &el = elements_[e];
@@ -275,27 +290,10 @@ bool CheckerCore::sphereStageWith(const double *q, Context &c, const SnapshotDat
         c.ballX[e] = ball.x();
         c.ballY[e] = ball.y();
         c.ballZ[e] = ball.z();
-        const V r00(R(0, 0)), r01(R(0, 1)), r02(R(0, 2)), r10(R(1, 0)), r11(R(1, 1)), r12(R(1, 2)), r20(R(2, 0)),
-            r21(R(2, 1)), r22(R(2, 2)), tx(t.x()), ty(t.y()), tz(t.z());
-        for (std::size_t i = el.sphereBegin; i < el.sphereEnd; i += N)
-        {
-            const V x = vload(&sphereX_[i], V()), y = vload(&sphereY_[i], V()), z = vload(&sphereZ_[i], V());
-            const V wx = r00 * x + r01 * y + r02 * z + tx;
-            const V wy = r10 * x + r11 * y + r12 * z + ty;
-            const V wz = r20 * x + r21 * y + r22 * z + tz;
-            if constexpr (N == 1)
-            {
-                c.sphereX[i] = wx;
-                c.sphereY[i] = wy;
-                c.sphereZ[i] = wz;
-            }
-            else
-            {
-                wx.store_unaligned(&c.sphereX[i]);
-                wy.store_unaligned(&c.sphereY[i]);
-                wz.store_unaligned(&c.sphereZ[i]);
-            }
-        }
+        const double rowMajor[12] = {R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2),
+                                     R(2, 0), R(2, 1), R(2, 2), t.x(),   t.y(),   t.z()};
+        k.placeSpheres(rowMajor, sphereX_.data(), sphereY_.data(), sphereZ_.data(), el.sphereBegin, el.sphereEnd,
+                       c.sphereX.data(), c.sphereY.data(), c.sphereZ.data());
     }
     const SphereArrays spheres{c.sphereX.data(), c.sphereY.data(), c.sphereZ.data(), sphereR_.data()};
     const bool stopAtFirst = options_.spheresOnly;
@@ -309,22 +307,28 @@ bool CheckerCore::sphereStageWith(const double *q, Context &c, const SnapshotDat
 
     if (!scene.entries.empty())
     {
-        const SphereArrays balls = scene.balls();
-        const double *lo[3] = {scene.boxLo[0].data(), scene.boxLo[1].data(), scene.boxLo[2].data()};
-        const double *hi[3] = {scene.boxHi[0].data(), scene.boxHi[1].data(), scene.boxHi[2].data()};
+        const SceneArrays obstacles = scene.sceneArrays();
+        struct Visit
+        {
+            Context *c;
+            int element;
+            bool stopAtFirst;
+        } visit{&c, 0, stopAtFirst};
+        const SphereHitCallback hit = [](void *v, std::size_t o)
+        {
+            Visit &w = *static_cast<Visit *>(v);
+            if (w.c->hits.size() < MAX_SPHERE_HITS)
+                w.c->hits.push_back({w.element, static_cast<int>(o), false});
+            else
+                w.c->hitsOverflow = true;
+            return w.stopAtFirst;
+        };
         for (std::size_t e = 0; e < elements_.size(); ++e)
         {
             const Element &el = elements_[e];
-            const bool stopped = ballAgainstBalls<V>(
-                balls, lo, hi, scene.paddedCount, c.ballX[e], c.ballY[e], c.ballZ[e], el.ballRadius,
-                [&](std::size_t o)
-                {
-                    if (!spheresTouchShape<V>(spheres, el.sphereBegin, el.sphereEnd, scene.entries[o]->filter))
-                        return false;
-                    add(static_cast<int>(e), static_cast<int>(o), false);
-                    return stopAtFirst;
-                });
-            if (stopped)
+            visit.element = static_cast<int>(e);
+            const double ball[4] = {c.ballX[e], c.ballY[e], c.ballZ[e], el.ballRadius};
+            if (k.sceneTouches(obstacles, spheres, el.sphereBegin, el.sphereEnd, ball, hit, &visit))
                 return true;
         }
     }
@@ -344,8 +348,8 @@ bool CheckerCore::sphereStageWith(const double *q, Context &c, const SnapshotDat
             if (known == PairCell::APART)
                 continue;
             const double ballB[4] = {c.ballX[b], c.ballY[b], c.ballZ[b], eb.ballRadius};
-            if (!spheresTouchSpheres<V>(spheres, ea.sphereBegin, ea.sphereBegin + ea.sphereCount, eb.sphereBegin,
-                                        eb.sphereEnd, ballB) ||
+            if (!k.spheresTouchSpheres(spheres, ea.sphereBegin, ea.sphereBegin + ea.sphereCount, eb.sphereBegin,
+                                       eb.sphereEnd, ballB) ||
                 (table != nullptr && pairTableProvesApart(static_cast<int>(p), *table, known, cell, q, c)))
                 continue;
             add(static_cast<int>(p), -1, true);
@@ -387,11 +391,9 @@ bool CheckerCore::spheresMissMesh(int e, const Mesh &mesh, const Eigen::Isometry
     return true;
 }
 
-bool CheckerCore::fineSpheresMissShape(int e, const FilterShape &shape, Context &c) const
+std::size_t CheckerCore::placeFineSpheres(int e, Context &c) const
 {
     const Element &el = elements_[e];
-    if (el.fineCount == 0)
-        return false;
     const Eigen::Isometry3d &pose = c.linkPoses[el.link];
     for (std::size_t i = 0; i < el.fineCount; ++i)
     {
@@ -402,8 +404,49 @@ bool CheckerCore::fineSpheresMissShape(int e, const FilterShape &shape, Context 
         c.fineZ[i] = w.z();
         c.fineR[i] = fineR_[f];
     }
+    // Padded with copies of the last, for the vector kernels.
+    const std::size_t padded = (el.fineCount + SPHERE_PADDING - 1) / SPHERE_PADDING * SPHERE_PADDING;
+    for (std::size_t i = el.fineCount; i < padded; ++i)
+    {
+        c.fineX[i] = c.fineX[el.fineCount - 1];
+        c.fineY[i] = c.fineY[el.fineCount - 1];
+        c.fineZ[i] = c.fineZ[el.fineCount - 1];
+        c.fineR[i] = c.fineR[el.fineCount - 1];
+    }
+    return padded;
+}
+
+bool CheckerCore::fineSpheresMissShape(int e, const FilterShape &shape, Context &c) const
+{
+    const Element &el = elements_[e];
+    if (el.fineCount == 0)
+        return false;
+    const std::size_t padded = placeFineSpheres(e, c);
     const SphereArrays spheres{c.fineX.data(), c.fineY.data(), c.fineZ.data(), c.fineR.data()};
-    return !spheresTouchShape<double>(spheres, 0, el.fineCount, shape);
+    return !kernels_->spheresTouchShape(spheres, 0, padded, shape);
+}
+
+bool CheckerCore::fineCoversMiss(int a, int b, Context &c) const
+{
+    const Element &ea = elements_[a], &eb = elements_[b];
+    if (ea.fineCount == 0 || eb.fineCount == 0)
+        return false;
+    // b's finer spheres into the world frame, then each of a's against them, skipping those that miss their ball.
+    const std::size_t padded = placeFineSpheres(b, c);
+    const SphereArrays spheresB{c.fineX.data(), c.fineY.data(), c.fineZ.data(), c.fineR.data()};
+    const Eigen::Isometry3d &poseA = c.linkPoses[ea.link];
+    const Eigen::Vector3d ballB = c.linkPoses[eb.link] * eb.fineBallCenter;
+    for (std::size_t i = ea.fineBegin; i < ea.fineBegin + ea.fineCount; ++i)
+    {
+        const Eigen::Vector3d w = poseA * Eigen::Vector3d(fineX_[i], fineY_[i], fineZ_[i]);
+        const double reach = fineR_[i] + eb.fineBallRadius;
+        if ((w - ballB).squaredNorm() > reach * reach)
+            continue;
+        const double sphere[4] = {w.x(), w.y(), w.z(), fineR_[i]};
+        if (kernels_->spheresTouchBall(spheresB, 0, padded, sphere))
+            return false;
+    }
+    return true;
 }
 
 bool CheckerCore::confirmHits(Context &c, const SnapshotData &scene) const
@@ -423,6 +466,9 @@ bool CheckerCore::confirmHits(Context &c, const SnapshotData &scene) const
             const auto [a, b] = elementPairs_[h.first];
             poseElement(a, c);
             poseElement(b, c);
+            // The two finer covers apart: so are the elements they cover.
+            if (fineCoversMiss(a, b, c))
+                continue;
             const double ballA[4] = {c.ballX[a], c.ballY[a], c.ballZ[a], elements_[a].ballRadius};
             const double ballB[4] = {c.ballX[b], c.ballY[b], c.ballZ[b], elements_[b].ballRadius};
             if (elements_[b].mesh != nullptr && spheresMissMesh(a, *elements_[b].mesh, c.elementPoses[b], ballB, c))

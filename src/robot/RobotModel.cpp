@@ -8,8 +8,36 @@
 #include <cmath>
 #include <sstream>
 
+#if __has_include(<xsimd/xsimd.hpp>) && !defined(OMPL_REPLAN_NO_XSIMD)
+#include <xsimd/xsimd.hpp>
+#define OMPL_REPLAN_FK_WITH_XSIMD 1
+#endif
+
 namespace ompl_replan::robot
 {
+namespace
+{
+/** cos and sin of angles[0, n), by lanes of the build's vector width where xsimd is there. */
+void batchSinCos(const double *angles, std::size_t n, double *cosines, double *sines)
+{
+    std::size_t k = 0;
+#ifdef OMPL_REPLAN_FK_WITH_XSIMD
+    using Batch = xsimd::batch<double>;
+    for (; k + Batch::size <= n; k += Batch::size)
+    {
+        const auto [s, c] = xsimd::sincos(Batch::load_unaligned(angles + k));
+        s.store_unaligned(sines + k);
+        c.store_unaligned(cosines + k);
+    }
+#endif
+    for (; k < n; ++k)
+    {
+        cosines[k] = std::cos(angles[k]);
+        sines[k] = std::sin(angles[k]);
+    }
+}
+}  // namespace
+
 namespace
 {
 bool movable(JointType t)
@@ -95,8 +123,30 @@ void RobotModel::checkConfiguration(const Eigen::Ref<const Eigen::VectorXd> &q, 
             throw Exception(what + ": value of joint '" + getVariableJoint(i).name + "' is not finite");
 }
 
+double RobotModel::jointPosition(const Joint &joint, const double *q) const
+{
+    if (joint.variable >= 0)
+        return q[joint.variable];
+    if (joint.mimicJoint >= 0)
+    {
+        const Joint &master = joints_[joint.mimicJoint];
+        const double masterValue = master.variable >= 0 ? q[master.variable] : master.fixedPosition;
+        return joint.mimicMultiplier * masterValue + joint.mimicOffset;
+    }
+    return joint.fixedPosition;
+}
+
 void RobotModel::computeLinkTransforms(const double *q, Eigen::Isometry3d *linkTransforms) const
 {
+    // The cosines and sines of the z-axis joints (most of an arm's), two at a time (a vector sincos costs about as
+    // much as one scalar call): FK is a large part of a filtered collision check.
+    constexpr std::size_t MAX_BATCHED = 64;
+    double angles[MAX_BATCHED], cosines[MAX_BATCHED], sines[MAX_BATCHED];
+    const std::size_t batched = std::min(zJointLinks_.size(), MAX_BATCHED);
+    for (std::size_t k = 0; k < batched; ++k)
+        angles[k] = jointPosition(joints_[links_[zJointLinks_[k]].joint], q);
+    batchSinCos(angles, batched, cosines, sines);
+    std::size_t nextBatched = 0;
     linkTransforms[0].setIdentity();
     for (std::size_t i = 1; i < links_.size(); ++i)
     {
@@ -109,15 +159,7 @@ void RobotModel::computeLinkTransforms(const double *q, Eigen::Isometry3d *linkT
             t = parent * joint.origin;
             continue;
         }
-        double value = joint.fixedPosition;
-        if (joint.variable >= 0)
-            value = q[joint.variable];
-        else if (joint.mimicJoint >= 0)
-        {
-            const Joint &master = joints_[joint.mimicJoint];
-            const double masterValue = master.variable >= 0 ? q[master.variable] : master.fixedPosition;
-            value = joint.mimicMultiplier * masterValue + joint.mimicOffset;
-        }
+        const double value = jointPosition(joint, q);
         t.makeAffine();
         t.translation() = parent.linear() * joint.origin.translation() + parent.translation();
         const Eigen::Matrix3d &o = joint.origin.linear();
@@ -129,7 +171,18 @@ void RobotModel::computeLinkTransforms(const double *q, Eigen::Isometry3d *linkT
         else if (joint.axis == Eigen::Vector3d::UnitZ())
         {
             // Most arms turn about their joint frames' z: origin * Rz(value) is two columns mixed.
-            const double c = std::cos(value), s = std::sin(value);
+            double c, s;
+            if (nextBatched < batched && zJointLinks_[nextBatched] == i)
+            {
+                c = cosines[nextBatched];
+                s = sines[nextBatched];
+                ++nextBatched;
+            }
+            else
+            {
+                c = std::cos(value);
+                s = std::sin(value);
+            }
             Eigen::Matrix3d m;
             m.col(0) = c * o.col(0) + s * o.col(1);
             m.col(1) = c * o.col(1) - s * o.col(0);
@@ -178,6 +231,14 @@ std::vector<std::pair<int, int>> RobotModel::getSelfCollisionCandidatePairs() co
 void RobotModel::finalize(const RobotModelOptions &options)
 {
     const std::size_t n = links_.size();
+    zJointLinks_.clear();
+    for (std::size_t i = 1; i < n; ++i)
+    {
+        const Joint &joint = joints_[links_[i].joint];
+        if (joint.type != JointType::FIXED && joint.type != JointType::PRISMATIC &&
+            joint.axis == Eigen::Vector3d::UnitZ())
+            zJointLinks_.push_back(i);
+    }
     const std::string where = "robot '" + name_ + "' (" + source_ + ")";
 
     // The sphere cover of every link's collision geometry.

@@ -322,16 +322,135 @@ TEST(SphereFilter, ShapeTestsMatchFclDistances)
             continue;  // FCL's own tolerance
         ++compared;
         touching += d < 0.0;
-        EXPECT_EQ(cd::spheresTouchShape<double>(s, 0, cd::SPHERE_PADDING, f), d < 0.0)
-            << "shape kind " << f.kind << " distance " << d;
-#ifdef OMPL_REPLAN_HAVE_XSIMD
-        EXPECT_EQ(cd::spheresTouchShape<cd::Batch>(s, 0, cd::SPHERE_PADDING, f), d < 0.0)
-            << "shape kind " << f.kind << " distance " << d << " (vector kernel)";
-#endif
+        for (const cd::SphereKernelTable *kernels : cd::availableSphereKernels())
+            EXPECT_EQ(kernels->spheresTouchShape(s, 0, cd::SPHERE_PADDING, f), d < 0.0)
+                << "shape kind " << f.kind << " distance " << d << " (" << kernels->name << " kernels)";
     }
     EXPECT_GT(compared, 3000);
     EXPECT_GT(touching, 300);
     EXPECT_LT(touching, compared - 300);
+}
+
+TEST(SphereFilter, EveryKernelTableAnswersAsTheScalarOne)
+{
+    // The checker uses one table (the widest): each of the others is compared here.
+    const auto tables = cd::availableSphereKernels();
+    ASSERT_FALSE(tables.empty());
+    EXPECT_STREQ(tables.front()->name, "scalar");
+    EXPECT_EQ(&cd::vectorSphereKernels(), tables.back());
+    const cd::SphereKernelTable &scalar = cd::scalarSphereKernels();
+    ompl::RNG rng(33);
+    constexpr std::size_t N = 3 * cd::SPHERE_PADDING;
+    std::vector<double> x(N), y(N), z(N), r(N), wx(N), wy(N), wz(N), refX(N), refY(N), refZ(N);
+    std::vector<double> ox(N), oy(N), oz(N), orad(N), lo[3], hi[3];
+    for (auto &v : lo)
+        v.resize(N);
+    for (auto &v : hi)
+        v.resize(N);
+    std::vector<cd::FilterShape> shapes(N);
+    std::vector<const cd::FilterShape *> shapePointers(N);
+    int touches = 0, rounds = 0;
+    for (int round = 0; round < 300; ++round)
+    {
+        for (std::size_t i = 0; i < N; ++i)
+        {
+            x[i] = rng.uniformReal(-0.5, 0.5);
+            y[i] = rng.uniformReal(-0.5, 0.5);
+            z[i] = rng.uniformReal(-0.5, 0.5);
+            r[i] = rng.uniformReal(0.0, 0.08);
+            cd::FilterShape &f = shapes[i];
+            f.kind = static_cast<cd::FilterShape::Kind>(i % 4);
+            const Eigen::Isometry3d pose = randomPose(rng, 0.5, -0.5, 0.5);
+            for (int a = 0; a < 3; ++a)
+            {
+                f.center[a] = pose.translation()[a];
+                f.half[a] = rng.uniformReal(0.01, 0.1);
+                for (int b = 0; b < 3; ++b)
+                    f.axes[a][b] = pose.linear()(b, a);
+            }
+            f.radius = rng.uniformReal(0.01, 0.1);
+            shapePointers[i] = &f;
+            // The obstacle's bounding ball and box, as a snapshot would hold them.
+            ox[i] = f.center[0];
+            oy[i] = f.center[1];
+            oz[i] = f.center[2];
+            orad[i] = 0.2;
+            for (int a = 0; a < 3; ++a)
+            {
+                lo[a][i] = f.center[a] - 0.2;
+                hi[a][i] = f.center[a] + 0.2;
+            }
+        }
+        const cd::SphereArrays spheres{x.data(), y.data(), z.data(), r.data()};
+        const cd::SceneArrays scene{{ox.data(), oy.data(), oz.data(), orad.data()},
+                                    {lo[0].data(), lo[1].data(), lo[2].data()},
+                                    {hi[0].data(), hi[1].data(), hi[2].data()},
+                                    N,
+                                    shapePointers.data()};
+        const Eigen::Isometry3d placement = randomPose(rng, 0.3, -0.3, 0.3);
+        double pose[12];
+        for (int a = 0; a < 3; ++a)
+        {
+            for (int b = 0; b < 3; ++b)
+                pose[3 * a + b] = placement.linear()(a, b);
+            pose[9 + a] = placement.translation()[a];
+        }
+        const double ball[4] = {rng.uniformReal(-0.5, 0.5), rng.uniformReal(-0.5, 0.5), rng.uniformReal(-0.5, 0.5),
+                                rng.uniformReal(0.0, 0.3)};
+        // The spheres of [begin, end) a few, small and inside the ball, so that a scan finds none, some or many.
+        const std::size_t begin = cd::SPHERE_PADDING, end = N;
+        for (std::size_t i = begin; i < end; ++i)
+        {
+            const Eigen::Vector3d d =
+                Eigen::Vector3d(rng.gaussian01(), rng.gaussian01(), rng.gaussian01()).normalized() *
+                rng.uniformReal(0.0, 0.5 * ball[3]);
+            x[i] = ball[0] + d.x();
+            y[i] = ball[1] + d.y();
+            z[i] = ball[2] + d.z();
+            r[i] = rng.uniformReal(0.0, 0.5 * ball[3]);
+        }
+        // Hits recorded in order; the scan stops at the third.
+        struct Hits
+        {
+            std::vector<std::size_t> list;
+        };
+        const cd::SphereHitCallback record = [](void *h, std::size_t i)
+        {
+            auto &hits = *static_cast<Hits *>(h);
+            hits.list.push_back(i);
+            return hits.list.size() == 3;
+        };
+        scalar.placeSpheres(pose, x.data(), y.data(), z.data(), 0, N, refX.data(), refY.data(), refZ.data());
+        Hits expected;
+        const bool expectedStop = scalar.sceneTouches(scene, spheres, begin, end, ball, record, &expected);
+        touches += !expected.list.empty();
+        ++rounds;
+        for (const cd::SphereKernelTable *k : tables)
+        {
+            SCOPED_TRACE(k->name);
+            k->placeSpheres(pose, x.data(), y.data(), z.data(), 0, N, wx.data(), wy.data(), wz.data());
+            for (std::size_t i = 0; i < N; ++i)
+            {
+                // Fused multiply-adds may round differently: within a few ulps of metres.
+                EXPECT_NEAR(wx[i], refX[i], 1e-14);
+                EXPECT_NEAR(wy[i], refY[i], 1e-14);
+                EXPECT_NEAR(wz[i], refZ[i], 1e-14);
+            }
+            EXPECT_EQ(k->spheresTouchBall(spheres, begin, end, ball),
+                      scalar.spheresTouchBall(spheres, begin, end, ball));
+            EXPECT_EQ(k->spheresTouchSpheres(spheres, 0, cd::SPHERE_PADDING, begin, end, ball),
+                      scalar.spheresTouchSpheres(spheres, 0, cd::SPHERE_PADDING, begin, end, ball));
+            for (const cd::FilterShape &f : shapes)
+                EXPECT_EQ(k->spheresTouchShape(spheres, begin, end, f),
+                          scalar.spheresTouchShape(spheres, begin, end, f));
+            Hits got;
+            EXPECT_EQ(k->sceneTouches(scene, spheres, begin, end, ball, record, &got), expectedStop);
+            EXPECT_EQ(got.list, expected.list);
+        }
+    }
+    // Both outcomes occurred.
+    EXPECT_GT(touches, 30);
+    EXPECT_LT(touches, rounds - 30);
 }
 
 TEST(SphereFilter, CountsOneCheckPerState)
@@ -536,4 +655,44 @@ TEST(SphereFilter, SpheresOnlyWithoutTheFilterIsRefused)
     {
         EXPECT_NE(std::string(e.what()).find("spheresOnly needs sphereFilter"), std::string::npos) << e.what();
     }
+}
+
+TEST(SphereFilter, KernelSetsAreChosenByName)
+{
+    const auto arm = robot::RobotModel::makePlanarArm(2);
+    const auto snapshot = SceneSnapshot::create(makeScene(TestScene::SPHERES, 3));
+    std::string available;
+    // Every set this build and CPU have is accepted and gives the default's answers.
+    SpaceInformationOptions options;
+    const auto reference = makeSpaceInformation(arm, snapshot, options);
+    ompl::RNG rng(5);
+    std::vector<Eigen::VectorXd> states;
+    for (int k = 0; k < 2000; ++k)
+        states.push_back(randomState(*arm, rng));
+    for (const cd::SphereKernelTable *k : cd::availableSphereKernels())
+    {
+        available += std::string(available.empty() ? "" : ", ") + "'" + k->name + "'";
+        options.checker.sphereKernels = k->name;
+        const auto named = makeSpaceInformation(arm, snapshot, options);
+        for (const Eigen::VectorXd &q : states)
+            EXPECT_EQ(named.checker->isValid(q, *snapshot), reference.checker->isValid(q, *snapshot)) << k->name;
+    }
+    auto refused = [&](const std::string &name, bool vectorize, const std::string &expected)
+    {
+        SpaceInformationOptions bad;
+        bad.checker.sphereKernels = name;
+        bad.checker.vectorize = vectorize;
+        try
+        {
+            makeSpaceInformation(arm, snapshot, bad);
+            ADD_FAILURE() << name << ": no exception";
+        }
+        catch (const Exception &e)
+        {
+            EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+        }
+    };
+    refused("avx9", true, "sphereKernels 'avx9' is not available (this build and CPU have " + available + ")");
+    if (cd::availableSphereKernels().size() > 1)
+        refused(cd::availableSphereKernels().back()->name, false, "is a vector set but vectorize is false");
 }

@@ -51,9 +51,14 @@ struct CheckerOptions
         obstacles are near. Only isValid() and the motion checks use it; clearance() and check() stay exact. The
         constructor refuses it without sphereFilter. */
     bool spheresOnly{false};
-    /** The filter's vector kernels (xsimd, as wide as the build's instruction set); false uses the scalar
-        kernels, with the same answers. Ignored when the library was built without xsimd. */
+    /** The filter's vector kernels (xsimd: AVX2 where the CPU has it and FMA, else the build's baseline, SSE2 on
+        x86-64); false uses the scalar kernels, with the same answers. Ignored when the library was built without
+        xsimd. */
     bool vectorize{true};
+    /** The filter's kernels by name, for comparisons: empty (the default) chooses as \e vectorize says; "scalar",
+        or "sse2" / "avx2" where this build and CPU have them, forces that set. The constructor refuses any other
+        name (naming those available) and a vector set with \e vectorize false. */
+    std::string sphereKernels;
     /** Number of preallocated per-call work areas; 0 picks 2 x hardware threads (at least 8). More concurrent
         callers than that still work, each extra one allocating a temporary area. */
     unsigned int contextPoolSize{0};

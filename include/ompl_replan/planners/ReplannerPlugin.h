@@ -31,9 +31,11 @@
 
 /** \brief The plugin interface's version. A plugin built against headers of another version is refused with an
     error that names both; rebuild it against the installed ompl_replan. Bumped with every change of the classes
-    a plugin shares with the library (Replanner, ReplanRequest, ReplanResult, PluginRegistrar). 2: Replanner counts
-    the replan() calls; the snapshot motion validators' checkSegment() takes whether the check is counted. */
-#define OMPL_REPLAN_PLUGIN_ABI_VERSION 2u
+    a plugin shares with the library (Replanner, ReplanRequest, ReplanResult, PluginRegistrar, and the collision
+    and robot classes they hand over). 2: Replanner counts the replan() calls; the snapshot motion validators'
+    checkSegment() takes whether the check is counted. 3: collision::CheckerOptions::sphereKernels, and
+    robot::RobotModel keeps its z-axis joints for FK. */
+#define OMPL_REPLAN_PLUGIN_ABI_VERSION 3u
 
 /** \brief The name of the entry point the loader looks up. */
 #define OMPL_REPLAN_PLUGIN_ENTRY_POINT "ompl_replan_register_replanners"

@@ -211,6 +211,8 @@ private:
     friend class RobotModelBuilder;
 
     void finalize(const RobotModelOptions &options);
+    /** The position of \e joint at \e q (its variable, its mimic relation, or its fixed position). */
+    double jointPosition(const Joint &joint, const double *q) const;
 
     std::string name_;
     std::string source_;
@@ -223,6 +225,8 @@ private:
     std::vector<int> body_;
     /** Row-major numLinks x numLinks matrix of disabled pairs. */
     std::vector<char> disabled_;
+    /** The links whose joint turns about its frame's z axis, in order (computeLinkTransforms()). */
+    std::vector<std::size_t> zJointLinks_;
 };
 }  // namespace ompl_replan::robot
 
