@@ -510,7 +510,8 @@ void readManager(const YamlReader &r, const YAML::Node &node, Scenario &scenario
             "work_budget", "switch_margin", "time_limit", "goal_tolerance", "stop_margin", "planning_padding", "speed_scaling_rate",
             "speed_scaling_reserve", "blend_tolerance", "initial_planning_time", "perception_delay",
             "perception_padding", "velocities", "position_noise", "resolution", "max_step", "check_horizon",
-            "prediction_slab", "escape", "separation", "separation_from_moving_obstacles"},
+            "prediction_slab", "escape", "separation", "separation_from_moving_obstacles", "sphere_filter",
+            "spheres_only"},
            "manager");
     // clang-format on
     auto &s = scenario.settings;
@@ -582,6 +583,16 @@ void readManager(const YamlReader &r, const YAML::Node &node, Scenario &scenario
         r.number(node, "resolution", scenario.spaceOptions.resolution, orZero(closed(1e-5, 1.0), "OMPL's 0.01"));
     scenario.spaceOptions.maxStep =
         r.number(node, "max_step", scenario.spaceOptions.maxStep, orZero(closed(1e-4, 100.0), "no limit"));
+    collision::CheckerOptions &checker = scenario.spaceOptions.checker;
+    if (node["sphere_filter"])
+        checker.sphereFilter = r.boolean(node["sphere_filter"], "'sphere_filter'");
+    if (node["spheres_only"])
+    {
+        checker.spheresOnly = r.boolean(node["spheres_only"], "'spheres_only'");
+        if (checker.spheresOnly && !checker.sphereFilter)
+            r.fail(node["spheres_only"],
+                   "'spheres_only: true' needs the sphere filter ('sphere_filter: false' is set)");
+    }
     try
     {
         s.validate();

@@ -266,6 +266,27 @@ TEST(Scenarios, MovingWorldAndSeparationKeysParse)
     }
 }
 
+TEST(Scenarios, SphereFilterKeysReachTheChecker)
+{
+    const auto d = tools::loadScenario(writeScenario("filter_default", "{clock: simulated}", PERSON));
+    EXPECT_TRUE(d.spaceOptions.checker.sphereFilter);
+    EXPECT_FALSE(d.spaceOptions.checker.spheresOnly);
+    const auto off = tools::loadScenario(writeScenario("filter_off", "{sphere_filter: false}", PERSON));
+    EXPECT_FALSE(off.spaceOptions.checker.sphereFilter);
+    const auto only = tools::loadScenario(writeScenario("spheres_only", "{spheres_only: true}", PERSON));
+    EXPECT_TRUE(only.spaceOptions.checker.sphereFilter);
+    EXPECT_TRUE(only.spaceOptions.checker.spheresOnly);
+    for (const auto &[manager, expected] : std::vector<std::pair<std::string, std::string>>{
+             {"{sphere_filter: false, spheres_only: true}", "'spheres_only: true' needs the sphere filter"},
+             {"{sphere_filter: 2}", "'sphere_filter' must be true or false"}})
+    {
+        const std::string file = writeScenario("bad_filter", manager, PERSON);
+        const std::string error = loadError(file);
+        EXPECT_NE(error.find(expected), std::string::npos) << manager << ": " << error;
+        EXPECT_NE(error.find(file + ":"), std::string::npos) << manager << ": " << error;
+    }
+}
+
 TEST(Scenarios, BadPerceptionAndPersonValuesNameTheKey)
 {
     struct Case
