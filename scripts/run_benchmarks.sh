@@ -31,7 +31,7 @@ mprrt_for() {
 
 scenarios=("$@")
 [ ${#scenarios[@]} -gt 0 ] || scenarios=(point3d_simple panda_spawn_on_path point3d_complex arm_spawn_on_path
-    ur5e_spawn_on_path iiwa_spawn_on_path arm_person_walkthrough panda_cluttered_cell)
+    ur5e_spawn_on_path iiwa_spawn_on_path arm_person_walkthrough panda_cluttered_cell panda_shelf_cage)
 for s in "${scenarios[@]}"; do
     n=$(episodes_for "$s")
     dir=$out/$s

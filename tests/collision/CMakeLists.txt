@@ -6,3 +6,14 @@ add_ompl_replan_test(test_collision LABEL unit
     SOURCES test_scene.cpp test_checker.cpp test_fastpaths.cpp test_threads.cpp test_motion.cpp test_planning.cpp
             test_allocation.cpp test_inflation.cpp test_spheres.cpp
     LIBRARIES fcl)
+
+# The AVX2 kernels' object must define nothing with external linkage but its table's accessor: an inline function
+# compiled there for AVX2 and emitted as a weak symbol could be linked in where the baseline's copy is called, and
+# fault on a CPU without AVX2 (SphereKernelTemplates.h).
+if(OMPL_REPLAN_COMPILER_TAKES_AVX2 AND CMAKE_NM)
+    add_test(NAME SphereKernels.Avx2ObjectDefinesOnlyItsTable
+             COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM}
+                     -DOBJECT=${PROJECT_BINARY_DIR}/CMakeFiles/ompl_replan.dir/src/collision/SphereKernelsAvx2.cpp.o
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/CheckKernelSymbols.cmake)
+    set_tests_properties(SphereKernels.Avx2ObjectDefinesOnlyItsTable PROPERTIES LABELS unit)
+endif()
