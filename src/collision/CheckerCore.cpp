@@ -296,6 +296,7 @@ CheckerCore::CheckerCore(robot::RobotModelConstPtr model, ob::StateSpacePtr spac
         computeSelfCollisionPairs(linkElements);
     buildSpheres();
     buildPairTables();
+    buildElementTables();
     for (unsigned int i = 0, n = options_.contextPoolSize ? options_.contextPoolSize : defaultPoolSize(); i < n; ++i)
         pool_.push_back(makeContext());
 }

@@ -23,6 +23,7 @@
 #include <limits>
 #include <memory>
 #include <mutex>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -94,6 +95,31 @@ constexpr unsigned int PAIR_TABLE_REFINE = 4;
 /** What a PairTable proof keeps beyond the motion bound (m): more than the rounding of the forward kinematics and
     of the cell index and than FCL's distance tolerance, so that a cell proven apart is apart for the exact check. */
 constexpr double PAIR_TABLE_MARGIN = 1e-5;
+
+/** Proofs that the elements which move with at most two planning variables (an arm's base and first links: one
+    cell for an element that does not move) stay apart from one obstacle that does not move, cell by cell of those
+    variables, as a PairTable's grid does for a self pair (same cells, motion bound and margin; a proof is FCL's
+    distance at the cell's centre). Kept per obstacle entry while the entry lives: entries are immutable, and a
+    snapshot shares the entries of the obstacles that did not change, so the proofs carry over from snapshot to
+    snapshot. The bits only grow, with proven facts: answers never depend on them. */
+struct ObstacleTable
+{
+    explicit ObstacleTable(std::weak_ptr<const ObstacleEntry> e, std::size_t elements)
+      : entry(std::move(e)), grids(new std::atomic<const PairGrid *>[elements]), owners(elements)
+    {
+        for (std::size_t i = 0; i < elements; ++i)
+            grids[i].store(nullptr, std::memory_order_relaxed);
+    }
+    std::weak_ptr<const ObstacleEntry> entry;
+    /** Per element: its grid, made on first need under \e mutex (null until then). */
+    std::unique_ptr<std::atomic<const PairGrid *>[]> grids;
+    std::vector<std::unique_ptr<PairGrid>> owners;
+    std::mutex mutex;
+};
+
+/** Obstacle entries with an ObstacleTable kept at once; beyond it the tables of dead entries are dropped, and all
+    of them if that is not enough (they are made again on need). */
+constexpr std::size_t MAX_OBSTACLE_TABLES = 512;
 
 /** Per-call scratch. One thread at a time (the busy flag), sized for the model once. */
 struct alignas(64) Context
@@ -264,6 +290,14 @@ public:
     /** Whether the PairTable of elementPairs()[p] (if it has one) has proven the pair apart in the cell that holds
         \e q. */
     bool pairKnownApart(int p, const double *q) const;
+    /** Whether element \e e's ObstacleTable for \e entry (if there is one) has proven them apart in the cell that
+        holds \e q (no proof is tried). */
+    bool obstacleKnownApart(int e, const ObstacleEntryConstPtr &entry, const double *q) const;
+    /** Whether element \e e moves with at most two variables (then it gets ObstacleTable grids). */
+    bool hasElementTable(int e) const
+    {
+        return elementTables_[e] != nullptr;
+    }
     /** Whether elementPairs()[p] has a PairTable. */
     bool hasPairTable(int p) const
     {
@@ -350,6 +384,16 @@ private:
                          const double *ball, const Context &c) const;
     /** The PairTable of every element pair whose relative pose depends on one or two variables. */
     void buildPairTables();
+    /** Which elements move with at most two variables (elementTables_). */
+    void buildElementTables();
+    /** Whether element \e e is proven apart from \e entry (an obstacle that does not move) on the cell of its
+        ObstacleTable that holds \e q, trying the proof when it was never tried. False for elements without an
+        element table. */
+    bool obstacleTableProvesApart(int e, const ObstacleEntryConstPtr &entry, const double *q, Context &c) const;
+    /** The ObstacleTable of \e entry, made on first need. */
+    std::shared_ptr<ObstacleTable> obstacleTable(const ObstacleEntryConstPtr &entry) const;
+    /** Sets \e c.proofQ to \e q with \e table's variables moved to the centre of \e grid's cell that holds q. */
+    void cellCentre(const PairTable &table, const PairGrid &grid, const double *q, Context &c) const;
     /** What \e grid of \e table knows of the cell that holds \e q (its index into \e cell). */
     enum class PairCell
     {
@@ -359,8 +403,9 @@ private:
         UNPROVEN
     };
     static PairCell pairCell(const PairTable &table, const PairGrid &grid, const double *q, std::size_t &cell);
-    /** A grid of \e cells cells per variable for elementPairs()[p]'s table. */
-    std::unique_ptr<PairGrid> makePairGrid(int p, const PairTable &table, unsigned int cells) const;
+    /** A grid of \e cells cells per variable over \e table's variables, for elementPairs()[p] (its relative motion)
+        or, with \e p < 0, for element \e e (its motion). */
+    std::unique_ptr<PairGrid> makePairGrid(int p, const PairTable &table, unsigned int cells, int e = -1) const;
     /** Tries the proof of \e grid's cell \e cell, which holds \e q, and records it. */
     bool provePairCell(int p, const PairTable &table, const PairGrid &grid, std::size_t cell, const double *q,
                        Context &c) const;
@@ -399,6 +444,11 @@ private:
     /** Per element pair: its index in pairTables_, or -1. */
     std::vector<int> pairTable_;
     std::vector<std::unique_ptr<PairTable>> pairTables_;
+    /** Per element: the variables it moves with when they are at most two (only dims, variables and bounds are
+        used), else null; all null without the filter or without finite bounds. */
+    std::vector<std::unique_ptr<PairTable>> elementTables_;
+    mutable std::mutex obstacleTablesMutex_;
+    mutable std::unordered_map<const ObstacleEntry *, std::shared_ptr<ObstacleTable>> obstacleTables_;
     bool filter_{false};
     /** The filter's kernels (CheckerOptions::vectorize: the widest the CPU runs, else the scalar ones). */
     const SphereKernelTable *kernels_{nullptr};

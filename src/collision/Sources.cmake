@@ -3,6 +3,7 @@ list(APPEND OMPL_REPLAN_SOURCES
     src/collision/Scene.cpp
     src/collision/CheckerCore.cpp
     src/collision/SphereFilter.cpp
+    src/collision/ObstacleTables.cpp
     src/collision/SphereKernels.cpp
     src/collision/FCLStateValidityChecker.cpp
     src/collision/SnapshotMotionValidator.cpp

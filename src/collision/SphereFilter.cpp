@@ -132,7 +132,7 @@ void CheckerCore::buildPairTables()
     }
 }
 
-std::unique_ptr<PairGrid> CheckerCore::makePairGrid(int p, const PairTable &table, unsigned int cells) const
+std::unique_ptr<PairGrid> CheckerCore::makePairGrid(int p, const PairTable &table, unsigned int cells, int e) const
 {
     auto grid = std::make_unique<PairGrid>();
     grid->cells = cells;
@@ -146,7 +146,7 @@ std::unique_ptr<PairGrid> CheckerCore::makePairGrid(int p, const PairTable &tabl
         halfCell[table.variables[d]] = 0.5 * range / cells * (1.0 + 1e-9);
         total *= cells;
     }
-    grid->motion = pairSweptBound(p, halfCell.data());
+    grid->motion = p >= 0 ? pairSweptBound(p, halfCell.data()) : sweptBound(e, halfCell.data());
     grid->words = (total + 63) / 64;
     grid->apart = std::make_unique<std::atomic<std::uint64_t>[]>(grid->words);
     grid->tried = std::make_unique<std::atomic<std::uint64_t>[]>(grid->words);
@@ -212,10 +212,9 @@ bool CheckerCore::pairTableProvesApart(int p, const PairTable &table, PairCell k
     return f == PairCell::APART || (f == PairCell::UNTRIED && provePairCell(p, table, *fine, fineCell, q, c));
 }
 
-bool CheckerCore::provePairCell(int p, const PairTable &table, const PairGrid &grid, std::size_t cell, const double *q,
-                                Context &c) const
+void CheckerCore::cellCentre(const PairTable &table, const PairGrid &grid, const double *q, Context &c) const
 {
-    // The cell's centre: q with the table's variables moved there (the others do not move the pair).
+    // q with the table's variables moved to the cell's centre (the others do not move what the table is about).
     std::copy(q, q + dimension_, c.proofQ.begin());
     for (unsigned int d = 0; d < table.dims; ++d)
     {
@@ -223,6 +222,12 @@ bool CheckerCore::provePairCell(int p, const PairTable &table, const PairGrid &g
         const double i = x <= 0.0 ? 0.0 : std::min(std::floor(x), grid.cells - 1.0);
         c.proofQ[table.variables[d]] = table.low[d] + (i + 0.5) / grid.scale[d];
     }
+}
+
+bool CheckerCore::provePairCell(int p, const PairTable &table, const PairGrid &grid, std::size_t cell, const double *q,
+                                Context &c) const
+{
+    cellCentre(table, grid, q, c);
     model_->computeLinkTransforms(c.proofQ.data(), c.proofPoses.data());
     const double needed = grid.motion + PAIR_TABLE_MARGIN;
     bool proven = pairCoversApart(p, c.proofPoses, needed);
@@ -310,13 +315,21 @@ bool CheckerCore::sphereStage(const double *q, Context &c, const SnapshotData &s
         const SceneArrays obstacles = scene.sceneArrays();
         struct Visit
         {
+            const CheckerCore *core;
+            const SnapshotData *scene;
+            const double *q;
             Context *c;
             int element;
             bool stopAtFirst;
-        } visit{&c, 0, stopAtFirst};
+        } visit{this, &scene, q, &c, 0, stopAtFirst};
         const SphereHitCallback hit = [](void *v, std::size_t o)
         {
             Visit &w = *static_cast<Visit *>(v);
+            // A static obstacle the element's table proves apart here spares the confirmation.
+            const ObstacleEntryConstPtr &entry = w.scene->entries[o];
+            if (w.core->elementTables_[w.element] && !entry->obstacle.isMoving() &&
+                w.core->obstacleTableProvesApart(w.element, entry, w.q, *w.c))
+                return false;
             if (w.c->hits.size() < MAX_SPHERE_HITS)
                 w.c->hits.push_back({w.element, static_cast<int>(o), false});
             else

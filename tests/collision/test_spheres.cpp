@@ -696,3 +696,114 @@ TEST(SphereFilter, KernelSetsAreChosenByName)
     if (cd::availableSphereKernels().size() > 1)
         refused(cd::availableSphereKernels().back()->name, false, "is a vector set but vectorize is false");
 }
+
+// A Panda on its table in a fenced cell, with spheres: the base touches the table's box and the first links turn
+// near the walls at every state, which the obstacle tables prove apart cell by cell.
+std::vector<Obstacle> cellScene()
+{
+    std::vector<Obstacle> obstacles = makeScene(TestScene::SPHERES, 4);
+    auto place = [](double x, double y, double z)
+    {
+        Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+        pose.translation() = Eigen::Vector3d(x, y, z);
+        return pose;
+    };
+    obstacles.push_back({"table", Shape::box(1.2, 1.2, 0.05), place(0.2, 0.0, -0.03)});
+    obstacles.push_back({"wall", Shape::box(0.02, 1.2, 1.0), place(-0.2, 0.0, 0.5)});
+    obstacles.push_back({"post", Shape::cylinder(0.03, 1.0), place(0.12, 0.12, 0.5)});
+    return obstacles;
+}
+
+TEST(SphereFilter, ObstacleTablesProveOnlyElementsApart)
+{
+    OMPL_REPLAN_REQUIRE_ROBOTS();
+    const auto panda = test::loadPanda();
+    const auto snapshot = SceneSnapshot::create(cellScene());
+    const auto fast = checkerFor(panda, snapshot, true);
+    const auto exact = checkerFor(panda, snapshot, false);
+    const auto &core = fast.checker->getCore();
+    const auto &links = panda->getLinks();
+    // The base and the first two links have tables, the others move with more joints.
+    int tabled = 0;
+    for (std::size_t e = 0; e < core.elements().size(); ++e)
+    {
+        const std::string &link = links[core.elements()[e].link].name;
+        tabled += core.hasElementTable(static_cast<int>(e));
+        if (link == "panda_link0" || link == "panda_link1" || link == "panda_link2")
+        {
+            EXPECT_TRUE(core.hasElementTable(static_cast<int>(e))) << link;
+        }
+        if (link == "panda_link4" || link == "panda_link7")
+        {
+            EXPECT_FALSE(core.hasElementTable(static_cast<int>(e))) << link;
+        }
+    }
+    EXPECT_EQ(tabled, 3);
+    ompl::RNG rng(41);
+    int disagreements = 0;
+    for (int k = 0; k < STATES; ++k)
+    {
+        const Eigen::VectorXd q = randomState(*panda, rng);
+        disagreements += fast.checker->isValid(q, *snapshot) != exact.checker->isValid(q, *snapshot);
+    }
+    EXPECT_EQ(disagreements, 0);
+    // Every cell proven apart holds only states where the element is apart from the obstacle.
+    cd::CheckerCore::Lease c(core);
+    const auto &entries = snapshot->getData().entries;
+    int known = 0;
+    for (int k = 0; k < STATES / 4; ++k)
+    {
+        const Eigen::VectorXd q = randomState(*panda, rng);
+        core.computePoses(q.data(), *c);
+        for (std::size_t e = 0; e < core.elements().size(); ++e)
+            for (const auto &entry : entries)
+            {
+                if (!core.obstacleKnownApart(static_cast<int>(e), entry, q.data()))
+                    continue;
+                ++known;
+                EXPECT_GT(core.elementEntryDistance(static_cast<int>(e), *entry, *c, 1.0), 0.0)
+                    << links[core.elements()[e].link].name << " and " << entry->obstacle.id << ", state " << k;
+            }
+    }
+    EXPECT_GT(known, STATES / 4) << "cells proven while the checker ran";
+}
+
+TEST(SphereFilter, ObstacleTablesDoNotOutliveTheirObstacle)
+{
+    OMPL_REPLAN_REQUIRE_ROBOTS();
+    const auto panda = test::loadPanda();
+    Scene scene;
+    for (const Obstacle &o : cellScene())
+        scene.addObstacle(o);
+    auto before = scene.snapshot();
+    const auto fast = checkerFor(panda, before, true);
+    const auto exact = checkerFor(panda, before, false);
+    ompl::RNG rng(43);
+    std::vector<Eigen::VectorXd> states;
+    int freeBefore = 0;
+    for (int k = 0; k < 2000; ++k)
+    {
+        states.push_back(randomState(*panda, rng));
+        freeBefore += fast.checker->isValid(states.back(), *before);
+    }
+    // The wall moves into the base: its first entry dies (nothing holds the first snapshot any more), and the entry
+    // made after the next move may take its address. The tables proven against the old entry must not apply.
+    fast.checker->setSnapshot(SceneSnapshot::empty());
+    exact.checker->setSnapshot(SceneSnapshot::empty());
+    before.reset();
+    Eigen::Isometry3d moved = Eigen::Isometry3d::Identity();
+    moved.translation() = Eigen::Vector3d(-0.05, 0.0, 0.5);
+    scene.moveObstacle("wall", moved);
+    scene.moveObstacle("wall", moved);
+    const auto after = scene.snapshot();
+    int freeAfter = 0, disagreements = 0;
+    for (const Eigen::VectorXd &q : states)
+    {
+        const bool now = exact.checker->isValid(q, *after);
+        freeAfter += now;
+        disagreements += fast.checker->isValid(q, *after) != now;
+    }
+    EXPECT_GT(freeBefore, 50);
+    EXPECT_EQ(freeAfter, 0) << "the wall cuts the base";
+    EXPECT_EQ(disagreements, 0);
+}
