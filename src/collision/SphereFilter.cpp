@@ -407,6 +407,8 @@ bool CheckerCore::spheresMissMesh(int e, const Mesh &mesh, const Eigen::Isometry
 std::size_t CheckerCore::placeFineSpheres(int e, Context &c) const
 {
     const Element &el = elements_[e];
+    if (el.fineCount == 0)
+        return 0;
     const Eigen::Isometry3d &pose = c.linkPoses[el.link];
     for (std::size_t i = 0; i < el.fineCount; ++i)
     {

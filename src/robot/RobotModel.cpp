@@ -36,10 +36,7 @@ void batchSinCos(const double *angles, std::size_t n, double *cosines, double *s
         sines[k] = std::sin(angles[k]);
     }
 }
-}  // namespace
 
-namespace
-{
 bool movable(JointType t)
 {
     return t != JointType::FIXED;
