@@ -7,6 +7,7 @@
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 
 #include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/geometry/shape/sphere.h>
 #include <fcl/math/bv/OBBRSS.h>
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/distance.h>
@@ -127,7 +128,8 @@ double obbPointDistance(const fcl::OBBd &obb, const Eigen::Vector3d &p)
     depth-first through the mesh's OBBRSS tree, nearer child first, skipping nodes not nearer than \e best. Returns
     \e best when nothing is nearer; negative on overlap. FCL 0.7's own mesh-sphere queries fit a fresh OBBRSS
     around the sphere on every call (an eigen-decomposition and a heap allocation); this needs neither. */
-double sphereMeshDistance(const Mesh &mesh, int node, const Eigen::Vector3d &c, double r, double best)
+double sphereMeshDistance(const Mesh &mesh, int node, const Eigen::Vector3d &c, double r, double best,
+                          Eigen::Vector3d *closest = nullptr)
 {
     const fcl::BVNode<fcl::OBBRSSd> &bv = mesh.getBV(node);
     if (bv.isLeaf())
@@ -135,7 +137,12 @@ double sphereMeshDistance(const Mesh &mesh, int node, const Eigen::Vector3d &c, 
         const fcl::Triangle &t = mesh.tri_indices[bv.primitiveId()];
         const Eigen::Vector3d q =
             closestPointOnTriangle(c, mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]);
-        return std::min(best, (q - c).norm() - r);
+        const double d = (q - c).norm() - r;
+        if (d >= best)
+            return best;
+        if (closest != nullptr)
+            *closest = q;
+        return d;
     }
     const int first = bv.leftChild(), second = bv.rightChild();
     const double d1 = obbPointDistance(mesh.getBV(first).bv.obb, c) - r;
@@ -144,10 +151,16 @@ double sphereMeshDistance(const Mesh &mesh, int node, const Eigen::Vector3d &c, 
     const int near = firstNearer ? first : second, far = firstNearer ? second : first;
     const double dNear = firstNearer ? d1 : d2, dFar = firstNearer ? d2 : d1;
     if (dNear < best)
-        best = sphereMeshDistance(mesh, near, c, r, best);
+        best = sphereMeshDistance(mesh, near, c, r, best, closest);
     if (dFar < best && best > 0.0)
-        best = sphereMeshDistance(mesh, far, c, r, best);
+        best = sphereMeshDistance(mesh, far, c, r, best, closest);
     return best;
+}
+
+/** Whether \e p lies in \e box grown by \e tolerance. */
+bool inBox(const Box &box, const Eigen::Vector3d &p, double tolerance)
+{
+    return ((p - box.lo).array() >= -tolerance).all() && ((box.hi - p).array() >= -tolerance).all();
 }
 
 /** Largest |position| a joint can take (for the swept-distance bounds of prismatic joints). */
@@ -586,6 +599,87 @@ double CheckerCore::elementSceneDistance(int e, Context &c, const SnapshotData &
 double CheckerCore::elementEntryDistance(int e, const ObstacleEntry &o, Context &c, double cap) const
 {
     return obstacleLowerBound(e, o, c) < cap ? elementObstacleDistance(e, o, c, cap, 0.0) : cap;
+}
+
+void CheckerCore::elementEntryProximity(int e, const ObstacleEntry &o, Context &c, double cap, LinkProximity &out) const
+{
+    const Element &el = elements_[e];
+    out.link = el.link;
+    out.distance = cap;
+    out.hasPoints = false;
+    if (obstacleLowerBound(e, o, c) >= cap)
+        return;
+    double d = cap;
+    if (el.mesh != nullptr && o.obstacle.shape.type == robot::ShapeType::SPHERE)
+    {
+        // The closed form of elementObstacleDistance(), keeping the triangle point; the sphere's point lies on the
+        // line from its centre to it.
+        const Eigen::Isometry3d &pose = c.elementPoses[e];
+        const Eigen::Vector3d centre = o.obstacle.pose.translation();
+        const Eigen::Vector3d local = pose.linear().transpose() * (centre - pose.translation());
+        Eigen::Vector3d closest = local;
+        d = std::min(cap, sphereMeshDistance(*el.mesh, 0, local, o.obstacle.shape.radius, cap, &closest));
+        if (d > 0.0 && d < cap)
+        {
+            out.onLink = pose * closest;
+            const Eigen::Vector3d outward = out.onLink - centre;
+            const double length = outward.norm();
+            out.onObstacle = centre + (length > 0.0 ? o.obstacle.shape.radius / length : 0.0) * outward;
+            out.hasPoints = length > 0.0;
+        }
+    }
+    else if (el.geometry->getNodeType() == fcl::GEOM_SPHERE && o.obstacle.shape.type == robot::ShapeType::MESH)
+    {
+        // A robot sphere against a mesh obstacle, the same closed form the other way round: FCL 0.7's points for a
+        // sphere against a mesh (mesh first) fail the check below.
+        const double radius = static_cast<const fcl::Sphered &>(*el.geometry).radius;
+        const Eigen::Vector3d centre = c.elementPoses[e].translation();
+        const Eigen::Isometry3d &pose = o.obstacle.pose;
+        const Eigen::Vector3d local = pose.linear().transpose() * (centre - pose.translation());
+        Eigen::Vector3d closest = local;
+        d = std::min(cap,
+                     sphereMeshDistance(*static_cast<const Mesh *>(o.geometry.get()), 0, local, radius, cap, &closest));
+        if (d > 0.0 && d < cap)
+        {
+            out.onObstacle = pose * closest;
+            const Eigen::Vector3d outward = out.onObstacle - centre;
+            const double length = outward.norm();
+            out.onLink = centre + (length > 0.0 ? radius / length : 0.0) * outward;
+            out.hasPoints = length > 0.0;
+        }
+    }
+    else
+    {
+        // Exact (no relative error) with the nearest points, which FCL 0.7 gives in the world frame; seeded with the
+        // cap, so a result at the cap has no points of its own. FCL 0.7's primitive-mesh order (a primitive first)
+        // returns wrong points (most fail the check below, some pass it: test_checker's probes found both), its
+        // mesh-primitive order right ones: a mesh obstacle goes first.
+        const bool meshFirst = el.mesh == nullptr && o.obstacle.shape.type == robot::ShapeType::MESH;
+        const fcl::DistanceRequestd request(true);
+        c.distance.clear();
+        c.distance.min_distance = cap;
+        if (meshFirst)
+            fcl::distance(o.geometry.get(), o.obstacle.pose, el.geometry.get(), c.elementPoses[e], request, c.distance);
+        else
+            fcl::distance(el.geometry.get(), c.elementPoses[e], o.geometry.get(), o.obstacle.pose, request, c.distance);
+        d = std::min(cap, c.distance.min_distance);
+        if (d > 0.0 && d < cap)
+        {
+            out.onLink = c.distance.nearest_points[meshFirst ? 1 : 0];
+            out.onObstacle = c.distance.nearest_points[meshFirst ? 0 : 1];
+            out.hasPoints = true;
+        }
+    }
+    out.distance = std::max(0.0, d);
+    if (!out.hasPoints)
+        return;
+    // What the points must satisfy to be the closest points of these two shapes: as far apart as the distance, each
+    // within its shape's world box. The tolerance covers FCL's (GJK stops within 1e-6) and rounding. A pair of
+    // points in the wrong frame fails the boxes, unless the frames nearly agree.
+    const double tolerance = 1e-5 + 1e-6 * out.distance;
+    const double gap = (out.onObstacle - out.onLink).norm();
+    out.hasPoints = std::isfinite(gap) && std::abs(gap - out.distance) <= tolerance &&
+                    inBox(c.boxes[e], out.onLink, tolerance) && inBox(o.bounds, out.onObstacle, tolerance);
 }
 
 double CheckerCore::boxPointDistance(int e, const Context &c, const Eigen::Vector3d &point) const

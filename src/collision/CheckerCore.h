@@ -304,6 +304,12 @@ public:
     /** After computePoses(): distance from element \e e to obstacle \e o, reported as \e cap when it is farther.
         Negative on overlap. */
     double elementEntryDistance(int e, const ObstacleEntry &o, Context &c, double cap) const;
+    /** After computePoses(): elementEntryDistance() with the closest points (world frame), into \e out (its link
+        set to the element's). Distances at or beyond \e cap are reported as \e cap, overlaps as 0, both without
+        points. The points come from the closed-form mesh-sphere search or from FCL (enable_nearest_points) and are
+        kept only when they pass a check (finite, as far apart as the distance, each in its shape's world box):
+        otherwise LinkProximity::hasPoints is false. */
+    void elementEntryProximity(int e, const ObstacleEntry &o, Context &c, double cap, LinkProximity &out) const;
     /** After computePoses(): a cheap lower bound on elementSceneDistance() (the distance between world boxes),
         capped likewise. */
     double elementSceneLowerBound(int e, Context &c, const SnapshotData &scene, double cap) const;

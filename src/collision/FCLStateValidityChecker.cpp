@@ -261,6 +261,21 @@ void FCLStateValidityChecker::linkClearances(const Eigen::Ref<const Eigen::Vecto
     }
 }
 
+void FCLStateValidityChecker::linkProximities(const Eigen::Ref<const Eigen::VectorXd> &q, const SceneSnapshot &snapshot,
+                                              std::size_t obstacle, double cap, std::vector<LinkProximity> &out) const
+{
+    checkSize(q, *core_, "linkProximities");
+    const auto &entries = snapshot.getData().entries;
+    if (obstacle >= entries.size())
+        throw Exception("FCLStateValidityChecker::linkProximities: obstacle index " + std::to_string(obstacle) +
+                        " out of range (the snapshot has " + std::to_string(entries.size()) + " obstacles)");
+    out.resize(core_->elements().size());
+    detail::CheckerCore::Lease c(*core_);
+    core_->computePoses(q.data(), *c);
+    for (std::size_t e = 0; e < out.size(); ++e)
+        core_->elementEntryProximity(static_cast<int>(e), *entries[obstacle], *c, cap, out[e]);
+}
+
 const std::vector<double> &FCLStateValidityChecker::getLinkRadii() const
 {
     return core_->linkRadii();

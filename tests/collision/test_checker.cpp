@@ -18,6 +18,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <string>
 #include <vector>
@@ -594,4 +595,152 @@ TEST(Checker, RefusesChecksPastItsDeadlineAndEndsAMotionRunningPastIt)
     EXPECT_LT(lastValid.second, 1.0);
     EXPECT_TRUE(checker.isValid(robot::toEigen(*cs.si->getStateSpace(), lastValid.first), *snapshot));
     checker.resetCheckCount();
+}
+
+TEST(Checker, LinkProximitiesAreTheClosestPointsOfEveryShapePair)
+{
+    // Every robot shape (box, sphere, cylinder, mesh in primitives.urdf, whose cylinder link has a second element;
+    // the planar arm's capsules; the Panda's meshes when the models are there) against every obstacle shape, both
+    // rotated, at random configurations. Each entry's distance is linkClearances()' for its link, and its points
+    // are closest points: each on its own shape (a probe there is 0 from it), each at the distance from the other
+    // shape, and as far apart as the distance. Every pair of kinds gives its points (no silent fallback).
+    std::vector<robot::RobotModelPtr> robots{
+        robot::RobotModel::fromUrdfFile(test::resourcesDir() + "/robot/primitives.urdf"),
+        robot::RobotModel::makePlanarArm(3, 0.3, 0.04)};
+    if (test::haveRealRobots())
+        robots.push_back(test::loadPanda());
+    auto tetra = std::make_shared<robot::TriangleMesh>();
+    tetra->vertices = {{0, 0, 0}, {0.3, 0, 0}, {0, 0.3, 0}, {0, 0, 0.3}};
+    tetra->triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+    const std::vector<Shape> shapes{Shape::sphere(0.12), Shape::box(0.2, 0.1, 0.3), Shape::cylinder(0.08, 0.3),
+                                    Shape::capsule(0.1, 0.25), Shape::fromMesh(tetra)};
+    // FCL's GJK (libccd, for the pairs without a closed form: cylinders, boxes against capsules or triangles) stops
+    // up to a few 1e-4 m from the distance (3.2e-4 m above it seen here, capsule against cylinder).
+    const double probeRadius = 1e-6, tolerance = 1e-3, cap = 10.0;
+    const auto probe =
+        makeSpaceInformation(robot::RobotModel::makePointRobot(3, probeRadius, {-10.0}, {10.0}), SceneSnapshot::empty())
+            .checker;
+    ompl::RNG rng(20261221);
+    for (const auto &model : robots)
+    {
+        const auto cs = makeSpaceInformation(model, SceneSnapshot::empty());
+        const FCLStateValidityChecker &checker = *cs.checker;
+        std::vector<int> withGeometry;
+        for (std::size_t l = 0; l < model->getLinks().size(); ++l)
+            if (!model->getLinks()[l].collision.empty())
+                withGeometry.push_back(static_cast<int>(l));
+        const Eigen::VectorXd lower = model->getLowerLimits(), upper = model->getUpperLimits();
+        std::vector<Eigen::Isometry3d> poses(model->getLinks().size());
+        std::vector<LinkProximity> near, probed;
+        std::vector<double> clearances;
+        for (const Shape &shape : shapes)
+        {
+            int measured = 0, withPoints = 0;
+            for (int trial = 0; trial < 30; ++trial)
+            {
+                Eigen::VectorXd q(lower.size());
+                for (Eigen::Index i = 0; i < q.size(); ++i)
+                    q[i] = rng.uniformReal(lower[i], upper[i]);
+                model->computeLinkTransforms(q.data(), poses.data());
+                const int l = withGeometry[static_cast<std::size_t>(rng.uniformInt(0, int(withGeometry.size()) - 1))];
+                const auto &link = model->getLinks()[static_cast<std::size_t>(l)];
+                const Eigen::Vector3d centre =
+                    poses[static_cast<std::size_t>(l)] * link.collision[0].origin.translation();
+                Eigen::Vector3d direction(rng.gaussian01(), rng.gaussian01(), rng.gaussian01());
+                Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+                pose.translation() = centre + rng.uniformReal(0.1, 0.6) * direction.normalized();
+                pose.linear() =
+                    Eigen::Quaterniond(rng.gaussian01(), rng.gaussian01(), rng.gaussian01(), rng.gaussian01())
+                        .normalized()
+                        .toRotationMatrix();
+                const auto snapshot = SceneSnapshot::create({{"o", shape, pose}});
+                checker.linkProximities(q, *snapshot, 0, cap, near);
+                checker.linkClearances(q, *snapshot, 0, cap, clearances);
+                std::size_t elements = 0;
+                for (const auto &each : model->getLinks())
+                    elements += each.collision.size();
+                ASSERT_EQ(near.size(), elements);
+                std::vector<double> smallest(clearances.size(), cap);
+                for (const LinkProximity &n : near)
+                    smallest[static_cast<std::size_t>(n.link)] =
+                        std::min(smallest[static_cast<std::size_t>(n.link)], n.distance);
+                for (std::size_t k = 0; k < clearances.size(); ++k)
+                    EXPECT_NEAR(smallest[k], clearances[k], 1e-7) << model->getName() << " link " << k;
+                for (std::size_t e = 0; e < near.size(); ++e)
+                {
+                    const LinkProximity &n = near[e];
+                    if (n.distance <= 1e-4 || n.distance >= cap)
+                    {
+                        EXPECT_FALSE(n.hasPoints && n.distance <= 0.0) << "no direction when touching";
+                        continue;
+                    }
+                    ++measured;
+                    if (!n.hasPoints)
+                        continue;
+                    ++withPoints;
+                    const std::string what = model->getName() + " link " + std::to_string(n.link) + " element " +
+                                             std::to_string(e) + " against a " + robot::toString(shape.type) +
+                                             " at trial " + std::to_string(trial);
+                    EXPECT_NEAR((n.onObstacle - n.onLink).norm(), n.distance, tolerance) << what;
+                    // On the obstacle, and at the distance from the link's element.
+                    EXPECT_LE(probe->clearance(n.onObstacle, *snapshot), tolerance) << what;
+                    EXPECT_NEAR(probe->clearance(n.onLink, *snapshot), n.distance - probeRadius, tolerance) << what;
+                    // On the link's element, and at the distance from the obstacle.
+                    const auto atLink = SceneSnapshot::create(
+                        {{"p", Shape::sphere(probeRadius), Eigen::Isometry3d(Eigen::Translation3d(n.onLink))}});
+                    checker.linkProximities(q, *atLink, 0, cap, probed);
+                    EXPECT_LE(probed[e].distance, tolerance) << what;
+                    const auto atObstacle = SceneSnapshot::create(
+                        {{"p", Shape::sphere(probeRadius), Eigen::Isometry3d(Eigen::Translation3d(n.onObstacle))}});
+                    checker.linkProximities(q, *atObstacle, 0, cap, probed);
+                    EXPECT_NEAR(probed[e].distance, n.distance - probeRadius, tolerance) << what;
+                }
+            }
+            EXPECT_GT(measured, 10) << model->getName() << " against a " << robot::toString(shape.type);
+            EXPECT_EQ(withPoints, measured)
+                << model->getName() << " against a " << robot::toString(shape.type) << ": pairs without points";
+        }
+    }
+    // Bad input names what is wrong.
+    const auto cs = makeSpaceInformation(pointRobot(0.1), SceneSnapshot::empty());
+    auto errorOf = [](const std::function<void()> &f) -> std::string
+    {
+        try
+        {
+            f();
+        }
+        catch (const Exception &e)
+        {
+            return e.what();
+        }
+        ADD_FAILURE() << "no exception";
+        return "";
+    };
+    std::vector<LinkProximity> out;
+    const auto one = SceneSnapshot::create({{"ball", Shape::sphere(0.1), at(1, 0, 0)}});
+    EXPECT_THAT(errorOf(
+                    [&] {
+                        cs.checker->linkProximities(vec({0, 0}), *one, 0, 1.0, out);
+                    }),
+                HasSubstr("linkProximities"));
+    EXPECT_THAT(errorOf(
+                    [&] {
+                        cs.checker->linkProximities(vec({0, 0, 0}), *one, 1, 1.0, out);
+                    }),
+                HasSubstr("obstacle index 1 out of range"));
+    // Touching: distance 0 and no direction; farther than the cap: the cap, no points.
+    const auto touching = SceneSnapshot::create({{"ball", Shape::sphere(0.1), at(0.15, 0, 0)}});
+    cs.checker->linkProximities(vec({0, 0, 0}), *touching, 0, 1.0, out);
+    ASSERT_EQ(out.size(), 1u);
+    EXPECT_EQ(out[0].distance, 0.0);
+    EXPECT_FALSE(out[0].hasPoints);
+    cs.checker->linkProximities(vec({0, 0, 0}), *one, 0, 0.5, out);
+    EXPECT_EQ(out[0].distance, 0.5);
+    EXPECT_FALSE(out[0].hasPoints);
+    // The known answer: ball at x = 1 (radius 0.1), robot sphere at the origin (radius 0.1).
+    cs.checker->linkProximities(vec({0, 0, 0}), *one, 0, 1.0, out);
+    EXPECT_NEAR(out[0].distance, 0.8, 1e-9);
+    ASSERT_TRUE(out[0].hasPoints);
+    EXPECT_NEAR((out[0].onLink - Eigen::Vector3d(0.1, 0, 0)).norm(), 0.0, 1e-6);
+    EXPECT_NEAR((out[0].onObstacle - Eigen::Vector3d(0.9, 0, 0)).norm(), 0.0, 1e-6);
 }

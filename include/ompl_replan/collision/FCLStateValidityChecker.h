@@ -27,6 +27,23 @@ namespace detail
 class CheckerCore;
 }
 
+/** \brief How near one collision element of a link is to an obstacle, and where (FCLStateValidityChecker::
+    linkProximities()). */
+struct LinkProximity
+{
+    /** The link (RobotModel::getLinks() index) whose element this is. */
+    int link{-1};
+    /** Distance (m) between the element and the obstacle: 0 on overlap, the query's cap when that is farther. */
+    double distance{0.0};
+    /** Whether onLink and onObstacle hold the closest points. False when the distance is 0 (the shapes touch or
+        overlap: no direction between them) or the cap, and when the query's points failed their check. */
+    bool hasPoints{false};
+    /** The point of the element nearest to the obstacle, and the obstacle's point nearest to it (world frame, m);
+        onObstacle - onLink has the length \e distance. Meaningful only with hasPoints. */
+    Eigen::Vector3d onLink{Eigen::Vector3d::Zero()};
+    Eigen::Vector3d onObstacle{Eigen::Vector3d::Zero()};
+};
+
 /** \brief Options of FCLStateValidityChecker. */
 struct CheckerOptions
 {
@@ -149,6 +166,15 @@ public:
         out of range. */
     void linkClearances(const Eigen::Ref<const Eigen::VectorXd> &q, const SceneSnapshot &snapshot, std::size_t obstacle,
                         double cap, std::vector<double> &out) const;
+    /** \brief Per collision element of the links (a link with several elements has as many entries; each names its
+        link): the distance from its geometry to obstacle \e obstacle of \e snapshot at \e q, as linkClearances()
+        takes it (so linkClearances() of a link is the smallest distance of its entries), and the closest points of
+        the two in the world frame (LinkProximity). The points are checked before they are given: their distance
+        must be the FCL distance and each must lie in its shape's world box, else LinkProximity::hasPoints is false.
+        \e out is resized to the number of elements (it allocates only when it grows). Throws
+        ompl_replan::Exception when \e q has the wrong size or the index is out of range. */
+    void linkProximities(const Eigen::Ref<const Eigen::VectorXd> &q, const SceneSnapshot &snapshot,
+                         std::size_t obstacle, double cap, std::vector<LinkProximity> &out) const;
     /** \brief Per link: the largest distance from its frame origin to a point of its collision geometry (0 for a
         link without geometry), so that no point of the link moves faster than |v| + |w| x radius. */
     const std::vector<double> &getLinkRadii() const;
