@@ -198,8 +198,11 @@ std::optional<double> PathCheck::monitorSeparation(const PlanPtr &plan, const Ch
     double unitStoppingTime = 0.0;
     fastestAhead(*plan, state, unitVelocity, unitStoppingTime);
     const bool held = safety_.scaling.load(std::memory_order_relaxed) <= 0.0;
-    const safety::SeparationAssessment assessment =
-        monitor_->assess(state.q, unitVelocity, state.scaling, unitStoppingTime, *check.snapshot, state.time, held);
+    // A brake's full-speed stand-in has no direction: the motion that resumes may go toward the person.
+    const safety::RobotSpeedRule rule = plan->kind == Plan::Kind::BRAKE ? safety::RobotSpeedRule::FASTEST_POINT
+                                                                        : safety::RobotSpeedRule::TOWARD_OBSTACLE;
+    const safety::SeparationAssessment assessment = monitor_->assess(
+        state.q, unitVelocity, state.scaling, unitStoppingTime, *check.snapshot, state.time, held, rule);
     safety_.scaling.store(assessment.speedScaling, std::memory_order_relaxed);
     const bool moving = state.qd.norm() > 1e-9 && plan->kind != Plan::Kind::BRAKE;
     if (assessment.mustStop && moving)

@@ -28,43 +28,67 @@ SeparationMonitor::SeparationMonitor(collision::FCLStateValidityCheckerConstPtr 
                         std::to_string(reactionTime_) + ")");
 }
 
+namespace
+{
+/** The links' motion at a configuration: per link (RobotModel::getLinks() order), its frame's origin, the origin's
+    velocity and the link's angular velocity (world frame), for a joint velocity. */
+struct LinkTwists
+{
+    std::vector<Eigen::Isometry3d> now, next;
+    std::vector<Eigen::Vector3d> linear, angular;
+};
+
+/** The links' twists at \e q moving with \e velocity, by forward kinematics at q and a short step along the
+    velocity, into a buffer of this thread (allocation-free once it has the model's size). */
+const LinkTwists &linkTwists(const robot::RobotModel &model, const Eigen::VectorXd &q, const Eigen::VectorXd &velocity)
+{
+    const std::size_t n = model.getLinks().size();
+    const double h = 1e-4;
+    thread_local LinkTwists twists;
+    thread_local Eigen::VectorXd ahead;
+    twists.now.resize(n);
+    twists.next.resize(n);
+    twists.linear.resize(n);
+    twists.angular.resize(n);
+    model.computeLinkTransforms(q.data(), twists.now.data());
+    ahead = q + h * velocity;
+    model.computeLinkTransforms(ahead.data(), twists.next.data());
+    for (std::size_t l = 0; l < n; ++l)
+    {
+        twists.linear[l] = (twists.next[l].translation() - twists.now[l].translation()) / h;
+        const Eigen::AngleAxisd turn(twists.next[l].linear() * twists.now[l].linear().transpose());
+        twists.angular[l] = turn.axis() * (turn.angle() / h);
+    }
+    return twists;
+}
+}  // namespace
+
 void SeparationMonitor::linkSpeeds(const Eigen::VectorXd &q, const Eigen::VectorXd &velocity,
                                    std::vector<double> &out) const
 {
-    // Forward kinematics at q and a short step along the velocity: the links' origin velocities and turn rates.
-    const robot::RobotModel &model = *checker_->getRobotModel();
-    const std::size_t n = model.getLinks().size();
-    const double h = 1e-4;
-    thread_local std::vector<Eigen::Isometry3d> now, next;
-    thread_local Eigen::VectorXd ahead;
-    now.resize(n);
-    next.resize(n);
-    model.computeLinkTransforms(q.data(), now.data());
-    ahead = q + h * velocity;
-    model.computeLinkTransforms(ahead.data(), next.data());
+    const LinkTwists &twists = linkTwists(*checker_->getRobotModel(), q, velocity);
     const std::vector<double> &radii = checker_->getLinkRadii();
-    out.resize(n);
-    for (std::size_t l = 0; l < n; ++l)
-    {
-        const double linear = (next[l].translation() - now[l].translation()).norm() / h;
-        const double angular = Eigen::AngleAxisd(next[l].linear() * now[l].linear().transpose()).angle() / h;
-        out[l] = linear + angular * radii[l];
-    }
+    out.resize(twists.linear.size());
+    for (std::size_t l = 0; l < out.size(); ++l)
+        out[l] = twists.linear[l].norm() + twists.angular[l].norm() * radii[l];
 }
 
 SeparationAssessment SeparationMonitor::assess(const Eigen::VectorXd &q, const Eigen::VectorXd &unitVelocity,
                                                double scaling, double unitStoppingTime,
-                                               const collision::SceneSnapshot &snapshot, double time,
-                                               bool stopped) const
+                                               const collision::SceneSnapshot &snapshot, double time, bool stopped,
+                                               RobotSpeedRule rule) const
 {
     SeparationAssessment result;
     const double cap = 1e3;
-    std::vector<double> speeds, distances;
+    thread_local std::vector<double> fastest;
+    thread_local std::vector<collision::LinkProximity> proximities;
+    const LinkTwists *twists = nullptr;
     // A moving obstacle that is not a person: the same formula with an object's terms (SeparationScope).
     const collision::PredictionOptions &prediction = snapshot.getPrediction();
     SeparationParameters object = parameters_;
     object.intrusionDistance = 0.0;
     object.humanPositionUncertainty = prediction.margin;
+    const std::vector<double> &radii = checker_->getLinkRadii();
     const std::vector<collision::Obstacle> &obstacles = snapshot.getObstacles();
     for (std::size_t k = 0; k < obstacles.size(); ++k)
     {
@@ -74,32 +98,50 @@ SeparationAssessment SeparationMonitor::assess(const Eigen::VectorXd &q, const E
         if (!obstacle.human && !asObject)
             continue;
         if (!result.monitored)
-            linkSpeeds(q, unitVelocity, speeds);
+        {
+            twists = &linkTwists(*checker_->getRobotModel(), q, unitVelocity);
+            fastest.resize(twists->linear.size());
+            for (std::size_t l = 0; l < fastest.size(); ++l)
+                fastest[l] = twists->linear[l].norm() + twists->angular[l].norm() * radii[l];
+        }
         result.monitored = true;
         result.peoplePresent = result.peoplePresent || obstacle.human;
         const SeparationParameters &p = asObject ? object : parameters_;
-        checker_->linkClearances(q, snapshot, k, cap, distances);
+        checker_->linkProximities(q, snapshot, k, cap, proximities);
         const double measured = obstacle.linearVelocity.norm();
         const double obstacleSpeed =
             asObject ? measured + obstacle.angularVelocity.norm() * obstacle.boundingRadius() + prediction.marginRate
                      : parameters_.effectiveHumanSpeed(obstacle.isMoving() ? std::optional<double>(measured)
                                                                            : std::nullopt);
         const double age = std::max(0.0, time - obstacle.stamp);
-        for (std::size_t l = 0; l < distances.size(); ++l)
+        for (const collision::LinkProximity &near : proximities)
         {
-            if (distances[l] >= cap)
-                continue;  // a link without geometry
-            const double separation = std::max(0.0, distances[l] - obstacleSpeed * age);
+            if (near.distance >= cap)
+                continue;
+            const auto l = static_cast<std::size_t>(near.link);
+            // v1 toward this obstacle: the velocity of the link's material point nearest to it, along the direction
+            // to the obstacle's nearest point (0 when it moves away). Without a direction (touching, or no points)
+            // the fastest point counts. It cannot exceed the fastest point's speed but for rounding: capped by it.
+            double toward = fastest[l];
+            if (rule == RobotSpeedRule::TOWARD_OBSTACLE && near.hasPoints)
+            {
+                const Eigen::Vector3d pointVelocity =
+                    twists->linear[l] + twists->angular[l].cross(near.onLink - twists->now[l].translation());
+                toward = std::min(fastest[l], speedToward(pointVelocity, near.onObstacle - near.onLink));
+            }
+            const double separation = std::max(0.0, near.distance - obstacleSpeed * age);
             // The stop must begin before S_p is reached: the next assessment and the reaction come first. The limit
-            // keeps that margin at full speed, so that a robot moving at the limit never has to stop.
+            // keeps that margin at full speed, so that a robot moving at the limit never has to stop. Within that
+            // time the nearest points may change (another part of the link may come nearest, the link may turn
+            // toward the obstacle), so the margin takes the fastest point's speed, which bounds how fast any
+            // distance can shrink; the speed toward the obstacle enters S_r and S_s only (docs/safety.md).
             const double reaction = period_ + reactionTime_;
-            const double limit =
-                maxSpeedScaling(p, std::max(0.0, separation - (obstacleSpeed + speeds[l]) * reaction), obstacleSpeed,
-                                speeds[l], reactionTime_, unitStoppingTime, stopped);
-            const double required = protectiveSeparationDistance(
-                p, obstacleSpeed, scaling * speeds[l], reactionTime_, scaling * unitStoppingTime,
-                0.5 * scaling * speeds[l] * scaling * unitStoppingTime);
-            const double closing = (obstacleSpeed + scaling * speeds[l]) * reaction;
+            const double limit = maxSpeedScaling(p, std::max(0.0, separation - (obstacleSpeed + fastest[l]) * reaction),
+                                                 obstacleSpeed, toward, reactionTime_, unitStoppingTime, stopped);
+            const double required = protectiveSeparationDistance(p, obstacleSpeed, scaling * toward, reactionTime_,
+                                                                 scaling * unitStoppingTime,
+                                                                 0.5 * scaling * toward * scaling * unitStoppingTime);
+            const double closing = (obstacleSpeed + scaling * fastest[l]) * reaction;
             result.separation = std::min(result.separation, separation);
             result.violated = result.violated || separation < required;
             result.mustStop = result.mustStop || separation < required + closing;
@@ -108,7 +150,7 @@ SeparationAssessment SeparationMonitor::assess(const Eigen::VectorXd &q, const E
                 result.speedScaling = limit;
                 result.required = required;
                 result.obstacle = obstacle.id;
-                result.link = static_cast<int>(l);
+                result.link = near.link;
             }
         }
     }

@@ -209,11 +209,14 @@ TEST(ManagerParts, PathCheckKeepsTheSeparationFromAMovingObstacleThatMayTurn)
 {
     // A ball beside the path moving away from it at 0.5 m/s: the constant-velocity prediction never meets the robot,
     // but the ball could turn (or bounce off a wall) and come back. Kept apart as an object: v = 0.5 + the margin
-    // rate 0.2 = 0.7 m/s, C = 0, Z_d = the prediction margin 0, Z_r = 0.01. S_p at full speed (1 m/s, braking in
-    // 0.5 s): 0.7 (T_r + 0.5) + T_r + 0.25 + 0.01 = 0.647 m; at rest 0.7 T_r + 0.01 = 0.025 m (T_r = 0.022 s).
+    // rate 0.2 = 0.7 m/s, C = 0, Z_d = the prediction margin 0, Z_r = 0.01. The robot moves along the path, across
+    // the line to the ball: its speed toward it is 0, so S_p at full speed (braking in 0.5 s) is
+    // 0.7 (T_r + 0.5) + 0.01 = 0.3754 m (with its whole 1 m/s, the fastest-point rule: 0.7 (T_r + 0.5) + T_r + 0.25
+    // + 0.01 = 0.647 m); at rest 0.7 T_r + 0.01 = 0.025 m (T_r = 0.022 s). The limit still keeps the margin of the
+    // whole speed for the time until the next check can act.
     const double tau = 1.5;
     auto scalingFor = [&](double gap, double speed, bool separationFromMovingObstacles, bool *blocked = nullptr,
-                          double *required = nullptr)
+                          double *required = nullptr, double *requiredFastest = nullptr)
     {
         Parts parts;
         parts.settings.separationFromMovingObstacles = separationFromMovingObstacles;
@@ -239,18 +242,25 @@ TEST(ManagerParts, PathCheckKeepsTheSeparationFromAMovingObstacleThatMayTurn)
                                                     parts.settings.separationReactionTime(), 0.0,
                                                     safety::SeparationScope::PEOPLE_AND_MOVING_OBSTACLES);
             *required = monitor.assess(now.position, now.velocity, 1.0, 0.5, *scene.snapshot(), tau, false).required;
+            if (requiredFastest)
+                *requiredFastest = monitor
+                                       .assess(now.position, now.velocity, 1.0, 0.5, *scene.snapshot(), tau, false,
+                                               safety::RobotSpeedRule::FASTEST_POINT)
+                                       .required;
         }
         return parts.safety.scaling.load();
     };
     bool blocked = true;
-    double required = 0.0;
-    EXPECT_EQ(scalingFor(0.4, 0.5, false, &blocked, &required), 1.0) << "people only: the ball does not count";
+    double required = 0.0, requiredFastest = 0.0;
+    EXPECT_EQ(scalingFor(0.4, 0.5, false, &blocked, &required, &requiredFastest), 1.0)
+        << "people only: the ball does not count";
     EXPECT_FALSE(blocked) << "the prediction has the ball leave the robot's way";
     const double reaction = manager::ManagerSettings().separationReactionTime();
-    EXPECT_NEAR(required, 0.7 * (reaction + 0.5) + reaction + 0.25 + 0.01, 1e-9);
+    EXPECT_NEAR(required, 0.7 * (reaction + 0.5) + 0.01, 1e-9);
+    EXPECT_NEAR(requiredFastest, 0.7 * (reaction + 0.5) + reaction + 0.25 + 0.01, 1e-9);
     const double limited = scalingFor(0.4, 0.5, true);
     EXPECT_GT(limited, 0.0);
-    EXPECT_LT(limited, 1.0) << "inside S_p at full speed: slower";
+    EXPECT_LT(limited, 1.0) << "inside S_p and the margin to the next check at full speed: slower";
     EXPECT_EQ(scalingFor(3.0, 0.5, true), 1.0) << "far away: full speed";
     EXPECT_EQ(scalingFor(0.4, 0.0, true), 1.0) << "a ball that stands still is the path check's business";
     EXPECT_EQ(scalingFor(0.01, 0.5, true), 0.0) << "closer than S_p at rest: no speed at all";

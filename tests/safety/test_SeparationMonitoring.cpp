@@ -3,17 +3,23 @@
 // safety: the protective separation distance of ISO/TS 15066 (5.5.4.2.3) term by term on cases worked by hand, the
 // speed-limit root (plugged back, against the textbook quadratic formula, the degenerate cases v1 = 0 and T1 = 0,
 // the limits 0 and 1, monotonicity, the resume hysteresis), the speed toward the person, the human speed and reaction
-// time rules, and bad input naming what is wrong.
+// time rules, and bad input naming what is wrong. SeparationMonitor: the robot's speed toward the person (a link
+// passing the person, moving straight at it, moving away, turning), worked by hand.
 #include "ompl_replan/Exception.h"
+#include "ompl_replan/collision/SpaceInformation.h"
+#include "ompl_replan/robot/RobotModel.h"
+#include "ompl_replan/safety/SeparationMonitor.h"
 #include "ompl_replan/safety/SeparationMonitoring.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
 #include <string>
+#include <vector>
 
 using namespace ompl_replan;
 using namespace ompl_replan::safety;
@@ -334,4 +340,146 @@ TEST(SeparationMonitoring, BadArgumentsNameTheArgument)
     EXPECT_THAT(errorOf([&] { maxSpeedScaling(p, -1.0, 1.6, 1.0, 0.1, 0.3); }), HasSubstr("maxSpeedScaling"));
     EXPECT_THAT(errorOf([&] { protectiveSeparationDistance(p, -1.0, 1.0, 0.1, 0.3, 0.15); }),
                 HasSubstr("protectiveSeparationDistance"));
+}
+
+namespace
+{
+/** A person: a standing sphere of radius 0.25 at \e centre (v_h is then SeparationParameters::humanSpeed, 1.6). */
+collision::SceneSnapshotPtr personAt(const Eigen::Vector3d &centre)
+{
+    collision::Obstacle person{"person", robot::Shape::sphere(0.25), Eigen::Isometry3d(Eigen::Translation3d(centre))};
+    person.human = true;
+    return collision::SceneSnapshot::create({person});
+}
+
+/** The monitor of the cases below: params() (C + Z_d + Z_r = 0.2), v_h = 1.6, T_r = 0.1 s, a period of 0.05 s (the
+    margin for the next assessment is (v_h + v1) 0.15 s); the braking time is T1 = 0.3 s. */
+SeparationMonitor monitorOf(const robot::RobotModelPtr &model)
+{
+    return SeparationMonitor(collision::makeSpaceInformation(model, collision::SceneSnapshot::empty()).checker,
+                             params(), 0.1, 0.05);
+}
+
+const double T1 = 0.3;
+
+/** A point robot: a sphere of radius 0.1 whose configuration is its centre (joint velocity = its velocity). */
+robot::RobotModelPtr pointRobot()
+{
+    return robot::RobotModel::makePointRobot(3, 0.1, {-5.0}, {5.0});
+}
+
+/** maxSpeedScaling()'s root worked out by hand: the largest s with a s^2 + b s + S_p(0) <= d, a = v1 T1 / 2,
+    b = v_h T1 + v1 T_r, S_p(0) = v_h T_r + 0.2 (v_h = 1.6, T_r = 0.1, T1 = 0.3), capped at 1. */
+double scalingByHand(double d, double v1)
+{
+    const double a = v1 * T1 / 2, b = 1.6 * T1 + v1 * 0.1, rest = 1.6 * 0.1 + 0.2;
+    const double s = a > 0.0 ? (-b + std::sqrt(b * b + 4 * a * (d - rest))) / (2 * a) : (d - rest) / b;
+    return std::min(1.0, s);
+}
+}  // namespace
+
+TEST(SeparationMonitor, ALinkPassingThePersonIsNotSlowedForSpeedItDoesNotHaveTowardIt)
+{
+    // The robot at the origin moves at 1 m/s along y, across the line to the person (on the x axis). Person at
+    // x = 1.65: d = 1.65 - 0.25 - 0.1 = 1.30, and the limit is taken at d - (v_h + 1) 0.15 = 0.91.
+    const SeparationMonitor monitor = monitorOf(pointRobot());
+    const Eigen::VectorXd q = Eigen::Vector3d::Zero(), across = Eigen::Vector3d::UnitY();
+    const auto snapshot = personAt({1.65, 0.0, 0.0});
+    const SeparationAssessment a = monitor.assess(q, across, 1.0, T1, *snapshot, 0.0, false);
+    ASSERT_TRUE(a.monitored);
+    EXPECT_NEAR(a.separation, 1.30, 1e-9);
+    // Toward the person it does not move: S_p = S_h + C + Z_d + Z_r = 1.6 (0.1 + 0.3) + 0.2 = 0.84 <= 0.91.
+    EXPECT_NEAR(a.required, 0.84, 1e-9);
+    EXPECT_EQ(a.speedScaling, 1.0);
+    EXPECT_FALSE(a.violated);
+    EXPECT_FALSE(a.mustStop) << "1.30 >= 0.84 + (1.6 + 1) 0.15";
+    // The fastest-point bound (the old rule) took v1 = 1 m/s: S_p(1) = 0.36 + 0.58 + 0.15 = 1.09, and the limit is
+    // the root of 0.15 s^2 + 0.58 s + 0.36 = 0.91, s = 0.7878; at full speed it had to stop (1.30 < 1.09 + 0.39).
+    const SeparationAssessment old =
+        monitor.assess(q, across, 1.0, T1, *snapshot, 0.0, false, RobotSpeedRule::FASTEST_POINT);
+    EXPECT_NEAR(old.required, 1.09, 1e-9);
+    EXPECT_NEAR(old.speedScaling, scalingByHand(0.91, 1.0), 1e-9);
+    EXPECT_NEAR(old.speedScaling, 0.7878, 1e-4);
+    EXPECT_TRUE(old.mustStop);
+    EXPECT_GT(a.speedScaling, old.speedScaling);
+
+    // Nearer (x = 1.5, d = 1.15): the margin for the next assessment still counts the fastest point (the nearest
+    // points may change before then): the limit is taken at 1.15 - (1.6 + 1) 0.15 = 0.76, 0.36 + 0.48 s = 0.76,
+    // s = 5/6 (with a margin at the speed toward the person, (1.6 + 0) 0.15, it would be 1).
+    const SeparationAssessment nearer = monitor.assess(q, across, 1.0, T1, *personAt({1.5, 0.0, 0.0}), 0.0, false);
+    EXPECT_NEAR(nearer.speedScaling, 5.0 / 6.0, 1e-9);
+}
+
+TEST(SeparationMonitor, ALinkMovingStraightAtThePersonKeepsTheSeparationItKeptBefore)
+{
+    // At 1 m/s along x, straight at the person at x = 1.65 (d = 1.30): its speed toward the person is its whole
+    // speed, and both rules agree. S_p = S_h + S_r + S_s + C + Z_d + Z_r = 1.6 (0.1 + 0.3) + 1 0.1 + 1 0.3 / 2 + 0.2
+    // = 0.64 + 0.1 + 0.15 + 0.2 = 1.09; the limit is the root for d = 0.91, as above.
+    const SeparationMonitor monitor = monitorOf(pointRobot());
+    const Eigen::VectorXd q = Eigen::Vector3d::Zero(), toward = Eigen::Vector3d::UnitX();
+    const auto snapshot = personAt({1.65, 0.0, 0.0});
+    const SeparationAssessment a = monitor.assess(q, toward, 1.0, T1, *snapshot, 0.0, false);
+    const SeparationAssessment old =
+        monitor.assess(q, toward, 1.0, T1, *snapshot, 0.0, false, RobotSpeedRule::FASTEST_POINT);
+    EXPECT_NEAR(a.required, 1.09, 1e-9);
+    EXPECT_NEAR(a.speedScaling, scalingByHand(0.91, 1.0), 1e-9);
+    EXPECT_NEAR(a.required, old.required, 1e-9);
+    EXPECT_NEAR(a.speedScaling, old.speedScaling, 1e-9);
+    EXPECT_TRUE(a.mustStop);
+    // At half speed: S_p = 0.16 + 1.6 0.15 + 0.5 0.1 + 0.5 0.15 / 2 + 0.2 = 0.16 + 0.24 + 0.05 + 0.0375 + 0.2.
+    EXPECT_NEAR(monitor.assess(q, toward, 0.5, T1, *snapshot, 0.0, false).required, 0.6875, 1e-9);
+    // Obliquely, 0.6 of 1 m/s toward it: S_r = 0.06, S_s = 0.6 0.3 / 2 = 0.09, S_p = 0.64 + 0.06 + 0.09 + 0.2.
+    EXPECT_NEAR(monitor.assess(q, Eigen::Vector3d(0.6, 0.8, 0.0), 1.0, T1, *snapshot, 0.0, false).required, 0.99, 1e-9);
+}
+
+TEST(SeparationMonitor, MovingAwayCountsNothingTowardSrAndSs)
+{
+    // Away from the person at 1 m/s: S_r = S_s = 0, S_p = S_h + C + Z_d + Z_r = 0.64 + 0.2, limit 1 (0.84 <= 0.91);
+    // the person's travel S_h still counts.
+    const SeparationMonitor monitor = monitorOf(pointRobot());
+    const Eigen::VectorXd q = Eigen::Vector3d::Zero(), away = -Eigen::Vector3d::UnitX();
+    const auto snapshot = personAt({1.65, 0.0, 0.0});
+    const SeparationAssessment a = monitor.assess(q, away, 1.0, T1, *snapshot, 0.0, false);
+    EXPECT_NEAR(a.required, 0.84, 1e-9);
+    EXPECT_EQ(a.speedScaling, 1.0);
+    const SeparationTerms terms = separationTerms(params(), 1.6, 0.0, 0.1, T1, 0.0);
+    EXPECT_NEAR(a.required, terms.total, 1e-12);
+    EXPECT_NEAR(monitor.assess(q, away, 1.0, T1, *snapshot, 0.0, false, RobotSpeedRule::FASTEST_POINT).required, 1.09,
+                1e-9);
+    // The fastest-point bound of the link itself is unchanged: |v| = 1.
+    std::vector<double> speeds;
+    monitor.linkSpeeds(q, away, speeds);
+    ASSERT_EQ(speeds.size(), pointRobot()->getLinks().size());
+    EXPECT_NEAR(*std::max_element(speeds.begin(), speeds.end()), 1.0, 1e-6);
+    // Touching the person there is no direction: the whole speed counts (and even at rest the robot must stop).
+    const SeparationAssessment touching = monitor.assess(q, away, 1.0, T1, *personAt({0.3, 0.0, 0.0}), 0.0, false);
+    EXPECT_EQ(touching.separation, 0.0);
+    EXPECT_NEAR(touching.required, 1.09, 1e-9);
+    EXPECT_EQ(touching.speedScaling, 0.0);
+}
+
+TEST(SeparationMonitor, ATurningLinkCountsTheVelocityOfItsPointNearestThePerson)
+{
+    // One link of a planar arm, a capsule of radius 0.03 along x from the joint at the origin to x = 0.3, turning
+    // about z at 1 rad/s; the person at (0.15, 0.6, 0). The nearest points are (0.15, 0.03, 0) on the link and
+    // (0.15, 0.35, 0) on the person (d = 0.32); that point of the link moves with w x p = (-0.03, 0.15, 0), 0.15 m/s
+    // toward the person (along y). S_p = 0.64 + 0.15 0.1 + 0.15 0.3 / 2 + 0.2 = 0.8775. The link's fastest point
+    // (its far end, 0.33 from the joint) moves at 0.33 m/s, which |w| r bounds: the old rule's S_p is
+    // 0.84 + |w| r (0.1 + 0.15).
+    const auto arm = robot::RobotModel::makePlanarArm(1, 0.3, 0.03);
+    const SeparationMonitor monitor = monitorOf(arm);
+    const Eigen::VectorXd q = Eigen::VectorXd::Zero(1), turning = Eigen::VectorXd::Ones(1);
+    const auto snapshot = personAt({0.15, 0.6, 0.0});
+    const SeparationAssessment a = monitor.assess(q, turning, 1.0, T1, *snapshot, 0.0, false);
+    EXPECT_NEAR(a.separation, 0.32, 1e-6);
+    EXPECT_EQ(arm->getLinks()[static_cast<std::size_t>(a.link)].name, "link1");
+    EXPECT_NEAR(a.required, 0.8775, 1e-4);
+    std::vector<double> speeds;
+    monitor.linkSpeeds(q, turning, speeds);
+    const double fastest = speeds[static_cast<std::size_t>(a.link)];
+    EXPECT_GE(fastest, 0.33 - 1e-6) << "|w| r bounds the far end's speed";
+    EXPECT_NEAR(monitor.assess(q, turning, 1.0, T1, *snapshot, 0.0, false, RobotSpeedRule::FASTEST_POINT).required,
+                0.84 + fastest * (0.1 + T1 / 2), 1e-9);
+    // Turning the other way it moves away from the person: S_p = 0.64 + 0.2.
+    EXPECT_NEAR(monitor.assess(q, -turning, 1.0, T1, *snapshot, 0.0, false).required, 0.84, 1e-4);
 }

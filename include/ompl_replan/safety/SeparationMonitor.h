@@ -59,18 +59,41 @@ enum class SeparationScope
     PEOPLE_AND_MOVING_OBSTACLES
 };
 
+/** \brief Which speed of a link SeparationMonitor::assess() takes for v_r, the robot's speed toward an obstacle in
+    S_r and S_s. */
+enum class RobotSpeedRule
+{
+    /** The speed toward the obstacle (ISO/TS 15066 5.5.4: in the direction of the operator): the velocity of the
+        link's material point nearest to the obstacle, v + w x (p - o), along the vector from that point to the
+        obstacle's nearest point (speedToward(): 0 when it moves away). Where there is no direction (the two touch)
+        or the checker gives no points (collision::LinkProximity::hasPoints), the fastest point's speed. For a
+        velocity that is the robot's own: the one it moves with, or will move with along its trajectory. */
+    TOWARD_OBSTACLE,
+    /** The speed of the link's fastest point, |v| + |w| r, a bound on its speed toward the obstacle in any
+        direction. For a velocity that does not say where the robot will go: a stand-in for a motion not known yet
+        (the full-speed velocity a braking robot is assessed with, whose resumed motion may go anywhere). */
+    FASTEST_POINT
+};
+
 /** \brief Speed and separation monitoring for a robot among people (ISO/TS 15066, 5.5.4; docs/safety.md), and
     optionally among every moving obstacle (SeparationScope).
 
-    For every link and every person of a snapshot it takes the distance between the link's collision geometry and
-    the person's shape (FCL), the speed of the link's fastest point (|v| + |w| r, a bound on its speed toward the
-    person in any direction), the person's speed (SeparationParameters::effectiveHumanSpeed() of the obstacle's
-    measured speed, when it moves) and the robot's braking time, and applies protectiveSeparationDistance() and
-    maxSpeedScaling() to them. The distance is shortened by v_h times the age of the person's pose (the time since
-    its stamp), since the person may have come closer meanwhile.
+    For every collision element of every link and every person of a snapshot it takes the distance between the
+    element and the person's shape and their closest points (FCL; collision::FCLStateValidityChecker::
+    linkProximities()), the robot's speed toward the person there (RobotSpeedRule::TOWARD_OBSTACLE: the velocity of
+    the link's point nearest to the person along the direction to the person's nearest point, 0 when it moves away,
+    the fastest point's |v| + |w| r where there is no direction), the person's speed
+    (SeparationParameters::effectiveHumanSpeed() of the obstacle's measured speed, when it moves) and the robot's
+    braking time, and applies protectiveSeparationDistance() and maxSpeedScaling() to them. The speed toward the
+    person counts in S_r and S_s; what the person and the link may close before the next assessment can act
+    (SeparationAssessment::mustStop, and the margin the limit keeps for it) counts the fastest point's speed, since
+    the nearest points may change meanwhile (docs/safety.md). The distance is shortened by v_h times the age of the
+    person's pose (the time since its stamp), since the person may have come closer meanwhile.
 
-    Thread-safe (const); each call may allocate a little (per-link buffers): for check cycles, not for the
-    execution step. */
+    Thread-safe (const). Its buffers are per thread: after the first call in a thread a call allocates nothing of
+    its own (the obstacle's id copied into SeparationAssessment::obstacle may allocate when it is longer than the
+    string's inline capacity, and FCL's libccd GJK allocates for primitive pairs without a closed form): for check
+    cycles, not for the execution step. */
 class SeparationMonitor
 {
 public:
@@ -84,10 +107,12 @@ public:
     /** \brief The robot at \e q moves with joint velocity \e unitVelocity times \e scaling (\e unitVelocity: the
         velocity of its trajectory at speed scaling 1) and, braking from scaling 1, stops in \e unitStoppingTime
         (s). The monitored obstacles (the scope's) are those of \e snapshot, at their pose there, aged by
-        \e time - their stamp. \e stopped: the robot is held stopped for them (the resume hysteresis applies). */
+        \e time - their stamp. \e stopped: the robot is held stopped for them (the resume hysteresis applies).
+        \e rule: which speed of a link counts toward an obstacle in S_r and S_s (FASTEST_POINT when
+        \e unitVelocity is not the direction the robot will move in). */
     SeparationAssessment assess(const Eigen::VectorXd &q, const Eigen::VectorXd &unitVelocity, double scaling,
                                 double unitStoppingTime, const collision::SceneSnapshot &snapshot, double time,
-                                bool stopped) const;
+                                bool stopped, RobotSpeedRule rule = RobotSpeedRule::TOWARD_OBSTACLE) const;
 
     const SeparationParameters &getParameters() const
     {
