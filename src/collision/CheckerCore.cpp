@@ -674,8 +674,8 @@ void CheckerCore::elementEntryProximity(int e, const ObstacleEntry &o, Context &
     if (!out.hasPoints)
         return;
     // What the points must satisfy to be the closest points of these two shapes: as far apart as the distance, each
-    // within its shape's world box. The tolerance covers FCL's (GJK stops within 1e-6) and rounding. A pair of
-    // points in the wrong frame fails the boxes, unless the frames nearly agree.
+    // within its shape's world box. The tolerance covers rounding and how far FCL's points may lie from its own
+    // distance. A pair of points in the wrong frame fails the boxes, unless the frames nearly agree.
     const double tolerance = 1e-5 + 1e-6 * out.distance;
     const double gap = (out.onObstacle - out.onLink).norm();
     out.hasPoints = std::isfinite(gap) && std::abs(gap - out.distance) <= tolerance &&
