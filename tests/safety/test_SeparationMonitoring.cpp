@@ -483,3 +483,33 @@ TEST(SeparationMonitor, ATurningLinkCountsTheVelocityOfItsPointNearestThePerson)
     // Turning the other way it moves away from the person: S_p = 0.64 + 0.2.
     EXPECT_NEAR(monitor.assess(q, -turning, 1.0, T1, *snapshot, 0.0, false).required, 0.84, 1e-4);
 }
+
+TEST(SeparationMonitor, EachCollisionElementOfALinkCountsItsOwnSpeedTowardThePerson)
+{
+    // One link, moved by three prismatic joints (its velocity is the joint velocity), with two spheres of radius
+    // 0.1: A at (0.4, 0, 0) and B at (2, -1.75, 0). The person at (2, 0, 0). Moving at 1 m/s along y, A passes
+    // the person (d = 1.6 - 0.35 = 1.25, toward it 0: limit 1, as 0.84 <= 1.25 - 0.39) while B, farther
+    // (d = 1.75 - 0.35 = 1.40), comes straight at it: S_p = 1.09 and the limit is the root of
+    // 0.15 s^2 + 0.58 s + 0.36 = 1.40 - 0.39. Taking the link's nearest element alone would have given 1.
+    const char *urdf = R"(<?xml version="1.0"?>
+<robot name="two_spheres">
+  <link name="base"/><link name="x"/><link name="y"/>
+  <link name="body">
+    <collision><origin xyz="0.4 0 0"/><geometry><sphere radius="0.1"/></geometry></collision>
+    <collision><origin xyz="2 -1.75 0"/><geometry><sphere radius="0.1"/></geometry></collision>
+  </link>
+  <joint name="jx" type="prismatic"><parent link="base"/><child link="x"/><axis xyz="1 0 0"/>
+    <limit lower="-5" upper="5" velocity="1" effort="1"/></joint>
+  <joint name="jy" type="prismatic"><parent link="x"/><child link="y"/><axis xyz="0 1 0"/>
+    <limit lower="-5" upper="5" velocity="1" effort="1"/></joint>
+  <joint name="jz" type="prismatic"><parent link="y"/><child link="body"/><axis xyz="0 0 1"/>
+    <limit lower="-5" upper="5" velocity="1" effort="1"/></joint>
+</robot>)";
+    const SeparationMonitor monitor = monitorOf(robot::RobotModel::fromUrdfString(urdf));
+    const Eigen::VectorXd q = Eigen::Vector3d::Zero(), along = Eigen::Vector3d::UnitY();
+    const SeparationAssessment a = monitor.assess(q, along, 1.0, T1, *personAt({2.0, 0.0, 0.0}), 0.0, false);
+    EXPECT_NEAR(a.separation, 1.25, 1e-9) << "the nearer sphere";
+    EXPECT_NEAR(a.required, 1.09, 1e-9) << "the sphere that limits the speed";
+    EXPECT_NEAR(a.speedScaling, scalingByHand(1.40 - 0.39, 1.0), 1e-9);
+    EXPECT_NEAR(a.speedScaling, 0.9076, 1e-4);
+}
