@@ -120,14 +120,16 @@ SeparationAssessment SeparationMonitor::assess(const Eigen::VectorXd &q, const E
                 continue;
             const auto l = static_cast<std::size_t>(near.link);
             // v1 toward this obstacle: the velocity of the link's material point nearest to it, along the direction
-            // to the obstacle's nearest point (0 when it moves away). Without a direction (touching, or no points)
-            // the fastest point counts. It cannot exceed the fastest point's speed but for rounding: capped by it.
+            // to the obstacle's nearest point (0 when it moves away). Without a direction (touching, points that
+            // coincide, or no points) the fastest point counts. It cannot exceed the fastest point's speed but for
+            // rounding: capped by it.
             double toward = fastest[l];
-            if (rule == RobotSpeedRule::TOWARD_OBSTACLE && near.hasPoints)
+            const Eigen::Vector3d direction = near.onObstacle - near.onLink;
+            if (rule == RobotSpeedRule::TOWARD_OBSTACLE && near.hasPoints && direction.norm() > 1e-9)
             {
                 const Eigen::Vector3d pointVelocity =
                     twists->linear[l] + twists->angular[l].cross(near.onLink - twists->now[l].translation());
-                toward = std::min(fastest[l], speedToward(pointVelocity, near.onObstacle - near.onLink));
+                toward = std::min(fastest[l], speedToward(pointVelocity, direction));
             }
             const double separation = std::max(0.0, near.distance - obstacleSpeed * age);
             // The stop must begin before S_p is reached: the next assessment and the reaction come first. The limit
