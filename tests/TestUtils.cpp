@@ -2,6 +2,8 @@
 // Author: the ompl_replan developers
 #include "TestUtils.h"
 
+#include "ompl_replan/Exception.h"
+
 #include <cstdlib>
 #include <fstream>
 
@@ -49,5 +51,25 @@ robot::RobotModelPtr loadIiwa()
     options.baseLink = "base_link";
     options.tipLink = "tool0";
     return robot::RobotModel::fromUrdfFile(robotsDir() + "/iiwa14/iiwa14.urdf", options);
+}
+std::string errorOf(const std::function<void()> &f)
+{
+    try
+    {
+        f();
+    }
+    catch (const Exception &e)
+    {
+        return e.what();
+    }
+    catch (const std::exception &e)
+    {
+        return std::string("<not an ompl_replan::Exception: ") + e.what() + ">";
+    }
+    catch (...)
+    {
+        return "<unknown exception>";
+    }
+    return "<no exception>";
 }
 }  // namespace ompl_replan::test

@@ -5,6 +5,7 @@
 
 #include "ompl_replan/robot/RobotModel.h"
 
+#include <functional>
 #include <string>
 
 namespace ompl_replan::test
@@ -19,6 +20,10 @@ bool haveRealRobots();
 robot::RobotModelPtr loadPanda();  // panda/panda.urdf, panda_link0 .. panda_link8
 robot::RobotModelPtr loadUR5e();   // ur5e/ur5e.urdf, base_link .. tool0
 robot::RobotModelPtr loadIiwa();   // iiwa14/iiwa14.urdf, base_link .. tool0
+
+/** The message of the ompl_replan::Exception that \e f throws; otherwise a marker ("<no exception>", "<not an
+    ompl_replan::Exception: ...>") that no expected message contains. */
+std::string errorOf(const std::function<void()> &f);
 }  // namespace ompl_replan::test
 
 /** Skips the current test when the shared robot models are not there. */

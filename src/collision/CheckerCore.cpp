@@ -157,6 +157,25 @@ double sphereMeshDistance(const Mesh &mesh, int node, const Eigen::Vector3d &c, 
     return best;
 }
 
+/** sphereMeshDistance() of a sphere (world centre and radius) against \e mesh posed at \e meshPose, capped at
+    \e cap; between 0 and the cap also the closest points (world frame): on the mesh, and on the sphere along the
+    line from its centre. Returns whether it has them. */
+bool sphereMeshProximity(const Mesh &mesh, const Eigen::Isometry3d &meshPose, const Eigen::Vector3d &centre,
+                         double radius, double cap, double &distance, Eigen::Vector3d &onMesh,
+                         Eigen::Vector3d &onSphere)
+{
+    const Eigen::Vector3d local = meshPose.linear().transpose() * (centre - meshPose.translation());
+    Eigen::Vector3d closest = local;
+    distance = std::min(cap, sphereMeshDistance(mesh, 0, local, radius, cap, &closest));
+    if (!(distance > 0.0 && distance < cap))
+        return false;
+    onMesh = meshPose * closest;
+    const Eigen::Vector3d outward = onMesh - centre;
+    const double length = outward.norm();
+    onSphere = centre + (length > 0.0 ? radius / length : 0.0) * outward;
+    return length > 0.0;
+}
+
 /** Whether \e p lies in \e box grown by \e tolerance. */
 bool inBox(const Box &box, const Eigen::Vector3d &p, double tolerance)
 {
@@ -428,6 +447,7 @@ std::unique_ptr<Context> CheckerCore::makeContext() const
     c->hits.reserve(MAX_SPHERE_HITS);
     c->proofQ.resize(dimension_);
     c->proofPoses.resize(model_->getLinks().size(), Eigen::Isometry3d::Identity());
+    c->obstacleTables.reserve(CONTEXT_OBSTACLE_TABLES);
     std::size_t mostFine = 0;
     for (const Element &el : elements_)
         mostFine = std::max(mostFine, (el.fineCount + SPHERE_PADDING - 1) / SPHERE_PADDING * SPHERE_PADDING);
@@ -613,41 +633,17 @@ void CheckerCore::elementEntryProximity(int e, const ObstacleEntry &o, Context &
     double d = cap;
     if (el.mesh != nullptr && o.obstacle.shape.type == robot::ShapeType::SPHERE)
     {
-        // The closed form of elementObstacleDistance(), keeping the triangle point; the sphere's point lies on the
-        // line from its centre to it.
-        const Eigen::Isometry3d &pose = c.elementPoses[e];
-        const Eigen::Vector3d centre = o.obstacle.pose.translation();
-        const Eigen::Vector3d local = pose.linear().transpose() * (centre - pose.translation());
-        Eigen::Vector3d closest = local;
-        d = std::min(cap, sphereMeshDistance(*el.mesh, 0, local, o.obstacle.shape.radius, cap, &closest));
-        if (d > 0.0 && d < cap)
-        {
-            out.onLink = pose * closest;
-            const Eigen::Vector3d outward = out.onLink - centre;
-            const double length = outward.norm();
-            out.onObstacle = centre + (length > 0.0 ? o.obstacle.shape.radius / length : 0.0) * outward;
-            out.hasPoints = length > 0.0;
-        }
+        // The closed form of elementObstacleDistance(), keeping the triangle point.
+        out.hasPoints = sphereMeshProximity(*el.mesh, c.elementPoses[e], o.obstacle.pose.translation(),
+                                            o.obstacle.shape.radius, cap, d, out.onLink, out.onObstacle);
     }
     else if (el.geometry->getNodeType() == fcl::GEOM_SPHERE && o.obstacle.shape.type == robot::ShapeType::MESH)
     {
         // A robot sphere against a mesh obstacle, the same closed form the other way round: FCL 0.7's points for a
         // sphere against a mesh (mesh first) fail the check below.
-        const double radius = static_cast<const fcl::Sphered &>(*el.geometry).radius;
-        const Eigen::Vector3d centre = c.elementPoses[e].translation();
-        const Eigen::Isometry3d &pose = o.obstacle.pose;
-        const Eigen::Vector3d local = pose.linear().transpose() * (centre - pose.translation());
-        Eigen::Vector3d closest = local;
-        d = std::min(cap,
-                     sphereMeshDistance(*static_cast<const Mesh *>(o.geometry.get()), 0, local, radius, cap, &closest));
-        if (d > 0.0 && d < cap)
-        {
-            out.onObstacle = pose * closest;
-            const Eigen::Vector3d outward = out.onObstacle - centre;
-            const double length = outward.norm();
-            out.onLink = centre + (length > 0.0 ? radius / length : 0.0) * outward;
-            out.hasPoints = length > 0.0;
-        }
+        out.hasPoints = sphereMeshProximity(
+            *static_cast<const Mesh *>(o.geometry.get()), o.obstacle.pose, c.elementPoses[e].translation(),
+            static_cast<const fcl::Sphered &>(*el.geometry).radius, cap, d, out.onObstacle, out.onLink);
     }
     else
     {

@@ -67,6 +67,26 @@ struct PairGrid
     std::unique_ptr<std::atomic<std::uint64_t>[]> tried;
 };
 
+/** The grid in \e slot, made by \e make (and kept in \e owner) under \e mutex the first time it is needed; any
+    number of threads. */
+template <typename Make>
+const PairGrid &gridOnce(std::atomic<const PairGrid *> &slot, std::unique_ptr<PairGrid> &owner, std::mutex &mutex,
+                         Make make)
+{
+    const PairGrid *grid = slot.load(std::memory_order_acquire);
+    if (grid != nullptr)
+        return *grid;
+    std::lock_guard<std::mutex> lock(mutex);
+    grid = slot.load(std::memory_order_acquire);
+    if (grid == nullptr)
+    {
+        owner = make();
+        grid = owner.get();
+        slot.store(grid, std::memory_order_release);
+    }
+    return *grid;
+}
+
 /** A self pair whose relative pose depends on one or two planning variables only (links two joints apart, such as
     panda_link5 and panda_link7, whose sphere covers touch at many configurations where the links do not): grids
     over those variables in which a cell proven apart lets the filter skip the pair. A cell is proven the first time
@@ -104,13 +124,15 @@ constexpr double PAIR_TABLE_MARGIN = 1e-5;
     snapshot. The bits only grow, with proven facts: answers never depend on them. */
 struct ObstacleTable
 {
-    explicit ObstacleTable(std::weak_ptr<const ObstacleEntry> e, std::size_t elements)
-      : entry(std::move(e)), grids(new std::atomic<const PairGrid *>[elements]), owners(elements)
+    ObstacleTable(const std::shared_ptr<const ObstacleEntry> &e, std::size_t elements)
+      : entry(e), address(e.get()), grids(new std::atomic<const PairGrid *>[elements]), owners(elements)
     {
         for (std::size_t i = 0; i < elements; ++i)
             grids[i].store(nullptr, std::memory_order_relaxed);
     }
+    /** The entry, and its address: while the entry lives, nothing else has that address. */
     std::weak_ptr<const ObstacleEntry> entry;
+    const ObstacleEntry *address;
     /** Per element: its grid, made on first need under \e mutex (null until then). */
     std::unique_ptr<std::atomic<const PairGrid *>[]> grids;
     std::vector<std::unique_ptr<PairGrid>> owners;
@@ -120,6 +142,8 @@ struct ObstacleTable
 /** Obstacle entries with an ObstacleTable kept at once; beyond it the tables of dead entries are dropped, and all
     of them if that is not enough (they are made again on need). */
 constexpr std::size_t MAX_OBSTACLE_TABLES = 512;
+/** ObstacleTables a Context keeps at hand (Context::obstacleTables). */
+constexpr std::size_t CONTEXT_OBSTACLE_TABLES = 16;
 
 /** Per-call scratch. One thread at a time (the busy flag), sized for the model once. */
 struct alignas(64) Context
@@ -146,6 +170,10 @@ struct alignas(64) Context
     bool hitsOverflow{false};
     /** One element's finer spheres in the world frame (CheckerCore::fineSpheresMissShape()). */
     std::vector<double> fineX, fineY, fineZ, fineR;
+    /** The ObstacleTables this context used last (at most CONTEXT_OBSTACLE_TABLES, replaced in turn): found
+        without the checker's mutex. */
+    std::vector<std::shared_ptr<ObstacleTable>> obstacleTables;
+    std::size_t nextObstacleTable{0};
     /** A PairTable cell's centre and its link poses (CheckerCore::provePairCell()). */
     std::vector<double> proofQ;
     std::vector<Eigen::Isometry3d> proofPoses;
@@ -388,6 +416,13 @@ private:
     bool fineCoversMiss(int a, int b, Context &c) const;
     bool spheresMissMesh(int e, const fcl::BVHModel<fcl::OBBRSSd> &mesh, const Eigen::Isometry3d &meshPose,
                          const double *ball, const Context &c) const;
+    /** A PairTable (no grids yet) over the variables whose coefficient in \e row (a sweep coefficient row) is not
+        0; null when there are more than two or one has no finite, non-empty bounds. */
+    std::unique_ptr<PairTable> tableVariables(const double *row) const;
+    /** Records the outcome of a proof of \e grid's cell \e cell. */
+    static void recordProof(const PairGrid &grid, std::size_t cell, bool proven);
+    /** Appends \e hit to c.hits, or marks the overflow. */
+    static void addHit(Context &c, const SphereHit &hit);
     /** The PairTable of every element pair whose relative pose depends on one or two variables. */
     void buildPairTables();
     /** Which elements move with at most two variables (elementTables_). */
@@ -396,8 +431,10 @@ private:
         ObstacleTable that holds \e q, trying the proof when it was never tried. False for elements without an
         element table. */
     bool obstacleTableProvesApart(int e, const ObstacleEntryConstPtr &entry, const double *q, Context &c) const;
-    /** The ObstacleTable of \e entry, made on first need. */
-    std::shared_ptr<ObstacleTable> obstacleTable(const ObstacleEntryConstPtr &entry) const;
+    /** The ObstacleTable of \e entry, made on first need and kept at hand in \e c. */
+    ObstacleTable &obstacleTable(const ObstacleEntryConstPtr &entry, Context &c) const;
+    /** The table of \e entry in obstacleTables_ (its mutex held), or null. */
+    std::shared_ptr<ObstacleTable> findObstacleTable(const ObstacleEntry &entry) const;
     /** Sets \e c.proofQ to \e q with \e table's variables moved to the centre of \e grid's cell that holds q. */
     void cellCentre(const PairTable &table, const PairGrid &grid, const double *q, Context &c) const;
     /** What \e grid of \e table knows of the cell that holds \e q (its index into \e cell). */

@@ -242,21 +242,31 @@ const std::vector<std::pair<int, int>> &FCLStateValidityChecker::getReferenceCon
     return core_->referenceContactPairs();
 }
 
+namespace
+{
+/** Obstacle \e index of \e snapshot, for the per-link queries named \e what; throws naming it when out of range. */
+const detail::ObstacleEntry &entryAt(const SceneSnapshot &snapshot, std::size_t index, const char *what)
+{
+    const auto &entries = snapshot.getData().entries;
+    if (index >= entries.size())
+        throw Exception(std::string("FCLStateValidityChecker::") + what + ": obstacle index " + std::to_string(index) +
+                        " out of range (the snapshot has " + std::to_string(entries.size()) + " obstacles)");
+    return *entries[index];
+}
+}  // namespace
+
 void FCLStateValidityChecker::linkClearances(const Eigen::Ref<const Eigen::VectorXd> &q, const SceneSnapshot &snapshot,
                                              std::size_t obstacle, double cap, std::vector<double> &out) const
 {
     checkSize(q, *core_, "linkClearances");
-    const auto &entries = snapshot.getData().entries;
-    if (obstacle >= entries.size())
-        throw Exception("FCLStateValidityChecker::linkClearances: obstacle index " + std::to_string(obstacle) +
-                        " out of range (the snapshot has " + std::to_string(entries.size()) + " obstacles)");
+    const detail::ObstacleEntry &entry = entryAt(snapshot, obstacle, "linkClearances");
     out.assign(core_->linkRadii().size(), cap);
     detail::CheckerCore::Lease c(*core_);
     core_->computePoses(q.data(), *c);
     for (std::size_t e = 0; e < core_->elements().size(); ++e)
     {
         const int link = core_->elements()[e].link;
-        const double d = core_->elementEntryDistance(static_cast<int>(e), *entries[obstacle], *c, out[link]);
+        const double d = core_->elementEntryDistance(static_cast<int>(e), entry, *c, out[link]);
         out[link] = std::max(0.0, std::min(out[link], d));
     }
 }
@@ -265,15 +275,12 @@ void FCLStateValidityChecker::linkProximities(const Eigen::Ref<const Eigen::Vect
                                               std::size_t obstacle, double cap, std::vector<LinkProximity> &out) const
 {
     checkSize(q, *core_, "linkProximities");
-    const auto &entries = snapshot.getData().entries;
-    if (obstacle >= entries.size())
-        throw Exception("FCLStateValidityChecker::linkProximities: obstacle index " + std::to_string(obstacle) +
-                        " out of range (the snapshot has " + std::to_string(entries.size()) + " obstacles)");
+    const detail::ObstacleEntry &entry = entryAt(snapshot, obstacle, "linkProximities");
     out.resize(core_->elements().size());
     detail::CheckerCore::Lease c(*core_);
     core_->computePoses(q.data(), *c);
     for (std::size_t e = 0; e < out.size(); ++e)
-        core_->elementEntryProximity(static_cast<int>(e), *entries[obstacle], *c, cap, out[e]);
+        core_->elementEntryProximity(static_cast<int>(e), entry, *c, cap, out[e]);
 }
 
 const std::vector<double> &FCLStateValidityChecker::getLinkRadii() const

@@ -22,51 +22,45 @@ void CheckerCore::buildElementTables()
     elementTables_.resize(elements_.size());
     if (!filter_)
         return;
-    const ob::RealVectorBounds &bounds = space_->as<ob::RealVectorStateSpace>()->getBounds();
-    for (unsigned int v = 0; v < dimension_; ++v)
-        if (!std::isfinite(bounds.low[v]) || !std::isfinite(bounds.high[v]) || !(bounds.high[v] > bounds.low[v]))
-            return;
     for (std::size_t e = 0; e < elements_.size(); ++e)
-    {
-        auto table = std::make_unique<PairTable>();
-        const double *row = &sweepCoefficients_[e * dimension_];
-        bool tooMany = false;
-        for (unsigned int v = 0; v < dimension_ && !tooMany; ++v)
-        {
-            if (row[v] == 0.0)
-                continue;
-            if (table->dims == 2)
-            {
-                tooMany = true;
-                continue;
-            }
-            table->variables[table->dims] = v;
-            table->low[table->dims] = bounds.low[v];
-            table->high[table->dims] = bounds.high[v];
-            ++table->dims;
-        }
-        if (!tooMany)
-            elementTables_[e] = std::move(table);
-    }
+        elementTables_[e] = tableVariables(&sweepCoefficients_[e * dimension_]);
 }
 
-std::shared_ptr<ObstacleTable> CheckerCore::obstacleTable(const ObstacleEntryConstPtr &entry) const
+std::shared_ptr<ObstacleTable> CheckerCore::findObstacleTable(const ObstacleEntry &entry) const
 {
-    std::lock_guard<std::mutex> lock(obstacleTablesMutex_);
-    auto it = obstacleTables_.find(entry.get());
-    // The same address may hold a new entry once the old one died: the weak pointer tells them apart.
-    if (it != obstacleTables_.end() && it->second->entry.lock() == entry)
-        return it->second;
-    if (obstacleTables_.size() >= MAX_OBSTACLE_TABLES)
+    auto it = obstacleTables_.find(&entry);
+    // A live table entry is this entry: an address is reused only once its entry died.
+    return it != obstacleTables_.end() && !it->second->entry.expired() ? it->second : nullptr;
+}
+
+ObstacleTable &CheckerCore::obstacleTable(const ObstacleEntryConstPtr &entry, Context &c) const
+{
+    // The context's recent tables first: no lock for a state that touches the obstacles the last ones touched.
+    for (const std::shared_ptr<ObstacleTable> &t : c.obstacleTables)
+        if (t->address == entry.get() && !t->entry.expired())
+            return *t;
+    std::shared_ptr<ObstacleTable> table;
     {
-        for (auto k = obstacleTables_.begin(); k != obstacleTables_.end();)
-            k = k->second->entry.expired() ? obstacleTables_.erase(k) : std::next(k);
-        if (obstacleTables_.size() >= MAX_OBSTACLE_TABLES)
-            obstacleTables_.clear();  // callers holding a table keep it alive
+        std::lock_guard<std::mutex> lock(obstacleTablesMutex_);
+        table = findObstacleTable(*entry);
+        if (!table)
+        {
+            if (obstacleTables_.size() >= MAX_OBSTACLE_TABLES)
+            {
+                for (auto k = obstacleTables_.begin(); k != obstacleTables_.end();)
+                    k = k->second->entry.expired() ? obstacleTables_.erase(k) : std::next(k);
+                if (obstacleTables_.size() >= MAX_OBSTACLE_TABLES)
+                    obstacleTables_.clear();  // the contexts holding a table keep it alive
+            }
+            table = std::make_shared<ObstacleTable>(entry, elements_.size());
+            obstacleTables_[entry.get()] = table;
+        }
     }
-    auto table = std::make_shared<ObstacleTable>(entry, elements_.size());
-    obstacleTables_[entry.get()] = table;
-    return table;
+    if (c.obstacleTables.size() < CONTEXT_OBSTACLE_TABLES)
+        c.obstacleTables.push_back(table);
+    else
+        c.obstacleTables[c.nextObstacleTable++ % CONTEXT_OBSTACLE_TABLES] = table;
+    return *table;
 }
 
 bool CheckerCore::obstacleKnownApart(int e, const ObstacleEntryConstPtr &entry, const double *q) const
@@ -77,12 +71,9 @@ bool CheckerCore::obstacleKnownApart(int e, const ObstacleEntryConstPtr &entry, 
     std::shared_ptr<ObstacleTable> table;
     {
         std::lock_guard<std::mutex> lock(obstacleTablesMutex_);
-        auto it = obstacleTables_.find(entry.get());
-        if (it == obstacleTables_.end() || it->second->entry.lock() != entry)
-            return false;
-        table = it->second;
+        table = findObstacleTable(*entry);
     }
-    const PairGrid *grid = table->grids[e].load(std::memory_order_acquire);
+    const PairGrid *grid = table ? table->grids[e].load(std::memory_order_acquire) : nullptr;
     std::size_t cell = 0;
     return grid != nullptr && pairCell(*variables, *grid, q, cell) == PairCell::APART;
 }
@@ -92,19 +83,9 @@ bool CheckerCore::obstacleTableProvesApart(int e, const ObstacleEntryConstPtr &e
     const PairTable *variables = elementTables_[e].get();
     if (variables == nullptr)
         return false;
-    const std::shared_ptr<ObstacleTable> table = obstacleTable(entry);
-    const PairGrid *grid = table->grids[e].load(std::memory_order_acquire);
-    if (grid == nullptr)
-    {
-        std::lock_guard<std::mutex> lock(table->mutex);
-        grid = table->grids[e].load(std::memory_order_acquire);
-        if (grid == nullptr)
-        {
-            table->owners[e] = makePairGrid(-1, *variables, PAIR_TABLE_CELLS, e);
-            grid = table->owners[e].get();
-            table->grids[e].store(grid, std::memory_order_release);
-        }
-    }
+    ObstacleTable &table = obstacleTable(entry, c);
+    const PairGrid *grid = &gridOnce(table.grids[e], table.owners[e], table.mutex,
+                                     [&] { return makePairGrid(-1, *variables, PAIR_TABLE_CELLS, e); });
     std::size_t cell = 0;
     const PairCell known = pairCell(*variables, *grid, q, cell);
     if (known == PairCell::APART)
@@ -120,10 +101,7 @@ bool CheckerCore::obstacleTableProvesApart(int e, const ObstacleEntryConstPtr &e
     c.distance.clear();
     fcl::distance(el.geometry.get(), pose, entry->geometry.get(), entry->obstacle.pose, request, c.distance);
     const bool proven = c.distance.min_distance > grid->motion + PAIR_TABLE_MARGIN;
-    const std::uint64_t bit = std::uint64_t{1} << (cell & 63);
-    if (proven)
-        grid->apart[cell >> 6].fetch_or(bit, std::memory_order_relaxed);
-    grid->tried[cell >> 6].fetch_or(bit, std::memory_order_relaxed);
+    recordProof(*grid, cell, proven);
     return proven;
 }
 }  // namespace ompl_replan::collision::detail

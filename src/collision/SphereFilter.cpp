@@ -96,35 +96,35 @@ void CheckerCore::buildSpheres()
     }
 }
 
+std::unique_ptr<PairTable> CheckerCore::tableVariables(const double *row) const
+{
+    const ob::RealVectorBounds &bounds = space_->as<ob::RealVectorStateSpace>()->getBounds();
+    auto table = std::make_unique<PairTable>();
+    for (unsigned int v = 0; v < dimension_; ++v)
+    {
+        if (row[v] == 0.0)
+            continue;
+        // Cells need finite, non-empty ranges, and more than two variables would need too many of them.
+        if (table->dims == 2 || !std::isfinite(bounds.low[v]) || !std::isfinite(bounds.high[v]) ||
+            !(bounds.high[v] > bounds.low[v]))
+            return nullptr;
+        table->variables[table->dims] = v;
+        table->low[table->dims] = bounds.low[v];
+        table->high[table->dims] = bounds.high[v];
+        ++table->dims;
+    }
+    return table;
+}
+
 void CheckerCore::buildPairTables()
 {
     pairTable_.assign(elementPairs_.size(), -1);
-    if (!filter_ || !options_.selfCollision || elementPairs_.empty())
+    if (!filter_ || !options_.selfCollision)
         return;
-    const ob::RealVectorBounds &bounds = space_->as<ob::RealVectorStateSpace>()->getBounds();
-    for (unsigned int v = 0; v < dimension_; ++v)
-        if (!std::isfinite(bounds.low[v]) || !std::isfinite(bounds.high[v]) || !(bounds.high[v] > bounds.low[v]))
-            return;
     for (std::size_t p = 0; p < elementPairs_.size(); ++p)
     {
-        auto table = std::make_unique<PairTable>();
-        const double *row = &pairSweepCoefficients_[p * dimension_];
-        bool tooMany = false;
-        for (unsigned int v = 0; v < dimension_ && !tooMany; ++v)
-        {
-            if (row[v] == 0.0)
-                continue;
-            if (table->dims == 2)
-            {
-                tooMany = true;
-                continue;
-            }
-            table->variables[table->dims] = v;
-            table->low[table->dims] = bounds.low[v];
-            table->high[table->dims] = bounds.high[v];
-            ++table->dims;
-        }
-        if (tooMany || table->dims == 0)
+        std::unique_ptr<PairTable> table = tableVariables(&pairSweepCoefficients_[p * dimension_]);
+        if (!table || table->dims == 0)
             continue;
         table->coarse = std::move(*makePairGrid(static_cast<int>(p), *table, PAIR_TABLE_CELLS));
         pairTable_[p] = static_cast<int>(pairTables_.size());
@@ -195,18 +195,8 @@ bool CheckerCore::pairTableProvesApart(int p, const PairTable &table, PairCell k
         return false;
     if (known == PairCell::UNTRIED && provePairCell(p, table, table.coarse, cell, q, c))
         return true;
-    const PairGrid *fine = table.fine.load(std::memory_order_acquire);
-    if (fine == nullptr)
-    {
-        std::lock_guard<std::mutex> lock(table.fineMutex);
-        fine = table.fine.load(std::memory_order_acquire);
-        if (fine == nullptr)
-        {
-            table.fineOwner = makePairGrid(p, table, PAIR_TABLE_CELLS * PAIR_TABLE_REFINE);
-            fine = table.fineOwner.get();
-            table.fine.store(fine, std::memory_order_release);
-        }
-    }
+    const PairGrid *fine = &gridOnce(table.fine, table.fineOwner, table.fineMutex,
+                                     [&] { return makePairGrid(p, table, PAIR_TABLE_CELLS * PAIR_TABLE_REFINE); });
     std::size_t fineCell = 0;
     const PairCell f = pairCell(table, *fine, q, fineCell);
     return f == PairCell::APART || (f == PairCell::UNTRIED && provePairCell(p, table, *fine, fineCell, q, c));
@@ -242,11 +232,16 @@ bool CheckerCore::provePairCell(int p, const PairTable &table, const PairGrid &g
         fcl::distance(ea.geometry.get(), poseA, eb.geometry.get(), poseB, request, c.distance);
         proven = c.distance.min_distance > needed;
     }
+    recordProof(grid, cell, proven);
+    return proven;
+}
+
+void CheckerCore::recordProof(const PairGrid &grid, std::size_t cell, bool proven)
+{
     const std::uint64_t bit = std::uint64_t{1} << (cell & 63);
     if (proven)
         grid.apart[cell >> 6].fetch_or(bit, std::memory_order_relaxed);
     grid.tried[cell >> 6].fetch_or(bit, std::memory_order_relaxed);
-    return proven;
 }
 
 bool CheckerCore::pairCoversApart(int p, const std::vector<Eigen::Isometry3d> &poses, double threshold) const
@@ -277,6 +272,14 @@ bool CheckerCore::pairCoversApart(int p, const std::vector<Eigen::Isometry3d> &p
            apart(fineX_, fineY_, fineZ_, fineR_, ea.fineBegin, ea.fineCount, eb.fineBegin, eb.fineCount);
 }
 
+void CheckerCore::addHit(Context &c, const SphereHit &hit)
+{
+    if (c.hits.size() < MAX_SPHERE_HITS)
+        c.hits.push_back(hit);
+    else
+        c.hitsOverflow = true;
+}
+
 bool CheckerCore::sphereStage(const double *q, Context &c, const SnapshotData &scene) const
 {
     ++c.posed;
@@ -302,13 +305,6 @@ bool CheckerCore::sphereStage(const double *q, Context &c, const SnapshotData &s
     }
     const SphereArrays spheres{c.sphereX.data(), c.sphereY.data(), c.sphereZ.data(), sphereR_.data()};
     const bool stopAtFirst = options_.spheresOnly;
-    auto add = [&c](int first, int second, bool self)
-    {
-        if (c.hits.size() < MAX_SPHERE_HITS)
-            c.hits.push_back({first, second, self});
-        else
-            c.hitsOverflow = true;
-    };
 
     if (!scene.entries.empty())
     {
@@ -330,10 +326,7 @@ bool CheckerCore::sphereStage(const double *q, Context &c, const SnapshotData &s
             if (w.core->elementTables_[w.element] && !entry->obstacle.isMoving() &&
                 w.core->obstacleTableProvesApart(w.element, entry, w.q, *w.c))
                 return false;
-            if (w.c->hits.size() < MAX_SPHERE_HITS)
-                w.c->hits.push_back({w.element, static_cast<int>(o), false});
-            else
-                w.c->hitsOverflow = true;
+            addHit(*w.c, {w.element, static_cast<int>(o), false});
             return w.stopAtFirst;
         };
         for (std::size_t e = 0; e < elements_.size(); ++e)
@@ -365,7 +358,7 @@ bool CheckerCore::sphereStage(const double *q, Context &c, const SnapshotData &s
                                        eb.sphereEnd, ballB) ||
                 (table != nullptr && pairTableProvesApart(static_cast<int>(p), *table, known, cell, q, c)))
                 continue;
-            add(static_cast<int>(p), -1, true);
+            addHit(c, {static_cast<int>(p), -1, true});
             if (stopAtFirst)
                 return true;
         }

@@ -156,14 +156,13 @@ void RobotModel::computeLinkTransforms(const double *q, Eigen::Isometry3d *linkT
             t = parent * joint.origin;
             continue;
         }
-        const double value = jointPosition(joint, q);
         t.makeAffine();
         t.translation() = parent.linear() * joint.origin.translation() + parent.translation();
         const Eigen::Matrix3d &o = joint.origin.linear();
         if (joint.type == JointType::PRISMATIC)
         {
             t.linear() = parent.linear() * o;
-            t.translation() += t.linear() * (joint.axis * value);
+            t.translation() += t.linear() * (joint.axis * jointPosition(joint, q));
         }
         else if (joint.axis == Eigen::Vector3d::UnitZ())
         {
@@ -177,6 +176,7 @@ void RobotModel::computeLinkTransforms(const double *q, Eigen::Isometry3d *linkT
             }
             else
             {
+                const double value = jointPosition(joint, q);
                 c = std::cos(value);
                 s = std::sin(value);
             }
@@ -187,7 +187,8 @@ void RobotModel::computeLinkTransforms(const double *q, Eigen::Isometry3d *linkT
             t.linear() = parent.linear() * m;
         }
         else
-            t.linear() = parent.linear() * (o * Eigen::AngleAxisd(value, joint.axis).toRotationMatrix());
+            t.linear() =
+                parent.linear() * (o * Eigen::AngleAxisd(jointPosition(joint, q), joint.axis).toRotationMatrix());
     }
 }
 

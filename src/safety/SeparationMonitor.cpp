@@ -61,16 +61,20 @@ const LinkTwists &linkTwists(const robot::RobotModel &model, const Eigen::Vector
     }
     return twists;
 }
+
+/** Per link, the speed of its fastest point: |v| + |w| r (r: its radius, \e radii). */
+void fastestPointSpeeds(const LinkTwists &twists, const std::vector<double> &radii, std::vector<double> &out)
+{
+    out.resize(twists.linear.size());
+    for (std::size_t l = 0; l < out.size(); ++l)
+        out[l] = twists.linear[l].norm() + twists.angular[l].norm() * radii[l];
+}
 }  // namespace
 
 void SeparationMonitor::linkSpeeds(const Eigen::VectorXd &q, const Eigen::VectorXd &velocity,
                                    std::vector<double> &out) const
 {
-    const LinkTwists &twists = linkTwists(*checker_->getRobotModel(), q, velocity);
-    const std::vector<double> &radii = checker_->getLinkRadii();
-    out.resize(twists.linear.size());
-    for (std::size_t l = 0; l < out.size(); ++l)
-        out[l] = twists.linear[l].norm() + twists.angular[l].norm() * radii[l];
+    fastestPointSpeeds(linkTwists(*checker_->getRobotModel(), q, velocity), checker_->getLinkRadii(), out);
 }
 
 SeparationAssessment SeparationMonitor::assess(const Eigen::VectorXd &q, const Eigen::VectorXd &unitVelocity,
@@ -88,7 +92,6 @@ SeparationAssessment SeparationMonitor::assess(const Eigen::VectorXd &q, const E
     SeparationParameters object = parameters_;
     object.intrusionDistance = 0.0;
     object.humanPositionUncertainty = prediction.margin;
-    const std::vector<double> &radii = checker_->getLinkRadii();
     const std::vector<collision::Obstacle> &obstacles = snapshot.getObstacles();
     for (std::size_t k = 0; k < obstacles.size(); ++k)
     {
@@ -100,9 +103,7 @@ SeparationAssessment SeparationMonitor::assess(const Eigen::VectorXd &q, const E
         if (!result.monitored)
         {
             twists = &linkTwists(*checker_->getRobotModel(), q, unitVelocity);
-            fastest.resize(twists->linear.size());
-            for (std::size_t l = 0; l < fastest.size(); ++l)
-                fastest[l] = twists->linear[l].norm() + twists->angular[l].norm() * radii[l];
+            fastestPointSpeeds(*twists, checker_->getLinkRadii(), fastest);
         }
         result.monitored = true;
         result.peoplePresent = result.peoplePresent || obstacle.human;

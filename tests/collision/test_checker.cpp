@@ -703,19 +703,7 @@ TEST(Checker, LinkProximitiesAreTheClosestPointsOfEveryShapePair)
     }
     // Bad input names what is wrong.
     const auto cs = makeSpaceInformation(pointRobot(0.1), SceneSnapshot::empty());
-    auto errorOf = [](const std::function<void()> &f) -> std::string
-    {
-        try
-        {
-            f();
-        }
-        catch (const Exception &e)
-        {
-            return e.what();
-        }
-        ADD_FAILURE() << "no exception";
-        return "";
-    };
+    using test::errorOf;
     std::vector<LinkProximity> out;
     const auto one = SceneSnapshot::create({{"ball", Shape::sphere(0.1), at(1, 0, 0)}});
     EXPECT_THAT(errorOf(

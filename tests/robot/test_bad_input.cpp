@@ -24,27 +24,7 @@ using testing::HasSubstr;
 
 namespace
 {
-/** The message of the ompl_replan::Exception that \e f throws; a marker that fails every HasSubstr otherwise. */
-std::string errorOf(const std::function<void()> &f)
-{
-    try
-    {
-        f();
-    }
-    catch (const Exception &e)
-    {
-        return e.what();
-    }
-    catch (const std::exception &e)
-    {
-        return std::string("<not an ompl_replan::Exception: ") + e.what() + ">";
-    }
-    catch (...)
-    {
-        return "<unknown exception>";
-    }
-    return "<no exception>";
-}
+using ompl_replan::test::errorOf;
 
 std::string resource(const std::string &name)
 {

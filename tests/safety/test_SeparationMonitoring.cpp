@@ -5,6 +5,7 @@
 // the limits 0 and 1, monotonicity, the resume hysteresis), the speed toward the person, the human speed and reaction
 // time rules, and bad input naming what is wrong. SeparationMonitor: the robot's speed toward the person (a link
 // passing the person, moving straight at it, moving away, turning), worked by hand.
+#include "TestUtils.h"
 #include "ompl_replan/Exception.h"
 #include "ompl_replan/collision/SpaceInformation.h"
 #include "ompl_replan/robot/RobotModel.h"
@@ -30,20 +31,7 @@ namespace
 const double NAN_VALUE = std::numeric_limits<double>::quiet_NaN();
 const double INF_VALUE = std::numeric_limits<double>::infinity();
 
-/** The message of the ompl_replan::Exception \e f throws; "" (and a failure) when it throws none. */
-std::string errorOf(const std::function<void()> &f)
-{
-    try
-    {
-        f();
-    }
-    catch (const Exception &e)
-    {
-        return e.what();
-    }
-    ADD_FAILURE() << "no exception";
-    return "";
-}
+using ompl_replan::test::errorOf;
 
 /** C = 0.1, Z_d = Z_r = 0.05 (C + Z_d + Z_r = 0.2), no hysteresis. */
 SeparationParameters params()

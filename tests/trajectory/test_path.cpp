@@ -2,6 +2,7 @@
 // Author: the ompl_replan developers
 // trajectory::Path: construction and bad input, abscissae, segment lookup, global and local projection,
 // cost to the end, startFrom().
+#include "TestUtils.h"
 #include "ompl_replan/Exception.h"
 #include "ompl_replan/trajectory/Path.h"
 
@@ -30,22 +31,7 @@ Eigen::VectorXd vec(std::initializer_list<double> values)
     return v;
 }
 
-std::string errorOf(const std::function<void()> &f)
-{
-    try
-    {
-        f();
-    }
-    catch (const Exception &e)
-    {
-        return e.what();
-    }
-    catch (const std::exception &e)
-    {
-        return std::string("<not an ompl_replan::Exception: ") + e.what() + ">";
-    }
-    return "<no exception>";
-}
+using ompl_replan::test::errorOf;
 
 /** A random polyline of \e count waypoints in [-2, 2]^dim. */
 Path randomPath(std::mt19937 &rng, int dim, int count)

@@ -3,6 +3,7 @@
 // The path-following time law: every trajectory is sampled at 1 kHz and checked against the limits, its end points,
 // C1 continuity and the blend tolerance; known answers on straight lines; switches mid-motion; stopping; speed
 // scaling; degenerate and bad input.
+#include "TestUtils.h"
 #include "ompl_replan/Exception.h"
 #include "ompl_replan/trajectory/PathFollowingTrajectory.h"
 #include "ompl_replan/trajectory/TimeParameterization.h"
@@ -53,22 +54,7 @@ TimeParameterizationOptions makeOptions(double tolerance, double reserve)
     return o;
 }
 
-std::string errorOf(const std::function<void()> &f)
-{
-    try
-    {
-        f();
-    }
-    catch (const Exception &e)
-    {
-        return e.what();
-    }
-    catch (const std::exception &e)
-    {
-        return std::string("<not an ompl_replan::Exception: ") + e.what() + ">";
-    }
-    return "<no exception>";
-}
+using ompl_replan::test::errorOf;
 
 using Sampler =
     std::function<void(double, Eigen::Ref<Eigen::VectorXd>, Eigen::Ref<Eigen::VectorXd>, Eigen::Ref<Eigen::VectorXd>)>;
