@@ -16,7 +16,6 @@ PathCheck::PathCheck(const ManagerSettings &settings, const Validation &validati
   , reporter_(reporter)
   , safety_(safety)
   , fullSpeed_(validation.getRobot().getVelocityLimits())
-  , fullSpeedStoppingTime_((fullSpeed_.array() / validation.getRobot().getAccelerationLimits().array()).maxCoeff())
 {
 }
 
@@ -160,26 +159,44 @@ bool PathCheck::mustBrake(const Plan &plan, const CheckResult &check, double tau
                                       check.timing.unscaled().startingAt(plan.switchTime + latestLocal)) < INF;
 }
 
-void PathCheck::fastestAhead(const Plan &plan, const ExecutionState &state, Eigen::VectorXd &velocity,
-                             double &stoppingTime) const
+const trajectory::Trajectory &PathCheck::resumeStandIn(const Plan &plan)
 {
-    // A brake says nothing of the motion that will follow it: the limit for resuming is that of full speed.
-    if (plan.kind == Plan::Kind::BRAKE)
+    if (!resumeStandIn_ || resumeStandInPlan_ != plan.version)
     {
-        velocity = fullSpeed_;
-        stoppingTime = fullSpeedStoppingTime_;
-        return;
+        const Eigen::VectorXd stop = plan.trajectory->stateAt(plan.trajectory->duration()).position;
+        const trajectory::Path &path = *plan.path;
+        resumeStandIn_ =
+            validation_.timed(path.startFrom(stop, path.project(stop)), trajectory::JointState::atRest(stop));
+        resumeStandInPlan_ = plan.version;
     }
+    return *resumeStandIn_;
+}
+
+void PathCheck::motionAhead(const Plan &plan, const ExecutionState &state, double &stoppingTime)
+{
+    // Sampled every 0.1 s and at the instant the reaction and the next check take; between samples the velocity
+    // changes little (the joints' accelerations are bounded).
+    const double reaction = monitor_->getReactionTime() + 1.0 / settings_.checkRate;
     const double local = std::max(0.0, state.tau - plan.switchTime);
-    velocity = plan.trajectory->stateAt(local).velocity;
-    stoppingTime = plan.trajectory->stoppingTrajectory(local)->duration();
-    for (const double ahead : {monitor_->getReactionTime() + 1.0 / settings_.checkRate, 0.25, 0.5})
+    const bool braking = plan.kind == Plan::Kind::BRAKE;
+    const trajectory::Trajectory &ahead = braking ? resumeStandIn(plan) : *plan.trajectory;
+    // A brake's own motion is sampled at its present instant only; the stand-in's from its start, at unit scaling
+    // (a resume runs at the separation's limit, which can only slow it).
+    const double start = braking ? 0.0 : local;
+    const double rate = braking ? 1.0 : state.scaling;
+    velocities_.resize(braking ? 8 : 7);
+    std::size_t next = 0;
+    stoppingTime = 0.0;
+    for (const double dt : {0.0, reaction, 0.1, 0.2, 0.3, 0.4, 0.5})
     {
-        const double at = local + ahead * state.scaling;
-        const Eigen::VectorXd later = plan.trajectory->stateAt(at).velocity;
-        if (later.norm() > velocity.norm())
-            velocity = later;
-        stoppingTime = std::max(stoppingTime, plan.trajectory->stoppingTrajectory(at)->duration());
+        const double at = start + dt * rate;
+        velocities_[next++] = ahead.stateAt(at).velocity;
+        stoppingTime = std::max(stoppingTime, ahead.stoppingTrajectory(at)->duration());
+    }
+    if (braking)
+    {
+        velocities_[next] = plan.trajectory->stateAt(local).velocity;
+        stoppingTime = std::max(stoppingTime, plan.trajectory->duration() - local);
     }
 }
 
@@ -191,18 +208,14 @@ std::optional<double> PathCheck::monitorSeparation(const PlanPtr &plan, const Ch
         safety_.scaling.store(1.0, std::memory_order_relaxed);
         return std::nullopt;
     }
-    // The motion at speed scaling 1 from the robot's instant of its trajectory: the fastest velocity it reaches
-    // before a stop decided now or at the next checks could take effect (it may be accelerating), and its braking
-    // time.
-    Eigen::VectorXd unitVelocity;
+    // The motion at speed scaling 1 from the robot's instant of its trajectory: the velocities it reaches before a
+    // stop decided now or at the next checks could take effect (it may be accelerating, or turning toward the
+    // person), and its braking time.
     double unitStoppingTime = 0.0;
-    fastestAhead(*plan, state, unitVelocity, unitStoppingTime);
+    motionAhead(*plan, state, unitStoppingTime);
     const bool held = safety_.scaling.load(std::memory_order_relaxed) <= 0.0;
-    // A brake's full-speed stand-in has no direction: the motion that resumes may go toward the person.
-    const safety::RobotSpeedRule rule = plan->kind == Plan::Kind::BRAKE ? safety::RobotSpeedRule::FASTEST_POINT
-                                                                        : safety::RobotSpeedRule::TOWARD_OBSTACLE;
-    const safety::SeparationAssessment assessment = monitor_->assess(
-        state.q, unitVelocity, state.scaling, unitStoppingTime, *check.snapshot, state.time, held, rule);
+    const safety::SeparationAssessment assessment =
+        monitor_->assess(state.q, velocities_, state.scaling, unitStoppingTime, *check.snapshot, state.time, held);
     safety_.scaling.store(assessment.speedScaling, std::memory_order_relaxed);
     const bool moving = state.qd.norm() > 1e-9 && plan->kind != Plan::Kind::BRAKE;
     if (assessment.mustStop && moving)

@@ -57,10 +57,13 @@ private:
         to check (the pending one if the execution step switched to it meanwhile). */
     PlanPtr withdrawBlockedPending(PlanPtr plan, const collision::PredictedScene &scene, const Timing &now,
                                    double time);
-    /** The fastest unit-scaling velocity \e plan reaches within half a second of the robot's instant in \e state,
-        and the longest braking time from there (for a brake: full speed). */
-    void fastestAhead(const Plan &plan, const ExecutionState &state, Eigen::VectorXd &velocity,
-                      double &stoppingTime) const;
+    /** The unit-scaling velocities \e plan has from the robot's instant in \e state over the next half second (the
+        longest a stop decided now or at the next checks could take to act, and a little more), into velocities_, and
+        the longest braking time from them. A brake stands in for the motion that would resume from where it stops:
+        the rest of its path timed from rest there (resumeStandIn()), with the brake's own present velocity. */
+    void motionAhead(const Plan &plan, const ExecutionState &state, double &stoppingTime);
+    /** The rest of brake \e plan's path timed from rest where the brake stops (at unit scaling), kept per plan. */
+    const trajectory::Trajectory &resumeStandIn(const Plan &plan);
     /** Limits the speed for the people (and moving obstacles, ManagerSettings::separationFromMovingObstacles) in
         \e check's snapshot; the separation when the robot must stop for one. */
     std::optional<double> monitorSeparation(const PlanPtr &plan, const CheckResult &check, const ExecutionState &state);
@@ -78,9 +81,8 @@ private:
     Reporter &reporter_;
     SafetyLimit &safety_;
     std::optional<safety::SeparationMonitor> monitor_;
-    /** The joint velocity limits, and the time to brake from them. */
+    /** The joint velocity limits. */
     Eigen::VectorXd fullSpeed_;
-    double fullSpeedStoppingTime_{0.0};
 
     CheckResultPtr latest_;  // std::atomic_load / std::atomic_store
     // The step's own data.
@@ -88,6 +90,9 @@ private:
     trajectory::Projection lastProjection_;
     bool wasBlocked_{false};
     std::shared_ptr<const collision::PredictedScene> prediction_;
+    std::vector<Eigen::VectorXd> velocities_;
+    trajectory::TrajectoryConstPtr resumeStandIn_;
+    std::uint64_t resumeStandInPlan_{0};
 };
 }  // namespace ompl_replan::manager::detail
 

@@ -80,6 +80,12 @@ public:
     trajectory::TrajectoryConstPtr retime(const trajectory::Path &path, const trajectory::JointState &from,
                                           const collision::PredictedScene &scene, const Timing &timing) const;
 
+    /** The time law with corner blends on \e path from \e from, unchecked (what retime() would try first). */
+    trajectory::TrajectoryConstPtr timed(const trajectory::Path &path, const trajectory::JointState &from) const
+    {
+        return timeLaw_->compute(path, from);
+    }
+
     /** Whether a path a replanner returned can be used: it starts at \e start, ends at the goal, and every state
         (in bounds) and segment is valid on \e snapshot. Else \e why says what is wrong. */
     bool validateReplannedPath(const ompl::geometric::PathGeometric &path, const Eigen::VectorXd &start,

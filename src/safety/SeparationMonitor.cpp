@@ -30,51 +30,66 @@ SeparationMonitor::SeparationMonitor(collision::FCLStateValidityCheckerConstPtr 
 
 namespace
 {
-/** The links' motion at a configuration: per link (RobotModel::getLinks() order), its frame's origin, the origin's
-    velocity and the link's angular velocity (world frame), for a joint velocity. */
+/** The links' motion at a configuration for a joint velocity: per link (RobotModel::getLinks() order), the velocity
+    of its frame's origin and its angular velocity (world frame). */
 struct LinkTwists
 {
-    std::vector<Eigen::Isometry3d> now, next;
+    std::vector<Eigen::Isometry3d> next;
     std::vector<Eigen::Vector3d> linear, angular;
 };
 
-/** The links' twists at \e q moving with \e velocity, by forward kinematics at q and a short step along the
-    velocity, into a buffer of this thread (allocation-free once it has the model's size). */
-const LinkTwists &linkTwists(const robot::RobotModel &model, const Eigen::VectorXd &q, const Eigen::VectorXd &velocity)
+/** Where the links are at \e q (\e frames, resized), and their twists \e out moving with \e velocity from there,
+    by forward kinematics at q and a short step along the velocity (allocation-free once the buffers have the
+    model's size). */
+void linkTwists(const robot::RobotModel &model, const Eigen::VectorXd &q, const std::vector<Eigen::Isometry3d> &frames,
+                const Eigen::VectorXd &velocity, LinkTwists &out)
 {
     const std::size_t n = model.getLinks().size();
     const double h = 1e-4;
-    thread_local LinkTwists twists;
     thread_local Eigen::VectorXd ahead;
-    twists.now.resize(n);
-    twists.next.resize(n);
-    twists.linear.resize(n);
-    twists.angular.resize(n);
-    model.computeLinkTransforms(q.data(), twists.now.data());
+    out.next.resize(n);
+    out.linear.resize(n);
+    out.angular.resize(n);
     ahead = q + h * velocity;
-    model.computeLinkTransforms(ahead.data(), twists.next.data());
+    model.computeLinkTransforms(ahead.data(), out.next.data());
     for (std::size_t l = 0; l < n; ++l)
     {
-        twists.linear[l] = (twists.next[l].translation() - twists.now[l].translation()) / h;
-        const Eigen::AngleAxisd turn(twists.next[l].linear() * twists.now[l].linear().transpose());
-        twists.angular[l] = turn.axis() * (turn.angle() / h);
+        out.linear[l] = (out.next[l].translation() - frames[l].translation()) / h;
+        const Eigen::AngleAxisd turn(out.next[l].linear() * frames[l].linear().transpose());
+        out.angular[l] = turn.axis() * (turn.angle() / h);
     }
-    return twists;
 }
 
-/** Per link, the speed of its fastest point: |v| + |w| r (r: its radius, \e radii). */
-void fastestPointSpeeds(const LinkTwists &twists, const std::vector<double> &radii, std::vector<double> &out)
+/** The links' frames at \e q, in \e frames. */
+void linkFrames(const robot::RobotModel &model, const Eigen::VectorXd &q, std::vector<Eigen::Isometry3d> &frames)
 {
-    out.resize(twists.linear.size());
+    frames.resize(model.getLinks().size());
+    model.computeLinkTransforms(q.data(), frames.data());
+}
+
+/** Per link, the speed of its fastest point: |v| + |w| r (r: its radius, \e radii), the largest so far in \e out
+    when \e accumulate. */
+void fastestPointSpeeds(const LinkTwists &twists, const std::vector<double> &radii, std::vector<double> &out,
+                        bool accumulate = false)
+{
+    out.resize(twists.linear.size(), 0.0);
     for (std::size_t l = 0; l < out.size(); ++l)
-        out[l] = twists.linear[l].norm() + twists.angular[l].norm() * radii[l];
+    {
+        const double speed = twists.linear[l].norm() + twists.angular[l].norm() * radii[l];
+        out[l] = accumulate ? std::max(out[l], speed) : speed;
+    }
 }
 }  // namespace
 
 void SeparationMonitor::linkSpeeds(const Eigen::VectorXd &q, const Eigen::VectorXd &velocity,
                                    std::vector<double> &out) const
 {
-    fastestPointSpeeds(linkTwists(*checker_->getRobotModel(), q, velocity), checker_->getLinkRadii(), out);
+    thread_local std::vector<Eigen::Isometry3d> frames;
+    thread_local LinkTwists twists;
+    const robot::RobotModel &model = *checker_->getRobotModel();
+    linkFrames(model, q, frames);
+    linkTwists(model, q, frames, velocity, twists);
+    fastestPointSpeeds(twists, checker_->getLinkRadii(), out);
 }
 
 SeparationAssessment SeparationMonitor::assess(const Eigen::VectorXd &q, const Eigen::VectorXd &unitVelocity,
@@ -82,11 +97,24 @@ SeparationAssessment SeparationMonitor::assess(const Eigen::VectorXd &q, const E
                                                const collision::SceneSnapshot &snapshot, double time, bool stopped,
                                                RobotSpeedRule rule) const
 {
+    thread_local std::vector<Eigen::VectorXd> one(1);
+    one[0] = unitVelocity;
+    return assess(q, one, scaling, unitStoppingTime, snapshot, time, stopped, rule);
+}
+
+SeparationAssessment SeparationMonitor::assess(const Eigen::VectorXd &q,
+                                               const std::vector<Eigen::VectorXd> &unitVelocities, double scaling,
+                                               double unitStoppingTime, const collision::SceneSnapshot &snapshot,
+                                               double time, bool stopped, RobotSpeedRule rule) const
+{
+    if (unitVelocities.empty())
+        throw Exception("SeparationMonitor::assess: no robot velocity given");
     SeparationAssessment result;
     const double cap = 1e3;
+    thread_local std::vector<Eigen::Isometry3d> frames;
+    thread_local std::vector<LinkTwists> twists;
     thread_local std::vector<double> fastest;
     thread_local std::vector<collision::LinkProximity> proximities;
-    const LinkTwists *twists = nullptr;
     // A moving obstacle that is not a person: the same formula with an object's terms (SeparationScope).
     const collision::PredictionOptions &prediction = snapshot.getPrediction();
     SeparationParameters object = parameters_;
@@ -102,8 +130,16 @@ SeparationAssessment SeparationMonitor::assess(const Eigen::VectorXd &q, const E
             continue;
         if (!result.monitored)
         {
-            twists = &linkTwists(*checker_->getRobotModel(), q, unitVelocity);
-            fastestPointSpeeds(*twists, checker_->getLinkRadii(), fastest);
+            // Each velocity's link twists; per link the fastest point's speed over all of them.
+            const robot::RobotModel &model = *checker_->getRobotModel();
+            linkFrames(model, q, frames);
+            if (twists.size() < unitVelocities.size())
+                twists.resize(unitVelocities.size());
+            for (std::size_t c = 0; c < unitVelocities.size(); ++c)
+            {
+                linkTwists(model, q, frames, unitVelocities[c], twists[c]);
+                fastestPointSpeeds(twists[c], checker_->getLinkRadii(), fastest, c > 0);
+            }
         }
         result.monitored = true;
         result.peoplePresent = result.peoplePresent || obstacle.human;
@@ -121,16 +157,21 @@ SeparationAssessment SeparationMonitor::assess(const Eigen::VectorXd &q, const E
                 continue;
             const auto l = static_cast<std::size_t>(near.link);
             // v1 toward this obstacle: the velocity of the link's material point nearest to it, along the direction
-            // to the obstacle's nearest point (0 when it moves away). Without a direction (touching, points that
-            // coincide, or no points) the fastest point counts. It cannot exceed the fastest point's speed but for
-            // rounding: capped by it.
+            // to the obstacle's nearest point (0 when it moves away), the largest over the velocities. Without a
+            // direction (touching, points that coincide, or no points) the fastest point counts. It cannot exceed
+            // the fastest point's speed but for rounding: capped by it.
             double toward = fastest[l];
             const Eigen::Vector3d direction = near.onObstacle - near.onLink;
             if (rule == RobotSpeedRule::TOWARD_OBSTACLE && near.hasPoints && direction.norm() > 1e-9)
             {
-                const Eigen::Vector3d pointVelocity =
-                    twists->linear[l] + twists->angular[l].cross(near.onLink - twists->now[l].translation());
-                toward = std::min(fastest[l], speedToward(pointVelocity, direction));
+                toward = 0.0;
+                for (std::size_t c = 0; c < unitVelocities.size(); ++c)
+                {
+                    const Eigen::Vector3d pointVelocity =
+                        twists[c].linear[l] + twists[c].angular[l].cross(near.onLink - frames[l].translation());
+                    toward = std::max(toward, speedToward(pointVelocity, direction));
+                }
+                toward = std::min(fastest[l], toward);
             }
             const double separation = std::max(0.0, near.distance - obstacleSpeed * age);
             // The stop must begin before S_p is reached: the next assessment and the reaction come first. The limit

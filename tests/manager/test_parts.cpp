@@ -304,6 +304,56 @@ TEST(ManagerParts, PathCheckResumesABrakeAtTheAllowedScalingWithoutAJump)
         << "the commanded velocity at the switch is the brake's";
 }
 
+TEST(ManagerParts, PathCheckAssessesAStoppedRobotWithTheMotionItWouldResumeOn)
+{
+    // The robot has braked to a stop on its way along +x and is held there for a person (the limit was 0),
+    // who now stands 0.34 m from it. Resuming, it would move along +x at 1 m/s, so the margin to the next check
+    // takes (v_h + 1)(period + T_r) = 0.083 m and the separation left, 0.257 m, is above S_p at rest with the
+    // hysteresis, 1.6 T_r + 0.16 + 0.05 = 0.245 m: it may resume, slowly. Assessed at the joints' limits in every
+    // direction instead (|(1, 1, 1)| = 1.73 m/s, a margin of 0.107 m), it would stay held. Behind the robot the
+    // person is passed by nothing: toward it the motion has no speed; diagonally ahead the motion goes 0.71 m/s
+    // toward them, which allows less.
+    auto resumeScaling = [](const Eigen::Vector3d &direction)
+    {
+        Parts parts;
+        manager::detail::PathCheck check(parts.settings, *parts.validation, parts.plans, parts.reporter, parts.safety);
+        check.enableSeparationMonitoring(parts.world.space.checker);
+        const auto cruise = parts.straightPlan();
+        auto brake = std::make_shared<Plan>();
+        brake->version = 2;
+        brake->pathVersion = cruise->pathVersion;
+        brake->kind = Plan::Kind::BRAKE;
+        brake->switchTime = 1.5;
+        brake->trajectory = cruise->trajectory->stoppingTrajectory(1.5, 1.0);
+        brake->path = cruise->path;
+        parts.plans.begin(brake);
+        const double tau = brake->switchTime + brake->trajectory->duration() + 0.2;
+        const trajectory::JointState now = brake->trajectory->stateAt(brake->trajectory->duration());
+        EXPECT_EQ(now.velocity.norm(), 0.0);
+        parts.robotState.write(tau, tau, 1.0, 1.0, brake->version, now.position, now.velocity, now.acceleration);
+        parts.safety.scaling.store(0.0);
+        collision::Scene scene;
+        const Eigen::Vector3d centre = now.position + (RADIUS + 0.2 + 0.34) * direction.normalized();
+        collision::Obstacle person{"person", robot::Shape::sphere(0.2), at(centre.x(), centre.y(), centre.z())};
+        person.human = true;
+        person.stamp = tau;
+        scene.addObstacle(person);
+        check.step(tau, scene, parts.robotState);
+        EXPECT_FALSE(check.latest()->blocked()) << "the person is off the path";
+        const PlanPtr resume = parts.plans.pending();
+        if (!resume)
+            return 0.0;
+        EXPECT_EQ(resume->kind, Plan::Kind::RESUME);
+        EXPECT_EQ(*resume->switchScaling, parts.safety.scaling.load());
+        return *resume->switchScaling;
+    };
+    const double behind = resumeScaling(-Eigen::Vector3d::UnitX());
+    const double aside = resumeScaling(Eigen::Vector3d(1.0, 1.0, 0.0));
+    EXPECT_GT(behind, 0.0) << "held by speed the resumed motion does not have";
+    EXPECT_GT(aside, 0.0);
+    EXPECT_LT(aside, behind) << "the speed toward the person counts";
+}
+
 TEST(ManagerParts, ExecutionStepSwitchesOnTimeAndReportsALateSwitchMissed)
 {
     Parts parts;

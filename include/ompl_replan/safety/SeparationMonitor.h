@@ -71,7 +71,7 @@ enum class RobotSpeedRule
     TOWARD_OBSTACLE,
     /** The speed of the link's fastest point, |v| + |w| r, a bound on its speed toward the obstacle in any
         direction. For a velocity that does not say where the robot will go: a stand-in for a motion not known yet
-        (the full-speed velocity a braking robot is assessed with, whose resumed motion may go anywhere). */
+        (a bound on the joint velocities, say). */
     FASTEST_POINT
 };
 
@@ -113,6 +113,13 @@ public:
     SeparationAssessment assess(const Eigen::VectorXd &q, const Eigen::VectorXd &unitVelocity, double scaling,
                                 double unitStoppingTime, const collision::SceneSnapshot &snapshot, double time,
                                 bool stopped, RobotSpeedRule rule = RobotSpeedRule::TOWARD_OBSTACLE) const;
+    /** \brief As above for a robot that may move with any of the joint velocities \e unitVelocities (at speed
+        scaling 1; for instance those its trajectory reaches before a stop decided now could take effect, which
+        may point elsewhere than the present one): for each collision element and obstacle, v_r is the largest of
+        their speeds toward it, and the fastest point's speed the largest of theirs. At least one velocity. */
+    SeparationAssessment assess(const Eigen::VectorXd &q, const std::vector<Eigen::VectorXd> &unitVelocities,
+                                double scaling, double unitStoppingTime, const collision::SceneSnapshot &snapshot,
+                                double time, bool stopped, RobotSpeedRule rule = RobotSpeedRule::TOWARD_OBSTACLE) const;
 
     const SeparationParameters &getParameters() const
     {
