@@ -186,7 +186,8 @@ ReplanManager::Impl::Impl(ManagerSetup setup)
 detail::PlanPtr ReplanManager::Impl::planFirstPath()
 {
     const auto &si = space_.si;
-    space_.checker->setSnapshot(validation_->planningSnapshot(scene_->snapshot(), start_, 0.0));
+    const auto planned = scene_->snapshot();
+    space_.checker->setSnapshot(validation_->planningSnapshot(planned, start_, 0.0));
     auto pdef = std::make_shared<ob::ProblemDefinition>(si);
     ob::ScopedState<> start(si->getStateSpace()), goal(si->getStateSpace());
     robot::fromEigen(*si->getStateSpace(), start_, start.get());
@@ -196,12 +197,31 @@ detail::PlanPtr ReplanManager::Impl::planFirstPath()
     if (!replanner_->isSetup())
         replanner_->setup();
 
-    const ob::PlannerStatus status =
-        settings_.budget == BudgetMode::WORK
-            ? replanner_->solve(detail::CheckBudget(*space_.checker, 10 * settings_.workBudget).condition())
-            : replanner_->solve(initialPlanningTime_);
-    space_.checker->resetCheckCount();  // no budget outside a call
-    if (status != ob::PlannerStatus::EXACT_SOLUTION || !pdef->getSolutionPath())
+    ob::PlannerStatus status;
+    auto solve = [&]
+    {
+        status = settings_.budget == BudgetMode::WORK
+                     ? replanner_->solve(detail::CheckBudget(*space_.checker, 10 * settings_.workBudget).condition())
+                     : replanner_->solve(initialPlanningTime_);
+        space_.checker->resetCheckCount();  // no budget outside a call
+        return status == ob::PlannerStatus::EXACT_SOLUTION && pdef->getSolutionPath();
+    };
+    bool solved = solve();
+    if (!solved && planned->hasMovingObstacles())
+    {
+        // What the moving obstacles sweep may cut the start off from the goal for a while. Then plan around where
+        // they are now: the robot stands at the start until the path check finds the path's timed motion free (it
+        // brakes at once otherwise, and the replanner looks again).
+        const auto still = collision::sweptSnapshot(planned, 0.0, 0.0, *space_.checker, {start_, goal_});
+        space_.checker->setSnapshot(validation_->planningSnapshot(still, start_, 0.0));
+        replanner_->clear();
+        pdef->clearSolutionPaths();
+        replanner_->setProblemDefinition(pdef);
+        if (!replanner_->isSetup())
+            replanner_->setup();
+        solved = solve();
+    }
+    if (!solved)
         throw Exception("ReplanManager: no path from start to goal found by " + replanner_->getName() + " (" +
                         status.asString() + ")");
     initialPath_ = validation_->toWaypoints(*pdef->getSolutionPath()->as<og::PathGeometric>());

@@ -4,6 +4,8 @@
 
 #include "ompl_replan/Exception.h"
 
+#include <ompl/util/Console.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -124,11 +126,13 @@ EpisodeMetrics runEpisode(const EpisodeConfig &config, const std::vector<Episode
     {
         mgr.start();
     }
-    catch (const Exception &)
+    catch (const Exception &e)
     {
         // The only way start() fails after a successful construction: no first path.
         m.initialPathFound = false;
         m.finalState = "no initial path";
+        OMPL_WARN("%s, seed %llu: %s", config.replanner.c_str(), static_cast<unsigned long long>(config.seed),
+                  e.what());
     }
     if (m.initialPathFound)
     {

@@ -3,7 +3,8 @@
 // Episodes of the manager among moving obstacles and people, with a 3D point robot: a ball on a collision course is
 // braked for before it reaches the path, a person walking up to the robot at 1.6 m/s stops it before the separation
 // falls below the protective separation distance (ISO/TS 15066), and a robot standing before a wall steps aside
-// from a ball that comes from behind.
+// from a ball that comes from behind; and a first path is found when what a ball sweeps closes the only way for a
+// while.
 #include "manager/ManagerTestUtils.h"
 
 #include <ompl_replan/robot/Geometry.h>
@@ -160,4 +161,45 @@ TEST(ManagerMovingWorld, EscapesFromABallThatApproachesFromBehind)
         ASSERT_LT(s.q.x(), 2.45 - RADIUS + 1e-9) << "through the wall at t = " << s.t;
     }
     EXPECT_GT(ballX(recorder.samples.back().t), 3.0) << "the ball has not passed the robot: the test shows nothing";
+}
+
+TEST(ManagerMovingWorld, StartsWhenWhatAnObstacleSweepsCutsTheStartOffFromTheGoalForAWhile)
+{
+    // A wall at x = 2 with one opening (y, z in [1.8, 2.2]); a ball of radius 0.25 beside it at t = 0 (y = 2.7) rolls
+    // through it at 1 m/s along -y and stops at y = 1. Over the check horizon (1 s) its sweep covers the whole
+    // opening, so the first planning finds no path; the manager plans around where the ball is now, holds the robot
+    // while the ball passes, and goes through once it has.
+    World world;
+    auto setup = world.fromScratchSetup(5000);
+    setup.settings.timeLimit = 15.0;
+    auto addBox = [&](const char *id, double sy, double sz, double y, double z)
+    { world.scene->addObstacle(id, robot::Shape::box(0.1, sy, sz), at(2.0, y, z)); };
+    addBox("below", 2.0, 4.4, 0.8, 2.0);
+    addBox("above", 2.0, 4.4, 3.2, 2.0);
+    addBox("under", 0.4, 2.0, 2.0, 0.8);
+    addBox("over", 0.4, 2.0, 2.0, 3.2);
+    const double v = 1.0, y0 = 2.7, yEnd = 1.0, radius = 0.25;
+    auto ballY = [&](double t) { return std::max(yEnd, y0 - v * t); };
+    world.scene->addObstacle({"ball", robot::Shape::sphere(radius), at(2.0, y0, 2.0), Eigen::Vector3d(0, -v, 0)});
+    manager::ReplanManager mgr(setup);
+    Recorder recorder;
+    recorder.attach(mgr);
+    mgr.setWorldUpdate(
+        [&](double t)
+        {
+            world.scene->moveObstacle("ball", at(2.0, ballY(t), 2.0), t,
+                                      Eigen::Vector3d(0, ballY(t) > yEnd ? -v : 0.0, 0), Eigen::Vector3d::Zero());
+        });
+    EXPECT_EQ(mgr.run(), ManagerState::GOAL_REACHED);
+    ASSERT_FALSE(recorder.samples.empty());
+    for (const Sample &s : recorder.samples)
+    {
+        const double gap = (s.q - Eigen::Vector3d(2.0, ballY(s.t), 2.0)).norm() - radius - RADIUS;
+        ASSERT_GT(gap, 0.0) << "the ball touches the robot at t = " << s.t << " (speed " << speed(s) << ")";
+        if (std::abs(s.q.x() - 2.0) < 0.05 + RADIUS)
+        {
+            ASSERT_GE(s.q.y(), 1.8 + RADIUS - 1e-9) << "through the wall at t = " << s.t;
+            ASSERT_LE(s.q.y(), 2.2 - RADIUS + 1e-9) << "through the wall at t = " << s.t;
+        }
+    }
 }

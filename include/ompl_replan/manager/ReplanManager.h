@@ -131,7 +131,10 @@ public:
     void setWorldUpdate(WorldUpdate update);
 
     /** \brief Plans the first path and starts the loops (threads in real time; one thread for the simulated
-        clock). Throws if no first path is found or if already started. */
+        clock). The first path avoids what the moving obstacles sweep over the check horizon, as every replanned
+        path does; when the replanner finds none there, it plans again around where they are now (the path check
+        then holds the robot at the start until the path's timed motion is free, and replans meanwhile). Throws if
+        no first path is found either way or if already started. */
     void start();
     /** \brief Stops every loop and joins the threads (within about one replanning period: a running replan() is
         terminated). Idempotent; noexcept. */
