@@ -581,6 +581,17 @@ void DRRTstar::run(Search &search, const ob::PlannerTerminationCondition &ptc)
     search.extended = nullptr;
 }
 
+void DRRTstar::queueDetachedRoots()
+{
+    // Only once the last round is through: requeued every call, the same subtrees would be retried first each time
+    // and use up the budget, while the rest waited (and the search with them).
+    if (!pendingReconnect_.empty())
+        return;
+    for (const auto &motion : motions_)
+        if (motion->parent == nullptr && !motion->goalRoot)
+            pendingReconnect_.push_back(motion.get());
+}
+
 void DRRTstar::dropDetached()
 {
     const TerminationWatch::Phase phase(watch_, "drop detached");
@@ -621,10 +632,7 @@ ob::PlannerStatus DRRTstar::solve(const ob::PlannerTerminationCondition &ptc)
         OMPL_ERROR("%s: no valid goal state to root the tree at", getName().c_str());
         return ob::PlannerStatus::INVALID_GOAL;
     }
-    // Detached subtrees from earlier calls get another chance (the scene may have changed).
-    for (const auto &motion : motions_)
-        if (motion->parent == nullptr && !motion->goalRoot)
-            pendingReconnect_.push_back(motion.get());
+    queueDetachedRoots();
     reconnect(ptc);
     collectStarts(ptc);
 
@@ -698,17 +706,16 @@ ReplanResult DRRTstar::replan(const ReplanRequest &request, const ob::PlannerTer
     if (!ensureRoots(ptc))
         return finish(ptc ? ReplanStatus::TIMEOUT : ReplanStatus::FAILED);
 
-    // Detached subtrees from earlier calls get another chance, then the tree is repaired around the obstruction.
-    watch.enter("collect detached");
+    // The tree is repaired around the obstruction; the subtrees it cuts off are reconnected first, then those
+    // detached before (the scene may have changed since).
+    watch.enter("invalidate");
     completeNeighborRebuild(ptc);  // one that the last call's removals began
-    for (const auto &motion : motions_)
-        if (motion->parent == nullptr && !motion->goalRoot)
-            pendingReconnect_.push_back(motion.get());
     if (obstructed)
         invalidate(request, ptc);
     watch.enter("flush");
     flushRemovals();
     completeNeighborRebuild(ptc);
+    queueDetachedRoots();
     watch.enter("ensure roots");
     if (roots_.empty() && !ensureRoots(ptc))
         return finish(ptc ? ReplanStatus::TIMEOUT : ReplanStatus::FAILED);

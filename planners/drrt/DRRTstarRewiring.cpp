@@ -236,10 +236,17 @@ void DRRTstar::reconnect(const ob::PlannerTerminationCondition &ptc, const Motio
             Motion *orphan = queue[next];
             if (orphan->cost < INF || orphan->invalid == checkEpoch_)
                 continue;
-            if (tryAttach(orphan, PARENT_ATTEMPTS, ptc))
+            // On the snapshot of a failed try nothing has changed for it: a call cut short by the budget goes on
+            // deeper into the subtree where the last one stopped.
+            if (orphan->attachFailed != checkEpoch_)
             {
-                heap.push_back({orphan->cost, orphan, false});
-                continue;
+                if (tryAttach(orphan, PARENT_ATTEMPTS, ptc))
+                {
+                    heap.push_back({orphan->cost, orphan, false});
+                    continue;
+                }
+                if (!ptc)
+                    orphan->attachFailed = checkEpoch_;
             }
             if (orphan->invalid == checkEpoch_)
                 continue;  // its children come back as detached roots when it is deleted

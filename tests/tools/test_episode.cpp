@@ -3,12 +3,13 @@
 // Whole episodes on the simulated clock: FromScratch on a 3D point robot with obstacles spawned on its path reaches
 // the goal without collision, its metrics are sane, the observer hooks and the recorder see it all; no first path;
 // replanner parameters; the percentile helpers; the replay's collision onsets; the replay's robot, shapes, tool
-// positions and separation (format version 2, docs/replay.md).
+// positions and separation (format version 2, docs/replay.md); DRRT* repairing its tree in the Panda's shelf cage.
 #include <ompl_replan/Exception.h>
 #include <ompl_replan/planners/FromScratch.h>
 #include <ompl_replan/planners/PlannerParameters.h>
 #include <ompl_replan/tools/EpisodeRecorder.h>
 #include <ompl_replan/tools/EpisodeRunner.h>
+#include <ompl_replan/tools/Scenario.h>
 
 #include "../TestUtils.h"
 
@@ -274,6 +275,23 @@ TEST(Episode, NoFirstPath)
     EXPECT_EQ(m.finalState, "no initial path");
     EXPECT_EQ(counter.finishes, 1);
     EXPECT_EQ(counter.updates, 0u);
+}
+
+TEST(Episode, DRRTstarRepairsItsTreeInTheShelfCage)
+{
+    // A sphere spawned near the goal cuts off most of DRRT*'s goal-rooted tree. Each call retried the same detached
+    // subtrees first and tried the same failing attachments again, which used up its budget: the robot stood until
+    // the time limit in 28 of 50 benchmark episodes, and in one of these three.
+    OMPL_REPLAN_REQUIRE_ROBOTS();
+    const auto scenario = tools::loadScenario(std::string(OMPL_REPLAN_SOURCE_DIR) + "/scenarios/panda_shelf_cage.yaml",
+                                              test::robotsDir());
+    const tools::ReplannerEntry drrtStar{"DRRTstar", {}, "DRRTstar"};
+    for (const std::size_t episode : {2u, 3u, 4u})
+    {
+        const tools::EpisodeMetrics m = tools::runEpisode(scenario.episodeConfig(episode, drrtStar));
+        EXPECT_TRUE(m.success) << "seed " << m.seed << ": " << m.finalState;
+        EXPECT_EQ(m.collisions, 0u) << "seed " << m.seed;
+    }
 }
 
 TEST(Episode, BadInputThrows)

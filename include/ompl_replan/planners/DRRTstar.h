@@ -51,7 +51,8 @@ OMPL_CLASS_FORWARD(DRRTstar);
       node then adopts the detached neighbours it reaches with a valid edge, which do the same in turn, cheapest
       first (this also reverses the cut-off chain towards the obstruction). Detached nodes that no valid neighbour
       reaches stay as a detached forest for later: a node that lands next to them adopts them, so a branch behind
-      a moving obstacle comes back when it leaves. Detached subtrees from earlier calls are retried at each call;
+      a moving obstacle comes back when it leaves. Detached subtrees from earlier calls are retried in turn, each call
+   going on where the last one stopped;
    3. inserts the replanning configuration as a node: under the cheapest attached neighbour it reaches, else
       under a detached neighbour (it comes back with that subtree), else alone;
    4. runs RRT* iterations until the termination condition: with probability \e local_bias a sample is drawn
@@ -337,6 +338,10 @@ protected:
     /** \brief Old nodes used by the result of \e search: on its branch or re-attached during the call. */
     std::size_t countReused(const Search &search) const;
 
+    /** \brief Queues every detached subtree for reconnection (the scene may have changed since it was cut off),
+        once those queued before have all had their turn: a call that runs out of budget leaves the rest to the
+        next. */
+    void queueDetachedRoots();
     /** \brief Deletes every detached node (keep_detached off). */
     void dropDetached();
 

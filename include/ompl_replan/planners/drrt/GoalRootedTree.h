@@ -110,6 +110,9 @@ protected:
         /** The check epoch in which the state was found invalid (DRRT*: the node is deleted at the next safe
             point). */
         std::uint64_t invalid{0};
+        /** The check epoch in which reconnection found no attached neighbour that takes the detached node
+            (DRRT*): it does not try again on the same snapshot (nodes attached since adopt it themselves). */
+        std::uint64_t attachFailed{0};
         /** The call in which the node went from detached to attached (DRRT*). */
         std::uint64_t reattached{0};
         /** Second scratch mark of traversals (DRRT*). */
