@@ -139,6 +139,31 @@ void BM_CheckStepMoving(benchmark::State &state)
 }
 BENCHMARK(BM_CheckStepMoving)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
+// The check with speed and separation monitoring: the ten spheres, and a person (a capsule of radius 0.25, 1.7 m
+// tall) 1.2 m from the robot's base walking at 0.5 m/s, updated before every check. Arg 0: the same capsule not marked
+// as a person (the in-time check alone); 1: a person (each check also assesses the separation of every link).
+void BM_CheckStepPerson(benchmark::State &state)
+{
+    ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
+    std::shared_ptr<collision::Scene> scene;
+    auto m = makePandaManager(scene);
+    collision::Obstacle walker{"walker", robot::Shape::capsule(0.25, 1.2),
+                               Eigen::Isometry3d(Eigen::Translation3d(1.2, -0.4, 0.85))};
+    walker.human = state.range(0) != 0;
+    walker.linearVelocity = Eigen::Vector3d(0.0, 0.5, 0.0);
+    scene->addObstacle(walker);
+    m->executionStep(0.0, 0.002);
+    double t = 0.0;
+    for (auto _ : state)
+    {
+        t += 0.01;
+        const Eigen::Isometry3d pose(Eigen::Translation3d(1.2, -0.4 + 0.5 * std::fmod(t, 0.4), 0.85));
+        scene->moveObstacle("walker", pose, 0.002, walker.linearVelocity, Eigen::Vector3d::Zero());
+        m->checkStep(0.0);
+    }
+}
+BENCHMARK(BM_CheckStepPerson)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
 // Real time: a point robot on a free 4 m path; the sink time-stamps every cycle.
 void BM_RealTimeJitter(benchmark::State &state)
 {

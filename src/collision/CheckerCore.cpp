@@ -71,16 +71,23 @@ void visitCloser(const SnapshotData &scene, Context &c, const Box &box, const do
                 break;
 }
 
-/** Squared distance between segments [p1, q1] and [p2, q2] (Ericson, Real-Time Collision Detection, 5.1.9). */
+/** Squared distance between segments [p1, q1] and [p2, q2] (Ericson, Real-Time Collision Detection, 5.1.9), and
+    with \e c1 and \e c2 their closest points. */
 double segmentDistanceSquared(const Eigen::Vector3d &p1, const Eigen::Vector3d &q1, const Eigen::Vector3d &p2,
-                              const Eigen::Vector3d &q2)
+                              const Eigen::Vector3d &q2, Eigen::Vector3d *c1 = nullptr, Eigen::Vector3d *c2 = nullptr)
 {
     constexpr double eps = 1e-18;
     const Eigen::Vector3d d1 = q1 - p1, d2 = q2 - p2, r = p1 - p2;
     const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
     double s = 0.0, t = 0.0;
     if (a <= eps && e <= eps)
+    {
+        if (c1 != nullptr)
+            *c1 = p1;
+        if (c2 != nullptr)
+            *c2 = p2;
         return r.squaredNorm();
+    }
     if (a <= eps)
         t = std::clamp(f / e, 0.0, 1.0);
     else
@@ -105,6 +112,10 @@ double segmentDistanceSquared(const Eigen::Vector3d &p1, const Eigen::Vector3d &
             }
         }
     }
+    if (c1 != nullptr)
+        *c1 = p1 + s * d1;
+    if (c2 != nullptr)
+        *c2 = p2 + t * d2;
     return (p1 + s * d1 - p2 - t * d2).squaredNorm();
 }
 
@@ -173,6 +184,125 @@ bool sphereMeshProximity(const Mesh &mesh, const Eigen::Isometry3d &meshPose, co
     const Eigen::Vector3d outward = onMesh - centre;
     const double length = outward.norm();
     onSphere = centre + (length > 0.0 ? radius / length : 0.0) * outward;
+    return length > 0.0;
+}
+
+/** Squared distance between segment [p, q] and triangle abc, with the closest points (0 where the segment crosses
+    the triangle). Apart, the closest pair has a segment end and a point of the triangle, or a point of the segment
+    and a point of an edge. */
+double segmentTriangleDistanceSquared(const Eigen::Vector3d &p, const Eigen::Vector3d &q, const Eigen::Vector3d &a,
+                                      const Eigen::Vector3d &b, const Eigen::Vector3d &c, Eigen::Vector3d &onSegment,
+                                      Eigen::Vector3d &onTriangle)
+{
+    const Eigen::Vector3d n = (b - a).cross(c - a);
+    const double dp = n.dot(p - a), dq = n.dot(q - a);
+    if (dp * dq < 0.0 || (dp == 0.0) != (dq == 0.0))
+    {
+        // The segment meets the triangle's plane at x: inside the triangle, they touch there.
+        const Eigen::Vector3d x = p + (dp / (dp - dq)) * (q - p);
+        if (n.dot((b - a).cross(x - a)) >= 0.0 && n.dot((c - b).cross(x - b)) >= 0.0 &&
+            n.dot((a - c).cross(x - c)) >= 0.0)
+        {
+            onSegment = onTriangle = x;
+            return 0.0;
+        }
+    }
+    onSegment = p;
+    onTriangle = closestPointOnTriangle(p, a, b, c);
+    double best = (onTriangle - p).squaredNorm();
+    const Eigen::Vector3d atQ = closestPointOnTriangle(q, a, b, c);
+    if ((atQ - q).squaredNorm() < best)
+    {
+        best = (atQ - q).squaredNorm();
+        onSegment = q;
+        onTriangle = atQ;
+    }
+    const Eigen::Vector3d *corners[] = {&a, &b, &c};
+    for (int k = 0; k < 3; ++k)
+    {
+        Eigen::Vector3d s, t;
+        const double d = segmentDistanceSquared(p, q, *corners[k], *corners[(k + 1) % 3], &s, &t);
+        if (d < best)
+        {
+            best = d;
+            onSegment = s;
+            onTriangle = t;
+        }
+    }
+    return best;
+}
+
+/** A lower bound of the distance from segment [p, q] to an OBB: the largest gap between their extents along one
+    of the box's axes, and the distance from the segment's midpoint less half its length. */
+double obbSegmentLowerBound(const fcl::OBBd &obb, const Eigen::Vector3d &p, const Eigen::Vector3d &q)
+{
+    const Eigen::Vector3d lp = obb.axis.transpose() * (p - obb.To), lq = obb.axis.transpose() * (q - obb.To);
+    const Eigen::Vector3d lo = lp.cwiseMin(lq), hi = lp.cwiseMax(lq);
+    const double gap = (lo - obb.extent).cwiseMax(-obb.extent - hi).maxCoeff();
+    return std::max(gap, obbPointDistance(obb, 0.5 * (p + q)) - 0.5 * (q - p).norm());
+}
+
+/** Smallest distance from a capsule (the segment [p, q] in the mesh frame, radius \e r) to the mesh's triangles,
+    as sphereMeshDistance() does for a sphere, and the closest points on the segment and the mesh. FCL 0.7 runs its
+    generic GJK for each triangle against a capsule, many times slower. */
+double capsuleMeshDistance(const Mesh &mesh, int node, const Eigen::Vector3d &p, const Eigen::Vector3d &q, double r,
+                           double best, Eigen::Vector3d *onSegment = nullptr, Eigen::Vector3d *onMesh = nullptr)
+{
+    const fcl::BVNode<fcl::OBBRSSd> &bv = mesh.getBV(node);
+    if (bv.isLeaf())
+    {
+        const fcl::Triangle &t = mesh.tri_indices[bv.primitiveId()];
+        Eigen::Vector3d s, m;
+        const double d = std::sqrt(segmentTriangleDistanceSquared(p, q, mesh.vertices[t[0]], mesh.vertices[t[1]],
+                                                                  mesh.vertices[t[2]], s, m)) -
+                         r;
+        if (d >= best)
+            return best;
+        if (onSegment != nullptr)
+            *onSegment = s;
+        if (onMesh != nullptr)
+            *onMesh = m;
+        return d;
+    }
+    const int first = bv.leftChild(), second = bv.rightChild();
+    const double d1 = obbSegmentLowerBound(mesh.getBV(first).bv.obb, p, q) - r;
+    const double d2 = obbSegmentLowerBound(mesh.getBV(second).bv.obb, p, q) - r;
+    const bool firstNearer = d1 <= d2;
+    const int near = firstNearer ? first : second, far = firstNearer ? second : first;
+    const double dNear = firstNearer ? d1 : d2, dFar = firstNearer ? d2 : d1;
+    if (dNear < best)
+        best = capsuleMeshDistance(mesh, near, p, q, r, best, onSegment, onMesh);
+    if (dFar < best && best > 0.0)
+        best = capsuleMeshDistance(mesh, far, p, q, r, best, onSegment, onMesh);
+    return best;
+}
+
+/** The axis of capsule \e shape at \e pose, in the frame of \e frame: its ends \e p and \e q. */
+void capsuleAxisIn(const Eigen::Isometry3d &frame, const robot::Shape &shape, const Eigen::Isometry3d &pose,
+                   Eigen::Vector3d &p, Eigen::Vector3d &q)
+{
+    const Eigen::Vector3d half = pose.linear().col(2) * (0.5 * shape.length);
+    const Eigen::Isometry3d toFrame = frame.inverse();
+    p = toFrame * (pose.translation() - half);
+    q = toFrame * (pose.translation() + half);
+}
+
+/** capsuleMeshDistance() of capsule \e shape at \e pose (world) against \e mesh posed at \e meshPose, capped at
+    \e cap; between 0 and the cap also the closest points (world frame), as sphereMeshProximity() gives them. */
+bool capsuleMeshProximity(const Mesh &mesh, const Eigen::Isometry3d &meshPose, const robot::Shape &shape,
+                          const Eigen::Isometry3d &pose, double cap, double &distance, Eigen::Vector3d &onMesh,
+                          Eigen::Vector3d &onCapsule)
+{
+    Eigen::Vector3d p, q, axisPoint, meshPoint;
+    capsuleAxisIn(meshPose, shape, pose, p, q);
+    distance = std::min(cap, capsuleMeshDistance(mesh, 0, p, q, shape.radius, cap, &axisPoint, &meshPoint));
+    if (!(distance > 0.0 && distance < cap))
+        return false;
+    onMesh = meshPose * meshPoint;
+    const Eigen::Vector3d centre = meshPose * axisPoint;
+    const Eigen::Vector3d outward = onMesh - centre;
+    const double length = outward.norm();
+    onCapsule = centre + (length > 0.0 ? shape.radius / length : 0.0) * outward;
     return length > 0.0;
 }
 
@@ -594,6 +724,12 @@ double CheckerCore::elementObstacleDistance(int e, const ObstacleEntry &o, Conte
         const Eigen::Vector3d centre = pose.linear().transpose() * (o.obstacle.pose.translation() - pose.translation());
         return sphereMeshDistance(*el.mesh, 0, centre, o.obstacle.shape.radius, best);
     }
+    if (el.mesh != nullptr && o.obstacle.shape.type == robot::ShapeType::CAPSULE)
+    {
+        Eigen::Vector3d p, q;
+        capsuleAxisIn(c.elementPoses[e], o.obstacle.shape, o.obstacle.pose, p, q);
+        return capsuleMeshDistance(*el.mesh, 0, p, q, o.obstacle.shape.radius, best);
+    }
     // FCL prunes a BV pair when (d >= min - abs_err) && (d (1 + rel_err) >= min), so rel_err acts only together
     // with a large abs_err. FCL 0.7 ignores both for mesh-primitive pairs, which stay exact.
     const fcl::DistanceRequestd request(false, false, relErr, relErr > 0.0 ? std::numeric_limits<double>::max() : 0.0);
@@ -636,6 +772,12 @@ void CheckerCore::elementEntryProximity(int e, const ObstacleEntry &o, Context &
         // The closed form of elementObstacleDistance(), keeping the triangle point.
         out.hasPoints = sphereMeshProximity(*el.mesh, c.elementPoses[e], o.obstacle.pose.translation(),
                                             o.obstacle.shape.radius, cap, d, out.onLink, out.onObstacle);
+    }
+    else if (el.mesh != nullptr && o.obstacle.shape.type == robot::ShapeType::CAPSULE)
+    {
+        // A capsule obstacle (a person's body, say) in closed form too.
+        out.hasPoints = capsuleMeshProximity(*el.mesh, c.elementPoses[e], o.obstacle.shape, o.obstacle.pose, cap, d,
+                                             out.onLink, out.onObstacle);
     }
     else if (el.geometry->getNodeType() == fcl::GEOM_SPHERE && o.obstacle.shape.type == robot::ShapeType::MESH)
     {

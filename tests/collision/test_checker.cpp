@@ -732,3 +732,52 @@ TEST(Checker, LinkProximitiesAreTheClosestPointsOfEveryShapePair)
     EXPECT_NEAR((out[0].onLink - Eigen::Vector3d(0.1, 0, 0)).norm(), 0.0, 1e-6);
     EXPECT_NEAR((out[0].onObstacle - Eigen::Vector3d(0.9, 0, 0)).norm(), 0.0, 1e-6);
 }
+
+TEST(Checker, ACapsuleAgainstAMeshLinkIsAsFarAsItsAxisSampledDensely)
+{
+    // The closed form of a capsule obstacle against a mesh link (a person's body against the Panda) checked against
+    // an independent answer: spheres of the capsule's radius every h along its axis, each against the mesh (the
+    // sphere's closed form, which the test above checks against the shapes). The nearest axis point lies within
+    // h / 2 of a sample, so the capsule's distance is at most the samples' smallest and at least that less h / 2.
+    OMPL_REPLAN_REQUIRE_ROBOTS();
+    const auto panda = test::loadPanda();
+    const auto cs = makeSpaceInformation(panda, SceneSnapshot::empty());
+    const double h = 1e-3, cap = 10.0;
+    ompl::RNG rng(20261221);
+    const Eigen::VectorXd lower = panda->getLowerLimits(), upper = panda->getUpperLimits();
+    std::vector<double> capsule, spheres, sampled;
+    for (int trial = 0; trial < 20; ++trial)
+    {
+        Eigen::VectorXd q(lower.size());
+        for (Eigen::Index i = 0; i < q.size(); ++i)
+            q[i] = rng.uniformReal(lower[i], upper[i]);
+        const double radius = rng.uniformReal(0.05, 0.25), length = rng.uniformReal(0.1, 1.2);
+        Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+        pose.translation() =
+            Eigen::Vector3d(rng.uniformReal(-0.8, 0.8), rng.uniformReal(-0.8, 0.8), rng.uniformReal(0.0, 1.2));
+        pose.linear() = Eigen::Quaterniond(rng.gaussian01(), rng.gaussian01(), rng.gaussian01(), rng.gaussian01())
+                            .normalized()
+                            .toRotationMatrix();
+        cs.checker->linkClearances(q, *SceneSnapshot::create({{"capsule", Shape::capsule(radius, length), pose}}), 0,
+                                   cap, capsule);
+        sampled.assign(capsule.size(), cap);
+        const auto samples = static_cast<int>(std::ceil(length / h));
+        for (int k = 0; k <= samples; ++k)
+        {
+            const Eigen::Vector3d at = pose * Eigen::Vector3d(0.0, 0.0, length * (double(k) / samples - 0.5));
+            cs.checker->linkClearances(
+                q,
+                *SceneSnapshot::create({{"ball", Shape::sphere(radius), Eigen::Isometry3d(Eigen::Translation3d(at))}}),
+                0, cap, spheres);
+            for (std::size_t l = 0; l < spheres.size(); ++l)
+                sampled[l] = std::min(sampled[l], spheres[l]);
+        }
+        for (std::size_t l = 0; l < capsule.size(); ++l)
+        {
+            if (panda->getLinks()[l].collision.empty() || sampled[l] <= 0.0)
+                continue;
+            EXPECT_LE(capsule[l], sampled[l] + 1e-9) << "trial " << trial << " link " << l;
+            EXPECT_GE(capsule[l], sampled[l] - h / 2 - 1e-9) << "trial " << trial << " link " << l;
+        }
+    }
+}
