@@ -175,7 +175,8 @@ public:
         link): the distance from its geometry to obstacle \e obstacle of \e snapshot at \e q, as linkClearances()
         takes it (so linkClearances() of a link is the smallest distance of its entries), and the closest points of
         the two in the world frame (LinkProximity). The points are checked before they are given: their distance
-        must be the FCL distance and each must lie in its shape's world box, else LinkProximity::hasPoints is false.
+        must be the distance and each must lie in its shape's world box, else LinkProximity::hasPoints is false. A
+        mesh element against a sphere or capsule obstacle is measured in closed form, every other pair by FCL.
         \e out is resized to the number of elements (it allocates only when it grows). Throws
         ompl_replan::Exception when \e q has the wrong size or the index is out of range. */
     void linkProximities(const Eigen::Ref<const Eigen::VectorXd> &q, const SceneSnapshot &snapshot,
