@@ -5,6 +5,7 @@
 #include <ompl/util/Console.h>
 
 #include <algorithm>
+#include <cmath>
 
 namespace ompl_replan::manager::detail
 {
@@ -16,6 +17,7 @@ PathCheck::PathCheck(const ManagerSettings &settings, const Validation &validati
   , reporter_(reporter)
   , safety_(safety)
   , fullSpeed_(validation.getRobot().getVelocityLimits())
+  , accelerationTime_((fullSpeed_.array() / validation.getRobot().getAccelerationLimits().array()).maxCoeff())
 {
 }
 
@@ -159,45 +161,56 @@ bool PathCheck::mustBrake(const Plan &plan, const CheckResult &check, double tau
                                       check.timing.unscaled().startingAt(plan.switchTime + latestLocal)) < INF;
 }
 
-const trajectory::Trajectory &PathCheck::resumeStandIn(const Plan &plan)
+namespace
 {
-    if (!resumeStandIn_ || resumeStandInPlan_ != plan.version)
+/** Samples the unit-scaling velocities of \e trajectory from \e start over \e window of its time, every 0.1 s and at
+    \e reaction, into \e velocities from index \e next on; returns the longest braking time from them. Between
+    samples the velocity changes little: the joints' accelerations are bounded. */
+double sampleAhead(const trajectory::Trajectory &trajectory, double start, double window, double reaction, double rate,
+                   std::vector<Eigen::VectorXd> &velocities, std::size_t next)
+{
+    const auto steps = static_cast<std::size_t>(std::ceil(window / 0.1 - 1e-9));
+    velocities.resize(next + steps + 2);
+    double stoppingTime = 0.0;
+    for (std::size_t k = 0; k <= steps + 1; ++k)
     {
-        const Eigen::VectorXd stop = plan.trajectory->stateAt(plan.trajectory->duration()).position;
-        const trajectory::Path &path = *plan.path;
-        resumeStandIn_ =
-            validation_.timed(path.startFrom(stop, path.project(stop)), trajectory::JointState::atRest(stop));
-        resumeStandInPlan_ = plan.version;
+        const double dt = k <= steps ? std::min(window, 0.1 * static_cast<double>(k)) : reaction;
+        const double at = start + dt * rate;
+        velocities[next + k] = trajectory.stateAt(at).velocity;
+        stoppingTime = std::max(stoppingTime, trajectory.stoppingTrajectory(at)->duration());
     }
-    return *resumeStandIn_;
+    return stoppingTime;
 }
+}  // namespace
 
 void PathCheck::motionAhead(const Plan &plan, const ExecutionState &state, double &stoppingTime)
 {
-    // Sampled every 0.1 s and at the instant the reaction and the next check take; between samples the velocity
-    // changes little (the joints' accelerations are bounded).
     const double reaction = monitor_->getReactionTime() + 1.0 / settings_.checkRate;
     const double local = std::max(0.0, state.tau - plan.switchTime);
-    const bool braking = plan.kind == Plan::Kind::BRAKE;
-    const trajectory::Trajectory &ahead = braking ? resumeStandIn(plan) : *plan.trajectory;
-    // A brake's own motion is sampled at its present instant only; the stand-in's from its start, at unit scaling
-    // (a resume runs at the separation's limit, which can only slow it).
-    const double start = braking ? 0.0 : local;
-    const double rate = braking ? 1.0 : state.scaling;
-    velocities_.resize(braking ? 8 : 7);
-    std::size_t next = 0;
-    stoppingTime = 0.0;
-    for (const double dt : {0.0, reaction, 0.1, 0.2, 0.3, 0.4, 0.5})
+    if (plan.kind != Plan::Kind::BRAKE)
     {
-        const double at = start + dt * rate;
-        velocities_[next++] = ahead.stateAt(at).velocity;
-        stoppingTime = std::max(stoppingTime, ahead.stoppingTrajectory(at)->duration());
+        // The next half second of the robot's own trajectory, at the pace the applied scaling gives it.
+        stoppingTime = sampleAhead(*plan.trajectory, local, LOOK_AHEAD, reaction, state.scaling, velocities_, 0);
+        return;
     }
-    if (braking)
+    // A brake says nothing of the motion that will follow it. Its stand-in: the rest of its path timed from rest
+    // where it stops, at unit scaling, over the time it takes to reach full speed and the look-ahead beyond (so
+    // that the motion once resumed reaches no velocity the assessment before did not count; a resume runs at the
+    // separation's limit, which only slows it). Kept per brake; with it, the brake's own present velocity.
+    if (resumeStandInPlan_ != plan.version)
     {
-        velocities_[next] = plan.trajectory->stateAt(local).velocity;
-        stoppingTime = std::max(stoppingTime, plan.trajectory->duration() - local);
+        const Eigen::VectorXd stop = plan.trajectory->stateAt(plan.trajectory->duration()).position;
+        const trajectory::Path &path = *plan.path;
+        const trajectory::TrajectoryConstPtr standIn =
+            validation_.timed(path.startFrom(stop, path.project(stop)), trajectory::JointState::atRest(stop));
+        standInStoppingTime_ =
+            sampleAhead(*standIn, 0.0, accelerationTime_ + LOOK_AHEAD, reaction, 1.0, standInVelocities_, 0);
+        resumeStandInPlan_ = plan.version;
     }
+    velocities_.resize(standInVelocities_.size() + 1);
+    std::copy(standInVelocities_.begin(), standInVelocities_.end(), velocities_.begin());
+    velocities_.back() = plan.trajectory->stateAt(local).velocity;
+    stoppingTime = std::max(standInStoppingTime_, plan.trajectory->duration() - local);
 }
 
 std::optional<double> PathCheck::monitorSeparation(const PlanPtr &plan, const CheckResult &check,
@@ -274,9 +287,12 @@ void PathCheck::resume(const PlanPtr &plan, const CheckResult &check, const Exec
     // The path is free again: resume on it from the braking trajectory's state, at the scaling the robot may have.
     // A brake runs at scaling 1; resuming at 1 and letting the scaling come down to a separation limit at its
     // bounded rate would take the robot inside S_p and stop it again at once (a stop-and-go every check). So the
-    // resume runs at the limit from its switch, its trajectory starting at the braking velocity divided by it, which
-    // the limits allow once the brake has slowed the robot that far.
-    const double scaling = std::min(state.targetScaling, safety_.scaling.load(std::memory_order_relaxed));
+    // resume runs within the limit from its switch, its trajectory starting at the braking velocity divided by its
+    // scaling, which the limits allow once the brake has slowed the robot that far. Among people it runs a little
+    // below the limit, which falls as they come closer: at the limit itself the next check would stop it again.
+    const double limit = safety_.scaling.load(std::memory_order_relaxed);
+    const bool monitored = monitor_ && monitor_->monitors(*check.snapshot);
+    const double scaling = std::min(state.targetScaling, monitored ? RESUME_HEADROOM * limit : limit);
     trajectory::JointState resumeFrom = plan->trajectory->stateAt(tauSwitch - plan->switchTime);
     if (scaling <= 0.0 || (resumeFrom.velocity.cwiseAbs().array() > scaling * fullSpeed_.array() * (1.0 + 1e-9)).any())
         return;
@@ -292,7 +308,26 @@ void PathCheck::resume(const PlanPtr &plan, const CheckResult &check, const Exec
     timing.targetScaling = std::min(timing.targetScaling, scaling);
     resume->trajectory = validation_.retime(rest, resumeFrom, *check.predicted, timing);
     resume->checkedRevision = check.revision;
-    if (resume->trajectory)
+    if (resume->trajectory && !separationForbids(*resume, resumeFrom.position, scaling, check, state.time))
         plans_.publish(resume);
+}
+
+bool PathCheck::separationForbids(const Plan &resume, const Eigen::VectorXd &from, double scaling,
+                                  const CheckResult &check, double time)
+{
+    // The brake's stand-in for the motion that follows is not that motion: the resume's own trajectory (from the
+    // brake's state at its switch, corner blends included) may go faster toward a person. Assessed as the next
+    // checks will assess it, a resume that they would stop at once, or slow below its scaling, is not taken: the
+    // robot stays stopped rather than stop and go every few checks.
+    if (!monitor_ || !monitor_->monitors(*check.snapshot))
+        return false;
+    ExecutionState at;
+    at.tau = resume.switchTime;
+    at.scaling = scaling;
+    double unitStoppingTime = 0.0;
+    motionAhead(resume, at, unitStoppingTime);
+    const safety::SeparationAssessment assessment =
+        monitor_->assess(from, velocities_, scaling, unitStoppingTime, *check.snapshot, time, false);
+    return assessment.mustStop || RESUME_HEADROOM * assessment.speedScaling < scaling;
 }
 }  // namespace ompl_replan::manager::detail

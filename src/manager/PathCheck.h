@@ -57,13 +57,10 @@ private:
         to check (the pending one if the execution step switched to it meanwhile). */
     PlanPtr withdrawBlockedPending(PlanPtr plan, const collision::PredictedScene &scene, const Timing &now,
                                    double time);
-    /** The unit-scaling velocities \e plan has from the robot's instant in \e state over the next half second (the
-        longest a stop decided now or at the next checks could take to act, and a little more), into velocities_, and
-        the longest braking time from them. A brake stands in for the motion that would resume from where it stops:
-        the rest of its path timed from rest there (resumeStandIn()), with the brake's own present velocity. */
+    /** The unit-scaling velocities \e plan has from the robot's instant in \e state over the look-ahead (the longest
+        a stop decided now or at the next checks could take to act, and a little more), into velocities_, and the
+        longest braking time from them. A brake stands in for the motion that would resume from where it stops. */
     void motionAhead(const Plan &plan, const ExecutionState &state, double &stoppingTime);
-    /** The rest of brake \e plan's path timed from rest where the brake stops (at unit scaling), kept per plan. */
-    const trajectory::Trajectory &resumeStandIn(const Plan &plan);
     /** Limits the speed for the people (and moving obstacles, ManagerSettings::separationFromMovingObstacles) in
         \e check's snapshot; the separation when the robot must stop for one. */
     std::optional<double> monitorSeparation(const PlanPtr &plan, const CheckResult &check, const ExecutionState &state);
@@ -74,6 +71,10 @@ private:
     std::shared_ptr<Plan> followUp(const Plan &plan, Plan::Kind kind, double tauSwitch);
     void brake(double time, const PlanPtr &plan, const CheckResult &check, double tauSwitch);
     void resume(const PlanPtr &plan, const CheckResult &check, const ExecutionState &state, double tauSwitch);
+    /** Whether the separation monitoring would stop \e resume (from \e from at \e scaling) at once, or slow it below
+        \e scaling, on \e check's snapshot at manager time \e time. */
+    bool separationForbids(const Plan &resume, const Eigen::VectorXd &from, double scaling, const CheckResult &check,
+                           double time);
 
     const ManagerSettings &settings_;
     const Validation &validation_;
@@ -81,8 +82,14 @@ private:
     Reporter &reporter_;
     SafetyLimit &safety_;
     std::optional<safety::SeparationMonitor> monitor_;
-    /** The joint velocity limits. */
+    /** The joint velocity limits, and the longest time a joint takes to reach its limit from rest. */
     Eigen::VectorXd fullSpeed_;
+    double accelerationTime_{0.0};
+    /** How far ahead on a trajectory (s at unit scaling) the separation monitoring takes its velocities. */
+    static constexpr double LOOK_AHEAD = 0.5;
+    /** Among people, a stopped robot resumes at most at this share of the speed scaling the separation allows, so
+        that the limit can fall a little (a person coming closer) before the robot must stop again. */
+    static constexpr double RESUME_HEADROOM = 0.8;
 
     CheckResultPtr latest_;  // std::atomic_load / std::atomic_store
     // The step's own data.
@@ -91,7 +98,9 @@ private:
     bool wasBlocked_{false};
     std::shared_ptr<const collision::PredictedScene> prediction_;
     std::vector<Eigen::VectorXd> velocities_;
-    trajectory::TrajectoryConstPtr resumeStandIn_;
+    /** The samples of the motion that would resume from the brake resumeStandInPlan_, and their braking time. */
+    std::vector<Eigen::VectorXd> standInVelocities_;
+    double standInStoppingTime_{0.0};
     std::uint64_t resumeStandInPlan_{0};
 };
 }  // namespace ompl_replan::manager::detail

@@ -344,7 +344,9 @@ TEST(ManagerParts, PathCheckAssessesAStoppedRobotWithTheMotionItWouldResumeOn)
         if (!resume)
             return 0.0;
         EXPECT_EQ(resume->kind, Plan::Kind::RESUME);
-        EXPECT_EQ(*resume->switchScaling, parts.safety.scaling.load());
+        // At a share of the limit, so that the limit can fall a little before the robot has to stop again.
+        EXPECT_GT(*resume->switchScaling, 0.5 * parts.safety.scaling.load());
+        EXPECT_LT(*resume->switchScaling, parts.safety.scaling.load());
         return *resume->switchScaling;
     };
     const double behind = resumeScaling(-Eigen::Vector3d::UnitX());

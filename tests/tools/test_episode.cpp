@@ -3,7 +3,8 @@
 // Whole episodes on the simulated clock: FromScratch on a 3D point robot with obstacles spawned on its path reaches
 // the goal without collision, its metrics are sane, the observer hooks and the recorder see it all; no first path;
 // replanner parameters; the percentile helpers; the replay's collision onsets; the replay's robot, shapes, tool
-// positions and separation (format version 2, docs/replay.md); DRRT* repairing its tree in the Panda's shelf cage.
+// positions and separation (format version 2, docs/replay.md); DRRT* repairing its tree in the Panda's shelf cage;
+// an arm stopped for a person that goes on without stop-and-go.
 #include <ompl_replan/Exception.h>
 #include <ompl_replan/planners/FromScratch.h>
 #include <ompl_replan/planners/PlannerParameters.h>
@@ -291,6 +292,25 @@ TEST(Episode, DRRTstarRepairsItsTreeInTheShelfCage)
         const tools::EpisodeMetrics m = tools::runEpisode(scenario.episodeConfig(episode, drrtStar));
         EXPECT_TRUE(m.success) << "seed " << m.seed << ": " << m.finalState;
         EXPECT_EQ(m.collisions, 0u) << "seed " << m.seed;
+    }
+}
+
+TEST(Episode, AnArmStoppedForAPersonGoesOnWithoutStopAndGo)
+{
+    // arm_person_walkthrough: a person walks through the arm's cell. Resumed at exactly the speed the separation
+    // allowed, from a stand-in of the motion that the resumed trajectory did not match, the arm stopped again at
+    // the next check, 35 to 75 times per episode; with the resume assessed as the checks will assess it and some
+    // headroom under the limit, a few times. Every command keeps the protective separation all the same.
+    const auto scenario = tools::loadScenario(
+        std::string(OMPL_REPLAN_SOURCE_DIR) + "/scenarios/arm_person_walkthrough.yaml", test::robotsDir());
+    const tools::ReplannerEntry fromScratch{"FromScratch", {}, "FromScratch"};
+    for (const std::size_t episode : {0u, 1u, 2u})
+    {
+        const tools::EpisodeMetrics m = tools::runEpisode(scenario.episodeConfig(episode, fromScratch));
+        EXPECT_TRUE(m.success) << "seed " << m.seed << ": " << m.finalState;
+        EXPECT_EQ(m.ssmViolationTime, 0.0) << "seed " << m.seed;
+        EXPECT_GE(m.separationStops, 1u) << "seed " << m.seed << ": the person never stopped the arm";
+        EXPECT_LE(m.separationStops, 12u) << "seed " << m.seed;
     }
 }
 
