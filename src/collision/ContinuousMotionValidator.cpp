@@ -46,7 +46,8 @@ void ContinuousMotionValidator::setMaxSteps(unsigned int steps)
 }
 
 bool ContinuousMotionValidator::checkSegment(const double *a, const double *b, const SceneSnapshot &snapshot,
-                                             double *lastValidTime, std::size_t &posed, bool counted) const
+                                             double *lastValidTime, std::size_t &posed,
+                                             FCLStateValidityChecker::MotionCount *budget) const
 {
     constexpr double inf = std::numeric_limits<double>::infinity();
     const detail::CheckerCore &core = checker_->getCore();
@@ -110,7 +111,7 @@ bool ContinuousMotionValidator::checkSegment(const double *a, const double *b, c
     auto contactAt = [&](double time) { return fail(std::max(lastChecked, time - tolerance_ / fastest)); };
     for (unsigned int step = 0; step < maxSteps_; ++step)
     {
-        if (counted && checker_->stopAtDeadline())
+        if (budget != nullptr && (checker_->stopAtDeadline() || !budget->nextState()))
             return fail(lastChecked);  // [0, lastChecked] is free
         for (unsigned int i = 0; i < dimension_; ++i)
             q[i] = a[i] + (b[i] - a[i]) * t;

@@ -37,7 +37,8 @@ unsigned int DiscreteMotionValidator::segmentCount(const double *a, const double
 }
 
 bool DiscreteMotionValidator::checkSegment(const double *a, const double *b, const SceneSnapshot &snapshot,
-                                           double *lastValidTime, std::size_t &posed, bool counted) const
+                                           double *lastValidTime, std::size_t &posed,
+                                           FCLStateValidityChecker::MotionCount *budget) const
 {
     const detail::CheckerCore &core = checker_->getCore();
     const detail::SnapshotData &scene = snapshot.getData();
@@ -53,19 +54,21 @@ bool DiscreteMotionValidator::checkSegment(const double *a, const double *b, con
         return core.isValid(q, *c, scene);
     };
     // The deadline is looked at every DEADLINE_STRIDE states: a clock read costs a fraction of one state's check.
+    // Each state is taken from the budget before it is checked.
     unsigned int sinceLook = 0;
-    auto stop = [&] { return counted && ++sinceLook % DEADLINE_STRIDE == 0 && checker_->stopAtDeadline(); };
+    auto stop = [&] { return budget != nullptr && ++sinceLook % DEADLINE_STRIDE == 0 && checker_->stopAtDeadline(); };
+    auto refused = [budget] { return budget != nullptr && !budget->nextState(); };
 
     if (lastValidTime != nullptr)
     {
         // Walk from a, as OMPL does, to report the last valid sample.
         for (unsigned int j = 1; j <= n; ++j)
-            if (stop() || !validAt(j))
+            if (stop() || refused() || !validAt(j))
             {
                 *lastValidTime = static_cast<double>(j - 1) / n;
                 return false;
             }
-        if (n == 0 && !core.isValid(b, *c, scene))
+        if (n == 0 && (refused() || !core.isValid(b, *c, scene)))
         {
             *lastValidTime = 0.0;
             return false;
@@ -73,7 +76,7 @@ bool DiscreteMotionValidator::checkSegment(const double *a, const double *b, con
         return true;
     }
 
-    if (!core.isValid(b, *c, scene))
+    if (refused() || !core.isValid(b, *c, scene))
         return false;
     if (n < 2)
         return true;
@@ -83,7 +86,7 @@ bool DiscreteMotionValidator::checkSegment(const double *a, const double *b, con
         step <<= 1;
     for (step >>= 1; step >= 1; step >>= 1)
         for (unsigned int j = step; j < n; j += 2 * step)
-            if (stop() || !validAt(j))
+            if (stop() || refused() || !validAt(j))
                 return false;
     return true;
 }

@@ -53,6 +53,7 @@ void FCLStateValidityChecker::setCheckBudget(std::size_t checks)
     checkBudget_.store(checks, std::memory_order_relaxed);
     checkCount_.store(0, std::memory_order_relaxed);
     refusedChecks_.store(0, std::memory_order_relaxed);
+    overrunTaken_.store(false, std::memory_order_relaxed);
 }
 
 void FCLStateValidityChecker::setCheckDeadline(std::chrono::steady_clock::time_point deadline)
@@ -89,9 +90,21 @@ bool FCLStateValidityChecker::checkDeadlinePassed() const
            std::chrono::steady_clock::now().time_since_epoch().count() >= deadline;
 }
 
+bool FCLStateValidityChecker::takeCheck() const
+{
+    // A compare-and-swap rather than a read and an add: two threads that read the last check of the budget at once
+    // must not both take it.
+    const std::size_t budget = checkBudget_.load(std::memory_order_relaxed);
+    std::size_t count = checkCount_.load(std::memory_order_relaxed);
+    while (count < budget)
+        if (checkCount_.compare_exchange_weak(count, count + 1, std::memory_order_relaxed))
+            return true;
+    return false;
+}
+
 bool FCLStateValidityChecker::admitCheck() const
 {
-    if (!checkBudgetSpent())
+    if (!checkDeadlinePassed() && takeCheck())
         return true;
     refusedChecks_.fetch_add(1, std::memory_order_relaxed);
     return false;
@@ -105,16 +118,57 @@ bool FCLStateValidityChecker::stopAtDeadline() const
     return true;
 }
 
-void FCLStateValidityChecker::countChecks(std::size_t states) const
+FCLStateValidityChecker::MotionCount::MotionCount(const FCLStateValidityChecker &checker)
+  : checker_(checker), admitted_(checker.admitCheck())
 {
-    checkCount_.fetch_add(states, std::memory_order_relaxed);
+    taken_ = admitted_ ? 1 : 0;
+}
+
+bool FCLStateValidityChecker::MotionCount::nextState()
+{
+    if (used_ < taken_)
+    {
+        ++used_;
+        return true;
+    }
+    // A motion that began within the budget may go past it, if no other motion check has: so the count stays below
+    // the budget plus one motion's states however many threads check at once, and one thread's motions end as they
+    // would without a budget.
+    if (!checker_.takeCheck())
+    {
+        if (!overrun_ && checker_.overrunTaken_.exchange(true, std::memory_order_relaxed))
+        {
+            checker_.refusedChecks_.fetch_add(1, std::memory_order_relaxed);
+            return false;
+        }
+        overrun_ = true;
+        checker_.checkCount_.fetch_add(1, std::memory_order_relaxed);
+    }
+    ++taken_;
+    ++used_;
+    return true;
+}
+
+void FCLStateValidityChecker::MotionCount::settle(std::size_t posed)
+{
+    if (posed >= taken_)
+    {
+        checker_.checkCount_.fetch_add(posed - taken_, std::memory_order_relaxed);
+        return;
+    }
+    // Give back what was taken and not posed, never below zero (a reset may have come between).
+    const std::size_t back = taken_ - posed;
+    std::size_t count = checker_.checkCount_.load(std::memory_order_relaxed);
+    while (
+        !checker_.checkCount_.compare_exchange_weak(count, count >= back ? count - back : 0, std::memory_order_relaxed))
+    {
+    }
 }
 
 bool FCLStateValidityChecker::isValid(const ob::State *state) const
 {
     if (!admitCheck())
         return false;
-    countChecks(1);
     const SceneSnapshotPtr snapshot = std::atomic_load(&snapshot_);
     return isValid(values(state), *snapshot);
 }
@@ -124,7 +178,6 @@ bool FCLStateValidityChecker::isValid(const ob::State *state, double &dist) cons
     dist = 0.0;
     if (!admitCheck())
         return false;
-    countChecks(1);
     const SceneSnapshotPtr snapshot = std::atomic_load(&snapshot_);
     const double *q = values(state);
     detail::CheckerCore::Lease c(*core_);
@@ -143,7 +196,6 @@ double FCLStateValidityChecker::clearance(const ob::State *state) const
 {
     if (!admitCheck())
         return 0.0;
-    countChecks(1);
     const SceneSnapshotPtr snapshot = std::atomic_load(&snapshot_);
     return clearance(values(state), *snapshot);
 }
@@ -175,7 +227,6 @@ bool FCLStateValidityChecker::isValid(const Eigen::Ref<const Eigen::VectorXd> &q
     checkSize(q, *core_, "isValid");
     if (!admitCheck())
         return false;
-    countChecks(1);
     const SceneSnapshotPtr snapshot = std::atomic_load(&snapshot_);
     return isValid(q.data(), *snapshot);
 }
@@ -198,7 +249,6 @@ double FCLStateValidityChecker::clearance(const Eigen::Ref<const Eigen::VectorXd
     checkSize(q, *core_, "clearance");
     if (!admitCheck())
         return 0.0;
-    countChecks(1);
     const SceneSnapshotPtr snapshot = std::atomic_load(&snapshot_);
     return clearance(q.data(), *snapshot);
 }

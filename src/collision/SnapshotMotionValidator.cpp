@@ -57,19 +57,21 @@ void SnapshotMotionValidator::resetMotionCounter()
 
 bool SnapshotMotionValidator::checkMotion(const ob::State *s1, const ob::State *s2) const
 {
-    if (!checker_->admitCheck())
+    FCLStateValidityChecker::MotionCount budget(*checker_);
+    if (!budget.admitted())
         return count(false);
     const SceneSnapshotPtr snapshot = checker_->getSnapshot();
     std::size_t posed = 0;
-    const bool valid = checkSegment(values(s1), values(s2), *snapshot, nullptr, posed, true);
-    checker_->countChecks(posed);
+    const bool valid = checkSegment(values(s1), values(s2), *snapshot, nullptr, posed, &budget);
+    budget.settle(posed);
     return count(valid);
 }
 
 bool SnapshotMotionValidator::checkMotion(const ob::State *s1, const ob::State *s2,
                                           std::pair<ob::State *, double> &lastValid) const
 {
-    if (!checker_->admitCheck())
+    FCLStateValidityChecker::MotionCount budget(*checker_);
+    if (!budget.admitted())
     {
         lastValid.second = 0.0;
         if (lastValid.first != nullptr)
@@ -78,15 +80,15 @@ bool SnapshotMotionValidator::checkMotion(const ob::State *s1, const ob::State *
     }
     const SceneSnapshotPtr snapshot = checker_->getSnapshot();
     std::size_t posed = 0;
-    const bool valid = checkWithLastValid(s1, s2, lastValid, *snapshot, posed, true);
-    checker_->countChecks(posed);
+    const bool valid = checkWithLastValid(s1, s2, lastValid, *snapshot, posed, &budget);
+    budget.settle(posed);
     return valid;
 }
 
 bool SnapshotMotionValidator::checkMotion(const ob::State *s1, const ob::State *s2, const SceneSnapshot &snapshot) const
 {
     std::size_t posed = 0;
-    return count(checkSegment(values(s1), values(s2), snapshot, nullptr, posed, false));
+    return count(checkSegment(values(s1), values(s2), snapshot, nullptr, posed, nullptr));
 }
 
 bool SnapshotMotionValidator::checkMotion(const ob::State *s1, const ob::State *s2,
@@ -94,15 +96,16 @@ bool SnapshotMotionValidator::checkMotion(const ob::State *s1, const ob::State *
                                           const SceneSnapshot &snapshot) const
 {
     std::size_t posed = 0;
-    return checkWithLastValid(s1, s2, lastValid, snapshot, posed, false);
+    return checkWithLastValid(s1, s2, lastValid, snapshot, posed, nullptr);
 }
 
 bool SnapshotMotionValidator::checkWithLastValid(const ob::State *s1, const ob::State *s2,
                                                  std::pair<ob::State *, double> &lastValid,
-                                                 const SceneSnapshot &snapshot, std::size_t &posed, bool counted) const
+                                                 const SceneSnapshot &snapshot, std::size_t &posed,
+                                                 FCLStateValidityChecker::MotionCount *budget) const
 {
     double time = 0.0;
-    const bool valid = checkSegment(values(s1), values(s2), snapshot, &time, posed, counted);
+    const bool valid = checkSegment(values(s1), values(s2), snapshot, &time, posed, budget);
     if (!valid)
     {
         lastValid.second = time;
@@ -122,7 +125,7 @@ bool SnapshotMotionValidator::checkMotion(const Eigen::Ref<const Eigen::VectorXd
                         "' with " + std::to_string(dimension_) + " planning joints");
     double time = 0.0;
     std::size_t posed = 0;
-    const bool valid = checkSegment(q1.data(), q2.data(), snapshot, lastValidTime ? &time : nullptr, posed, false);
+    const bool valid = checkSegment(q1.data(), q2.data(), snapshot, lastValidTime ? &time : nullptr, posed, nullptr);
     if (!valid && lastValidTime)
         *lastValidTime = time;
     return count(valid);

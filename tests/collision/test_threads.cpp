@@ -236,3 +236,61 @@ TEST(CheckerThreads, SceneUpdatesWhileChecking)
     EXPECT_GE(checks.load(), 3000);
     EXPECT_EQ(cs.checker->getSnapshot()->getRevision(), 1u + static_cast<std::uint64_t>(moves));
 }
+
+// BudgetMode::WORK with threads that check at once on one checker (MPRRT's workers): each check takes its share of
+// the budget before it is made, so however the threads interleave, the count over all of them stays below the budget
+// plus one motion's states (the one motion check that may run past it; every other one ends at its next state, as
+// refused). Here every thread starts a motion of many states at once, on a budget smaller than one of them.
+TEST(CheckerThreads, ThreadsShareTheCheckBudget)
+{
+    auto cs = makeSpaceInformation(robot::RobotModel::makePointRobot(3, 0.1, {-2.0}, {2.0}),
+                                   SceneSnapshot::create({{"box", Shape::box(0.2, 0.2, 0.2), at(0, 0, 1.5)}}));
+    ob::StateSpace &space = *cs.si->getStateSpace();
+    space.setLongestValidSegmentFraction(1e-4);
+    space.setup();
+    std::vector<ob::ScopedState<>> ends;
+    for (const double x : {-1.0, 1.0})
+    {
+        ends.emplace_back(cs.si);
+        ends.back()[0] = x;
+        ends.back()[1] = 0.5;
+        ends.back()[2] = 0.0;
+    }
+    const unsigned int states = space.validSegmentCount(ends[0].get(), ends[1].get());
+    ASSERT_GT(states, 2000u);
+    ASSERT_TRUE(cs.motionValidator->checkMotion(ends[0].get(), ends[1].get(), *cs.checker->getSnapshot()));
+
+    constexpr std::size_t BUDGET = 500;
+    for (int round = 0; round < 10; ++round)
+    {
+        cs.checker->setCheckBudget(BUDGET);
+        std::atomic<int> ready{0};
+        std::vector<std::thread> threads;
+        for (int t = 0; t < THREADS; ++t)
+            threads.emplace_back(
+                [&, t]
+                {
+                    ob::ScopedState<> last(cs.si);
+                    std::pair<ob::State *, double> lastValid{last.get(), 0.0};
+                    ++ready;
+                    while (ready.load() < THREADS)
+                        std::this_thread::yield();
+                    // Motions (both ways of asking) and states until one is refused.
+                    for (int k = 0;; ++k)
+                    {
+                        const bool valid =
+                            k % 3 == 2 ? cs.si->isValid(ends[1].get())
+                                       : (t % 2 == 0 ? cs.si->checkMotion(ends[0].get(), ends[1].get())
+                                                     : cs.si->checkMotion(ends[0].get(), ends[1].get(), lastValid));
+                        if (!valid)
+                            break;
+                    }
+                });
+        for (auto &thread : threads)
+            thread.join();
+        EXPECT_LT(cs.checker->getCheckCount(), BUDGET + states) << "round " << round;
+        EXPECT_GE(cs.checker->getCheckCount(), BUDGET) << "round " << round;
+        EXPECT_GE(cs.checker->getRefusedCheckCount(), static_cast<std::size_t>(THREADS)) << "round " << round;
+    }
+    cs.checker->resetCheckCount();
+}

@@ -52,7 +52,7 @@ public:
 
 protected:
     bool checkSegment(const double *a, const double *b, const SceneSnapshot &snapshot, double *lastValidTime,
-                      std::size_t &posed, bool counted) const override;
+                      std::size_t &posed, FCLStateValidityChecker::MotionCount *budget) const override;
 
 private:
     double tolerance_{1e-4};

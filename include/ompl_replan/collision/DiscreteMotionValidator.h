@@ -28,7 +28,7 @@ public:
 
 protected:
     bool checkSegment(const double *a, const double *b, const SceneSnapshot &snapshot, double *lastValidTime,
-                      std::size_t &posed, bool counted) const override;
+                      std::size_t &posed, FCLStateValidityChecker::MotionCount *budget) const override;
 };
 }  // namespace ompl_replan::collision
 

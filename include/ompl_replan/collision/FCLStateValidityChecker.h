@@ -207,8 +207,12 @@ public:
         are counted: one per state posed and checked (a motion counts the states of it that were checked, which an
         early collision makes fewer; the sphere filter changes no count). With a budget set, a check that would start
         once the budget is spent is refused: reported invalid (a clearance of 0) without being made, and counted as
-        refused. A motion check that started before runs to its end, so the count stays below the budget plus one
-        motion's states. Checks against an explicit snapshot (the manager's own) are never counted or refused.
+        refused. Each check takes its share of the budget atomically before it is made, a motion one state at a time,
+        so that threads checking at once on one checker (MPRRT's workers) share it exactly: once the count reaches the
+        budget, one motion check that started before goes on to its end and every other one ends at its next state,
+        as invalid and counted as refused. The count, over all threads, so stays below the budget plus one motion's
+        states; with one thread, every motion check that started before the budget ran out ends as it would
+        without a budget. Checks against an explicit snapshot (the manager's own) are never counted or refused.
         This is the unit of manager::BudgetMode::WORK: the same for every planner, and what planning mostly costs.
 
         A deadline (manager::BudgetMode::MEASURED) refuses in the same way the checks that would start after it,
@@ -222,21 +226,48 @@ public:
     void setCheckDeadline(std::chrono::steady_clock::time_point deadline);
     /** \brief Counts from zero with no budget and no deadline (nothing refused). */
     void resetCheckCount();
-    /** \brief Checks counted since setCheckBudget() or resetCheckCount(). */
+    /** \brief Checks counted since setCheckBudget() or resetCheckCount() (with those of motion checks under way). */
     std::size_t getCheckCount() const;
     /** \brief Checks refused since then (none without a budget). */
     std::size_t getRefusedCheckCount() const;
     /** \brief Whether a budget is set and spent, or a deadline set and past: the next check would be refused. */
     bool checkBudgetSpent() const;
 
-    /** \brief For the motion validators: whether a check may start (false, counted as refused, when the budget
-        is spent). */
-    bool admitCheck() const;
+    /** \brief For the motion validators: one counted motion check, which takes its states from the budget one at a
+        time (see above). Made where the check starts, in the thread that makes it; settle() once it is done. */
+    class MotionCount
+    {
+    public:
+        /** \brief Takes the motion's first state from the budget; admitted() is false (the motion refused, counted
+            as refused) when the budget is spent or the deadline past. */
+        explicit MotionCount(const FCLStateValidityChecker &checker);
+        MotionCount(const MotionCount &) = delete;
+        MotionCount &operator=(const MotionCount &) = delete;
+
+        /** \brief Whether the motion may be checked at all. */
+        bool admitted() const
+        {
+            return admitted_;
+        }
+        /** \brief Before each state the motion checks: true when it may be checked (its share taken from the
+            budget), false, counted as refused, when the motion must end as invalid: the budget is spent and
+            another motion check holds the one overrun. The first call takes the state admitted at construction. */
+        bool nextState();
+        /** \brief When the check is done: makes the count the \e posed states it checked (the states taken and not
+            posed, such as one out of bounds, go back). */
+        void settle(std::size_t posed);
+
+    private:
+        const FCLStateValidityChecker &checker_;
+        std::size_t taken_{0};
+        std::size_t used_{0};
+        bool admitted_{false};
+        bool overrun_{false};
+    };
+
     /** \brief For the motion validators, during a motion check: true, counted as refused, when a deadline is set
         and past (the check then ends, as invalid). */
     bool stopAtDeadline() const;
-    /** \brief For the motion validators: adds the states a check posed to the count. */
-    void countChecks(std::size_t states) const;
     /** @} */
 
     /** \brief The collision engine, for the motion validators (an incomplete type outside the library). */
@@ -250,10 +281,18 @@ private:
 
     std::unique_ptr<detail::CheckerCore> core_;
     SceneSnapshotPtr snapshot_;  // accessed only with std::atomic_load / std::atomic_store
-    // Counted checks (relaxed atomics: the counts are read after the planners' threads are done).
+    /** Takes one check from the budget (atomically: never past it); false when it is spent. */
+    bool takeCheck() const;
+    /** takeCheck() for a state check, refused (and counted so) when the budget is spent or the deadline past. */
+    bool admitCheck() const;
+
+    // Counted checks (relaxed atomics: each check takes its share with one atomic operation, and the counts are read
+    // after the planners' threads are done).
     std::atomic<std::size_t> checkBudget_{std::numeric_limits<std::size_t>::max()};
     mutable std::atomic<std::size_t> checkCount_{0};
     mutable std::atomic<std::size_t> refusedChecks_{0};
+    // Whether a motion check has gone past the spent budget (only one may; cleared with the budget).
+    mutable std::atomic<bool> overrunTaken_{false};
     // The deadline in steady-clock ticks since its epoch (the largest value: none).
     std::atomic<std::int64_t> checkDeadline_{std::numeric_limits<std::int64_t>::max()};
 };

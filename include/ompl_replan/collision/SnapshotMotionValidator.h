@@ -76,11 +76,13 @@ public:
 protected:
     /** \brief Checks the segment \e a -> \e b (both getDimension() values; \e a assumed valid). When
         \e lastValidTime is not null and the segment is invalid, stores the time of the last valid state. Adds the
-        number of states it posed to \e posed. With \e counted (a check on the checker's current snapshot, counted
-        and budgeted), ends as invalid when the checker's deadline passes (FCLStateValidityChecker::stopAtDeadline()),
-        looked at every few states; \e lastValidTime then gets the last state checked valid. */
+        number of states it posed to \e posed. With a \e budget (a check on the checker's current snapshot, counted
+        and budgeted), calls FCLStateValidityChecker::MotionCount::nextState() before each state it checks and ends
+        as invalid when that refuses it, and when the checker's deadline passes
+        (FCLStateValidityChecker::stopAtDeadline(), looked at every few states); \e lastValidTime then gets the last
+        state checked valid. The caller settles the budget with \e posed. */
     virtual bool checkSegment(const double *a, const double *b, const SceneSnapshot &snapshot, double *lastValidTime,
-                              std::size_t &posed, bool counted) const = 0;
+                              std::size_t &posed, FCLStateValidityChecker::MotionCount *budget) const = 0;
 
     FCLStateValidityCheckerConstPtr checker_;
     unsigned int dimension_;
@@ -89,7 +91,7 @@ private:
     bool count(bool valid) const;
     bool checkWithLastValid(const ompl::base::State *s1, const ompl::base::State *s2,
                             std::pair<ompl::base::State *, double> &lastValid, const SceneSnapshot &snapshot,
-                            std::size_t &posed, bool counted) const;
+                            std::size_t &posed, FCLStateValidityChecker::MotionCount *budget) const;
 
     mutable std::atomic<unsigned int> validCount_{0};
     mutable std::atomic<unsigned int> invalidCount_{0};

@@ -34,8 +34,9 @@
     a plugin shares with the library (Replanner, ReplanRequest, ReplanResult, PluginRegistrar, and the collision
     and robot classes they hand over). 2: Replanner counts the replan() calls; the snapshot motion validators'
     checkSegment() takes whether the check is counted. 3: collision::CheckerOptions::sphereKernels, and
-    robot::RobotModel keeps its z-axis joints for FK. */
-#define OMPL_REPLAN_PLUGIN_ABI_VERSION 3u
+    robot::RobotModel keeps its z-axis joints for FK. 4: the snapshot motion validators' checkSegment() takes the
+    motion's collision::FCLStateValidityChecker::MotionCount (the checker's budget taken one state at a time). */
+#define OMPL_REPLAN_PLUGIN_ABI_VERSION 4u
 
 /** \brief The name of the entry point the loader looks up. */
 #define OMPL_REPLAN_PLUGIN_ENTRY_POINT "ompl_replan_register_replanners"
