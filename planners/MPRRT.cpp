@@ -262,9 +262,18 @@ struct MPRRT::Worker
                 {
                     run.planner->clear();
                     run.problem->clearSolutionPaths();
+                    // Freeing a tree takes a while, in which another worker may spend the last of a work budget: a
+                    // run started then would have its start state refused, and the inner planner would report it
+                    // invalid. So the termination condition is looked at again, right before the run.
+                    if (ptc)
+                        break;
                 }
                 used[index] = true;
-                const ob::PlannerStatus status = run.planner->solve(ptc);
+                ob::PlannerStatus status = run.planner->solve(ptc);
+                // A run can still start just before another worker spends the budget; its start state refused then
+                // is the end of the budget, not an invalid start (replan() and solve() checked it before).
+                if (status == ob::PlannerStatus::INVALID_START && ptc)
+                    status = ob::PlannerStatus::TIMEOUT;
                 ++report.runs;
                 run.vertices = graphSize(*run.planner, context.si);
                 report.vertices += run.vertices;

@@ -6,10 +6,12 @@
 // rates, preemption from another thread with no thread left behind, exceptions from workers, shared goals,
 // other state spaces. Built twice: into test_planners (suite MPRRT, label "unit") and alone as test_mprrt (suite
 // MPRRTThreads, label "threads"), which CI runs under ThreadSanitizer; under TSan the loops are shorter.
+#include "ompl_replan/collision/SpaceInformation.h"
 #include "ompl_replan/planners/MPRRT.h"
 #include "ompl_replan/planners/ReplannerRegistry.h"
 #include "ompl_replan/testing/ReplannerConformance.h"
 
+#include <ompl/base/ScopedState.h>
 #include <ompl/base/goals/GoalStates.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
@@ -554,6 +556,56 @@ TEST(MPRRT_SUITE, FreePathIsKeptUnlessShorterFound)
     // In free space the straight line is found and the workers stop before the budget is spent.
     EXPECT_NEAR(shorter.path->length(), 0.7, 1e-9);
     EXPECT_LT(shorter.statistics.iterations, 5000u);
+}
+
+// BudgetMode::WORK: the workers share one budget of collision checks on the planning space's checker, and over all
+// of them a call makes at most the budget plus one motion's states (the one motion check that may run past it),
+// however they interleave. A wall stands between start and goal, so every call plans to the end of its budget; without
+// shortcutting every motion is one step of RRTConnect, at most \e range long.
+TEST(MPRRT_SUITE, WorkersShareTheWorkBudget)
+{
+    auto space = collision::makeSpaceInformation(
+        robot::RobotModel::makePointRobot(2, 0.02, {-1.0}, {1.0}),
+        collision::SceneSnapshot::create(
+            {{"wall", robot::Shape::box(0.1, 1.6, 1.0), Eigen::Isometry3d(Eigen::Translation3d(0.0, 0.2, 0.0))}}));
+    ob::StateSpace &stateSpace = *space.si->getStateSpace();
+    stateSpace.setLongestValidSegmentFraction(1e-4);  // long motions: many states each
+    stateSpace.setup();
+    collision::FCLStateValidityChecker &checker = *space.checker;
+    constexpr double RANGE = 0.5;
+    const auto motionStates =
+        static_cast<std::size_t>(std::ceil(RANGE / stateSpace.getLongestValidSegmentLength())) + 1;
+    ASSERT_GT(motionStates, 1000u);
+    constexpr std::size_t BUDGET = 10000;
+
+    MPRRT replanner(space.si);
+    replanner.setThreads(8);  // more than the cores: workers are preempted in the middle of a motion
+    replanner.setRange(RANGE);
+    replanner.setSimplify(false);
+    ob::ScopedState<> start(space.si);
+    ob::ScopedState<> goal(space.si);
+    start[0] = -0.8;
+    start[1] = 0.5;
+    goal[0] = 0.8;
+    goal[1] = 0.5;
+    std::size_t most = 0;
+    for (int round = 0; round < 4 * REPEAT; ++round)
+    {
+        auto pdef = std::make_shared<ob::ProblemDefinition>(space.si);
+        pdef->setStartAndGoalStates(start, goal, 1e-3);
+        replanner.setProblemDefinition(pdef);
+        checker.setCheckBudget(BUDGET);
+        std::atomic<std::size_t> evaluations{0};
+        const ob::PlannerStatus status = replanner.solve(ob::PlannerTerminationCondition(
+            [&] { return checker.checkBudgetSpent() || ++evaluations > 100 * BUDGET; }));
+        const std::size_t checks = checker.getCheckCount();
+        checker.resetCheckCount();
+        most = std::max(most, checks);
+        EXPECT_LT(checks, BUDGET + motionStates) << "round " << round;
+        EXPECT_GE(checks, BUDGET) << "round " << round << ": the wall leaves no path as short as the lower bound";
+        EXPECT_NE(status, ob::PlannerStatus::INVALID_START) << "round " << round << ": a refused start is the budget";
+    }
+    RecordProperty("most checks", static_cast<int>(most));
 }
 
 // ptc.terminate() from another thread stops every worker of a replan() that would otherwise run on (the goal is

@@ -37,7 +37,11 @@ OMPL_CLASS_FORWARD(MPRRT);
    goal (calls that may change it, such as GoalStates::sampleGoal(), are serialized by a lock) and the
    termination condition, which every worker evaluates once per iteration (it must be thread-safe, as
    OMPL's are; a ompl::base::PlannerTerminationCondition::terminate() from any thread stops all workers at
-   their next iteration). A worker plans from the start to the goal, shortcuts the path it found with
+   their next iteration). Under manager::BudgetMode::WORK the workers share the checker's budget of collision checks,
+   which each check takes its share of atomically: a call makes at most the budget plus one motion's checks over all
+   workers (collision::FCLStateValidityChecker, "Counted checks"), a worker looks at the termination condition again
+   just before each run, and a run whose start state was refused because another worker spent the last check counts as
+   the end of the budget (a timeout), not as an invalid start. A worker plans from the start to the goal, shortcuts the path it found with
    ompl::geometric::PathSimplifier (parameter \e simplify; a shortcut path that fails a full re-check, or
    that the termination condition leaves unchecked, is replaced by the planner's own path) and, with
    \e restart set (the default, as in OpenMORE, where each thread plans again until 98 % of the time is used),
