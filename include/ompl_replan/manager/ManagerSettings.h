@@ -34,7 +34,9 @@ enum class BudgetMode
         one per state checked, motions by the states of them that were checked (collision::FCLStateValidityChecker,
         "Counted checks"). The same unit for every replanner, and what planning mostly costs. Once the budget is
         spent the termination condition is true and further checks are refused (reported invalid), so a call makes
-        at most the budget plus one motion's checks. In the simulated clock a call, and each path it reports on the
+        at most the budget plus one motion's checks, over all its threads (each check takes its share of the budget
+        atomically: of the motion checks under way when it runs out, one ends as it would, the others are refused at
+        their next state). In the simulated clock a call, and each path it reports on the
         way, counts as lasting replanBudget x checks made / workBudget of virtual time: work other than checks is
         not charged (the benchmark reports wall and CPU time per call beside it). With a fixed seed an episode is
         exactly reproducible (except with a multi-threaded replanner). */

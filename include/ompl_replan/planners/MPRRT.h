@@ -37,11 +37,7 @@ OMPL_CLASS_FORWARD(MPRRT);
    goal (calls that may change it, such as GoalStates::sampleGoal(), are serialized by a lock) and the
    termination condition, which every worker evaluates once per iteration (it must be thread-safe, as
    OMPL's are; a ompl::base::PlannerTerminationCondition::terminate() from any thread stops all workers at
-   their next iteration). Under manager::BudgetMode::WORK the workers share the checker's budget of collision checks,
-   which each check takes its share of atomically: a call makes at most the budget plus one motion's checks over all
-   workers (collision::FCLStateValidityChecker, "Counted checks"), a worker looks at the termination condition again
-   just before each run, and a run whose start state was refused because another worker spent the last check counts as
-   the end of the budget (a timeout), not as an invalid start. A worker plans from the start to the goal, shortcuts the path it found with
+   their next iteration). A worker plans from the start to the goal, shortcuts the path it found with
    ompl::geometric::PathSimplifier (parameter \e simplify; a shortcut path that fails a full re-check, or
    that the termination condition leaves unchecked, is replaced by the planner's own path) and, with
    \e restart set (the default, as in OpenMORE, where each thread plans again until 98 % of the time is used),
@@ -56,6 +52,13 @@ OMPL_CLASS_FORWARD(MPRRT);
    its termination condition however large the trees grew, nothing is freed after it: the other trees of a call are kept
    until the workers of the next call free them, in parallel, first thing (clear() and the destructor free them too);
    the tree sizes of RRT and RRTConnect are read in constant time.
+
+   Under manager::BudgetMode::WORK the workers share the checker's budget of collision checks, which each check takes
+   its share of atomically: a call makes at most the budget plus one motion's checks over all workers
+   (collision::FCLStateValidityChecker, "Counted checks"). A worker looks at the termination condition again just
+   before each run; a run whose start state was refused all the same, because another worker spent the last check in
+   between (a worker preempted there), counts as the end of the budget (a timeout), not as an invalid start (the inner
+   planner still logs that its start tree could not be initialized).
 
    The first solve() runs this scheme from the ProblemDefinition's start states to its goal, adding the
    best path to the ProblemDefinition under this planner's name (an approximate one when no worker found an
