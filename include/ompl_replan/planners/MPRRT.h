@@ -53,6 +53,13 @@ OMPL_CLASS_FORWARD(MPRRT);
    until the workers of the next call free them, in parallel, first thing (clear() and the destructor free them too);
    the tree sizes of RRT and RRTConnect are read in constant time.
 
+   Under manager::BudgetMode::WORK the workers share the checker's budget of collision checks, which each check takes
+   its share of atomically: a call makes at most the budget plus one motion's checks over all workers
+   (collision::FCLStateValidityChecker, "Counted checks"). A worker looks at the termination condition again just
+   before each run; a run whose start state was refused all the same, because another worker spent the last check in
+   between (a worker preempted there), counts as the end of the budget (a timeout), not as an invalid start (the inner
+   planner still logs that its start tree could not be initialized).
+
    The first solve() runs this scheme from the ProblemDefinition's start states to its goal, adding the
    best path to the ProblemDefinition under this planner's name (an approximate one when no worker found an
    exact path and the inner planner gives approximate solutions). A solve() after another on the same problem
