@@ -164,19 +164,19 @@ bool PathCheck::mustBrake(const Plan &plan, const CheckResult &check, double tau
 namespace
 {
 /** Samples the unit-scaling velocities of \e trajectory from \e start over \e window of its time, every 0.1 s and at
-    \e reaction, into \e velocities from index \e next on; returns the longest braking time from them. Between
-    samples the velocity changes little: the joints' accelerations are bounded. */
+    \e reaction, \e rate trajectory seconds to a second, into \e velocities; returns the longest braking time from
+    them. Between samples the velocity changes little: the joints' accelerations are bounded. */
 double sampleAhead(const trajectory::Trajectory &trajectory, double start, double window, double reaction, double rate,
-                   std::vector<Eigen::VectorXd> &velocities, std::size_t next)
+                   std::vector<Eigen::VectorXd> &velocities)
 {
     const auto steps = static_cast<std::size_t>(std::ceil(window / 0.1 - 1e-9));
-    velocities.resize(next + steps + 2);
+    velocities.resize(steps + 2);
     double stoppingTime = 0.0;
     for (std::size_t k = 0; k <= steps + 1; ++k)
     {
         const double dt = k <= steps ? std::min(window, 0.1 * static_cast<double>(k)) : reaction;
         const double at = start + dt * rate;
-        velocities[next + k] = trajectory.stateAt(at).velocity;
+        velocities[k] = trajectory.stateAt(at).velocity;
         stoppingTime = std::max(stoppingTime, trajectory.stoppingTrajectory(at)->duration());
     }
     return stoppingTime;
@@ -190,7 +190,7 @@ void PathCheck::motionAhead(const Plan &plan, const ExecutionState &state, doubl
     if (plan.kind != Plan::Kind::BRAKE)
     {
         // The next half second of the robot's own trajectory, at the pace the applied scaling gives it.
-        stoppingTime = sampleAhead(*plan.trajectory, local, LOOK_AHEAD, reaction, state.scaling, velocities_, 0);
+        stoppingTime = sampleAhead(*plan.trajectory, local, LOOK_AHEAD, reaction, state.scaling, velocities_);
         return;
     }
     // A brake says nothing of the motion that will follow it. Its stand-in: the rest of its path timed from rest
@@ -204,7 +204,7 @@ void PathCheck::motionAhead(const Plan &plan, const ExecutionState &state, doubl
         const trajectory::TrajectoryConstPtr standIn =
             validation_.timed(path.startFrom(stop, path.project(stop)), trajectory::JointState::atRest(stop));
         standInStoppingTime_ =
-            sampleAhead(*standIn, 0.0, accelerationTime_ + LOOK_AHEAD, reaction, 1.0, standInVelocities_, 0);
+            sampleAhead(*standIn, 0.0, accelerationTime_ + LOOK_AHEAD, reaction, 1.0, standInVelocities_);
         resumeStandInPlan_ = plan.version;
     }
     velocities_.resize(standInVelocities_.size() + 1);
@@ -317,8 +317,8 @@ bool PathCheck::separationForbids(const Plan &resume, const Eigen::VectorXd &fro
 {
     // The brake's stand-in for the motion that follows is not that motion: the resume's own trajectory (from the
     // brake's state at its switch, corner blends included) may go faster toward a person. Assessed as the next
-    // checks will assess it, a resume that they would stop at once, or slow below its scaling, is not taken: the
-    // robot stays stopped rather than stop and go every few checks.
+    // checks will assess it, a resume that they would stop at once, or whose scaling is above the headroom's share
+    // of what they would allow, is not taken: the robot stays stopped rather than stop and go every few checks.
     if (!monitor_ || !monitor_->monitors(*check.snapshot))
         return false;
     ExecutionState at;

@@ -71,8 +71,8 @@ private:
     std::shared_ptr<Plan> followUp(const Plan &plan, Plan::Kind kind, double tauSwitch);
     void brake(double time, const PlanPtr &plan, const CheckResult &check, double tauSwitch);
     void resume(const PlanPtr &plan, const CheckResult &check, const ExecutionState &state, double tauSwitch);
-    /** Whether the separation monitoring would stop \e resume (from \e from at \e scaling) at once, or slow it below
-        \e scaling, on \e check's snapshot at manager time \e time. */
+    /** Whether the separation monitoring would stop \e resume (from \e from at \e scaling) at once, or allow it less
+        than \e scaling with RESUME_HEADROOM to spare, on \e check's snapshot at manager time \e time. */
     bool separationForbids(const Plan &resume, const Eigen::VectorXd &from, double scaling, const CheckResult &check,
                            double time);
 
