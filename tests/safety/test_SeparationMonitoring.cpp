@@ -446,6 +446,24 @@ TEST(SeparationMonitor, MovingAwayCountsNothingTowardSrAndSs)
     EXPECT_EQ(touching.speedScaling, 0.0);
 }
 
+TEST(SeparationMonitor, OfSeveralVelocitiesTheFastestTowardThePersonCounts)
+{
+    // The velocities a trajectory has over its look-ahead: across the line to the person (x = 1.65, d = 1.30) at
+    // 1 m/s, then straight at them at 0.6 m/s. v_r is the larger speed toward them, 0.6: S_p = 0.64 + 0.06 + 0.6 0.3 /
+    // 2 + 0.2 = 0.99; the margin to the next check counts the fastest point of either, 1 m/s. Away and across: 0.84.
+    const SeparationMonitor monitor = monitorOf(pointRobot());
+    const Eigen::VectorXd q = Eigen::Vector3d::Zero();
+    const auto snapshot = personAt({1.65, 0.0, 0.0});
+    const std::vector<Eigen::VectorXd> turning{Eigen::Vector3d::UnitY(), Eigen::Vector3d(0.6, 0.0, 0.0)};
+    const SeparationAssessment a = monitor.assess(q, turning, 1.0, T1, *snapshot, 0.0, false);
+    EXPECT_NEAR(a.required, 0.99, 1e-9);
+    EXPECT_NEAR(a.required, monitor.assess(q, turning[1], 1.0, T1, *snapshot, 0.0, false).required, 1e-12);
+    const std::vector<Eigen::VectorXd> leaving{Eigen::Vector3d::UnitY(), -Eigen::Vector3d::UnitX()};
+    EXPECT_NEAR(monitor.assess(q, leaving, 1.0, T1, *snapshot, 0.0, false).required, 0.84, 1e-9);
+    EXPECT_THAT(errorOf([&] { monitor.assess(q, std::vector<Eigen::VectorXd>{}, 1.0, T1, *snapshot, 0.0, false); }),
+                HasSubstr("no robot velocity"));
+}
+
 TEST(SeparationMonitor, ATurningLinkCountsTheVelocityOfItsPointNearestThePerson)
 {
     // One link of a planar arm, a capsule of radius 0.03 along x from the joint at the origin to x = 0.3, turning
