@@ -282,36 +282,32 @@ TEST(Episode, DRRTstarRepairsItsTreeInTheShelfCage)
 {
     // A sphere spawned near the goal cuts off most of DRRT*'s goal-rooted tree. Each call retried the same detached
     // subtrees first and tried the same failing attachments again, which used up its budget: the robot stood until
-    // the time limit in 28 of 50 benchmark episodes, and in one of these three.
+    // the time limit in 28 of 50 benchmark episodes, and in this one (one episode: under the sanitizers it takes
+    // half a minute).
     OMPL_REPLAN_REQUIRE_ROBOTS();
     const auto scenario = tools::loadScenario(std::string(OMPL_REPLAN_SOURCE_DIR) + "/scenarios/panda_shelf_cage.yaml",
                                               test::robotsDir());
     const tools::ReplannerEntry drrtStar{"DRRTstar", {}, "DRRTstar"};
-    for (const std::size_t episode : {2u, 3u, 4u})
-    {
-        const tools::EpisodeMetrics m = tools::runEpisode(scenario.episodeConfig(episode, drrtStar));
-        EXPECT_TRUE(m.success) << "seed " << m.seed << ": " << m.finalState;
-        EXPECT_EQ(m.collisions, 0u) << "seed " << m.seed;
-    }
+    const tools::EpisodeMetrics m = tools::runEpisode(scenario.episodeConfig(4, drrtStar));
+    EXPECT_TRUE(m.success) << "seed " << m.seed << ": " << m.finalState;
+    EXPECT_EQ(m.collisions, 0u) << "seed " << m.seed;
 }
 
 TEST(Episode, AnArmStoppedForAPersonGoesOnWithoutStopAndGo)
 {
     // arm_person_walkthrough: a person walks through the arm's cell. Resumed at exactly the speed the separation
     // allowed, from a stand-in of the motion that the resumed trajectory did not match, the arm stopped again at
-    // the next check, 35 to 75 times per episode; with the resume assessed as the checks will assess it and some
-    // headroom under the limit, a few times. Every command keeps the protective separation all the same.
+    // the next check, 35 to 75 times per episode (50 in this one); with the resume assessed as the checks will
+    // assess it and some headroom under the limit, a few times. Every command keeps the protective separation all
+    // the same. One episode: under the sanitizers it takes a minute and a half.
     const auto scenario = tools::loadScenario(
         std::string(OMPL_REPLAN_SOURCE_DIR) + "/scenarios/arm_person_walkthrough.yaml", test::robotsDir());
     const tools::ReplannerEntry fromScratch{"FromScratch", {}, "FromScratch"};
-    for (const std::size_t episode : {0u, 1u, 2u})
-    {
-        const tools::EpisodeMetrics m = tools::runEpisode(scenario.episodeConfig(episode, fromScratch));
-        EXPECT_TRUE(m.success) << "seed " << m.seed << ": " << m.finalState;
-        EXPECT_EQ(m.ssmViolationTime, 0.0) << "seed " << m.seed;
-        EXPECT_GE(m.separationStops, 1u) << "seed " << m.seed << ": the person never stopped the arm";
-        EXPECT_LE(m.separationStops, 12u) << "seed " << m.seed;
-    }
+    const tools::EpisodeMetrics m = tools::runEpisode(scenario.episodeConfig(1, fromScratch));
+    EXPECT_TRUE(m.success) << "seed " << m.seed << ": " << m.finalState;
+    EXPECT_EQ(m.ssmViolationTime, 0.0) << "seed " << m.seed;
+    EXPECT_GE(m.separationStops, 1u) << "seed " << m.seed << ": the person never stopped the arm";
+    EXPECT_LE(m.separationStops, 12u) << "seed " << m.seed;
 }
 
 TEST(Episode, BadInputThrows)
