@@ -292,14 +292,36 @@ void PathCheck::resume(const PlanPtr &plan, const CheckResult &check, const Exec
     // below the limit, which falls as they come closer: at the limit itself the next check would stop it again.
     const double limit = safety_.scaling.load(std::memory_order_relaxed);
     const bool monitored = monitor_ && monitor_->monitors(*check.snapshot);
-    const double scaling = std::min(state.targetScaling, monitored ? RESUME_HEADROOM * limit : limit);
-    trajectory::JointState resumeFrom = plan->trajectory->stateAt(tauSwitch - plan->switchTime);
+    double scaling = std::min(state.targetScaling, monitored ? RESUME_HEADROOM * limit : limit);
+    // The brake's stand-in for the motion that follows is not that motion: the resume's own trajectory (from the
+    // brake's state at its switch, corner blends included) may go faster toward a person. So the resume is
+    // assessed as the next checks will assess it, and built again, once, at the scaling its own trajectory allows
+    // when that is lower.
+    for (int attempt = 0; attempt < 2; ++attempt)
+    {
+        const std::shared_ptr<Plan> resume = resumePlan(*plan, check, tauSwitch, scaling);
+        if (!resume)
+            return;
+        const double allowed = monitored ? resumeAllowance(*resume, check, state.time) : scaling;
+        if (scaling <= allowed)
+        {
+            plans_.publish(resume);
+            return;
+        }
+        scaling = allowed;
+    }
+}
+
+std::shared_ptr<Plan> PathCheck::resumePlan(const Plan &plan, const CheckResult &check, double tauSwitch,
+                                            double scaling)
+{
+    trajectory::JointState resumeFrom = plan.trajectory->stateAt(tauSwitch - plan.switchTime);
     if (scaling <= 0.0 || (resumeFrom.velocity.cwiseAbs().array() > scaling * fullSpeed_.array() * (1.0 + 1e-9)).any())
-        return;
+        return nullptr;
     resumeFrom.velocity /= scaling;
     resumeFrom.acceleration /= scaling * scaling;
-    const trajectory::Path &path = *plan->path;
-    const std::shared_ptr<Plan> resume = followUp(*plan, Plan::Kind::RESUME, tauSwitch);
+    const trajectory::Path &path = *plan.path;
+    const std::shared_ptr<Plan> resume = followUp(plan, Plan::Kind::RESUME, tauSwitch);
     const trajectory::Path rest =
         path.startFrom(resumeFrom.position, path.projectFrom(resumeFrom.position, check.robot));
     resume->switchScaling = scaling;
@@ -308,26 +330,20 @@ void PathCheck::resume(const PlanPtr &plan, const CheckResult &check, const Exec
     timing.targetScaling = std::min(timing.targetScaling, scaling);
     resume->trajectory = validation_.retime(rest, resumeFrom, *check.predicted, timing);
     resume->checkedRevision = check.revision;
-    if (resume->trajectory && !separationForbids(*resume, resumeFrom.position, scaling, check, state.time))
-        plans_.publish(resume);
+    return resume->trajectory ? resume : nullptr;
 }
 
-bool PathCheck::separationForbids(const Plan &resume, const Eigen::VectorXd &from, double scaling,
-                                  const CheckResult &check, double time)
+double PathCheck::resumeAllowance(const Plan &resume, const CheckResult &check, double time)
 {
-    // The brake's stand-in for the motion that follows is not that motion: the resume's own trajectory (from the
-    // brake's state at its switch, corner blends included) may go faster toward a person. Assessed as the next
-    // checks will assess it, a resume that they would stop at once, or whose scaling is above the headroom's share
-    // of what they would allow, is not taken: the robot stays stopped rather than stop and go every few checks.
-    if (!monitor_ || !monitor_->monitors(*check.snapshot))
-        return false;
+    // 0 when the next checks would stop it at once; else the headroom's share of the limit they would give it.
+    const double scaling = *resume.switchScaling;
     ExecutionState at;
     at.tau = resume.switchTime;
     at.scaling = scaling;
     double unitStoppingTime = 0.0;
     motionAhead(resume, at, unitStoppingTime);
-    const safety::SeparationAssessment assessment =
-        monitor_->assess(from, velocities_, scaling, unitStoppingTime, *check.snapshot, time, false);
-    return assessment.mustStop || RESUME_HEADROOM * assessment.speedScaling < scaling;
+    const safety::SeparationAssessment assessment = monitor_->assess(
+        resume.trajectory->stateAt(0.0).position, velocities_, scaling, unitStoppingTime, *check.snapshot, time, false);
+    return assessment.mustStop ? 0.0 : RESUME_HEADROOM * assessment.speedScaling;
 }
 }  // namespace ompl_replan::manager::detail

@@ -71,10 +71,12 @@ private:
     std::shared_ptr<Plan> followUp(const Plan &plan, Plan::Kind kind, double tauSwitch);
     void brake(double time, const PlanPtr &plan, const CheckResult &check, double tauSwitch);
     void resume(const PlanPtr &plan, const CheckResult &check, const ExecutionState &state, double tauSwitch);
-    /** Whether the separation monitoring would stop \e resume (from \e from at \e scaling) at once, or allow it less
-        than \e scaling with RESUME_HEADROOM to spare, on \e check's snapshot at manager time \e time. */
-    bool separationForbids(const Plan &resume, const Eigen::VectorXd &from, double scaling, const CheckResult &check,
-                           double time);
+    /** A resume of brake \e plan from its state at \e tauSwitch at \e scaling, timed on \e check's prediction; null
+        when the robot is still too fast for that scaling or no timing is free. */
+    std::shared_ptr<Plan> resumePlan(const Plan &plan, const CheckResult &check, double tauSwitch, double scaling);
+    /** The scaling the separation monitoring leaves \e resume on \e check's snapshot at manager time \e time,
+        RESUME_HEADROOM of its limit, or 0 when it would stop the resume at once. */
+    double resumeAllowance(const Plan &resume, const CheckResult &check, double time);
 
     const ManagerSettings &settings_;
     const Validation &validation_;
