@@ -135,37 +135,47 @@ double obbPointDistance(const fcl::OBBd &obb, const Eigen::Vector3d &p)
     return (local.cwiseAbs() - obb.extent).cwiseMax(0.0).norm();
 }
 
-/** Smallest distance from a sphere (centre \e c in the mesh frame, radius \e r) to the mesh's triangles, found
-    depth-first through the mesh's OBBRSS tree, nearer child first, skipping nodes not nearer than \e best. Returns
-    \e best when nothing is nearer; negative on overlap. FCL 0.7's own mesh-sphere queries fit a fresh OBBRSS
-    around the sphere on every call (an eigen-decomposition and a heap allocation); this needs neither. */
-double sphereMeshDistance(const Mesh &mesh, int node, const Eigen::Vector3d &c, double r, double best,
-                          Eigen::Vector3d *closest = nullptr)
+/** Smallest distance from a shape to the mesh's triangles, found depth-first through the mesh's OBBRSS tree, nearer
+    child first, skipping nodes not nearer than \e best: \e nodeBound(obb) bounds the distance to a node from below,
+    \e leafDistance(triangle index) measures a triangle (and keeps its closest points when nearer than \e best).
+    Returns \e best when nothing is nearer; negative on overlap. */
+template <typename NodeBound, typename LeafDistance>
+double meshDistance(const Mesh &mesh, int node, double best, const NodeBound &nodeBound,
+                    const LeafDistance &leafDistance)
 {
     const fcl::BVNode<fcl::OBBRSSd> &bv = mesh.getBV(node);
     if (bv.isLeaf())
-    {
-        const fcl::Triangle &t = mesh.tri_indices[bv.primitiveId()];
-        const Eigen::Vector3d q =
-            closestPointOnTriangle(c, mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]);
-        const double d = (q - c).norm() - r;
-        if (d >= best)
-            return best;
-        if (closest != nullptr)
-            *closest = q;
-        return d;
-    }
+        return std::min(best, leafDistance(bv.primitiveId(), best));
     const int first = bv.leftChild(), second = bv.rightChild();
-    const double d1 = obbPointDistance(mesh.getBV(first).bv.obb, c) - r;
-    const double d2 = obbPointDistance(mesh.getBV(second).bv.obb, c) - r;
+    const double d1 = nodeBound(mesh.getBV(first).bv.obb), d2 = nodeBound(mesh.getBV(second).bv.obb);
     const bool firstNearer = d1 <= d2;
     const int near = firstNearer ? first : second, far = firstNearer ? second : first;
     const double dNear = firstNearer ? d1 : d2, dFar = firstNearer ? d2 : d1;
     if (dNear < best)
-        best = sphereMeshDistance(mesh, near, c, r, best, closest);
+        best = meshDistance(mesh, near, best, nodeBound, leafDistance);
     if (dFar < best && best > 0.0)
-        best = sphereMeshDistance(mesh, far, c, r, best, closest);
+        best = meshDistance(mesh, far, best, nodeBound, leafDistance);
     return best;
+}
+
+/** Smallest distance from a sphere (centre \e c in the mesh frame, radius \e r) to the mesh's triangles
+    (meshDistance()), with the closest triangle point in \e closest. FCL 0.7's own mesh-sphere queries fit a fresh
+    OBBRSS around the sphere on every call (an eigen-decomposition and a heap allocation); this needs neither. */
+double sphereMeshDistance(const Mesh &mesh, const Eigen::Vector3d &c, double r, double best,
+                          Eigen::Vector3d *closest = nullptr)
+{
+    return meshDistance(
+        mesh, 0, best, [&](const fcl::OBBd &obb) { return obbPointDistance(obb, c) - r; },
+        [&](int triangle, double nearest)
+        {
+            const fcl::Triangle &t = mesh.tri_indices[triangle];
+            const Eigen::Vector3d q =
+                closestPointOnTriangle(c, mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]);
+            const double d = (q - c).norm() - r;
+            if (d < nearest && closest != nullptr)
+                *closest = q;
+            return d;
+        });
 }
 
 /** sphereMeshDistance() of a sphere (world centre and radius) against \e mesh posed at \e meshPose, capped at
@@ -177,7 +187,7 @@ bool sphereMeshProximity(const Mesh &mesh, const Eigen::Isometry3d &meshPose, co
 {
     const Eigen::Vector3d local = meshPose.linear().transpose() * (centre - meshPose.translation());
     Eigen::Vector3d closest = local;
-    distance = std::min(cap, sphereMeshDistance(mesh, 0, local, radius, cap, &closest));
+    distance = std::min(cap, sphereMeshDistance(mesh, local, radius, cap, &closest));
     if (!(distance > 0.0 && distance < cap))
         return false;
     onMesh = meshPose * closest;
@@ -242,39 +252,27 @@ double obbSegmentLowerBound(const fcl::OBBd &obb, const Eigen::Vector3d &p, cons
     return std::max(gap, obbPointDistance(obb, 0.5 * (p + q)) - 0.5 * (q - p).norm());
 }
 
-/** Smallest distance from a capsule (the segment [p, q] in the mesh frame, radius \e r) to the mesh's triangles,
-    as sphereMeshDistance() does for a sphere, and the closest points on the segment and the mesh. FCL 0.7 runs its
-    generic GJK for each triangle against a capsule, many times slower. */
-double capsuleMeshDistance(const Mesh &mesh, int node, const Eigen::Vector3d &p, const Eigen::Vector3d &q, double r,
-                           double best, Eigen::Vector3d *onSegment = nullptr, Eigen::Vector3d *onMesh = nullptr)
+/** Smallest distance from a capsule (the segment [p, q] in the mesh frame, radius \e r) to the mesh's triangles
+    (meshDistance()), with the closest points on the segment and the mesh. FCL 0.7 runs its generic GJK for each
+    triangle against a capsule, many times slower. */
+double capsuleMeshDistance(const Mesh &mesh, const Eigen::Vector3d &p, const Eigen::Vector3d &q, double r, double best,
+                           Eigen::Vector3d *onSegment = nullptr, Eigen::Vector3d *onMesh = nullptr)
 {
-    const fcl::BVNode<fcl::OBBRSSd> &bv = mesh.getBV(node);
-    if (bv.isLeaf())
-    {
-        const fcl::Triangle &t = mesh.tri_indices[bv.primitiveId()];
-        Eigen::Vector3d s, m;
-        const double d = std::sqrt(segmentTriangleDistanceSquared(p, q, mesh.vertices[t[0]], mesh.vertices[t[1]],
-                                                                  mesh.vertices[t[2]], s, m)) -
-                         r;
-        if (d >= best)
-            return best;
-        if (onSegment != nullptr)
-            *onSegment = s;
-        if (onMesh != nullptr)
-            *onMesh = m;
-        return d;
-    }
-    const int first = bv.leftChild(), second = bv.rightChild();
-    const double d1 = obbSegmentLowerBound(mesh.getBV(first).bv.obb, p, q) - r;
-    const double d2 = obbSegmentLowerBound(mesh.getBV(second).bv.obb, p, q) - r;
-    const bool firstNearer = d1 <= d2;
-    const int near = firstNearer ? first : second, far = firstNearer ? second : first;
-    const double dNear = firstNearer ? d1 : d2, dFar = firstNearer ? d2 : d1;
-    if (dNear < best)
-        best = capsuleMeshDistance(mesh, near, p, q, r, best, onSegment, onMesh);
-    if (dFar < best && best > 0.0)
-        best = capsuleMeshDistance(mesh, far, p, q, r, best, onSegment, onMesh);
-    return best;
+    return meshDistance(
+        mesh, 0, best, [&](const fcl::OBBd &obb) { return obbSegmentLowerBound(obb, p, q) - r; },
+        [&](int triangle, double nearest)
+        {
+            const fcl::Triangle &t = mesh.tri_indices[triangle];
+            Eigen::Vector3d s, m;
+            const double d = std::sqrt(segmentTriangleDistanceSquared(p, q, mesh.vertices[t[0]], mesh.vertices[t[1]],
+                                                                      mesh.vertices[t[2]], s, m)) -
+                             r;
+            if (d < nearest && onSegment != nullptr)
+                *onSegment = s;
+            if (d < nearest && onMesh != nullptr)
+                *onMesh = m;
+            return d;
+        });
 }
 
 /** The axis of capsule \e shape at \e pose, in the frame of \e frame: its ends \e p and \e q. */
@@ -295,7 +293,7 @@ bool capsuleMeshProximity(const Mesh &mesh, const Eigen::Isometry3d &meshPose, c
 {
     Eigen::Vector3d p, q, axisPoint, meshPoint;
     capsuleAxisIn(meshPose, shape, pose, p, q);
-    distance = std::min(cap, capsuleMeshDistance(mesh, 0, p, q, shape.radius, cap, &axisPoint, &meshPoint));
+    distance = std::min(cap, capsuleMeshDistance(mesh, p, q, shape.radius, cap, &axisPoint, &meshPoint));
     if (!(distance > 0.0 && distance < cap))
         return false;
     onMesh = meshPose * meshPoint;
@@ -722,13 +720,13 @@ double CheckerCore::elementObstacleDistance(int e, const ObstacleEntry &o, Conte
     {
         const Eigen::Isometry3d &pose = c.elementPoses[e];
         const Eigen::Vector3d centre = pose.linear().transpose() * (o.obstacle.pose.translation() - pose.translation());
-        return sphereMeshDistance(*el.mesh, 0, centre, o.obstacle.shape.radius, best);
+        return sphereMeshDistance(*el.mesh, centre, o.obstacle.shape.radius, best);
     }
     if (el.mesh != nullptr && o.obstacle.shape.type == robot::ShapeType::CAPSULE)
     {
         Eigen::Vector3d p, q;
         capsuleAxisIn(c.elementPoses[e], o.obstacle.shape, o.obstacle.pose, p, q);
-        return capsuleMeshDistance(*el.mesh, 0, p, q, o.obstacle.shape.radius, best);
+        return capsuleMeshDistance(*el.mesh, p, q, o.obstacle.shape.radius, best);
     }
     // FCL prunes a BV pair when (d >= min - abs_err) && (d (1 + rel_err) >= min), so rel_err acts only together
     // with a large abs_err. FCL 0.7 ignores both for mesh-primitive pairs, which stay exact.

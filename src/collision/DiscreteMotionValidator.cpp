@@ -53,17 +53,20 @@ bool DiscreteMotionValidator::checkSegment(const double *a, const double *b, con
             q[i] = a[i] + (b[i] - a[i]) * t;
         return core.isValid(q, *c, scene);
     };
-    // The deadline is looked at every DEADLINE_STRIDE states: a clock read costs a fraction of one state's check.
-    // Each state is taken from the budget before it is checked.
+    // A counted motion takes each state from the budget before it is checked, and looks at the deadline every
+    // DEADLINE_STRIDE states: a clock read costs a fraction of one state's check.
     unsigned int sinceLook = 0;
-    auto stop = [&] { return budget != nullptr && ++sinceLook % DEADLINE_STRIDE == 0 && checker_->stopAtDeadline(); };
-    auto refused = [budget] { return budget != nullptr && !budget->nextState(); };
+    auto refused = [&]
+    {
+        return budget != nullptr &&
+               ((++sinceLook % DEADLINE_STRIDE == 0 && checker_->stopAtDeadline()) || !budget->nextState());
+    };
 
     if (lastValidTime != nullptr)
     {
         // Walk from a, as OMPL does, to report the last valid sample.
         for (unsigned int j = 1; j <= n; ++j)
-            if (stop() || refused() || !validAt(j))
+            if (refused() || !validAt(j))
             {
                 *lastValidTime = static_cast<double>(j - 1) / n;
                 return false;
@@ -86,7 +89,7 @@ bool DiscreteMotionValidator::checkSegment(const double *a, const double *b, con
         step <<= 1;
     for (step >>= 1; step >= 1; step >>= 1)
         for (unsigned int j = step; j < n; j += 2 * step)
-            if (stop() || refused() || !validAt(j))
+            if (refused() || !validAt(j))
                 return false;
     return true;
 }

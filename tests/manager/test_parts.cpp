@@ -66,6 +66,21 @@ struct Parts
         plan->path = std::make_shared<trajectory::Path>(plan->trajectory->path());
         return plan;
     }
+
+    /** The straight plan braking from its instant \e tau at scaling 1, as plan 2, begun as the active plan. */
+    std::shared_ptr<Plan> brakeAt(double tau)
+    {
+        const auto cruise = straightPlan();
+        auto brake = std::make_shared<Plan>();
+        brake->version = 2;
+        brake->pathVersion = cruise->pathVersion;
+        brake->kind = Plan::Kind::BRAKE;
+        brake->switchTime = tau;
+        brake->trajectory = cruise->trajectory->stoppingTrajectory(tau, 1.0);
+        brake->path = cruise->path;
+        plans.begin(brake);
+        return brake;
+    }
 };
 
 collision::SceneSnapshotPtr ballAt(double x, double radius = 0.1)
@@ -276,15 +291,7 @@ TEST(ManagerParts, PathCheckResumesABrakeAtTheAllowedScalingWithoutAJump)
         Parts parts;
         manager::detail::PathCheck check(parts.settings, *parts.validation, parts.plans, parts.reporter,
                                          parts.safety);
-        const auto cruise = parts.straightPlan();
-        auto brake = std::make_shared<Plan>();
-        brake->version = 2;
-        brake->pathVersion = cruise->pathVersion;
-        brake->kind = Plan::Kind::BRAKE;
-        brake->switchTime = 1.5;
-        brake->trajectory = cruise->trajectory->stoppingTrajectory(1.5, 1.0);
-        brake->path = cruise->path;
-        parts.plans.begin(brake);
+        const auto brake = parts.brakeAt(1.5);
         const double tau = brake->switchTime + brakeLocal;
         const trajectory::JointState now = brake->trajectory->stateAt(brakeLocal);
         parts.robotState.write(tau, tau, 1.0, 0.5, brake->version, now.position, now.velocity, now.acceleration);
@@ -318,15 +325,7 @@ TEST(ManagerParts, PathCheckAssessesAStoppedRobotWithTheMotionItWouldResumeOn)
         Parts parts;
         manager::detail::PathCheck check(parts.settings, *parts.validation, parts.plans, parts.reporter, parts.safety);
         check.enableSeparationMonitoring(parts.world.space.checker);
-        const auto cruise = parts.straightPlan();
-        auto brake = std::make_shared<Plan>();
-        brake->version = 2;
-        brake->pathVersion = cruise->pathVersion;
-        brake->kind = Plan::Kind::BRAKE;
-        brake->switchTime = 1.5;
-        brake->trajectory = cruise->trajectory->stoppingTrajectory(1.5, 1.0);
-        brake->path = cruise->path;
-        parts.plans.begin(brake);
+        const auto brake = parts.brakeAt(1.5);
         const double tau = brake->switchTime + brake->trajectory->duration() + 0.2;
         const trajectory::JointState now = brake->trajectory->stateAt(brake->trajectory->duration());
         EXPECT_EQ(now.velocity.norm(), 0.0);
