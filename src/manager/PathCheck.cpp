@@ -289,10 +289,10 @@ void PathCheck::resume(const PlanPtr &plan, const CheckResult &check, const Exec
     // bounded rate would take the robot inside S_p and stop it again at once (a stop-and-go every check). So the
     // resume runs within the limit from its switch, its trajectory starting at the braking velocity divided by its
     // scaling, which the limits allow once the brake has slowed the robot that far. Among people it runs a little
-    // below the limit, which falls as they come closer: at the limit itself the next check would stop it again.
+    // below the limit (SeparationParameters::resumeSpeedShare), which falls as they come closer.
     const double limit = safety_.scaling.load(std::memory_order_relaxed);
     const bool monitored = monitor_ && monitor_->monitors(*check.snapshot);
-    double scaling = std::min(state.targetScaling, monitored ? RESUME_HEADROOM * limit : limit);
+    double scaling = std::min(state.targetScaling, monitored ? settings_.separation.resumeSpeedShare * limit : limit);
     // The brake's stand-in for the motion that follows is not that motion: the resume's own trajectory (from the
     // brake's state at its switch, corner blends included) may go faster toward a person. So the resume is
     // assessed as the next checks will assess it, and built again, once, at the scaling its own trajectory allows
@@ -344,6 +344,6 @@ double PathCheck::resumeAllowance(const Plan &resume, const CheckResult &check, 
     motionAhead(resume, at, unitStoppingTime);
     const safety::SeparationAssessment assessment = monitor_->assess(
         resume.trajectory->stateAt(0.0).position, velocities_, scaling, unitStoppingTime, *check.snapshot, time, false);
-    return assessment.mustStop ? 0.0 : RESUME_HEADROOM * assessment.speedScaling;
+    return assessment.mustStop ? 0.0 : settings_.separation.resumeSpeedShare * assessment.speedScaling;
 }
 }  // namespace ompl_replan::manager::detail

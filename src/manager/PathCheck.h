@@ -75,7 +75,7 @@ private:
         when the robot is still too fast for that scaling or no timing is free. */
     std::shared_ptr<Plan> resumePlan(const Plan &plan, const CheckResult &check, double tauSwitch, double scaling);
     /** The scaling the separation monitoring leaves \e resume on \e check's snapshot at manager time \e time,
-        RESUME_HEADROOM of its limit, or 0 when it would stop the resume at once. */
+        SeparationParameters::resumeSpeedShare of its limit, or 0 when it would stop the resume at once. */
     double resumeAllowance(const Plan &resume, const CheckResult &check, double time);
 
     const ManagerSettings &settings_;
@@ -89,9 +89,6 @@ private:
     double accelerationTime_{0.0};
     /** How far ahead on a trajectory (s at unit scaling) the separation monitoring takes its velocities. */
     static constexpr double LOOK_AHEAD = 0.5;
-    /** Among people, a stopped robot resumes at most at this share of the speed scaling the separation allows, so
-        that the limit can fall a little (a person coming closer) before the robot must stop again. */
-    static constexpr double RESUME_HEADROOM = 0.8;
 
     CheckResultPtr latest_;  // std::atomic_load / std::atomic_store
     // The step's own data.

@@ -90,6 +90,9 @@ void SeparationParameters::validate(const std::string &context) const
     require(humanPositionUncertainty, false, prefix, "humanPositionUncertainty", "Z_d", "m");
     require(robotPositionUncertainty, false, prefix, "robotPositionUncertainty", "Z_r", "m");
     require(resumeHysteresis, false, prefix, "resumeHysteresis", "resume hysteresis", "m");
+    if (!(resumeSpeedShare > 0.0 && resumeSpeedShare <= 1.0))
+        throw Exception(prefix + ": resumeSpeedShare (resume speed share) must be in (0, 1] (got " +
+                        number(resumeSpeedShare) + ")");
 }
 
 SeparationTerms separationTerms(const SeparationParameters &p, double humanSpeed, double robotSpeed,

@@ -483,7 +483,8 @@ void readSeparation(const YamlReader &r, const YAML::Node &node, safety::Separat
         {"intrusion_distance", &p.intrusionDistance, distance},
         {"human_position_uncertainty", &p.humanPositionUncertainty, distance},
         {"robot_position_uncertainty", &p.robotPositionUncertainty, distance},
-        {"resume_hysteresis", &p.resumeHysteresis, distance}};
+        {"resume_hysteresis", &p.resumeHysteresis, distance},
+        {"resume_speed_share", &p.resumeSpeedShare, positive(1.0)}};
     std::set<std::string> allowed{"use_measured_human_speed"};
     for (const auto &q : quantities)
         allowed.insert(q.key);

@@ -292,6 +292,12 @@ TEST(SeparationMonitoring, ValidateNamesTheField)
                     HasSubstr("robotPositionUncertainty (Z_r)"));
         EXPECT_THAT(failing([&](SeparationParameters &p) { p.resumeHysteresis = bad; }), HasSubstr("resumeHysteresis"));
     }
+    for (double bad : {0.0, -0.5, 1.01, NAN_VALUE, INF_VALUE})
+        EXPECT_THAT(failing([&](SeparationParameters &p) { p.resumeSpeedShare = bad; }),
+                    HasSubstr("resumeSpeedShare (resume speed share) must be in (0, 1]"));
+    SeparationParameters atTheLimit;
+    atTheLimit.resumeSpeedShare = 1.0;
+    EXPECT_NO_THROW(atTheLimit.validate("cell 3"));
 }
 
 TEST(SeparationMonitoring, BadArgumentsNameTheArgument)

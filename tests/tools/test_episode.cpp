@@ -15,6 +15,7 @@
 #include "../TestUtils.h"
 
 #include <gtest/gtest.h>
+#include <ompl/util/RandomNumbers.h>
 
 #include <algorithm>
 #include <cmath>
@@ -308,6 +309,24 @@ TEST(Episode, AnArmStoppedForAPersonGoesOnWithoutStopAndGo)
     EXPECT_EQ(m.ssmViolationTime, 0.0) << "seed " << m.seed;
     EXPECT_GE(m.separationStops, 1u) << "seed " << m.seed << ": the person never stopped the arm";
     EXPECT_LE(m.separationStops, 12u) << "seed " << m.seed;
+}
+
+TEST(Episode, AResumeTheSeparationWouldSlowIsBuiltAgainAtTheScalingItAllows)
+{
+    // arm_person_walkthrough with DRRT, seed 12: the person stops at the end of the walk, 0.97 m from the arm held
+    // for them. The resume's own trajectory turns more toward the person than the brake's stand-in for it, so the
+    // monitoring allowed it less than the scaling it was built at; refused at every check, the arm stood until the
+    // time limit. Now such a resume is built again at the scaling its own trajectory allows. The episode is the
+    // benchmark tool's, OMPL seed included: no OMPL RNG exists yet in this process (each test runs in its own).
+    const auto scenario = tools::loadScenario(
+        std::string(OMPL_REPLAN_SOURCE_DIR) + "/scenarios/arm_person_walkthrough.yaml", test::robotsDir());
+    const tools::ReplannerEntry drrt{"DRRT", {}, "DRRT"};
+    const EpisodeConfig config = scenario.episodeConfig(11, drrt);
+    ASSERT_EQ(config.seed, 12u);
+    ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(config.seed));
+    const tools::EpisodeMetrics m = tools::runEpisode(config);
+    EXPECT_TRUE(m.success) << "seed " << m.seed << ": " << m.finalState;
+    EXPECT_EQ(m.ssmViolationTime, 0.0) << "seed " << m.seed;
 }
 
 TEST(Episode, BadInputThrows)

@@ -232,7 +232,8 @@ TEST(Scenarios, MovingWorldAndSeparationKeysParse)
         "separation",
         "{check_horizon: 0.8, prediction_slab: 0.02, escape: false, separation_from_moving_obstacles: true, "
         "separation: {human_speed: 2.0, use_measured_human_speed: true, reaction_time: 0.1, intrusion_distance: 0.85, "
-        "human_position_uncertainty: 0.08, robot_position_uncertainty: 0.02, resume_hysteresis: 0.1}}",
+        "human_position_uncertainty: 0.08, robot_position_uncertainty: 0.02, resume_hysteresis: 0.1, "
+        "resume_speed_share: 0.6}}",
         PERSON));
     EXPECT_DOUBLE_EQ(s.settings.checkHorizon, 0.8);
     EXPECT_DOUBLE_EQ(s.settings.predictionSlab, 0.02);
@@ -246,15 +247,18 @@ TEST(Scenarios, MovingWorldAndSeparationKeysParse)
     EXPECT_DOUBLE_EQ(p.humanPositionUncertainty, 0.08);
     EXPECT_DOUBLE_EQ(p.robotPositionUncertainty, 0.02);
     EXPECT_DOUBLE_EQ(p.resumeHysteresis, 0.1);
+    EXPECT_DOUBLE_EQ(p.resumeSpeedShare, 0.6);
     // Defaults: ISO 13855's walking speed, the derived reaction time, people only.
     const auto d = tools::loadScenario(writeScenario("separation_defaults", "{clock: simulated}", PERSON));
     EXPECT_DOUBLE_EQ(d.settings.separation.humanSpeed, 1.6);
     EXPECT_LT(d.settings.separation.reactionTime, 0.0);
     EXPECT_FALSE(d.settings.separationFromMovingObstacles);
     EXPECT_TRUE(d.settings.escape);
+    EXPECT_DOUBLE_EQ(d.settings.separation.resumeSpeedShare, 0.8);
 
     for (const auto &[manager, expected] : std::vector<std::pair<std::string, std::string>>{
              {"{separation: {human_speed: -1}}", "'human_speed' must be in (0, 10] m/s"},
+             {"{separation: {resume_speed_share: 0}}", "'resume_speed_share' must be in (0, 1]"},
              {"{separation: {human_sped: 1}}", "unknown key 'human_sped' in manager: separation"},
              {"{separation_from_moving_obstacles: maybe}", "'separation_from_moving_obstacles' must be true or false"},
              {"{prediction_slab: 0}", "'prediction_slab' must be in [0.001, 10] s"}})

@@ -58,6 +58,11 @@ struct SeparationParameters
         v_h T_r + C + Z_d + Z_r by this much, so that sensor noise at that boundary does not make the robot start
         and stop repeatedly. Default 0.05 m (the default Z_d). Zero or positive. */
     double resumeHysteresis{0.05};
+    /** \brief Resume speed share (not a term of the standard): a robot that stopped for a person resumes at most at
+        this share of the speed scaling the separation allows, so that the limit can fall a little (the person coming
+        closer) before the robot has to stop again; at the limit itself the next check would stop it at once. Default
+        0.8. In (0, 1]. */
+    double resumeSpeedShare{0.8};
 
     /** \brief T_r with the default applied: reactionTime when it is zero or positive, else \e derived (the reaction
         time the caller derives from its rates, e.g. one perception period plus one check period plus one
