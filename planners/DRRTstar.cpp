@@ -10,6 +10,7 @@
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/PathSimplifier.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/util/GeometricEquations.h>
 #include <ompl/util/String.h>
 
@@ -56,6 +57,8 @@ DRRTstar::DRRTstar(const ob::SpaceInformationPtr &si) : GoalRootedTree(si, "DRRT
                                &DRRTstar::getImprovementIterations, "0:1:1000000");
     declareParam<bool>("keep_detached", this, &DRRTstar::setKeepDetached, &DRRTstar::getKeepDetached, "0,1");
     declareParam<bool>("continuous", this, &DRRTstar::setContinuous, &DRRTstar::getContinuous, "0,1");
+    declareParam<unsigned int>("connect_first", this, &DRRTstar::setConnectFirst, &DRRTstar::getConnectFirst,
+                               "0:100:100000");
 
     addPlannerProgressProperty("best cost REAL", [this] { return ompl::toString(bestCost_.load()); });
 }
@@ -706,6 +709,26 @@ ReplanResult DRRTstar::replan(const ReplanRequest &request, const ob::PlannerTer
     if (!ensureRoots(ptc))
         return finish(ptc ? ReplanStatus::TIMEOUT : ReplanStatus::FAILED);
 
+    // Each better path is handed out as soon as it is known; on a free request only those shorter than the current
+    // path (search.bestCost below).
+    IntermediatePaths reports(*this);
+    if (!obstructed)
+        reports.setLengthBound(request.cost());
+    // The robot waits for its first path: a bidirectional search gives one before the tree's repair.
+    std::shared_ptr<og::PathGeometric> connected;
+    if (obstructed && connectFirst_ > 0)
+    {
+        watch.enter("connect first");
+        connected = connectFirst(configuration, ptc);
+        if (connected)
+        {
+            reports.report(*connected);
+            watch.enter("connect first: shortcut");
+            if (simplifyPath(*connected, ptc))
+                reports.report(*connected);
+        }
+    }
+
     // The tree is repaired around the obstruction; the subtrees it cuts off are reconnected first, then those
     // detached before (the scene may have changed since).
     watch.enter("invalidate");
@@ -720,11 +743,6 @@ ReplanResult DRRTstar::replan(const ReplanRequest &request, const ob::PlannerTer
     if (roots_.empty() && !ensureRoots(ptc))
         return finish(ptc ? ReplanStatus::TIMEOUT : ReplanStatus::FAILED);
 
-    // Each better branch is handed out as soon as it is verified; on a free request only those shorter than the
-    // current path (search.bestCost below).
-    IntermediatePaths reports(*this);
-    if (!obstructed)
-        reports.setLengthBound(request.cost());
     Search search;
     search.reports = &reports;
     search.configuration = configuration;
@@ -734,6 +752,8 @@ ReplanResult DRRTstar::replan(const ReplanRequest &request, const ob::PlannerTer
     // The subtree that holds the configuration is reconnected first, so that a path comes as soon as it is attached
     // (the first step of run() verifies and reports it); the other detached subtrees follow at the safe points.
     reconnect(ptc, target);
+    if (connected)
+        graft(*connected, target);
     if (obstructed)
     {
         // The blocked stretch: from the state before the first obstructed edge to the state after the last one.
@@ -762,10 +782,20 @@ ReplanResult DRRTstar::replan(const ReplanRequest &request, const ob::PlannerTer
     run(search, ptc);
     watch.enter("result");
     lastTarget_ = target;
-    const std::size_t reused = search.best != nullptr ? countReused(search) : 0;
+    // The first path stays the answer unless the tree verified a shorter branch (a grafted one is the same path);
+    // it reuses no node of the tree.
+    const bool firstPathStays =
+        connected && (search.best == nullptr || connected->length() < search.bestCost * (1.0 - 1e-9));
+    const std::size_t reused = search.best != nullptr && !firstPathStays ? countReused(search) : 0;
     if (!keepDetached_)
         dropDetached();
     result.statistics.nodesReused = reused;
+    if (firstPathStays)
+    {
+        result.path = connected;
+        bestCost_ = connected->length();
+        return finish(ReplanStatus::NEW_PATH);
+    }
     if (search.best != nullptr)
     {
         result.path = search.bestPath;
@@ -778,6 +808,74 @@ ReplanResult DRRTstar::replan(const ReplanRequest &request, const ob::PlannerTer
     if (!obstructed)
         return finish(ReplanStatus::KEPT_PATH);
     return finish(ptc ? ReplanStatus::TIMEOUT : ReplanStatus::FAILED);
+}
+
+std::shared_ptr<og::PathGeometric> DRRTstar::connectFirst(const ob::State *configuration,
+                                                          const ob::PlannerTerminationCondition &ptc)
+{
+    if (!connector_)
+        connector_ = std::make_shared<og::RRTConnect>(si_);
+    connector_->setRange(maxDistance_);
+    auto pdef = std::make_shared<ob::ProblemDefinition>(si_);
+    pdef->addStartState(configuration);
+    pdef->setGoal(pdef_->getGoal());
+    connector_->clear();
+    connector_->setProblemDefinition(pdef);
+    // RRTConnect looks at its condition once per iteration. A call whose budget is spent already does not start
+    // it: its check of the start state would be refused, and it would log that the start is invalid.
+    if (ptc)
+        return nullptr;
+    unsigned int looks = 0;
+    const ob::PlannerTerminationCondition bounded([&] { return ptc() || ++looks > connectFirst_; });
+    if (connector_->solve(bounded) != ob::PlannerStatus::EXACT_SOLUTION)
+        return nullptr;
+    auto path = std::dynamic_pointer_cast<og::PathGeometric>(pdef->getSolutionPath());
+    if (!path || path->getStateCount() < 2 || si_->distance(path->getState(0), configuration) != 0.0)
+        return nullptr;
+    return path;
+}
+
+void DRRTstar::graft(const og::PathGeometric &path, Motion *target)
+{
+    const TerminationWatch::Phase phase(watch_, "graft");
+    const std::size_t n = path.getStateCount();
+    if (!(path.length() < target->cost))
+        return;
+    // No tree edge is longer than the range (the re-checks around an obstruction stay local): a shortcut path's
+    // longer segments get states in between, on segments found valid.
+    og::PathGeometric branch(si_);
+    branch.append(path.getState(0));
+    ScopedState between(si_);
+    for (std::size_t i = 0; i + 1 < n; ++i)
+    {
+        const double length = si_->distance(path.getState(i), path.getState(i + 1));
+        const auto pieces = static_cast<unsigned int>(std::ceil(length / maxDistance_ * (1.0 - 1e-9)));
+        for (unsigned int k = 1; k < pieces; ++k)
+        {
+            si_->getStateSpace()->interpolate(path.getState(i), path.getState(i + 1), static_cast<double>(k) / pieces,
+                                              between.get());
+            branch.append(between.get());
+        }
+        branch.append(path.getState(i + 1));
+    }
+    const std::size_t count = branch.getStateCount();
+    const ob::State *goal = branch.getState(count - 1);
+    Motion *parent = nullptr;
+    for (Motion *root : roots_)
+        if (si_->distance(root->state, goal) == 0.0)
+            parent = root;
+    if (parent == nullptr)
+        parent = addRoot(goal);
+    // RRTConnect checked every state and edge of the path on this call's snapshot, in the direction of travel.
+    for (std::size_t i = count - 2; i >= 1; --i)
+    {
+        Motion *motion = addMotion(branch.getState(i), parent);
+        motion->stateChecked = checkEpoch_;
+        motion->checked = checkEpoch_;
+        parent = motion;
+    }
+    setParent(target, parent, opt_->motionCost(target->state, parent->state).value());
+    target->checked = checkEpoch_;
 }
 
 // ---- planner data ----

@@ -115,8 +115,9 @@ TEST(DRRTstar, ParametersAndRegistry)
     PointScene scene(2);
     DRRTstar planner(scene.getSpaceInformation());
     EXPECT_EQ(planner.getTrigger(), ReplanTrigger::ON_OBSTRUCTION);
-    for (const char *name : {"range", "goal_bias", "rewire_factor", "use_k_nearest", "local_bias", "local_radius",
-                             "recheck_radius", "improvement_iterations", "simplify", "keep_detached", "continuous"})
+    for (const char *name :
+         {"range", "goal_bias", "rewire_factor", "use_k_nearest", "local_bias", "local_radius", "recheck_radius",
+          "improvement_iterations", "simplify", "keep_detached", "continuous", "connect_first"})
         EXPECT_TRUE(planner.params().hasParam(name)) << name;
     EXPECT_EQ(planner.getRewireFactor(), 1.1);
     EXPECT_TRUE(planner.getKNearest());
@@ -127,6 +128,7 @@ TEST(DRRTstar, ParametersAndRegistry)
     EXPECT_FALSE(planner.getSimplify());
     EXPECT_TRUE(planner.getKeepDetached());
     EXPECT_FALSE(planner.getContinuous());
+    EXPECT_EQ(planner.getConnectFirst(), 1000u);
     EXPECT_TRUE(planner.getSpecs().optimizingPaths);
     EXPECT_TRUE(planner.getSpecs().canReportIntermediateSolutions);
 
@@ -136,6 +138,8 @@ TEST(DRRTstar, ParametersAndRegistry)
     EXPECT_EQ(planner.getRewireFactor(), 1.5);
     ASSERT_TRUE(planner.params().setParam("improvement_iterations", "25"));
     EXPECT_EQ(planner.getImprovementIterations(), 25u);
+    ASSERT_TRUE(planner.params().setParam("connect_first", "0"));
+    EXPECT_EQ(planner.getConnectFirst(), 0u);
     ASSERT_TRUE(planner.params().setParam("continuous", "1"));
     EXPECT_EQ(planner.getTrigger(), ReplanTrigger::CONTINUOUS);
     EXPECT_THROW(planner.setRewireFactor(0.0), ompl_replan::Exception);
@@ -155,6 +159,7 @@ TEST(DRRTstar, LocalRewiringReattachesTheCutBranch)
         auto p = makeProblem(dim, {});
         p.planner->setRange(0.05);  // short edges: a dense tree along the path
         p.planner->setImprovementIterations(1);
+        p.planner->setConnectFirst(0);  // the repair itself
         ASSERT_EQ(p.planner->solve(workBudget(dim == 2 ? 3000 : 4000)), ob::PlannerStatus::EXACT_SOLUTION);
         auto path = solutionPath(p.pdef);
         ASSERT_TRUE(path);
@@ -199,6 +204,48 @@ TEST(DRRTstar, LocalRewiringReattachesTheCutBranch)
         EXPECT_GE(reattached, behind * 8 / 10) << "dim " << dim << ": " << reattached << " of " << behind;
         EXPECT_GT(result.statistics.nodesReused, reattached) << "re-attached nodes count as reused";
         EXPECT_LE(result.statistics.nodesRemoved, before / 10) << "dim " << dim;
+    }
+}
+
+// In an obstructed call the bidirectional search of connect_first hands out a path before the tree is repaired
+// (the robot waits for it), and the path becomes a branch of the tree, which the rest of the call improves on.
+TEST(DRRTstar, ConnectFirstHandsOutAPathBeforeTheRepair)
+{
+    for (unsigned int dim : {2u, 3u})
+    {
+        std::uint64_t checksToFirstPath[2] = {0, 0};
+        for (const unsigned int connectFirst : {0u, 1000u})
+        {
+            auto p = makeProblem(dim, {});
+            p.planner->setRange(0.05);  // short edges: a dense tree, a long re-check around the obstruction
+            p.planner->setConnectFirst(connectFirst);
+            ASSERT_EQ(p.planner->solve(workBudget(dim == 2 ? 3000 : 4000)), ob::PlannerStatus::EXACT_SOLUTION);
+            auto path = solutionPath(p.pdef);
+            ASSERT_TRUE(path);
+            std::vector<double> configuration;
+            ReplanRequest request;
+            ASSERT_TRUE(obstructNearStart(p, path, configuration, request));
+            std::uint64_t &first = checksToFirstPath[connectFirst > 0 ? 1 : 0];
+            const std::uint64_t before = p.scene->getCheckCount();
+            p.pdef->setIntermediateSolutionCallback(
+                [&](const ob::Planner *, const std::vector<const ob::State *> &, const ob::Cost)
+                {
+                    if (first == 0)
+                        first = p.scene->getCheckCount() - before;
+                });
+            const ReplanResult result = p.planner->replan(request, workBudget(6000));
+            const std::string label = "dim " + std::to_string(dim) + ", connect_first " + std::to_string(connectFirst);
+            ASSERT_EQ(result.status, ReplanStatus::NEW_PATH) << label << ": " << toString(result.status);
+            EXPECT_TRUE(validReplannedPath(*p.scene, result, configuration, *p.pdef->getGoal())) << label;
+            EXPECT_TRUE(fineResolutionFree(*p.scene, *result.path)) << label;
+            ASSERT_GT(first, 0u) << label << ": no path was reported during the call";
+            EXPECT_TRUE(p.planner->treeIsConsistent()) << label;
+            EXPECT_TRUE(p.planner->attachedAt(request.configuration()))
+                << label << ": the configuration has a branch to the goal";
+        }
+        EXPECT_LT(3 * checksToFirstPath[1], checksToFirstPath[0])
+            << "dim " << dim << ": " << checksToFirstPath[1] << " checks to the first path with connect_first, "
+            << checksToFirstPath[0] << " without";
     }
 }
 
@@ -466,7 +513,8 @@ TEST(DRRTstar, BoundedNeighbourWorkPerTerminationCheck)
 TEST(DRRTstar, ARepairCutShortGoesOnInTheNextCall)
 {
     auto p = makeProblem(2, {});
-    p.planner->setRange(0.05);  // short edges: many of them near the obstacle
+    p.planner->setRange(0.05);      // short edges: many of them near the obstacle
+    p.planner->setConnectFirst(0);  // the repair itself
     ASSERT_EQ(p.planner->solve(workBudget(3000)), ob::PlannerStatus::EXACT_SOLUTION);
     auto path = solutionPath(p.pdef);
     ASSERT_TRUE(path);

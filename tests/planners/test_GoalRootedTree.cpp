@@ -87,6 +87,12 @@ struct DRRTTree
     {
         EXPECT_EQ(data.numEdges(), grown - 1);
     }
+    /** The planner settings each other state space is tried with. */
+    static constexpr int SPACE_VARIANTS = 1;
+    static std::string configureSpace(Planner &, int)
+    {
+        return "";
+    }
     static void checkOtherSpace(const Planner &, const ReplanResult &, const std::string &)
     {
     }
@@ -147,10 +153,20 @@ struct DRRTstarTree
         EXPECT_GT(result.statistics.iterations, 0u);
         EXPECT_NEAR(planner.getBestCost(), result.path->length(), 1e-9);
     }
+    /** With the first path of the bidirectional search (the default), and with the tree's repair alone. */
+    static constexpr int SPACE_VARIANTS = 2;
+    static std::string configureSpace(Planner &planner, int variant)
+    {
+        if (variant == 0)
+            return "";
+        planner.setConnectFirst(0);
+        return ", connect_first 0";
+    }
     static void checkOtherSpace(const Planner &planner, const ReplanResult &result, const std::string &label)
     {
         EXPECT_TRUE(planner.treeIsConsistent()) << label;
-        EXPECT_GT(result.statistics.nodesReused, 1u) << label;
+        if (planner.getConnectFirst() == 0)  // else the path may be the bidirectional search's, all new nodes
+            EXPECT_GT(result.statistics.nodesReused, 1u) << label;
     }
     static void checkPlannerData(const PointScene &scene, const Planner &planner, ob::PlannerData &data,
                                  std::size_t)
@@ -213,12 +229,12 @@ ReplanRequest requestFor(const ob::SpaceInformationPtr &si, const og::PathGeomet
     return request;
 }
 
-/** Solves, switches the obstacle on, and replans from the start; every path must be valid. */
+/** Solves, switches the obstacle on, and replans from the start with \e planner; every path must be valid. */
 template <typename Traits>
-void solveAndReplan(const ob::SpaceInformationPtr &si, const ob::ProblemDefinitionPtr &pdef,
-                    const std::shared_ptr<std::atomic<bool>> &obstacle, const std::string &label)
+void solveAndReplanWith(const std::shared_ptr<typename Traits::Planner> &planner, const ob::SpaceInformationPtr &si,
+                        const ob::ProblemDefinitionPtr &pdef, const std::shared_ptr<std::atomic<bool>> &obstacle,
+                        const std::string &label)
 {
-    auto planner = std::make_shared<typename Traits::Planner>(si);
     planner->setProblemDefinition(pdef);
     ASSERT_EQ(planner->solve(workBudget(Traits::SPACES_SOLVE_BUDGET)), ob::PlannerStatus::EXACT_SOLUTION) << label;
     auto path = solutionPath(pdef);
@@ -238,6 +254,21 @@ void solveAndReplan(const ob::SpaceInformationPtr &si, const ob::ProblemDefiniti
     for (std::size_t i = 0; i < fine.getStateCount(); ++i)
         ASSERT_TRUE(si->isValid(fine.getState(i))) << label;
     Traits::checkOtherSpace(*planner, result, label);
+}
+
+/** solveAndReplanWith() with a new planner in each of the traits' settings, the obstacle off at each start. */
+template <typename Traits>
+void solveAndReplan(const ob::SpaceInformationPtr &si, const ob::ProblemDefinitionPtr &pdef,
+                    const std::shared_ptr<std::atomic<bool>> &obstacle, const std::string &name)
+{
+    for (int variant = 0; variant < Traits::SPACE_VARIANTS; ++variant)
+    {
+        obstacle->store(false);
+        pdef->clearSolutionPaths();
+        auto planner = std::make_shared<typename Traits::Planner>(si);
+        const std::string label = name + Traits::configureSpace(*planner, variant);
+        solveAndReplanWith<Traits>(planner, si, pdef, obstacle, label);
+    }
 }
 
 /** A step of the obstacle fuzz: a seeded insertion (half of them across \e current, clear of the configuration,

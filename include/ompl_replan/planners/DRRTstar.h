@@ -16,6 +16,11 @@
 #include <memory>
 #include <vector>
 
+namespace ompl::geometric
+{
+class RRTConnect;
+}
+
 namespace ompl_replan::planners
 {
 class TerminationWatch;
@@ -79,7 +84,8 @@ OMPL_CLASS_FORWARD(DRRTstar);
    calls and exported by getPlannerData(): edges from child to parent (the direction of travel) weighted with
    their lengths, goal roots as goal vertices, the starts and the last replanning configuration as start
    vertices, detached nodes tagged DETACHED_VERTEX_TAG. ReplanStatistics: \e nodesReused counts the nodes from
-   earlier calls on the returned branch or re-attached during the call, \e nodesRemoved the nodes deleted
+   earlier calls on the returned branch or re-attached during the call (0 when the path returned is the one of
+   \e connect_first, not grafted), \e nodesRemoved the nodes deleted
    (invalid states; detached nodes when \e keep_detached is off), \e nodesAdded the new nodes.
 
    @par Parameters
@@ -96,6 +102,12 @@ OMPL_CLASS_FORWARD(DRRTstar);
    - \e improvement_iterations (unsigned, default 0: until the termination condition): iterations spent improving
      a path once one is known.
    - \e simplify (bool, default false, as the reference): shortcut the returned path.
+   - \e connect_first (unsigned, default 1000; 0 as the reference): in an obstructed replan(), before step 1, a
+     bidirectional search (ompl::geometric::RRTConnect with the tree's range) from the configuration to the goal,
+     of at most this many iterations. Its path is reported at once, and grafted into the tree after step 3 as a
+     branch of new nodes when it is shorter than the configuration's branch; the repair and the RRT* iterations
+     then improve on it. Without it the robot waits for the repair of the tree: 3 to 8 times as long as planning
+     from scratch (docs/benchmarks.md).
    - \e keep_detached (bool, default true): keep the detached forest between calls; off, the nodes still detached
      at the end of a call are deleted.
    - \e continuous (bool, default false): ReplanTrigger::CONTINUOUS; a free request is then improved on, and a
@@ -180,6 +192,17 @@ public:
     unsigned int getImprovementIterations() const
     {
         return improvementIterations_;
+    }
+
+    /** \brief Iterations of the bidirectional search that looks for a first path in an obstructed replan() before
+        the tree is repaired (0: none, as the reference). */
+    void setConnectFirst(unsigned int iterations)
+    {
+        connectFirst_ = iterations;
+    }
+    unsigned int getConnectFirst() const
+    {
+        return connectFirst_;
     }
 
     /** \brief Whether detached nodes are kept between calls. */
@@ -335,6 +358,16 @@ protected:
         hands its path to the search's reports. */
     void recordBest(Search &search, Motion *target);
 
+    /** \brief A path from \e configuration to the goal found by OMPL's RRTConnect within \e connect_first
+        iterations (and \e ptc), or null. */
+    std::shared_ptr<ompl::geometric::PathGeometric> connectFirst(const ompl::base::State *configuration,
+                                                                 const ompl::base::PlannerTerminationCondition &ptc);
+
+    /** \brief Hangs \e target under the states of \e path (from \e target's state to a goal state, every state and
+        edge valid on this call's snapshot), added as a branch to a goal root, when \e path is shorter than
+        \e target's branch. */
+    void graft(const ompl::geometric::PathGeometric &path, Motion *target);
+
     /** \brief Old nodes used by the result of \e search: on its branch or re-attached during the call. */
     std::size_t countReused(const Search &search) const;
 
@@ -377,6 +410,9 @@ protected:
     double recheckRadius_{1.0};
     unsigned int improvementIterations_{0};
     bool keepDetached_{true};
+    unsigned int connectFirst_{1000};
+    /** \brief The bidirectional search of connectFirst() (OMPL's RRTConnect), made at its first use. */
+    std::shared_ptr<ompl::geometric::RRTConnect> connector_;
 
     /** \brief RRT* neighbourhood constants. */
     double k_rrt_{0.0};
