@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: BSD-3-Clause
 # Reproduces the episode tables and plots of docs/benchmarks.md: every scenario of scenarios/ with every registered
-# replanner, on the simulated clock with the measured (wall-clock) budget, so that replanning times are real.
+# replanner, on the simulated clock with the measured (wall-clock) budget, so that replanning times are real, or
+# with BUDGET=work the work budget (collision checks), whose episodes give the same results on any machine and
+# under any load (but MPRRT's, whose threads share the budget).
 # MPRRT plans with several threads: its episodes run one at a time, the others two at a time; the two folders are
 # then merged. Writes results/benchmarks/<scenario>/ (results.json, .csv, OMPL log, PNG plots, tables.md), with the
 # replay of every episode in its two_jobs/replays/ and one_job/replays/, and the episodes' OMPL and manager warnings
@@ -10,11 +12,14 @@
 #   scripts/run_benchmarks.sh                      # the whole suite (about 40 minutes on two cores)
 #   scripts/run_benchmarks.sh point3d_simple       # some scenarios
 #   EPISODES=10 scripts/run_benchmarks.sh          # fewer episodes (default: as in docs/benchmarks.md)
+#   BUDGET=work EPISODES=50 scripts/run_benchmarks.sh   # the suite table of docs/benchmarks.md (about an hour)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${OMPL_REPLAN_BUILD_DIR:-$root/build}
 tool=$build/demos/ompl_replan_benchmark
 out=${OUT:-$root/results/benchmarks}
+budget=${BUDGET:-measured}
+case $budget in measured | work) ;; *) echo "BUDGET must be measured or work (got '$budget')" >&2; exit 2 ;; esac
 [ -x "$tool" ] || "$root/scripts/build.sh" --target ompl_replan_benchmark
 
 # The two scenes of the replanner comparison get 50 episodes; the rest of the suite 10 (time on two cores).
@@ -30,19 +35,20 @@ mprrt_for() {
 }
 
 scenarios=("$@")
-[ ${#scenarios[@]} -gt 0 ] || scenarios=(point3d_simple panda_spawn_on_path point3d_complex arm_spawn_on_path
-    ur5e_spawn_on_path iiwa_spawn_on_path arm_person_walkthrough panda_cluttered_cell panda_shelf_cage)
+if [ ${#scenarios[@]} -eq 0 ]; then
+    for file in "$root"/scenarios/*.yaml; do scenarios+=("$(basename "$file" .yaml)"); done
+fi
 for s in "${scenarios[@]}"; do
     n=$(episodes_for "$s")
     dir=$out/$s
     rm -rf "$dir"
     mkdir -p "$dir"
     log=$dir/warnings.log
-    echo "== $s: $n episodes per replanner ($(date -u +%H:%M:%S))"
-    "$tool" "$root/scenarios/$s.yaml" --budget measured --episodes "$n" --jobs 2 --quiet --record --verbose \
+    echo "== $s: $n episodes per replanner, $budget budget ($(date -u +%H:%M:%S))"
+    "$tool" "$root/scenarios/$s.yaml" --budget "$budget" --episodes "$n" --jobs 2 --quiet --record --verbose \
         --replanners FromScratch,DRRT,AnytimeDRRT,DRRTstar,MARS --out "$dir/two_jobs" >/dev/null 2>>"$log" ||
         { tail -n 20 "$log" >&2; exit 1; }
-    "$tool" "$root/scenarios/$s.yaml" --budget measured --episodes "$n" --jobs 1 --quiet --record --verbose \
+    "$tool" "$root/scenarios/$s.yaml" --budget "$budget" --episodes "$n" --jobs 1 --quiet --record --verbose \
         --replanners "$(mprrt_for "$s")" --out "$dir/one_job" >/dev/null 2>>"$log" || { tail -n 20 "$log" >&2; exit 1; }
     echo "$(grep -c '^Warning' "$log" || true) warnings in $log"
     "$tool" --merge "$dir/two_jobs" "$dir/one_job" --out "$dir"

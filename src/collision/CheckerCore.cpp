@@ -136,18 +136,21 @@ double obbPointDistance(const fcl::OBBd &obb, const Eigen::Vector3d &p)
 }
 
 /** Smallest distance from a shape to the mesh's triangles, found depth-first through the mesh's OBBRSS tree, nearer
-    child first, skipping nodes not nearer than \e best: \e nodeBound(obb) bounds the distance to a node from below,
-    \e leafDistance(triangle index) measures a triangle (and keeps its closest points when nearer than \e best).
-    Returns \e best when nothing is nearer; negative on overlap. */
+    child first, skipping nodes not nearer than \e best: \e nodeBound(node, best) bounds the distance to a node
+    (an fcl::BVNode) from below, and may stop refining its bound once it reaches \e best; \e leafDistance(triangle
+   index) measures a triangle (and keeps its closest points when nearer than \e best). Returns \e best when nothing is
+   nearer; 0 or less on overlap (not a depth: the search stops there). */
 template <typename NodeBound, typename LeafDistance>
 double meshDistance(const Mesh &mesh, int node, double best, const NodeBound &nodeBound,
                     const LeafDistance &leafDistance)
 {
+    if (best <= 0.0)
+        return best;  // touching: how deep does not matter
     const fcl::BVNode<fcl::OBBRSSd> &bv = mesh.getBV(node);
     if (bv.isLeaf())
         return std::min(best, leafDistance(bv.primitiveId(), best));
     const int first = bv.leftChild(), second = bv.rightChild();
-    const double d1 = nodeBound(mesh.getBV(first).bv.obb), d2 = nodeBound(mesh.getBV(second).bv.obb);
+    const double d1 = nodeBound(mesh.getBV(first), best), d2 = nodeBound(mesh.getBV(second), best);
     const bool firstNearer = d1 <= d2;
     const int near = firstNearer ? first : second, far = firstNearer ? second : first;
     const double dNear = firstNearer ? d1 : d2, dFar = firstNearer ? d2 : d1;
@@ -165,7 +168,8 @@ double sphereMeshDistance(const Mesh &mesh, const Eigen::Vector3d &c, double r, 
                           Eigen::Vector3d *closest = nullptr)
 {
     return meshDistance(
-        mesh, 0, best, [&](const fcl::OBBd &obb) { return obbPointDistance(obb, c) - r; },
+        mesh, 0, best,
+        [&](const fcl::BVNode<fcl::OBBRSSd> &node, double) { return obbPointDistance(node.bv.obb, c) - r; },
         [&](int triangle, double nearest)
         {
             const fcl::Triangle &t = mesh.tri_indices[triangle];
@@ -252,21 +256,50 @@ double obbSegmentLowerBound(const fcl::OBBd &obb, const Eigen::Vector3d &p, cons
     return std::max(gap, obbPointDistance(obb, 0.5 * (p + q)) - 0.5 * (q - p).norm());
 }
 
+/** Distance from segment [p, q] to an RSS (a rectangle, from corner To along its first two axes, swept by a
+    sphere): to the rectangle's two triangles, less the sphere's radius. */
+double rssSegmentDistance(const fcl::RSSd &rss, const Eigen::Vector3d &p, const Eigen::Vector3d &q)
+{
+    const Eigen::Vector3d a = rss.To, b = a + rss.l[0] * rss.axis.col(0), d = a + rss.l[1] * rss.axis.col(1);
+    const Eigen::Vector3d c = b + rss.l[1] * rss.axis.col(1);
+    Eigen::Vector3d onSegment, onRectangle;
+    const double squared = std::min(segmentTriangleDistanceSquared(p, q, a, b, c, onSegment, onRectangle),
+                                    segmentTriangleDistanceSquared(p, q, a, c, d, onSegment, onRectangle));
+    return std::sqrt(squared) - rss.r;
+}
+
 /** Smallest distance from a capsule (the segment [p, q] in the mesh frame, radius \e r) to the mesh's triangles
     (meshDistance()), with the closest points on the segment and the mesh. FCL 0.7 runs its generic GJK for each
     triangle against a capsule, many times slower. */
 double capsuleMeshDistance(const Mesh &mesh, const Eigen::Vector3d &p, const Eigen::Vector3d &q, double r, double best,
                            Eigen::Vector3d *onSegment = nullptr, Eigen::Vector3d *onMesh = nullptr)
 {
+    // The box bound is cheap but weak for a long segment across its axes; where it does not prune an inner node,
+    // the distance to the node's rectangle swept sphere is taken too (both volumes hold the node's triangles). A
+    // leaf's triangle is measured exactly for less.
+    const auto nodeBound = [&](const fcl::BVNode<fcl::OBBRSSd> &node, double nearest)
+    {
+        const double box = obbSegmentLowerBound(node.bv.obb, p, q) - r;
+        return box < nearest && !node.isLeaf() ? std::max(box, rssSegmentDistance(node.bv.rss, p, q) - r) : box;
+    };
+    const Eigen::Vector3d axis = q - p;
+    const double axisSquared = axis.squaredNorm();
     return meshDistance(
-        mesh, 0, best, [&](const fcl::OBBd &obb) { return obbSegmentLowerBound(obb, p, q) - r; },
+        mesh, 0, best, nodeBound,
         [&](int triangle, double nearest)
         {
             const fcl::Triangle &t = mesh.tri_indices[triangle];
+            const Eigen::Vector3d &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
+            // The triangle lies within its vertices' farthest distance from its centroid: a triangle farther than
+            // the nearest so far by that bound is not measured.
+            const Eigen::Vector3d centroid = (a + b + c) / 3.0;
+            const double reach = std::sqrt(
+                std::max({(a - centroid).squaredNorm(), (b - centroid).squaredNorm(), (c - centroid).squaredNorm()}));
+            const double along = axisSquared > 0.0 ? std::clamp((centroid - p).dot(axis) / axisSquared, 0.0, 1.0) : 0.0;
+            if ((p + along * axis - centroid).norm() - reach - r >= nearest)
+                return nearest;
             Eigen::Vector3d s, m;
-            const double d = std::sqrt(segmentTriangleDistanceSquared(p, q, mesh.vertices[t[0]], mesh.vertices[t[1]],
-                                                                      mesh.vertices[t[2]], s, m)) -
-                             r;
+            const double d = std::sqrt(segmentTriangleDistanceSquared(p, q, a, b, c, s, m)) - r;
             if (d < nearest && onSegment != nullptr)
                 *onSegment = s;
             if (d < nearest && onMesh != nullptr)

@@ -95,7 +95,7 @@ std::vector<ReplannerEntry> replannerEntries(const Scenario &scenario, const Ben
         }
     }
     if (list.empty())
-        throw Exception(from + ": no replanner to run");
+        throw Exception(scenario.file + ": the scenario lists no 'replanners' and no --replanners was given");
     std::set<std::string> labels;
     for (const auto &entry : list)
         if (!labels.insert(entry.label).second)

@@ -775,8 +775,9 @@ Scenario readScenario(const YamlReader &r, const YAML::Node &root, const std::st
     if (root["manager"])
         readManager(r, root["manager"], scenario);
 
-    const YAML::Node replanners = r.required(root, "replanners", "the scenario");
-    if (!replanners.IsSequence() || replanners.size() == 0)
+    // Optional: a command line can name the replanners (ompl_replan_benchmark --replanners).
+    const YAML::Node replanners = root["replanners"] ? root["replanners"] : YAML::Node(YAML::NodeType::Sequence);
+    if (root["replanners"] && (!replanners.IsSequence() || replanners.size() == 0))
         r.fail(replanners, "'replanners' must be a non-empty list");
     for (const auto &entry : replanners)
     {

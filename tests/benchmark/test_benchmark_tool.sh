@@ -52,6 +52,16 @@ echo "$out" | grep -q "bad2.yaml:6" || fail "no file:line for the unknown key in
 if out=$("$tool" "$scenario" --budget sometimes 2>&1); then fail "a bad --budget was accepted"; fi
 echo "$out" | grep -q "measured or work" || fail "no hint in '$out'"
 
+# A scenario without 'replanners' runs those of --replanners, and is refused without them.
+grep -v '^replanners:' "$scenario" >"$work/unlisted.yaml"
+"$tool" "$work/unlisted.yaml" --replanners FromScratch --episodes 1 --quiet --out "$work/unlisted" >/dev/null ||
+    fail "a scenario without 'replanners' did not run with --replanners"
+if out=$("$tool" "$work/unlisted.yaml" --episodes 1 --quiet --out "$work/unlisted2" 2>&1); then
+    fail "a scenario without 'replanners' ran without --replanners"
+fi
+echo "$out" | grep -q "unlisted.yaml: the scenario lists no 'replanners' and no --replanners was given" ||
+    fail "no clear error for a scenario without replanners: '$out'"
+
 # Hostile command lines: refused with a non-zero status and an error naming the flag, the value and what is allowed,
 # without a crash, a hang or a silent default. The flags not under test keep a refused run short when it is not.
 # refused EXPECTED COMMAND...: the command fails within 120 s and its error contains EXPECTED.

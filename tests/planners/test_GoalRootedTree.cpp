@@ -166,7 +166,9 @@ struct DRRTstarTree
     {
         EXPECT_TRUE(planner.treeIsConsistent()) << label;
         if (planner.getConnectFirst() == 0)  // else the path may be the bidirectional search's, all new nodes
+        {
             EXPECT_GT(result.statistics.nodesReused, 1u) << label;
+        }
     }
     static void checkPlannerData(const PointScene &scene, const Planner &planner, ob::PlannerData &data,
                                  std::size_t)
