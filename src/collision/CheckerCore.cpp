@@ -138,8 +138,8 @@ double obbPointDistance(const fcl::OBBd &obb, const Eigen::Vector3d &p)
 /** Smallest distance from a shape to the mesh's triangles, found depth-first through the mesh's OBBRSS tree, nearer
     child first, skipping nodes not nearer than \e best: \e nodeBound(node, best) bounds the distance to a node
     (an fcl::BVNode) from below, and may stop refining its bound once it reaches \e best; \e leafDistance(triangle
-   index) measures a triangle (and keeps its closest points when nearer than \e best). Returns \e best when nothing is
-   nearer; 0 or less on overlap (not a depth: the search stops there). */
+    index) measures a triangle (and keeps its closest points when nearer than \e best). Returns \e best when nothing
+    is nearer; 0 or less on overlap (not a depth: the search stops there). */
 template <typename NodeBound, typename LeafDistance>
 double meshDistance(const Mesh &mesh, int node, double best, const NodeBound &nodeBound,
                     const LeafDistance &leafDistance)
@@ -282,30 +282,21 @@ double capsuleMeshDistance(const Mesh &mesh, const Eigen::Vector3d &p, const Eig
         const double box = obbSegmentLowerBound(node.bv.obb, p, q) - r;
         return box < nearest && !node.isLeaf() ? std::max(box, rssSegmentDistance(node.bv.rss, p, q) - r) : box;
     };
-    const Eigen::Vector3d axis = q - p;
-    const double axisSquared = axis.squaredNorm();
-    return meshDistance(
-        mesh, 0, best, nodeBound,
-        [&](int triangle, double nearest)
-        {
-            const fcl::Triangle &t = mesh.tri_indices[triangle];
-            const Eigen::Vector3d &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
-            // The triangle lies within its vertices' farthest distance from its centroid: a triangle farther than
-            // the nearest so far by that bound is not measured.
-            const Eigen::Vector3d centroid = (a + b + c) / 3.0;
-            const double reach = std::sqrt(
-                std::max({(a - centroid).squaredNorm(), (b - centroid).squaredNorm(), (c - centroid).squaredNorm()}));
-            const double along = axisSquared > 0.0 ? std::clamp((centroid - p).dot(axis) / axisSquared, 0.0, 1.0) : 0.0;
-            if ((p + along * axis - centroid).norm() - reach - r >= nearest)
-                return nearest;
-            Eigen::Vector3d s, m;
-            const double d = std::sqrt(segmentTriangleDistanceSquared(p, q, a, b, c, s, m)) - r;
-            if (d < nearest && onSegment != nullptr)
-                *onSegment = s;
-            if (d < nearest && onMesh != nullptr)
-                *onMesh = m;
-            return d;
-        });
+    return meshDistance(mesh, 0, best, nodeBound,
+                        [&](int triangle, double nearest)
+                        {
+                            const fcl::Triangle &t = mesh.tri_indices[triangle];
+                            Eigen::Vector3d s, m;
+                            const double d =
+                                std::sqrt(segmentTriangleDistanceSquared(p, q, mesh.vertices[t[0]], mesh.vertices[t[1]],
+                                                                         mesh.vertices[t[2]], s, m)) -
+                                r;
+                            if (d < nearest && onSegment != nullptr)
+                                *onSegment = s;
+                            if (d < nearest && onMesh != nullptr)
+                                *onMesh = m;
+                            return d;
+                        });
 }
 
 /** The axis of capsule \e shape at \e pose, in the frame of \e frame: its ends \e p and \e q. */
