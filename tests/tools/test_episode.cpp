@@ -284,11 +284,11 @@ TEST(Episode, DRRTstarRepairsItsTreeInTheShelfCage)
     // A sphere spawned near the goal cuts off most of DRRT*'s goal-rooted tree. Each call retried the same detached
     // subtrees first and tried the same failing attachments again, which used up its budget: the robot stood until
     // the time limit in 28 of 50 benchmark episodes, and in this one (one episode: under the sanitizers it takes
-    // half a minute).
+    // half a minute). Without connect_first, whose first path would hide a repair that fails.
     OMPL_REPLAN_REQUIRE_ROBOTS();
     const auto scenario = tools::loadScenario(std::string(OMPL_REPLAN_SOURCE_DIR) + "/scenarios/panda_shelf_cage.yaml",
                                               test::robotsDir());
-    const tools::ReplannerEntry drrtStar{"DRRTstar", {}, "DRRTstar"};
+    const tools::ReplannerEntry drrtStar{"DRRTstar", {{"connect_first", "0"}}, "DRRTstar"};
     const tools::EpisodeMetrics m = tools::runEpisode(scenario.episodeConfig(4, drrtStar));
     EXPECT_TRUE(m.success) << "seed " << m.seed << ": " << m.finalState;
     EXPECT_EQ(m.collisions, 0u) << "seed " << m.seed;
