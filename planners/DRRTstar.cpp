@@ -813,6 +813,10 @@ ReplanResult DRRTstar::replan(const ReplanRequest &request, const ob::PlannerTer
 std::shared_ptr<og::PathGeometric> DRRTstar::connectFirst(const ob::State *configuration,
                                                           const ob::PlannerTerminationCondition &ptc)
 {
+    // A call whose budget is spent already does not start it: its check of the start state would be refused, and
+    // it would log that the start is invalid.
+    if (ptc)
+        return nullptr;
     if (!connector_)
         connector_ = std::make_shared<og::RRTConnect>(si_);
     connector_->setRange(maxDistance_);
@@ -821,10 +825,7 @@ std::shared_ptr<og::PathGeometric> DRRTstar::connectFirst(const ob::State *confi
     pdef->setGoal(pdef_->getGoal());
     connector_->clear();
     connector_->setProblemDefinition(pdef);
-    // RRTConnect looks at its condition once per iteration. A call whose budget is spent already does not start
-    // it: its check of the start state would be refused, and it would log that the start is invalid.
-    if (ptc)
-        return nullptr;
+    // RRTConnect looks at its condition once per iteration.
     unsigned int looks = 0;
     const ob::PlannerTerminationCondition bounded([&] { return ptc() || ++looks > connectFirst_; });
     if (connector_->solve(bounded) != ob::PlannerStatus::EXACT_SOLUTION)

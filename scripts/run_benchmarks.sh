@@ -12,7 +12,7 @@
 #   scripts/run_benchmarks.sh                      # the whole suite (about 40 minutes on two cores)
 #   scripts/run_benchmarks.sh point3d_simple       # some scenarios
 #   EPISODES=10 scripts/run_benchmarks.sh          # fewer episodes (default: as in docs/benchmarks.md)
-#   BUDGET=work EPISODES=50 scripts/run_benchmarks.sh   # the suite table of docs/benchmarks.md (about an hour)
+#   BUDGET=work EPISODES=50 scripts/run_benchmarks.sh   # the episodes of the suite table of docs/benchmarks.md
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${OMPL_REPLAN_BUILD_DIR:-$root/build}

@@ -156,7 +156,7 @@ double meshDistance(const Mesh &mesh, int node, double best, const NodeBound &no
     const double dNear = firstNearer ? d1 : d2, dFar = firstNearer ? d2 : d1;
     if (dNear < best)
         best = meshDistance(mesh, near, best, nodeBound, leafDistance);
-    if (dFar < best && best > 0.0)
+    if (dFar < best)
         best = meshDistance(mesh, far, best, nodeBound, leafDistance);
     return best;
 }
@@ -256,18 +256,6 @@ double obbSegmentLowerBound(const fcl::OBBd &obb, const Eigen::Vector3d &p, cons
     return std::max(gap, obbPointDistance(obb, 0.5 * (p + q)) - 0.5 * (q - p).norm());
 }
 
-/** Distance from segment [p, q] to an RSS (a rectangle, from corner To along its first two axes, swept by a
-    sphere): to the rectangle's two triangles, less the sphere's radius. */
-double rssSegmentDistance(const fcl::RSSd &rss, const Eigen::Vector3d &p, const Eigen::Vector3d &q)
-{
-    const Eigen::Vector3d a = rss.To, b = a + rss.l[0] * rss.axis.col(0), d = a + rss.l[1] * rss.axis.col(1);
-    const Eigen::Vector3d c = b + rss.l[1] * rss.axis.col(1);
-    Eigen::Vector3d onSegment, onRectangle;
-    const double squared = std::min(segmentTriangleDistanceSquared(p, q, a, b, c, onSegment, onRectangle),
-                                    segmentTriangleDistanceSquared(p, q, a, c, d, onSegment, onRectangle));
-    return std::sqrt(squared) - rss.r;
-}
-
 /** Smallest distance from a capsule (the segment [p, q] in the mesh frame, radius \e r) to the mesh's triangles
     (meshDistance()), with the closest points on the segment and the mesh. FCL 0.7 runs its generic GJK for each
     triangle against a capsule, many times slower. */
@@ -275,12 +263,24 @@ double capsuleMeshDistance(const Mesh &mesh, const Eigen::Vector3d &p, const Eig
                            Eigen::Vector3d *onSegment = nullptr, Eigen::Vector3d *onMesh = nullptr)
 {
     // The box bound is cheap but weak for a long segment across its axes; where it does not prune an inner node,
-    // the distance to the node's rectangle swept sphere is taken too (both volumes hold the node's triangles). A
-    // leaf's triangle is measured exactly for less.
+    // the distance to the node's rectangle swept sphere is taken too (both volumes hold the node's triangles): FCL's
+    // RSS distance, with the segment as a rectangle of width 0 and radius 0. A leaf's triangle is measured exactly
+    // for less.
+    fcl::RSSd segment;
+    const Eigen::Vector3d axis = q - p;
+    const double length = axis.norm();
+    segment.axis =
+        Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitX(),
+                                           length > 0.0 ? Eigen::Vector3d(axis / length) : Eigen::Vector3d::UnitX())
+            .toRotationMatrix();
+    segment.To = p;
+    segment.l[0] = length;
+    segment.l[1] = 0.0;
+    segment.r = 0.0;
     const auto nodeBound = [&](const fcl::BVNode<fcl::OBBRSSd> &node, double nearest)
     {
         const double box = obbSegmentLowerBound(node.bv.obb, p, q) - r;
-        return box < nearest && !node.isLeaf() ? std::max(box, rssSegmentDistance(node.bv.rss, p, q) - r) : box;
+        return box < nearest && !node.isLeaf() ? std::max(box, node.bv.rss.distance(segment) - r) : box;
     };
     return meshDistance(mesh, 0, best, nodeBound,
                         [&](int triangle, double nearest)

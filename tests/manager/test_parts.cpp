@@ -320,9 +320,10 @@ TEST(ManagerParts, PathCheckAssessesAStoppedRobotWithTheMotionItWouldResumeOn)
     // direction instead (|(1, 1, 1)| = 1.73 m/s, a margin of 0.107 m), it would stay held. Behind the robot the
     // person is passed by nothing: toward it the motion has no speed; diagonally ahead the motion goes 0.71 m/s
     // toward them, which allows less.
-    auto resumeScaling = [](const Eigen::Vector3d &direction)
+    auto resumeScaling = [](const Eigen::Vector3d &direction, double share = 0.8)
     {
         Parts parts;
+        parts.settings.separation.resumeSpeedShare = share;
         manager::detail::PathCheck check(parts.settings, *parts.validation, parts.plans, parts.reporter, parts.safety);
         check.enableSeparationMonitoring(parts.world.space.checker);
         const auto brake = parts.brakeAt(1.5);
@@ -344,8 +345,8 @@ TEST(ManagerParts, PathCheckAssessesAStoppedRobotWithTheMotionItWouldResumeOn)
             return 0.0;
         EXPECT_EQ(resume->kind, Plan::Kind::RESUME);
         // At a share of the limit, so that the limit can fall a little before the robot has to stop again.
-        EXPECT_GT(*resume->switchScaling, 0.5 * parts.safety.scaling.load());
-        EXPECT_LT(*resume->switchScaling, parts.safety.scaling.load());
+        EXPECT_GT(*resume->switchScaling, 0.5 * share * parts.safety.scaling.load());
+        EXPECT_LE(*resume->switchScaling, share * parts.safety.scaling.load() * (1.0 + 1e-12));
         return *resume->switchScaling;
     };
     const double behind = resumeScaling(-Eigen::Vector3d::UnitX());
@@ -353,6 +354,9 @@ TEST(ManagerParts, PathCheckAssessesAStoppedRobotWithTheMotionItWouldResumeOn)
     EXPECT_GT(behind, 0.0) << "held by speed the resumed motion does not have";
     EXPECT_GT(aside, 0.0);
     EXPECT_LT(aside, behind) << "the speed toward the person counts";
+    const double behindAtHalf = resumeScaling(-Eigen::Vector3d::UnitX(), 0.5);
+    EXPECT_GT(behindAtHalf, 0.0);
+    EXPECT_LT(behindAtHalf, behind) << "a smaller resumeSpeedShare resumes slower";
 }
 
 TEST(ManagerParts, ExecutionStepSwitchesOnTimeAndReportsALateSwitchMissed)

@@ -106,8 +106,8 @@ OMPL_CLASS_FORWARD(DRRTstar);
      bidirectional search (ompl::geometric::RRTConnect with the tree's range) from the configuration to the goal,
      of at most this many iterations. Its path is reported at once, and grafted into the tree after step 3 as a
      branch of new nodes when it is shorter than the configuration's branch; the repair and the RRT* iterations
-     then improve on it. Without it the robot waits for the repair of the tree: 3 to 8 times as long as planning
-     from scratch (docs/benchmarks.md).
+     then improve on it. Without it the robot waits for the repair of the tree: 2.6 to 7 times as long as
+     planning from scratch under the measured budget (docs/benchmarks.md).
    - \e keep_detached (bool, default true): keep the detached forest between calls; off, the nodes still detached
      at the end of a call are deleted.
    - \e continuous (bool, default false): ReplanTrigger::CONTINUOUS; a free request is then improved on, and a

@@ -54,6 +54,8 @@ struct Scenario
     /** The plugin files of 'plugins' (relative ones resolved against the scenario file's folder), loaded by
         loadScenario() before the replanners were read. */
     std::vector<std::string> plugins;
+    /** 'replanners'; empty when the file has none (the command line names them: ompl_replan_benchmark
+        --replanners). */
     std::vector<ReplannerEntry> replanners;
 
     /** \brief The configuration of episode \e episode (0-based) with replanner \e entry. */
