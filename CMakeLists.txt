@@ -63,6 +63,18 @@ target_compile_options(ompl_replan_warnings INTERFACE -Wall -Wextra -Wpedantic $
 file(READ "${PROJECT_SOURCE_DIR}/data/urdf/ompl_replan_arm.urdf" OMPL_REPLAN_ARM_URDF)
 configure_file(src/robot/EmbeddedModels.cpp.in "${PROJECT_BINARY_DIR}/generated/EmbeddedModels.cpp" @ONLY)
 
+# AVX2 + FMA kernels (the sphere filter's, the forward kinematics'), each in a file of its own compiled for them
+# and chosen at run time when the CPU has them; the rest of the library keeps the baseline instruction set. Only on
+# x86-64, with xsimd, and with a compiler that takes the flags.
+include(CheckCXXCompilerFlag)
+include(CheckIncludeFileCXX)
+set(OMPL_REPLAN_AVX2_KERNELS OFF)
+check_include_file_cxx(xsimd/xsimd.hpp OMPL_REPLAN_HAVE_XSIMD_HEADER)
+if(OMPL_REPLAN_HAVE_XSIMD_HEADER AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+    check_cxx_compiler_flag("-mavx2 -mfma" OMPL_REPLAN_COMPILER_TAKES_AVX2)
+    set(OMPL_REPLAN_AVX2_KERNELS ${OMPL_REPLAN_COMPILER_TAKES_AVX2})
+endif()
+
 set(OMPL_REPLAN_SOURCES "")
 # Each layer lists its own sources (src/<layer>/Sources.cmake; the replanners in planners/Sources.cmake).
 foreach(area src/robot src/collision src/trajectory src/safety planners src/manager src/tools)

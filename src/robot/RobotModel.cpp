@@ -2,6 +2,7 @@
 // Author: the ompl_replan developers
 #include "ompl_replan/robot/RobotModel.h"
 
+#include "ChainKernels.h"
 #include "ompl_replan/Exception.h"
 
 #include <algorithm>
@@ -36,6 +37,35 @@ void batchSinCos(const double *angles, std::size_t n, double *cosines, double *s
         sines[k] = std::sin(angles[k]);
     }
 }
+
+#ifdef OMPL_REPLAN_FK_AVX2
+}  // namespace
+namespace detail
+{
+ChainKernel avx2ChainKernel();
+
+ChainKernel vectorChainKernel()
+{
+    // __builtin_cpu_supports also asks whether the operating system saves the wider registers.
+    static const ChainKernel kernel =
+        __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") ? avx2ChainKernel() : nullptr;
+    return kernel;
+}
+}  // namespace detail
+namespace
+{
+#else
+}  // namespace
+namespace detail
+{
+ChainKernel vectorChainKernel()
+{
+    return nullptr;
+}
+}  // namespace detail
+namespace
+{
+#endif
 
 bool movable(JointType t)
 {
@@ -135,6 +165,17 @@ double RobotModel::jointPosition(const Joint &joint, const double *q) const
 
 void RobotModel::computeLinkTransforms(const double *q, Eigen::Isometry3d *linkTransforms) const
 {
+    if (!chainSteps_.empty())
+    {
+        double angles[detail::MAX_CHAIN_ANGLES];
+        for (std::size_t k = 0; k < chainAngleJoints_.size(); ++k)
+            angles[k] = jointPosition(joints_[chainAngleJoints_[k]], q);
+        linkTransforms[0].setIdentity();
+        static_assert(sizeof(Eigen::Isometry3d) == 16 * sizeof(double), "a pose is its 4 x 4 matrix");
+        detail::vectorChainKernel()(chainSteps_.data(), chainOrigins_.data(), chainAxisFrames_.data(), links_.size(),
+                                    angles, chainAngleJoints_.size(), linkTransforms[0].matrix().data());
+        return;
+    }
     // The cosines and sines of the z-axis joints (most of an arm's), two at a time (a vector sincos costs about as
     // much as one scalar call): FK is a large part of a filtered collision check.
     constexpr std::size_t MAX_BATCHED = 64;
@@ -238,6 +279,56 @@ void RobotModel::finalize(const RobotModelOptions &options)
             zJointLinks_.push_back(i);
     }
     const std::string where = "robot '" + name_ + "' (" + source_ + ")";
+
+    // The vector forward kinematics, where no joint slides (computeLinkTransforms()).
+    chainSteps_.clear();
+    chainAngleJoints_.clear();
+    chainOrigins_.clear();
+    chainAxisFrames_.clear();
+    bool chain = options.vectorKinematics && detail::vectorChainKernel() != nullptr;
+    for (std::size_t i = 1; i < n && chain; ++i)
+        chain = joints_[links_[i].joint].type != JointType::PRISMATIC;
+    if (chain)
+    {
+        chainSteps_.assign(3 * n, 0);
+        chainOrigins_.assign(16 * n, 0.0);
+        chainAxisFrames_.assign(9 * n, 0.0);
+        for (std::size_t i = 1; i < n; ++i)
+        {
+            const Joint &joint = joints_[links_[i].joint];
+            Eigen::Isometry3d origin = joint.origin;
+            int kind = detail::CHAIN_FIXED;
+            if (joint.type != JointType::FIXED)
+            {
+                kind = joint.axis == Eigen::Vector3d::UnitZ() ? detail::CHAIN_ABOUT_Z : detail::CHAIN_ABOUT_AXIS;
+                chainSteps_[3 * i + 2] = static_cast<int>(chainAngleJoints_.size());
+                chainAngleJoints_.push_back(links_[i].joint);
+            }
+            if (kind == detail::CHAIN_ABOUT_AXIS)
+            {
+                // Q = [u v a], right-handed: Rot(a, angle) = Q Rz(angle) Q^T.
+                const Eigen::Vector3d a = joint.axis.normalized();
+                const Eigen::Vector3d u =
+                    a.cross(std::abs(a.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY()).normalized();
+                Eigen::Matrix3d q;
+                q << u, a.cross(u), a;
+                origin.linear() = origin.linear() * q;
+                Eigen::Map<Eigen::Matrix3d> axisFrame(&chainAxisFrames_[9 * i]);
+                axisFrame = q.transpose();
+            }
+            chainSteps_[3 * i] = links_[i].parent;
+            chainSteps_[3 * i + 1] = kind;
+            Eigen::Map<Eigen::Matrix4d> originMatrix(&chainOrigins_[16 * i]);
+            originMatrix = origin.matrix();
+        }
+        if (chainAngleJoints_.size() > detail::MAX_CHAIN_ANGLES)
+        {
+            chainSteps_.clear();
+            chainAngleJoints_.clear();
+            chainOrigins_.clear();
+            chainAxisFrames_.clear();
+        }
+    }
 
     // The sphere cover of every link's collision geometry.
     if (options.spheresPerLink == 0)

@@ -5,6 +5,7 @@
 #include "TestUtils.h"
 
 #include "ompl_replan/robot/RobotModel.h"
+#include "robot/ChainKernels.h"
 
 #include <gtest/gtest.h>
 
@@ -274,6 +275,66 @@ TEST(RobotKinematics, RawPointerOverloadIsIdentical)
                 EXPECT_TRUE(viaEigen[l].matrix() == model->computeLinkTransform(q, static_cast<int>(l)).matrix());
             }
         }
+    }
+}
+
+TEST(RobotKinematics, ScalarAndVectorKinematicsAgree)
+{
+    // The AVX2 forward kinematics (where the CPU has it) and the scalar code, both against KDL and against each
+    // other to rounding, on the arms whose joints all turn about z.
+    struct Arm
+    {
+        std::string urdf, base, tip;
+    };
+    std::vector<Arm> arms;
+    if (test::haveRealRobots())
+        arms = {{"panda/panda.urdf", "panda_link0", "panda_link8"},
+                {"ur5e/ur5e.urdf", "base_link", "tool0"},
+                {"iiwa14/iiwa14.urdf", "base_link", "tool0"}};
+    unsigned int seed = 30;
+    for (const Arm &arm : arms)
+    {
+        RobotModelOptions options;
+        options.baseLink = arm.base;
+        options.tipLink = arm.tip;
+        const std::string file = test::robotsDir() + "/" + arm.urdf;
+        const auto vector = RobotModel::fromUrdfFile(file, options);
+        options.vectorKinematics = false;
+        const auto scalar = RobotModel::fromUrdfFile(file, options);
+        EXPECT_EQ(vector->hasVectorKinematics(), robot::detail::vectorChainKernel() != nullptr) << arm.urdf;
+        EXPECT_FALSE(scalar->hasVectorKinematics());
+        const std::string xml = test::readTextFile(file);
+        compareWithKdl(*scalar, xml, arm.base, arm.tip, ++seed);
+        std::mt19937 rng(++seed);
+        std::vector<Eigen::Isometry3d> a, b;
+        for (int s = 0; s < SAMPLES; ++s)
+        {
+            const Eigen::VectorXd q = randomConfiguration(*vector, rng);
+            vector->computeLinkTransforms(q, a);
+            scalar->computeLinkTransforms(q, b);
+            for (std::size_t l = 0; l < a.size(); ++l)
+            {
+                expectPoseNear(b[l], a[l], 1e-13, arm.urdf + " link " + std::to_string(l));
+                EXPECT_EQ(a[l].matrix().row(3), Eigen::RowVector4d(0, 0, 0, 1)) << arm.urdf << " link " << l;
+            }
+        }
+    }
+    // The default arm (built in, no meshes) the same way.
+    RobotModelOptions options;
+    options.vectorKinematics = false;
+    const auto vector = RobotModel::makeDefaultArm(), scalar = RobotModel::makeDefaultArm(options);
+    EXPECT_EQ(vector->hasVectorKinematics(), robot::detail::vectorChainKernel() != nullptr);
+    // Prismatic joints (the point robot's) keep the scalar code.
+    EXPECT_FALSE(RobotModel::makePointRobot(3, 0.1, {-1.0}, {1.0})->hasVectorKinematics());
+    std::mt19937 rng(seed);
+    std::vector<Eigen::Isometry3d> a, b;
+    for (int s = 0; s < SAMPLES; ++s)
+    {
+        const Eigen::VectorXd q = randomConfiguration(*vector, rng);
+        vector->computeLinkTransforms(q, a);
+        scalar->computeLinkTransforms(q, b);
+        for (std::size_t l = 0; l < a.size(); ++l)
+            expectPoseNear(b[l], a[l], 1e-13, "default arm link " + std::to_string(l));
     }
 }
 

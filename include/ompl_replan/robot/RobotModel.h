@@ -102,6 +102,10 @@ struct RobotModelOptions
     unsigned int spheresPerLink{DEFAULT_SPHERES_PER_LINK};
     /** Spheres in each link's finer cover (Link::fineSpheres), shared the same way; 0 for none. */
     unsigned int fineSpheresPerLink{DEFAULT_FINE_SPHERES_PER_LINK};
+    /** Forward kinematics with AVX2 (a pose column per vector) where the build and the CPU have it and no joint
+        is prismatic (an arm's); false keeps the scalar code. Both give the same poses but for rounding (a few units
+        in the last place). */
+    bool vectorKinematics{true};
 };
 
 /** \brief An immutable kinematic model of a robot: planning joints with their limits, forward kinematics of
@@ -193,6 +197,12 @@ public:
     /** \brief Forward kinematics: the pose of every link (in the base link's frame) for configuration \e q
         (getDimension() values). \e linkTransforms must hold getLinks().size() entries. No allocation. */
     void computeLinkTransforms(const double *q, Eigen::Isometry3d *linkTransforms) const;
+    /** \brief Whether computeLinkTransforms() runs the vector code (RobotModelOptions::vectorKinematics, where the
+        build and the CPU have AVX2 and no joint is prismatic). */
+    bool hasVectorKinematics() const
+    {
+        return !chainSteps_.empty();
+    }
     /** \brief Convenience form that resizes \e linkTransforms. */
     void computeLinkTransforms(const Eigen::Ref<const Eigen::VectorXd> &q,
                                std::vector<Eigen::Isometry3d> &linkTransforms) const;
@@ -227,6 +237,13 @@ private:
     std::vector<char> disabled_;
     /** The links whose joint turns about its frame's z axis, in order (computeLinkTransforms()). */
     std::vector<std::size_t> zJointLinks_;
+    /** The vector forward kinematics (src/robot/ChainKernels.h): three values per link (parent, kind, angle
+        index), the joint of each angle, each link's origin (16 column-major values) and axis frame (9); all empty
+        when it is not used. */
+    std::vector<int> chainSteps_;
+    std::vector<int> chainAngleJoints_;
+    std::vector<double> chainOrigins_;
+    std::vector<double> chainAxisFrames_;
 };
 }  // namespace ompl_replan::robot
 
