@@ -588,6 +588,33 @@ void BM_IsValidFastKernels(benchmark::State &state)
     isValidFree(state, 0, true, tables[k]->name);
 }
 
+/** RobotModel::computeLinkTransforms() of the Panda on random configurations: range(0) 0 the scalar code, 1 the
+    vector code (RobotModelOptions::vectorKinematics; skipped where the build or CPU lacks it). */
+void BM_ForwardKinematics(benchmark::State &state)
+{
+    if (skipWithoutPanda(state))
+        return;
+    robot::RobotModelOptions options;
+    options.baseLink = "panda_link0";
+    options.tipLink = "panda_link8";
+    options.vectorKinematics = state.range(0) != 0;
+    const auto model =
+        robot::RobotModel::fromUrdfFile(std::string(OMPL_REPLAN_TEST_ROBOTS_DIR) + "/panda/panda.urdf", options);
+    if (options.vectorKinematics && !model->hasVectorKinematics())
+    {
+        state.SkipWithError("this build or CPU has no vector forward kinematics");
+        return;
+    }
+    std::vector<Eigen::Isometry3d> poses(model->getLinks().size());
+    std::size_t i = 0;
+    for (auto _ : state)
+    {
+        model->computeLinkTransforms(states()[i++ % NUM_STATES].data(), poses.data());
+        benchmark::DoNotOptimize(poses.data());
+        benchmark::ClobberMemory();
+    }
+}
+
 /** How often the filter leaves a free state to the exact check (range(0) obstacles, range(1) scene kind). */
 void BM_FilterConfirmations(benchmark::State &state)
 {
@@ -686,6 +713,7 @@ BENCHMARK(BM_IsValidFast)->Arg(10)->Arg(100)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_IsValidExactBoxes)->Arg(10)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_IsValidFastBoxes)->Arg(10)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_IsValidFastKernels)->ArgsProduct({{10}, {0, 1, 2}})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ForwardKinematics)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_FilterConfirmations)->Args({10, 0})->Args({100, 0})->Args({10, 1})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_FastAgreesWithExact)->Arg(0)->Arg(1)->Arg(2)->Iterations(1)->Repetitions(1)->Unit(benchmark::kSecond);
 BENCHMARK(BM_SnapshotAfterMove)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMicrosecond);

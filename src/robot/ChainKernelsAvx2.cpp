@@ -17,7 +17,8 @@ void chainAvx2(const int *steps, const double *origins, const double *axisFrames
                const double *angles, std::size_t angleCount, double *poses)
 {
     alignas(32) double cosines[MAX_CHAIN_ANGLES], sines[MAX_CHAIN_ANGLES], padded[MAX_CHAIN_ANGLES];
-    for (std::size_t k = 0; k < MAX_CHAIN_ANGLES; ++k)
+    const std::size_t lanes = (angleCount + Column::size - 1) / Column::size * Column::size;
+    for (std::size_t k = 0; k < lanes; ++k)
         padded[k] = k < angleCount ? angles[k] : 0.0;
     for (std::size_t k = 0; k < angleCount; k += Column::size)
     {
