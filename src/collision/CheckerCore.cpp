@@ -413,6 +413,21 @@ bool sphereHitsMesh(const Mesh &mesh, int node, const Eigen::Vector3d &c, double
     return sphereHitsMesh(mesh, bv.leftChild(), c, r) || sphereHitsMesh(mesh, bv.rightChild(), c, r);
 }
 
+bool capsuleHitsMesh(const Mesh &mesh, int node, const Eigen::Vector3d &p, const Eigen::Vector3d &q, double r)
+{
+    const fcl::BVNode<fcl::OBBRSSd> &bv = mesh.getBV(node);
+    if (obbSegmentLowerBound(bv.bv.obb, p, q) > r)
+        return false;
+    if (bv.isLeaf())
+    {
+        const fcl::Triangle &t = mesh.tri_indices[bv.primitiveId()];
+        Eigen::Vector3d s, m;
+        return segmentTriangleDistanceSquared(p, q, mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]], s,
+                                              m) <= r * r;
+    }
+    return capsuleHitsMesh(mesh, bv.leftChild(), p, q, r) || capsuleHitsMesh(mesh, bv.rightChild(), p, q, r);
+}
+
 CheckerCore::CheckerCore(robot::RobotModelConstPtr model, ob::StateSpacePtr space, const CheckerOptions &options)
   : model_(std::move(model)), space_(std::move(space)), options_(options)
 {
@@ -695,6 +710,12 @@ bool CheckerCore::elementHitsObstacle(int e, const ObstacleEntry &o, Context &c)
         const Eigen::Vector3d centre = pose.linear().transpose() * (o.obstacle.pose.translation() - pose.translation());
         return sphereHitsMesh(*el.mesh, 0, centre, shape.radius);
     }
+    if (el.mesh != nullptr && shape.type == robot::ShapeType::CAPSULE)
+    {
+        Eigen::Vector3d p, q;
+        capsuleAxisIn(c.elementPoses[e], shape, o.obstacle.pose, p, q);
+        return capsuleHitsMesh(*el.mesh, 0, p, q, shape.radius);
+    }
     if (el.capsuleRadius > 0.0 && shape.type == robot::ShapeType::CAPSULE)
         return capsulesOverlap(c.elementPoses[e], el.capsuleRadius, el.capsuleHalfLength, o.obstacle.pose, shape.radius,
                                0.5 * shape.length);
@@ -761,6 +782,30 @@ double CheckerCore::elementObstacleDistance(int e, const ObstacleEntry &o, Conte
     fcl::distance(elements_[e].geometry.get(), c.elementPoses[e], o.geometry.get(), o.obstacle.pose, request,
                   c.distance);
     return std::min(best, c.distance.min_distance);
+}
+
+bool CheckerCore::elementFartherThan(int e, const Eigen::Isometry3d &pose, const ObstacleEntry &o, double threshold,
+                                     Context &c) const
+{
+    const Element &el = elements_[e];
+    const robot::Shape &shape = o.obstacle.shape;
+    if (el.mesh != nullptr && (shape.type == robot::ShapeType::SPHERE || shape.type == robot::ShapeType::CAPSULE))
+    {
+        // Closed form, searching only what is nearer than the threshold: nothing nearer returns it as it is.
+        if (shape.type == robot::ShapeType::SPHERE)
+        {
+            const Eigen::Vector3d centre =
+                pose.linear().transpose() * (o.obstacle.pose.translation() - pose.translation());
+            return sphereMeshDistance(*el.mesh, centre, shape.radius, threshold) >= threshold;
+        }
+        Eigen::Vector3d p, q;
+        capsuleAxisIn(pose, shape, o.obstacle.pose, p, q);
+        return capsuleMeshDistance(*el.mesh, p, q, shape.radius, threshold) >= threshold;
+    }
+    const fcl::DistanceRequestd request;
+    c.distance.clear();
+    fcl::distance(el.geometry.get(), pose, o.geometry.get(), o.obstacle.pose, request, c.distance);
+    return c.distance.min_distance > threshold;
 }
 
 double CheckerCore::elementSceneDistance(int e, Context &c, const SnapshotData &scene, double cap) const

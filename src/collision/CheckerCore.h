@@ -38,6 +38,11 @@ Eigen::Vector3d closestPointOnTriangle(const Eigen::Vector3d &p, const Eigen::Ve
     and allocates on every mesh-sphere call. */
 bool sphereHitsMesh(const fcl::BVHModel<fcl::OBBRSSd> &mesh, int node, const Eigen::Vector3d &c, double r);
 
+/** The same for a capsule (its axis from \e p to \e q in the mesh frame, radius \e r): the segment's distance to
+    a triangle at most \e r. FCL 0.7 runs its generic GJK for each triangle against a capsule. */
+bool capsuleHitsMesh(const fcl::BVHModel<fcl::OBBRSSd> &mesh, int node, const Eigen::Vector3d &p,
+                     const Eigen::Vector3d &q, double r);
+
 /** Robot spheres are grown by this (m) in the filter: more than the rounding of the placement and than FCL's own
     tolerances (its GJK stops within 1e-6), so that a state the filter clears is one the exact check clears. */
 constexpr double SPHERE_MARGIN = 1e-5;
@@ -464,6 +469,11 @@ private:
     /** After computePoses(): distance from a world point to element \e e's posed local box. */
     double boxPointDistance(int e, const Context &c, const Eigen::Vector3d &point) const;
     bool elementHitsObstacle(int e, const ObstacleEntry &o, Context &c) const;
+    /** Whether element \e e posed at \e pose (its element pose) is farther than \e threshold from \e o (a proof's
+        question: closed form for a mesh against a sphere or a capsule, searching only what is nearer; FCL's distance
+        otherwise). */
+    bool elementFartherThan(int e, const Eigen::Isometry3d &pose, const ObstacleEntry &o, double threshold,
+                            Context &c) const;
     double elementObstacleDistance(int e, const ObstacleEntry &o, Context &c, double best, double relErr) const;
 
     robot::RobotModelConstPtr model_;

@@ -8,8 +8,6 @@
 
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 
-#include <fcl/narrowphase/distance.h>
-
 #include <cmath>
 
 namespace ob = ompl::base;
@@ -97,10 +95,7 @@ bool CheckerCore::obstacleTableProvesApart(int e, const ObstacleEntryConstPtr &e
     model_->computeLinkTransforms(c.proofQ.data(), c.proofPoses.data());
     const Element &el = elements_[e];
     const Eigen::Isometry3d pose = el.identityOrigin ? c.proofPoses[el.link] : c.proofPoses[el.link] * el.origin;
-    const fcl::DistanceRequestd request;
-    c.distance.clear();
-    fcl::distance(el.geometry.get(), pose, entry->geometry.get(), entry->obstacle.pose, request, c.distance);
-    const bool proven = c.distance.min_distance > grid->motion + PAIR_TABLE_MARGIN;
+    const bool proven = elementFartherThan(e, pose, *entry, grid->motion + PAIR_TABLE_MARGIN, c);
     recordProof(*grid, cell, proven);
     return proven;
 }

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Author: the ompl_replan developers
-// The checker's own closed-form narrowphase (mesh against sphere through the mesh's OBBRSS tree, capsule against
-// capsule) against FCL itself: the same contacts and the same distances on many random poses.
+// The checker's own closed-form narrowphase (mesh against sphere and against capsule through the mesh's OBBRSS
+// tree, capsule against capsule) against FCL itself: the same contacts and the same distances on many random poses.
 #include "TestUtils.h"
 
 #include "ompl_replan/collision/SpaceInformation.h"
@@ -9,6 +9,7 @@
 #include <ompl/util/RandomNumbers.h>
 
 #include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/geometry/shape/capsule.h>
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/math/bv/OBBRSS.h>
 #include <fcl/narrowphase/collision.h>
@@ -39,27 +40,48 @@ std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> toFcl(const robot::TriangleMesh &me
     model->endModel();
     return model;
 }
-}  // namespace
 
-TEST(FastPaths, MeshAgainstSpheresMatchesFcl)
+/** Contacts and clearances of the Panda's link meshes against random obstacles of \e type (12 spheres or 6
+    capsules, randomly turned) on random configurations: the checker's closed forms against FCL. */
+void compareMeshAgainstFcl(robot::ShapeType type, std::uint32_t seed)
 {
-    OMPL_REPLAN_REQUIRE_ROBOTS();
     auto panda = test::loadPanda();
-    ompl::RNG rng(31);
-    std::vector<Obstacle> spheres;
-    for (int i = 0; i < 12; ++i)
+    ompl::RNG rng(seed);
+    std::vector<Obstacle> obstacles;
+    std::vector<std::shared_ptr<fcl::CollisionGeometryd>> geometries;
+    const bool spheres = type == robot::ShapeType::SPHERE;
+    for (int i = 0; i < (spheres ? 12 : 6); ++i)
     {
         Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+        // Capsules above the base's links (which barely move): one there would touch at every configuration.
         pose.translation() = Eigen::Vector3d(rng.uniformReal(-0.6, 0.6), rng.uniformReal(-0.6, 0.6),
-                                             rng.uniformReal(0.0, 1.1));
-        spheres.push_back({"s" + std::to_string(i), robot::Shape::sphere(rng.uniformReal(0.02, 0.12)), pose});
+                                             rng.uniformReal(spheres ? 0.0 : 0.45, 1.1));
+        const double radius = spheres ? rng.uniformReal(0.02, 0.12) : rng.uniformReal(0.02, 0.06);
+        if (spheres)
+        {
+            obstacles.push_back({"s" + std::to_string(i), robot::Shape::sphere(radius), pose});
+            geometries.push_back(std::make_shared<fcl::Sphered>(radius));
+            continue;
+        }
+        double turn[4];
+        rng.quaternion(turn);
+        pose.linear() = Eigen::Quaterniond(turn[3], turn[0], turn[1], turn[2]).toRotationMatrix();
+        const double length = rng.uniformReal(0.05, 0.3);
+        obstacles.push_back({"c" + std::to_string(i), robot::Shape::capsule(radius, length), pose});
+        geometries.push_back(std::make_shared<fcl::Capsuled>(radius, length));
     }
-    auto snapshot = SceneSnapshot::create(spheres);
+    // The snapshot sorts by id: the FCL geometries in the same order.
+    auto snapshot = SceneSnapshot::create(obstacles);
+    std::vector<std::shared_ptr<fcl::CollisionGeometryd>> sorted;
+    for (const auto &o : snapshot->getObstacles())
+        for (std::size_t k = 0; k < obstacles.size(); ++k)
+            if (obstacles[k].id == o.id)
+                sorted.push_back(geometries[k]);
     SpaceInformationOptions options;
     options.checker.selfCollision = false;
     auto cs = makeSpaceInformation(panda, snapshot, options);
 
-    // The reference: FCL on each link mesh against each sphere.
+    // The reference: FCL on each link mesh against each obstacle.
     const auto &links = panda->getLinks();
     std::vector<std::pair<int, std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>>>> meshes;
     for (std::size_t l = 0; l < links.size(); ++l)
@@ -68,9 +90,6 @@ TEST(FastPaths, MeshAgainstSpheresMatchesFcl)
             ASSERT_EQ(ce.shape.type, robot::ShapeType::MESH);
             meshes.emplace_back(static_cast<int>(l), toFcl(*ce.shape.mesh));
         }
-    std::vector<std::shared_ptr<fcl::Sphered>> balls;
-    for (const auto &o : snapshot->getObstacles())
-        balls.push_back(std::make_shared<fcl::Sphered>(o.shape.radius));
 
     const Eigen::VectorXd lo = panda->getLowerLimits(), hi = panda->getUpperLimits();
     int contacts = 0, compared = 0;
@@ -85,11 +104,11 @@ TEST(FastPaths, MeshAgainstSpheresMatchesFcl)
         for (const auto &[link, mesh] : meshes)
         {
             const Eigen::Isometry3d pose = poses[link] * links[link].collision[0].origin;
-            for (std::size_t o = 0; o < balls.size(); ++o)
+            for (std::size_t o = 0; o < sorted.size(); ++o)
             {
                 fcl::CollisionRequestd request;
                 fcl::CollisionResultd result;
-                fcl::collide(mesh.get(), pose, balls[o].get(), snapshot->getObstacles()[o].pose, request, result);
+                fcl::collide(mesh.get(), pose, sorted[o].get(), snapshot->getObstacles()[o].pose, request, result);
                 if (result.isCollision())
                     expected.emplace(link, snapshot->getObstacles()[o].id);
             }
@@ -109,17 +128,33 @@ TEST(FastPaths, MeshAgainstSpheresMatchesFcl)
         // FCL's distances are slow on meshes: compare the clearance on a third of the free states.
         double nearest = std::numeric_limits<double>::infinity();
         for (const auto &[link, mesh] : meshes)
-            for (std::size_t o = 0; o < balls.size(); ++o)
+            for (std::size_t o = 0; o < sorted.size(); ++o)
             {
                 fcl::DistanceRequestd request;
                 fcl::DistanceResultd result;
-                nearest = std::min(nearest, fcl::distance(mesh.get(), poses[link] * links[link].collision[0].origin,
-                                                          balls[o].get(), snapshot->getObstacles()[o].pose, request,
-                                                          result));
+                nearest = std::min(
+                    nearest, fcl::distance(mesh.get(), poses[link] * links[link].collision[0].origin, sorted[o].get(),
+                                           snapshot->getObstacles()[o].pose, request, result));
             }
-        EXPECT_NEAR(clearance, nearest, 1e-9) << "at " << q.transpose();
+        // FCL measures a capsule against a triangle with GJK, to about 1e-6; the closed form is exact.
+        EXPECT_NEAR(clearance, nearest, spheres ? 1e-9 : 1e-5) << "at " << q.transpose();
     }
     EXPECT_GT(compared, 100);
     EXPECT_GT(contacts, 10);
     EXPECT_LT(contacts, compared - 10);
+}
+}  // namespace
+
+TEST(FastPaths, MeshAgainstSpheresMatchesFcl)
+{
+    OMPL_REPLAN_REQUIRE_ROBOTS();
+    compareMeshAgainstFcl(robot::ShapeType::SPHERE, 31);
+}
+
+TEST(FastPaths, MeshAgainstCapsulesMatchesFcl)
+{
+    // Capsule obstacles (people's bodies, the sweeps of moving obstacles) against the link meshes: the closed-form
+    // segment-triangle test and distance against FCL's GJK.
+    OMPL_REPLAN_REQUIRE_ROBOTS();
+    compareMeshAgainstFcl(robot::ShapeType::CAPSULE, 33);
 }
