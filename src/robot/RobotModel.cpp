@@ -38,35 +38,6 @@ void batchSinCos(const double *angles, std::size_t n, double *cosines, double *s
     }
 }
 
-#ifdef OMPL_REPLAN_FK_AVX2
-}  // namespace
-namespace detail
-{
-ChainKernel avx2ChainKernel();
-
-ChainKernel vectorChainKernel()
-{
-    // __builtin_cpu_supports also asks whether the operating system saves the wider registers.
-    static const ChainKernel kernel =
-        __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") ? avx2ChainKernel() : nullptr;
-    return kernel;
-}
-}  // namespace detail
-namespace
-{
-#else
-}  // namespace
-namespace detail
-{
-ChainKernel vectorChainKernel()
-{
-    return nullptr;
-}
-}  // namespace detail
-namespace
-{
-#endif
-
 bool movable(JointType t)
 {
     return t != JointType::FIXED;
