@@ -143,19 +143,6 @@ std::shared_ptr<CheckResult> PathCheck::inspect(const Plan &plan, const collisio
                 result->blockedAbscissa = s0 + lastValid * (path.abscissa(k + 1) - s0);
         }
     }
-    // A resume that a moving obstacle is predicted to meet is refused (resume()): while it would be, the path counts
-    // as blocked where they would meet, so that the replanner looks for another way instead of waiting. The resume
-    // is taken at its earliest: from where the brake stops, when it stops (or now), at unit scaling.
-    if (braking && scene.isTimed() && !result->blocked())
-    {
-        const double local = std::max(0.0, state.tau - plan.switchTime);
-        const Timing resumeTiming{state.time + std::max(0.0, plan.trajectory->duration() - local), 0.0, 1.0, 1.0, 0.0};
-        const trajectory::Trajectory &standIn = resumeStandIn(plan);
-        const double t = validation_.firstCollision(standIn, 0.0, scene, resumeTiming);
-        if (t < INF)
-            result->blockedAbscissa =
-                std::max(result->robot.abscissa, path.projectFrom(standIn.stateAt(t).position, result->robot).abscissa);
-    }
     if (result->blocked() && result->robot.segment < result->edgeCosts.size())
         result->edgeCosts[std::min(path.segmentAt(result->blockedAbscissa), path.segmentCount() - 1)] = INF;
     return result;
@@ -196,18 +183,6 @@ double sampleAhead(const trajectory::Trajectory &trajectory, double start, doubl
 }
 }  // namespace
 
-const trajectory::Trajectory &PathCheck::resumeStandIn(const Plan &plan)
-{
-    if (standInPlan_ != plan.version || !standIn_)
-    {
-        const Eigen::VectorXd stop = plan.trajectory->stateAt(plan.trajectory->duration()).position;
-        const trajectory::Path &path = *plan.path;
-        standIn_ = validation_.timed(path.startFrom(stop, path.project(stop)), trajectory::JointState::atRest(stop));
-        standInPlan_ = plan.version;
-    }
-    return *standIn_;
-}
-
 void PathCheck::motionAhead(const Plan &plan, const ExecutionState &state, double &stoppingTime)
 {
     const double reaction = monitor_->getReactionTime() + 1.0 / settings_.checkRate;
@@ -222,11 +197,15 @@ void PathCheck::motionAhead(const Plan &plan, const ExecutionState &state, doubl
     // where it stops, at unit scaling, over the time it takes to reach full speed and the look-ahead beyond (so
     // that the motion once resumed reaches no velocity the assessment before did not count; a resume runs at the
     // separation's limit, which only slows it). Kept per brake; with it, the brake's own present velocity.
-    if (sampledStandInPlan_ != plan.version)
+    if (resumeStandInPlan_ != plan.version)
     {
+        const Eigen::VectorXd stop = plan.trajectory->stateAt(plan.trajectory->duration()).position;
+        const trajectory::Path &path = *plan.path;
+        const trajectory::TrajectoryConstPtr standIn =
+            validation_.timed(path.startFrom(stop, path.project(stop)), trajectory::JointState::atRest(stop));
         standInStoppingTime_ =
-            sampleAhead(resumeStandIn(plan), 0.0, accelerationTime_ + LOOK_AHEAD, reaction, 1.0, standInVelocities_);
-        sampledStandInPlan_ = plan.version;
+            sampleAhead(*standIn, 0.0, accelerationTime_ + LOOK_AHEAD, reaction, 1.0, standInVelocities_);
+        resumeStandInPlan_ = plan.version;
     }
     velocities_.resize(standInVelocities_.size() + 1);
     std::copy(standInVelocities_.begin(), standInVelocities_.end(), velocities_.begin());

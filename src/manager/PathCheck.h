@@ -61,9 +61,6 @@ private:
         a stop decided now or at the next checks could take to act, and a little more), into velocities_, and the
         longest braking time from them. A brake stands in for the motion that would resume from where it stops. */
     void motionAhead(const Plan &plan, const ExecutionState &state, double &stoppingTime);
-    /** Brake \e plan's stand-in for the motion that will follow it: the rest of its path timed from rest where it
-        stops, at unit scaling (kept per brake). */
-    const trajectory::Trajectory &resumeStandIn(const Plan &plan);
     /** Limits the speed for the people (and moving obstacles, ManagerSettings::separationFromMovingObstacles) in
         \e check's snapshot; the separation when the robot must stop for one. */
     std::optional<double> monitorSeparation(const PlanPtr &plan, const CheckResult &check, const ExecutionState &state);
@@ -100,13 +97,10 @@ private:
     bool wasBlocked_{false};
     std::shared_ptr<const collision::PredictedScene> prediction_;
     std::vector<Eigen::VectorXd> velocities_;
-    /** The motion that would resume from the brake standInPlan_ (resumeStandIn()); the samples of it that the
-        separation monitoring takes, and their braking time, for the brake sampledStandInPlan_. */
-    trajectory::TrajectoryConstPtr standIn_;
-    std::uint64_t standInPlan_{0};
+    /** The samples of the motion that would resume from the brake resumeStandInPlan_, and their braking time. */
     std::vector<Eigen::VectorXd> standInVelocities_;
     double standInStoppingTime_{0.0};
-    std::uint64_t sampledStandInPlan_{0};
+    std::uint64_t resumeStandInPlan_{0};
 };
 }  // namespace ompl_replan::manager::detail
 

@@ -281,44 +281,6 @@ TEST(ManagerParts, PathCheckKeepsTheSeparationFromAMovingObstacleThatMayTurn)
     EXPECT_EQ(scalingFor(0.01, 0.5, true), 0.0) << "closer than S_p at rest: no speed at all";
 }
 
-TEST(ManagerParts, PathCheckCountsAResumeAMovingObstacleWouldMeetAsAnObstruction)
-{
-    // A robot stopped on its path, which is free where the obstacles are now; a ball beside the path ahead comes
-    // toward it and is predicted on it when the resumed robot gets there. The resume is refused, and the path counts
-    // as blocked, so that a replanner looks for another way (instead of the robot waiting for the ball to pass);
-    // the same ball standing still leaves the path free and the brake resumes.
-    auto stoppedWith = [](bool moving)
-    {
-        Parts parts;
-        manager::detail::PathCheck check(parts.settings, *parts.validation, parts.plans, parts.reporter, parts.safety);
-        const auto brake = parts.brakeAt(1.0);
-        const double tau = brake->switchTime + brake->trajectory->duration() + 0.5;  // stopped for half a second
-        const Eigen::VectorXd stop = brake->trajectory->stateAt(brake->trajectory->duration()).position;
-        parts.robotState.write(tau, tau, 1.0, 1.0, brake->version, stop, Eigen::VectorXd::Zero(stop.size()),
-                               Eigen::VectorXd::Zero(stop.size()));
-        // Resumed from rest (1.4 m/s^2 up to 1 m/s), the robot is 0.8 m on at t + 1.16 s; the ball (radius 0.1),
-        // 0.93 m beside the path there, crosses it at 0.8 m/s at that time.
-        collision::Obstacle ball{"ball", robot::Shape::sphere(0.1), at(stop.x() + 0.8, 2.0 + 0.8 * 1.16, 2.0)};
-        ball.stamp = tau;
-        if (moving)
-            ball.linearVelocity = Eigen::Vector3d(0.0, -0.8, 0.0);
-        collision::Scene scene;
-        scene.addObstacle(ball);
-        check.step(tau, scene, parts.robotState);
-        return std::make_pair(check.latest(), parts.plans.pending());
-    };
-    const auto [standing, resumed] = stoppedWith(false);
-    ASSERT_NE(standing, nullptr);
-    EXPECT_FALSE(standing->blocked());
-    ASSERT_NE(resumed, nullptr) << "a ball that stays beside the path lets the robot resume";
-    EXPECT_EQ(resumed->kind, Plan::Kind::RESUME);
-    const auto [coming, refused] = stoppedWith(true);
-    ASSERT_NE(coming, nullptr);
-    EXPECT_TRUE(coming->blocked()) << "the resume would meet the ball: the path is blocked for the replanner";
-    EXPECT_EQ(refused, nullptr) << "and the robot does not resume into it";
-    EXPECT_GT(coming->blockedAbscissa, coming->robot.abscissa);
-}
-
 TEST(ManagerParts, PathCheckResumesABrakeAtTheAllowedScalingWithoutAJump)
 {
     // Braking from 1 m/s at 2 m/s^2 (the brake runs at scaling 1) while the user asks for scaling 0.5: the resume
