@@ -1,8 +1,8 @@
 # SPDX-License-Identifier: BSD-3-Clause
 # cmake -DNM=nm -DOBJECT=file.o -DACCESSOR=symbol -P CheckKernelSymbols.cmake: fails unless the object's external
-# definitions are the kernels' accessor (its mangled name), the exception personality reference the compiler adds to every C++ object, and templates
-# instantiated for xsimd's avx2 tag (their names say avx2: no baseline code can be linked to them), and unique
-# globals ("u": the static data of inline functions, such as the tables of xsimd's sincos, which hold no code).
+# definitions are the kernels' accessor (its mangled name), the exception personality reference the compiler adds
+# to every C++ object, and templates instantiated for xsimd's avx2 tag (their names say avx2: no baseline code
+# can be linked to them).
 if(NOT EXISTS "${OBJECT}")
     message(FATAL_ERROR "no object file '${OBJECT}' (built with another generator or layout?)")
 endif()
@@ -13,8 +13,7 @@ endif()
 string(REPLACE "\n" ";" lines "${symbols}")
 set(accessor FALSE)
 foreach(line IN LISTS lines)
-    if(line STREQUAL "" OR line MATCHES " V DW\\.ref\\.__gxx_personality_v0$" OR line MATCHES "4avx2E" OR
-       line MATCHES "^[0-9a-f]+ u ")
+    if(line STREQUAL "" OR line MATCHES " V DW\\.ref\\.__gxx_personality_v0$" OR line MATCHES "4avx2E")
         continue()
     endif()
     if(line MATCHES " T ${ACCESSOR}$")

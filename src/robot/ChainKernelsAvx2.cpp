@@ -14,18 +14,8 @@ using Column = xsimd::batch<double, xsimd::avx2>;
 static_assert(Column::size == 4, "one column of a 4 x 4 pose per vector");
 
 void chainAvx2(const int *steps, const double *origins, const double *axisFrames, std::size_t links,
-               const double *angles, std::size_t angleCount, double *poses)
+               const double *cosines, const double *sines, double *poses)
 {
-    alignas(32) double cosines[MAX_CHAIN_ANGLES], sines[MAX_CHAIN_ANGLES], padded[MAX_CHAIN_ANGLES];
-    const std::size_t lanes = (angleCount + Column::size - 1) / Column::size * Column::size;
-    for (std::size_t k = 0; k < lanes; ++k)
-        padded[k] = k < angleCount ? angles[k] : 0.0;
-    for (std::size_t k = 0; k < angleCount; k += Column::size)
-    {
-        const auto [s, c] = xsimd::sincos(Column::load_aligned(padded + k));
-        s.store_aligned(sines + k);
-        c.store_aligned(cosines + k);
-    }
     for (std::size_t i = 1; i < links; ++i)
     {
         const double *p = poses + 16 * steps[3 * i];
