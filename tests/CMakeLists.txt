@@ -27,6 +27,20 @@ function(add_ompl_replan_test name)
     gtest_discover_tests(${name} PROPERTIES LABELS ${ARG_LABEL} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# add_kernel_symbol_test(NAME SOURCE ACCESSOR): an AVX2 kernel object (the library's object of SOURCE) defines nothing
+# with external linkage but its accessor ACCESSOR (a mangled name): an inline function compiled there for AVX2 and
+# emitted as a weak symbol could be linked in where the baseline's copy is called, and fault on a CPU without AVX2.
+function(add_kernel_symbol_test name source accessor)
+    if(NOT OMPL_REPLAN_AVX2_KERNELS OR NOT CMAKE_NM)
+        return()
+    endif()
+    add_test(NAME ${name}
+             COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM}
+                     -DOBJECT=${PROJECT_BINARY_DIR}/CMakeFiles/ompl_replan.dir/${source}.o -DACCESSOR=${accessor}
+                     -P ${PROJECT_SOURCE_DIR}/tests/CheckKernelSymbols.cmake)
+    set_tests_properties(${name} PROPERTIES LABELS unit)
+endfunction()
+
 foreach(area robot collision trajectory safety planners manager tools benchmark plugins)
     if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt")
         add_subdirectory(${area})

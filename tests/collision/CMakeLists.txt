@@ -10,14 +10,7 @@ add_ompl_replan_test(test_collision LABEL unit
 # ThreadSanitizer.
 add_ompl_replan_test(test_collision_threads LABEL threads SOURCES test_threads.cpp)
 
-# The AVX2 kernels' object must define nothing with external linkage but its table's accessor: an inline function
-# compiled there for AVX2 and emitted as a weak symbol could be linked in where the baseline's copy is called, and
-# fault on a CPU without AVX2 (SphereKernelTemplates.h).
-if(OMPL_REPLAN_AVX2_KERNELS AND CMAKE_NM)
-    add_test(NAME SphereKernels.Avx2ObjectDefinesOnlyItsTable
-             COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM}
-                     -DOBJECT=${PROJECT_BINARY_DIR}/CMakeFiles/ompl_replan.dir/src/collision/SphereKernelsAvx2.cpp.o
-                     -DACCESSOR=_ZN11ompl_replan9collision6detail17avx2SphereKernelsEv
-                     -P ${PROJECT_SOURCE_DIR}/tests/CheckKernelSymbols.cmake)
-    set_tests_properties(SphereKernels.Avx2ObjectDefinesOnlyItsTable PROPERTIES LABELS unit)
-endif()
+# The sphere kernels' AVX2 object defines nothing with external linkage but its table's accessor
+# (add_kernel_symbol_test in tests/CMakeLists.txt; SphereKernelTemplates.h).
+add_kernel_symbol_test(SphereKernels.Avx2ObjectDefinesOnlyItsTable src/collision/SphereKernelsAvx2.cpp
+                       _ZN11ompl_replan9collision6detail17avx2SphereKernelsEv)

@@ -278,6 +278,29 @@ TEST(RobotKinematics, RawPointerOverloadIsIdentical)
     }
 }
 
+namespace
+{
+/** The link poses of \e vector and \e scalar (one robot loaded both ways) on SAMPLES random configurations: the same
+    to rounding, each with the last row 0 0 0 1. */
+void expectSameKinematics(const RobotModel &vector, const RobotModel &scalar, unsigned int seed,
+                          const std::string &what)
+{
+    std::mt19937 rng(seed);
+    std::vector<Eigen::Isometry3d> a, b;
+    for (int s = 0; s < SAMPLES; ++s)
+    {
+        const Eigen::VectorXd q = randomConfiguration(vector, rng);
+        vector.computeLinkTransforms(q, a);
+        scalar.computeLinkTransforms(q, b);
+        for (std::size_t l = 0; l < a.size(); ++l)
+        {
+            expectPoseNear(b[l], a[l], 1e-13, what + " link " + std::to_string(l));
+            EXPECT_EQ(a[l].matrix().row(3), Eigen::RowVector4d(0, 0, 0, 1)) << what << " link " << l;
+        }
+    }
+}
+}  // namespace
+
 TEST(RobotKinematics, ScalarAndVectorKinematicsAgree)
 {
     // The AVX2 forward kinematics (where the CPU has it) and the scalar code, both against KDL and against each
@@ -305,19 +328,7 @@ TEST(RobotKinematics, ScalarAndVectorKinematicsAgree)
         EXPECT_FALSE(scalar->hasVectorKinematics());
         const std::string xml = test::readTextFile(file);
         compareWithKdl(*scalar, xml, arm.base, arm.tip, ++seed);
-        std::mt19937 rng(++seed);
-        std::vector<Eigen::Isometry3d> a, b;
-        for (int s = 0; s < SAMPLES; ++s)
-        {
-            const Eigen::VectorXd q = randomConfiguration(*vector, rng);
-            vector->computeLinkTransforms(q, a);
-            scalar->computeLinkTransforms(q, b);
-            for (std::size_t l = 0; l < a.size(); ++l)
-            {
-                expectPoseNear(b[l], a[l], 1e-13, arm.urdf + " link " + std::to_string(l));
-                EXPECT_EQ(a[l].matrix().row(3), Eigen::RowVector4d(0, 0, 0, 1)) << arm.urdf << " link " << l;
-            }
-        }
+        expectSameKinematics(*vector, *scalar, ++seed, arm.urdf);
     }
     // The default arm (built in, no meshes) the same way.
     RobotModelOptions options;
@@ -326,16 +337,7 @@ TEST(RobotKinematics, ScalarAndVectorKinematicsAgree)
     EXPECT_EQ(vector->hasVectorKinematics(), robot::detail::vectorChainKernel() != nullptr);
     // Prismatic joints (the point robot's) keep the scalar code.
     EXPECT_FALSE(RobotModel::makePointRobot(3, 0.1, {-1.0}, {1.0})->hasVectorKinematics());
-    std::mt19937 rng(seed);
-    std::vector<Eigen::Isometry3d> a, b;
-    for (int s = 0; s < SAMPLES; ++s)
-    {
-        const Eigen::VectorXd q = randomConfiguration(*vector, rng);
-        vector->computeLinkTransforms(q, a);
-        scalar->computeLinkTransforms(q, b);
-        for (std::size_t l = 0; l < a.size(); ++l)
-            expectPoseNear(b[l], a[l], 1e-13, "default arm link " + std::to_string(l));
-    }
+    expectSameKinematics(*vector, *scalar, ++seed, "default arm");
 }
 
 TEST(RobotKinematics, DefaultArmZeroPoseIsUR5)
