@@ -1,8 +1,9 @@
 # SPDX-License-Identifier: BSD-3-Clause
 # cmake -DNM=nm -DOBJECT=file.o -DACCESSOR=symbol -P CheckKernelSymbols.cmake: fails unless the object's external
 # definitions are the kernels' accessor (its mangled name), the exception personality reference the compiler adds
-# to every C++ object, and templates instantiated for xsimd's avx2 tag (their names say avx2: no baseline code
-# can be linked to them).
+# to every C++ object, and templates instantiated for xsimd's avx2 tag or the avx tag it builds on (their names say
+# so, and xsimd defines those tags only where the compiler targets them: no baseline code can be linked to them;
+# an unoptimised build leaves avx ones).
 if(NOT EXISTS "${OBJECT}")
     message(FATAL_ERROR "no object file '${OBJECT}' (built with another generator or layout?)")
 endif()
@@ -13,7 +14,7 @@ endif()
 string(REPLACE "\n" ";" lines "${symbols}")
 set(accessor FALSE)
 foreach(line IN LISTS lines)
-    if(line STREQUAL "" OR line MATCHES " V DW\\.ref\\.__gxx_personality_v0$" OR line MATCHES "4avx2E")
+    if(line STREQUAL "" OR line MATCHES " V DW\\.ref\\.__gxx_personality_v0$" OR line MATCHES "4avx2E|3avxE")
         continue()
     endif()
     if(line MATCHES " T ${ACCESSOR}$")

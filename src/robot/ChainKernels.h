@@ -23,12 +23,11 @@ enum ChainStepKind : int
 
 /** Link i (1 <= i < \e links) of a chain: its pose is that of link \e steps[3 i] (an earlier one) times
     \e origins[16 i .. 16 i + 15] (a 4 x 4 column-major rigid transform); a turning joint (\e steps[3 i + 1]) then
-    turns it about z by the angle whose cosine and sine are \e cosines and \e sines [steps[3 i + 2]] and, for
+    turns it about z by \e angles[steps[3 i + 2]] (of \e angleCount <= MAX_CHAIN_ANGLES) and, for
     CHAIN_ABOUT_AXIS, times the 3 x 3 column-major rotation \e axisFrames[9 i .. 9 i + 8] (Q^T). \e poses holds 16
-    column-major values per link, link 0's set on entry (its last row 0 0 0 1). The cosines and sines come from the
-    caller: xsimd's sincos would bring non-template inline code into the AVX2 object (the symbol test). */
+    column-major values per link, link 0's set on entry (its last row 0 0 0 1). */
 using ChainKernel = void (*)(const int *steps, const double *origins, const double *axisFrames, std::size_t links,
-                             const double *cosines, const double *sines, double *poses);
+                             const double *angles, std::size_t angleCount, double *poses);
 
 /** The AVX2 kernel where this build and the CPU have it (with FMA), else null. */
 ChainKernel vectorChainKernel();

@@ -6,6 +6,8 @@
 
 #include <xsimd/xsimd.hpp>
 
+#include <cmath>
+
 namespace ompl_replan::robot::detail
 {
 namespace
@@ -13,9 +15,66 @@ namespace
 using Column = xsimd::batch<double, xsimd::avx2>;
 static_assert(Column::size == 4, "one column of a 4 x 4 pose per vector");
 
-void chainAvx2(const int *steps, const double *origins, const double *axisFrames, std::size_t links,
-               const double *cosines, const double *sines, double *poses)
+/** Above this |angle| the two-part reduction by pi/2 below loses digits: such lanes go to the C library. */
+constexpr double SINCOS_REDUCTION_LIMIT = 1e5;
+
+/** sin and cos of four angles to about an ulp, |x| <= SINCOS_REDUCTION_LIMIT: x = j pi/2 + r with |r| <= pi/4,
+    then fdlibm's minimax polynomials on r and the quadrant j mod 4. Written here rather than xsimd::sincos, whose
+    large-argument reduction is a non-template function that would be compiled for AVX2 into this object (the
+    symbol test); joint angles are small. */
+void sinCos(const Column x, Column &sine, Column &cosine)
 {
+    const Column j = xsimd::nearbyint(x * Column(0.63661977236758134308));  // 2 / pi
+    // pi/2 = PIO2_HI + PIO2_LO to about 1e-33; the first fma is exact for these j.
+    Column r = xsimd::fnma(j, Column(1.57079632679489655800e+00), x);
+    r = xsimd::fnma(j, Column(6.12323399573676603587e-17), r);
+    const Column z = r * r;
+    // Plain arrays, not initializer lists: those would be instantiated here, for AVX2, without its name (-O0).
+    static constexpr double SIN_COEFFICIENTS[] = {1.58969099521155010221e-10, -2.50507602534068634195e-08,
+                                                  2.75573137070700676789e-06, -1.98412698298579493134e-04,
+                                                  8.33333333332248946124e-03, -1.66666666666666324348e-01};
+    static constexpr double COS_COEFFICIENTS[] = {-1.13596475577881948265e-11, 2.08757232129817482790e-09,
+                                                  -2.75573143513906633035e-07, 2.48015872894767294178e-05,
+                                                  -1.38888888888741095749e-03, 4.16666666666666019037e-02};
+    Column ps(SIN_COEFFICIENTS[0]), pc(COS_COEFFICIENTS[0]);
+    for (std::size_t k = 1; k < 6; ++k)
+    {
+        ps = xsimd::fma(ps, z, Column(SIN_COEFFICIENTS[k]));
+        pc = xsimd::fma(pc, z, Column(COS_COEFFICIENTS[k]));
+    }
+    const Column sinR = xsimd::fma(ps * z, r, r);
+    const Column cosR = xsimd::fma(pc * z, z, xsimd::fnma(Column(0.5), z, Column(1.0)));
+    const Column quadrant = j - Column(4.0) * xsimd::floor(j * Column(0.25));  // 0, 1, 2 or 3
+    const auto odd = (quadrant == Column(1.0)) | (quadrant == Column(3.0));
+    const Column s = xsimd::select(odd, cosR, sinR), c = xsimd::select(odd, sinR, cosR);
+    sine = xsimd::select(quadrant >= Column(2.0), -s, s);
+    cosine = xsimd::select((quadrant == Column(1.0)) | (quadrant == Column(2.0)), -c, c);
+}
+
+void chainAvx2(const int *steps, const double *origins, const double *axisFrames, std::size_t links,
+               const double *angles, std::size_t angleCount, double *poses)
+{
+    alignas(32) double cosines[MAX_CHAIN_ANGLES], sines[MAX_CHAIN_ANGLES], padded[MAX_CHAIN_ANGLES];
+    static_assert(MAX_CHAIN_ANGLES % Column::size == 0, "whole vectors of angles");
+    for (std::size_t k = 0; k < MAX_CHAIN_ANGLES; ++k)
+        padded[k] = k < angleCount ? angles[k] : 0.0;
+    for (std::size_t k = 0; k < angleCount; k += Column::size)
+    {
+        const Column x = Column::load_aligned(padded + k);
+        if (xsimd::any(xsimd::abs(x) > Column(SINCOS_REDUCTION_LIMIT)))
+        {
+            for (std::size_t l = k; l < k + Column::size; ++l)
+            {
+                cosines[l] = std::cos(padded[l]);
+                sines[l] = std::sin(padded[l]);
+            }
+            continue;
+        }
+        Column s, c;
+        sinCos(x, s, c);
+        s.store_aligned(sines + k);
+        c.store_aligned(cosines + k);
+    }
     for (std::size_t i = 1; i < links; ++i)
     {
         const double *p = poses + 16 * steps[3 * i];

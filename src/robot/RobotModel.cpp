@@ -138,14 +138,13 @@ void RobotModel::computeLinkTransforms(const double *q, Eigen::Isometry3d *linkT
 {
     if (!chainSteps_.empty())
     {
-        double angles[detail::MAX_CHAIN_ANGLES], cosines[detail::MAX_CHAIN_ANGLES], sines[detail::MAX_CHAIN_ANGLES];
+        double angles[detail::MAX_CHAIN_ANGLES];
         for (std::size_t k = 0; k < chainAngleJoints_.size(); ++k)
             angles[k] = jointPosition(joints_[chainAngleJoints_[k]], q);
-        batchSinCos(angles, chainAngleJoints_.size(), cosines, sines);
         linkTransforms[0].setIdentity();
         static_assert(sizeof(Eigen::Isometry3d) == 16 * sizeof(double), "a pose is its 4 x 4 matrix");
         detail::vectorChainKernel()(chainSteps_.data(), chainOrigins_.data(), chainAxisFrames_.data(), links_.size(),
-                                    cosines, sines, linkTransforms[0].matrix().data());
+                                    angles, chainAngleJoints_.size(), linkTransforms[0].matrix().data());
         return;
     }
     // The cosines and sines of the z-axis joints (most of an arm's), two at a time (a vector sincos costs about as

@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -282,22 +283,25 @@ namespace
 {
 /** The link poses of \e vector and \e scalar (one robot loaded both ways) on SAMPLES random configurations: the same
     to rounding, each with the last row 0 0 0 1. */
+void expectSamePoses(const RobotModel &vector, const RobotModel &scalar, const Eigen::VectorXd &q,
+                     const std::string &what)
+{
+    std::vector<Eigen::Isometry3d> a, b;
+    vector.computeLinkTransforms(q, a);
+    scalar.computeLinkTransforms(q, b);
+    for (std::size_t l = 0; l < a.size(); ++l)
+    {
+        expectPoseNear(b[l], a[l], 1e-13, what + " link " + std::to_string(l));
+        EXPECT_EQ(a[l].matrix().row(3), Eigen::RowVector4d(0, 0, 0, 1)) << what << " link " << l;
+    }
+}
+
 void expectSameKinematics(const RobotModel &vector, const RobotModel &scalar, unsigned int seed,
                           const std::string &what)
 {
     std::mt19937 rng(seed);
-    std::vector<Eigen::Isometry3d> a, b;
     for (int s = 0; s < SAMPLES; ++s)
-    {
-        const Eigen::VectorXd q = randomConfiguration(vector, rng);
-        vector.computeLinkTransforms(q, a);
-        scalar.computeLinkTransforms(q, b);
-        for (std::size_t l = 0; l < a.size(); ++l)
-        {
-            expectPoseNear(b[l], a[l], 1e-13, what + " link " + std::to_string(l));
-            EXPECT_EQ(a[l].matrix().row(3), Eigen::RowVector4d(0, 0, 0, 1)) << what << " link " << l;
-        }
-    }
+        expectSamePoses(vector, scalar, randomConfiguration(vector, rng), what);
 }
 }  // namespace
 
@@ -338,6 +342,30 @@ TEST(RobotKinematics, ScalarAndVectorKinematicsAgree)
     // Prismatic joints (the point robot's) keep the scalar code.
     EXPECT_FALSE(RobotModel::makePointRobot(3, 0.1, {-1.0}, {1.0})->hasVectorKinematics());
     expectSameKinematics(*vector, *scalar, ++seed, "default arm");
+}
+
+TEST(RobotKinematics, VectorKinematicsAtQuadrantEdgesAndLargeAngles)
+{
+    // The AVX2 kernel's own sine and cosine reduce by pi/2 and pick the quadrant: angles on and beside the quadrant
+    // edges, past the joint limits, and above the reduction's range (computed by the C library there), every joint
+    // of the built-in arm at once so that each lane of the vector sees them.
+    RobotModelOptions options;
+    options.vectorKinematics = false;
+    const auto vector = RobotModel::makeDefaultArm(), scalar = RobotModel::makeDefaultArm(options);
+    std::vector<double> angles{0.0, 1e-300, 1e5, -1e5, 1.0000001e5, 3e6, -7.5e8};
+    for (int k = -16; k <= 16; ++k)
+        for (double offset : {0.0, 1e-12, -1e-12, 0.3})
+            angles.push_back(k * M_PI / 4 + offset);
+    const unsigned int n = vector->getDimension();
+    for (std::size_t i = 0; i < angles.size(); ++i)
+    {
+        Eigen::VectorXd q(n);
+        for (unsigned int j = 0; j < n; ++j)
+            q[j] = angles[(i + j) % angles.size()];
+        std::ostringstream what;
+        what << "angles from " << angles[i];
+        expectSamePoses(*vector, *scalar, q, what.str());
+    }
 }
 
 TEST(RobotKinematics, DefaultArmZeroPoseIsUR5)
