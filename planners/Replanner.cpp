@@ -17,9 +17,12 @@ namespace
 {
 // Shortcutting runs in rounds of a few attempts, checking the termination condition between rounds, so that it
 // stops soon after the condition becomes true even when every attempt is an expensive motion check; it stops by
-// itself after this many rounds in a row without a change, or this many rounds in all.
+// itself after this many rounds in a row that shortened the path by less than SIMPLIFY_MIN_GAIN of its length (the
+// last rounds of a converged path move vertices for gains of a few 1e-4, at a motion check per attempt), or this
+// many rounds in all.
 constexpr unsigned int SIMPLIFY_ATTEMPTS_PER_ROUND = 8;
-constexpr unsigned int SIMPLIFY_IDLE_ROUNDS = 4;
+constexpr unsigned int SIMPLIFY_IDLE_ROUNDS = 2;
+constexpr double SIMPLIFY_MIN_GAIN = 1e-3;
 constexpr unsigned int SIMPLIFY_MAX_ROUNDS = 64;
 }  // namespace
 
@@ -103,11 +106,12 @@ bool shortcutInRounds(ompl::geometric::PathSimplifier &simplifier, ompl::geometr
     for (unsigned int round = 0;
          round < SIMPLIFY_MAX_ROUNDS && idle < SIMPLIFY_IDLE_ROUNDS && path.getStateCount() > 2 && !ptc; ++round)
     {
+        const double before = path.length();
         bool changed = simplifier.reduceVertices(path, SIMPLIFY_ATTEMPTS_PER_ROUND, SIMPLIFY_ATTEMPTS_PER_ROUND);
         if (!ptc)
             changed =
                 simplifier.shortcutPath(path, SIMPLIFY_ATTEMPTS_PER_ROUND, SIMPLIFY_ATTEMPTS_PER_ROUND) || changed;
-        idle = changed ? 0 : idle + 1;
+        idle = changed && path.length() < (1.0 - SIMPLIFY_MIN_GAIN) * before ? 0 : idle + 1;
         changedAny = changedAny || changed;
     }
     return changedAny;

@@ -5,9 +5,11 @@
 #include "ompl_replan/testing/ReplannerConformance.h"
 
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/geometric/PathSimplifier.h>
 
 #include <chrono>
 #include <limits>
+#include <random>
 #include <thread>
 
 #if defined(__SANITIZE_ADDRESS__)
@@ -183,6 +185,34 @@ TEST(FromScratch, SolveAddsSimplifiedSolution)
     ASSERT_EQ(replanner->solve(workBudget(20000)), ob::PlannerStatus::EXACT_SOLUTION);
     ASSERT_EQ(pdef->getSolutionCount(), 1u);
     EXPECT_EQ(pdef->getSolutions()[0].plannerName_, "RRT");
+}
+
+// Shortcutting ends once its rounds stop shortening the path, not before: on random scenes, a hundred times more
+// attempts afterwards shorten the paths by about 2 % on average (by 5 % and more when it stops after a round that
+// gained under 1 %).
+TEST(FromScratch, ShortcuttingEndsWhenRoundsGainLittle)
+{
+    std::mt19937 gen(7);
+    constexpr int RUNS = 60;
+    double ratios = 0.0;
+    for (int run = 0; run < RUNS; ++run)
+    {
+        PointScene scene(2, randomObstacles(2, gen));
+        auto replanner = std::make_shared<FromScratch>(scene.getSpaceInformation(), "RRT");
+        auto pdef = scene.makeProblem(standardStart(2), standardGoal(2));
+        replanner->setProblemDefinition(pdef);
+        ASSERT_EQ(replanner->solve(workBudget(20000)), ob::PlannerStatus::EXACT_SOLUTION) << run;
+        og::PathGeometric path(*std::static_pointer_cast<og::PathGeometric>(pdef->getSolutionPath()));
+        const double length = path.length();
+        og::PathSimplifier more(scene.getSpaceInformation());
+        for (int round = 0; round < 20; ++round)
+        {
+            more.reduceVertices(path, 100, 100);
+            more.shortcutPath(path, 100, 100);
+        }
+        ratios += path.length() / length;
+    }
+    EXPECT_GT(ratios / RUNS, 0.97);
 }
 
 // With an objective, the simplified path ranks by cost and still comes first; an optimizing inner planner leaves

@@ -220,8 +220,8 @@ private:
 
 /** \brief The shortcutting rounds of Replanner::simplifyPath() without its checks, for code that runs outside a
     replanner (each of MPRRT's threads has its own SpaceInformation): vertex reduction then shortcutting, a few
-    attempts at a time with \e ptc checked between them, until four rounds in a row change nothing (64 rounds at
-    most). Returns whether \e path changed; the caller re-checks it. */
+    attempts at a time with \e ptc checked between them, until two rounds in a row shorten the path by less than
+    0.1 % of its length (64 rounds at most). Returns whether \e path changed; the caller re-checks it. */
 bool shortcutInRounds(ompl::geometric::PathSimplifier &simplifier, ompl::geometric::PathGeometric &path,
                       const ompl::base::PlannerTerminationCondition &ptc);
 
