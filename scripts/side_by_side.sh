@@ -50,6 +50,11 @@ command=("$@")
 [ ${#revisions[@]} -ge 1 ] || { echo "no revision given" >&2; usage; }
 [ ${#command[@]} -ge 1 ] || { echo "no command given after --" >&2; usage; }
 
+# The project finds the robot models in ../shared beside its source tree: the worktrees get the same.
+mkdir -p "$out/worktrees"
+if [ -d "$root/../shared" ] && [ ! -e "$out/worktrees/shared" ]; then
+    ln -s "$(realpath "$root/../shared")" "$out/worktrees/shared"
+fi
 declare -A tree name
 for rev in "${revisions[@]}"; do
     name[$rev]=${rev//[^A-Za-z0-9._-]/_}
