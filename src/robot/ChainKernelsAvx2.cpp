@@ -25,7 +25,7 @@ constexpr double SINCOS_REDUCTION_LIMIT = 1e5;
 void sinCos(const Column x, Column &sine, Column &cosine)
 {
     const Column j = xsimd::nearbyint(x * Column(0.63661977236758134308));  // 2 / pi
-    // pi/2 = PIO2_HI + PIO2_LO to about 1e-33; the first fma is exact for these j.
+    // pi/2 = PIO2_HI + PIO2_LO to about 1e-33, each product taken off in one fma (one rounding of the small r).
     Column r = xsimd::fnma(j, Column(1.57079632679489655800e+00), x);
     r = xsimd::fnma(j, Column(6.12323399573676603587e-17), r);
     const Column z = r * r;
