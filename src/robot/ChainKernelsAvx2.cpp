@@ -15,7 +15,7 @@ namespace
 using Column = xsimd::batch<double, xsimd::avx2>;
 static_assert(Column::size == 4, "one column of a 4 x 4 pose per vector");
 
-/** Above this |angle| the two-part reduction by pi/2 below loses digits: such lanes go to the C library. */
+/** Above this |angle| the reduction by pi/2 below is not exact: such lanes go to the C library. */
 constexpr double SINCOS_REDUCTION_LIMIT = 1e5;
 
 /** sin and cos of four angles to about an ulp, |x| <= SINCOS_REDUCTION_LIMIT: x = j pi/2 + r with |r| <= pi/4,
@@ -25,9 +25,11 @@ constexpr double SINCOS_REDUCTION_LIMIT = 1e5;
 void sinCos(const Column x, Column &sine, Column &cosine)
 {
     const Column j = xsimd::nearbyint(x * Column(0.63661977236758134308));  // 2 / pi
-    // pi/2 = PIO2_HI + PIO2_LO to about 1e-33, each product taken off in one fma (one rounding of the small r).
-    Column r = xsimd::fnma(j, Column(1.57079632679489655800e+00), x);
-    r = xsimd::fnma(j, Column(6.12323399573676603587e-17), r);
+    // pi/2 in three parts of 33 bits (fdlibm's): j has at most 17 bits here, so each product is exact and the
+    // first difference too, with or without fused multiply-adds (an unoptimised build does not fuse them).
+    Column r = x - j * Column(1.57079632673412561417e+00);
+    r -= j * Column(6.07710050630396597660e-11);
+    r -= j * Column(2.02226624871116645580e-21);
     const Column z = r * r;
     // Plain arrays, not initializer lists: those would be instantiated here, for AVX2, without its name (-O0).
     static constexpr double SIN_COEFFICIENTS[] = {1.58969099521155010221e-10, -2.50507602534068634195e-08,

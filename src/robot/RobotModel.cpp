@@ -24,9 +24,15 @@ void batchSinCos(const double *angles, std::size_t n, double *cosines, double *s
     std::size_t k = 0;
 #ifdef OMPL_REPLAN_FK_WITH_XSIMD
     using Batch = xsimd::batch<double>;
+    // Past 2^20 pi/2 xsimd reduces each lane with code that shifts negative values (undefined behaviour): lanes
+    // that large go to the C library.
+    constexpr double XSIMD_MEDIUM_RANGE = 8e5;
     for (; k + Batch::size <= n; k += Batch::size)
     {
-        const auto [s, c] = xsimd::sincos(Batch::load_unaligned(angles + k));
+        const Batch x = Batch::load_unaligned(angles + k);
+        if (xsimd::any(xsimd::abs(x) > Batch(XSIMD_MEDIUM_RANGE)))
+            break;
+        const auto [s, c] = xsimd::sincos(x);
         s.store_unaligned(sines + k);
         c.store_unaligned(cosines + k);
     }

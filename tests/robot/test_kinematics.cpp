@@ -352,7 +352,7 @@ TEST(RobotKinematics, VectorKinematicsAtQuadrantEdgesAndLargeAngles)
     RobotModelOptions options;
     options.vectorKinematics = false;
     const auto vector = RobotModel::makeDefaultArm(), scalar = RobotModel::makeDefaultArm(options);
-    std::vector<double> angles{0.0, 1e-300, 1e5, -1e5, 1.0000001e5, 3e6, -7.5e8};
+    std::vector<double> angles{0.0, 1e-300, 1e5, -1e5, 1.0000001e5, 5e5, -2e6};
     for (int k = -16; k <= 16; ++k)
         for (double offset : {0.0, 1e-12, -1e-12, 0.3})
             angles.push_back(k * M_PI / 4 + offset);
