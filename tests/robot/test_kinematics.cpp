@@ -368,6 +368,36 @@ TEST(RobotKinematics, VectorKinematicsAtQuadrantEdgesAndLargeAngles)
     }
 }
 
+TEST(RobotKinematics, VectorKernelSinesAndCosinesWithinAnUlp)
+{
+    // The kernel's own sincos through a one-joint chain (its pose's first column is cos, sin): within 2 ulp of
+    // the C library's, over the range it reduces itself and at the quadrant edges, whatever the compiler fused.
+    const robot::detail::ChainKernel kernel = robot::detail::vectorChainKernel();
+    if (kernel == nullptr)
+        GTEST_SKIP() << "no AVX2 kernel on this CPU or build";
+    const int steps[6] = {0, 0, 0, 0, robot::detail::CHAIN_ABOUT_Z, 0};
+    double origins[32] = {};
+    for (int i = 0; i < 4; ++i)
+        origins[5 * i] = origins[16 + 5 * i] = 1.0;
+    const double axisFrames[18] = {};
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> small(-10.0, 10.0), large(-1e5, 1e5), jitter(-1e-9, 1e-9);
+    std::uniform_int_distribution<int> edge(-400, 400);
+    double worst = 0.0, worstAngle = 0.0;
+    for (int n = 0; n < 300000; ++n)
+    {
+        const double angle = n % 3 == 0 ? small(rng) : n % 3 == 1 ? large(rng) : edge(rng) * M_PI / 4 + jitter(rng);
+        double poses[32] = {};
+        for (int i = 0; i < 4; ++i)
+            poses[5 * i] = 1.0;
+        kernel(steps, origins, axisFrames, 2, &angle, 1, poses);
+        const double error = std::max(std::abs(poses[16] - std::cos(angle)), std::abs(poses[17] - std::sin(angle)));
+        if (error > worst)
+            worst = error, worstAngle = angle;
+    }
+    EXPECT_LE(worst, 4.5e-16) << "at " << worstAngle << " rad";
+}
+
 TEST(RobotKinematics, DefaultArmZeroPoseIsUR5)
 {
     const auto model = RobotModel::makeDefaultArm();
