@@ -58,7 +58,9 @@ void chainAvx2(const int *steps, const double *origins, const double *axisFrames
 {
     alignas(32) double cosines[MAX_CHAIN_ANGLES], sines[MAX_CHAIN_ANGLES], padded[MAX_CHAIN_ANGLES];
     static_assert(MAX_CHAIN_ANGLES % Column::size == 0, "whole vectors of angles");
-    for (std::size_t k = 0; k < MAX_CHAIN_ANGLES; ++k)
+    // Only the last vector needs padding: this runs for every pose of every collision check.
+    const std::size_t lanes = (angleCount + Column::size - 1) / Column::size * Column::size;
+    for (std::size_t k = 0; k < lanes; ++k)
         padded[k] = k < angleCount ? angles[k] : 0.0;
     for (std::size_t k = 0; k < angleCount; k += Column::size)
     {

@@ -281,8 +281,8 @@ TEST(RobotKinematics, RawPointerOverloadIsIdentical)
 
 namespace
 {
-/** The link poses of \e vector and \e scalar (one robot loaded both ways) on SAMPLES random configurations: the same
-    to rounding, each with the last row 0 0 0 1. */
+/** The link poses of \e vector and \e scalar (one robot loaded both ways) at \e q: the same to rounding, each with
+    the last row 0 0 0 1. */
 void expectSamePoses(const RobotModel &vector, const RobotModel &scalar, const Eigen::VectorXd &q,
                      const std::string &what)
 {
@@ -296,6 +296,7 @@ void expectSamePoses(const RobotModel &vector, const RobotModel &scalar, const E
     }
 }
 
+/** expectSamePoses() on SAMPLES random configurations drawn with \e seed. */
 void expectSameKinematics(const RobotModel &vector, const RobotModel &scalar, unsigned int seed,
                           const std::string &what)
 {
